@@ -1,0 +1,100 @@
+"""Contacts of a planar biped with the ground: which points are held, their Jacobians and drifts.
+
+A contact holds either a point (a toe or a heel: its x and z, 2 rows) or a whole foot (the foot flat on the
+ground: x, z and pitch of a sole frame, 3 rows). Rows are planar: of Pinocchio's 6-D quantities expressed
+in ``LOCAL_WORLD_ALIGNED`` we keep ``vx, vz, ωy``.
+
+The functions read kinematic quantities from ``biped.data``: call ``update_kinematics`` first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .biped import Biped
+
+PLANAR_ROWS = np.array([0, 2, 4])
+"""Rows ``vx, vz, ωy`` of a 6-D spatial quantity."""
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A held contact: ``frame`` (Pinocchio frame id) of link ``body``; ``flat`` holds the foot's pitch too."""
+
+    frame: int
+    body: str
+    flat: bool
+
+    @property
+    def rows(self) -> int:
+        """Number of constraint rows: 3 for a flat foot, 2 for a point."""
+        return 3 if self.flat else 2
+
+
+def point_contact(biped: Biped, side: str, point: str) -> Contact:
+    """The toe or heel (``point``) of the foot of leg ``side`` held as a point."""
+    leg = biped.legs[side]
+    frame = leg.toe_frame if point == "toe" else leg.heel_frame
+    return Contact(frame, biped.model.frames[leg.foot_frame].name, flat=False)
+
+
+def flat_contact(biped: Biped, side: str) -> Contact:
+    """The foot of leg ``side`` flat on the ground, held at its toe frame (x, z, pitch)."""
+    leg = biped.legs[side]
+    return Contact(leg.toe_frame, biped.model.frames[leg.foot_frame].name, flat=True)
+
+
+def update_kinematics(biped: Biped, q: np.ndarray, v: np.ndarray | None = None) -> None:
+    """Placements, joint Jacobians and (with ``v``) velocities and zero-acceleration drifts of every frame."""
+    model, data = biped.model, biped.data
+    if v is None:
+        pin.computeJointJacobians(model, data, q)
+    else:
+        pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+        pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+
+
+def frame_position(biped: Biped, frame: int) -> np.ndarray:
+    """World (x, z) of a frame's origin, m."""
+    return biped.data.oMf[frame].translation[[0, 2]]
+
+
+def frame_pitch(biped: Biped, frame: int) -> float:
+    """World pitch of a frame (rotation about +y), rad."""
+    rotation = biped.data.oMf[frame].rotation
+    return float(np.arctan2(rotation[0, 2], rotation[0, 0]))
+
+
+def frame_jacobian(biped: Biped, frame: int) -> np.ndarray:
+    """(3, 9) Jacobian of ``vx, vz, ωy`` of a frame's origin."""
+    return pin.getFrameJacobian(biped.model, biped.data, frame, LWA)[PLANAR_ROWS]
+
+
+def point_jacobian(biped: Biped, frame: int, offset: np.ndarray | None = None) -> np.ndarray:
+    """(2, 9) Jacobian of the velocity of a point fixed to the frame's body, ``offset`` (x, z) from its origin."""
+    jacobian = frame_jacobian(biped, frame)
+    if offset is None:
+        return jacobian[:2]
+    # v_p = v_o + ω × r with ω = ω_y e_y and r = (r_x, 0, r_z): (r_z ω_y, -r_x ω_y).
+    return jacobian[:2] + np.outer([offset[1], -offset[0]], jacobian[2])
+
+
+def frame_drift(biped: Biped, frame: int) -> np.ndarray:
+    """``J̇ v`` of ``vx, vz, ωy``: the classical acceleration of the frame origin when ``a = 0`` (3,)."""
+    acceleration = pin.getFrameClassicalAcceleration(biped.model, biped.data, frame, LWA)
+    return np.array([acceleration.linear[0], acceleration.linear[2], acceleration.angular[1]])
+
+
+def constraint_jacobian(biped: Biped, contacts: list[Contact]) -> np.ndarray:
+    """Stacked (m, 9) Jacobian of the held contacts (3 rows per flat foot, 2 per point)."""
+    return np.vstack([frame_jacobian(biped, c.frame)[: c.rows] for c in contacts])
+
+
+def constraint_drift(biped: Biped, contacts: list[Contact]) -> np.ndarray:
+    """Stacked ``J̇ v`` of the held contacts (needs ``update_kinematics`` with ``v``)."""
+    return np.concatenate([frame_drift(biped, c.frame)[: c.rows] for c in contacts])

@@ -1,0 +1,81 @@
+"""Exception types: one root, one subclass per thing a user can get wrong.
+
+Every message says what is wrong and how to fix it; the exceptions carry the data behind the message.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+
+class BipedGaitsError(Exception):
+    """Root of every error raised by biped_gaits."""
+
+
+class RobotDescriptionError(BipedGaitsError):
+    """The robot description (URDF, its sidecar or the name mapping) cannot be used."""
+
+
+class UnknownRobot(RobotDescriptionError):
+    """A robot name that is neither a shipped robot nor a URDF file."""
+
+    def __init__(self, name: str, available: Sequence[str]):
+        self.name = name
+        self.available = list(available)
+        super().__init__(
+            f"unknown robot '{name}': give one of {', '.join(self.available)} or the path of a .urdf file"
+        )
+
+
+class NonPlanarJoint(RobotDescriptionError):
+    """A joint that does not turn about the pitch axis y, or moves a link out of the sagittal plane."""
+
+    def __init__(self, joint: str, axis: Sequence[float], detail: str):
+        self.joint = joint
+        self.axis = list(axis)
+        super().__init__(
+            f"joint '{joint}' is not planar: {detail}. Every moving joint of a planar biped is revolute about "
+            "+y (write <axis xyz=\"0 1 0\"/>) and no joint origin may roll or yaw (rpy = \"0 pitch 0\")"
+        )
+
+
+class FrameNotFound(RobotDescriptionError):
+    """A link or frame the biped needs is not in the URDF."""
+
+    def __init__(self, name: str, role: str, available: Sequence[str]):
+        self.name = name
+        self.role = role
+        self.available = sorted(available)
+        super().__init__(
+            f"no frame '{name}' ({role}) in the URDF; frames that exist: {', '.join(self.available)}. "
+            "Add it as a massless link on a fixed joint, or map the role to an existing name"
+        )
+
+
+class InvalidInertia(RobotDescriptionError):
+    """A link whose mass is not positive or whose inertia tensor is not positive definite."""
+
+    def __init__(self, link: str, detail: str):
+        self.link = link
+        super().__init__(f"link '{link}': {detail}; give it a positive <mass> and a positive definite <inertia>")
+
+
+class GaitError(BipedGaitsError):
+    """A gait request that cannot be set up (unknown gait, bad speed, bad option)."""
+
+
+class UnknownGait(GaitError):
+    """A gait number outside 1..6."""
+
+    def __init__(self, gait: Any):
+        self.gait = gait
+        super().__init__(f"unknown gait {gait!r}: give an integer from 1 to 6 (Table 1 of the paper)")
+
+
+class InvalidInput(GaitError):
+    """A numeric input that is NaN, infinite or out of its range."""
+
+
+class ResultFileError(BipedGaitsError):
+    """A result file that cannot be read or has the wrong schema."""

@@ -1,0 +1,27 @@
+"""General-purpose SQP solver with proxsuite QP subproblems.
+
+Example:
+    >>> from optim import Problem, solve
+    >>> r = solve(Problem(objective=lambda x: float((x ** 2).sum()), lb=[1.0, -5.0]), [3.0, 2.0])
+    >>> r.status
+    'optimal'
+"""
+
+from optim.errors import BoundsError, InvalidInputError, NonFiniteError, OptimError, OptionError, ShapeError
+from optim.problem import Problem
+from optim.result import IterationRecord, Multipliers, Result
+from optim.sqp import solve
+
+__all__ = [
+    "BoundsError",
+    "InvalidInputError",
+    "IterationRecord",
+    "Multipliers",
+    "NonFiniteError",
+    "OptimError",
+    "OptionError",
+    "Problem",
+    "Result",
+    "ShapeError",
+    "solve",
+]

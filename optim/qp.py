@@ -1,0 +1,104 @@
+"""Thin wrapper around ``proxsuite.proxqp.dense.QP`` with object re-use and warm starts.
+
+Solves ``min 0.5 d'Hd + g'd  s.t.  A d = b,  C d <= u,  lbox <= d <= ubox``.
+The proxsuite object is kept and updated (warm-started from its previous solution)
+while the dimensions stay the same.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import proxsuite
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+_SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
+_INFEASIBLE = proxsuite.proxqp.QPSolverOutput.PROXQP_PRIMAL_INFEASIBLE
+INFINITY = 1e20
+
+
+@dataclass
+class QPSolution:
+    """Primal-dual solution of one QP.
+
+    Attributes:
+        d: Primal solution.
+        y: Multipliers of ``A d = b``.
+        z: Multipliers of ``C d <= u`` (non-negative).
+        zbox: Box multipliers (positive at upper, negative at lower bound).
+        ok: Whether proxsuite reported the QP solved.
+        infeasible: Whether proxsuite reported it primal infeasible.
+    """
+
+    d: FloatArray
+    y: FloatArray
+    z: FloatArray
+    zbox: FloatArray
+    ok: bool
+    infeasible: bool
+
+
+class DenseQP:
+    """Re-usable proxsuite dense QP solver.
+
+    Args:
+        eps_abs: Absolute accuracy asked from proxsuite.
+        max_iter: Iteration limit of proxsuite.
+    """
+
+    def __init__(self, eps_abs: float, max_iter: int):
+        self.eps_abs = eps_abs
+        self.max_iter = max_iter
+        self._qp: proxsuite.proxqp.dense.QP | None = None
+        self._dims: tuple[int, int, int] = (-1, -1, -1)
+        self._lower = np.zeros(0)
+
+    def _fresh(self, n: int, n_eq: int, n_in: int) -> proxsuite.proxqp.dense.QP:
+        qp = proxsuite.proxqp.dense.QP(n, n_eq, n_in, True)
+        st = qp.settings
+        st.eps_abs = self.eps_abs
+        st.eps_rel = 0.0
+        st.eps_primal_inf = 1e-9
+        st.eps_dual_inf = 1e-9
+        st.max_iter = self.max_iter
+        # Without the duality-gap test proxsuite may stop with complementarity errors
+        # far above eps_abs on warm starts (bound "active" but not reached).
+        st.check_duality_gap = True
+        st.eps_duality_gap_abs = self.eps_abs
+        st.eps_duality_gap_rel = 0.0
+        st.verbose = False
+        self._lower = np.full(n_in, -INFINITY)
+        return qp
+
+    def solve(self, h: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, c: FloatArray,
+              u: FloatArray, lbox: FloatArray, ubox: FloatArray) -> QPSolution:
+        """Solve the QP; warm-start from the previous solution when dimensions match."""
+        dims = (g.size, b.size, u.size)
+        a_ = a if b.size else None
+        b_ = b if b.size else None
+        c_ = c if u.size else None
+        u_ = u if u.size else None
+        if self._qp is None or dims != self._dims:
+            self._qp = self._fresh(*dims)
+            self._dims = dims
+            l_ = self._lower if u.size else None
+            self._qp.init(h, g, a_, b_, c_, l_, u_, lbox, ubox)
+        else:
+            self._qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            l_ = self._lower if u.size else None
+            self._qp.update(h, g, a_, b_, c_, l_, u_, lbox, ubox)
+        self._qp.solve()
+        r = self._qp.results
+        status = r.info.status
+        ok = status == _SOLVED and np.all(np.isfinite(r.x))
+        n_in = u.size
+        return QPSolution(d=np.array(r.x), y=np.array(r.y), z=np.maximum(np.array(r.z[:n_in]), 0.0),
+                          zbox=np.array(r.z[n_in:]), ok=bool(ok), infeasible=status == _INFEASIBLE)
+
+    def forget(self) -> None:
+        """Drop the stored proxsuite object (next solve starts cold)."""
+        self._qp = None
+        self._dims = (-1, -1, -1)

@@ -1,0 +1,125 @@
+"""The shipped robots, the URDF generator and the validation of a URDF."""
+
+import re
+import subprocess
+import sys
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+from biped_gaits import (
+    FrameNotFound,
+    InvalidInertia,
+    NonPlanarJoint,
+    RobotDescriptionError,
+    UnknownRobot,
+    load_robot,
+    shipped_robots,
+)
+from biped_gaits.paper_robots import PAPER_ROBOTS, sidecar_text, urdf_text
+
+
+def shipped_text(name: str) -> str:
+    return (resources.files("biped_gaits.urdf") / name).read_text()
+
+
+def test_shipped_robots_are_the_papers_three():
+    assert shipped_robots() == ["phema", "rabbit", "table3"]
+
+
+@pytest.mark.parametrize("name", sorted(PAPER_ROBOTS))
+def test_committed_urdfs_are_what_the_generator_writes(name):
+    robot = PAPER_ROBOTS[name]
+    assert shipped_text(f"{name}.urdf") == urdf_text(robot)
+    assert shipped_text(f"{name}.toml") == sidecar_text(robot)
+
+
+def test_limits_and_armature_reach_the_model(rabbit):
+    assert list(rabbit.torque_limit) == [150.0] * 6
+    assert list(rabbit.velocity_limit) == [8.4, 8.4, 4.2] * 2
+    assert list(rabbit.armature) == [0.83, 0.83, 0.0] * 2
+    assert rabbit.friction == pytest.approx(2 / 3)
+    assert rabbit.lower[1] == 0.0  # the knee bends one way only
+
+
+def test_foot_geometry_and_leg_length(table3):
+    leg = table3.legs["left"]
+    assert (leg.ankle_height, leg.toe_length, leg.heel_length) == pytest.approx((0.1, 0.12, 0.09))
+    assert table3.leg_length == pytest.approx(0.7)
+
+
+def test_leg_exchange_swaps_legs_and_shifts_back(table3):
+    q = [1.0, 0.7, 0.1, 1, 2, 3, 4, 5, 6]
+    assert list(table3.exchange(q, shift=0.4)) == pytest.approx([0.6, 0.7, 0.1, 4, 5, 6, 1, 2, 3])
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "robot.urdf"
+    path.write_text(text)
+    return path
+
+
+def test_unknown_robot_lists_the_shipped_ones():
+    with pytest.raises(UnknownRobot, match="table3"):
+        load_robot("asimo")
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(RobotDescriptionError, match="no URDF file"):
+        load_robot(tmp_path / "nothing.urdf")
+
+
+def test_malformed_urdf(tmp_path):
+    with pytest.raises(RobotDescriptionError, match="well-formed XML"):
+        load_robot(write(tmp_path, shipped_text("table3.urdf")[:500]))
+
+
+def test_non_planar_axis(tmp_path):
+    text = shipped_text("table3.urdf").replace('<axis xyz="0 1 0"/>', '<axis xyz="1 0 0"/>', 1)
+    with pytest.raises(NonPlanarJoint, match="left_hip.*turn|left_hip.*axis"):
+        load_robot(write(tmp_path, text))
+
+
+def test_joint_origin_with_roll(tmp_path):
+    text = shipped_text("table3.urdf").replace('rpy="0 0 0"/>\n    <axis', 'rpy="0.3 0 0"/>\n    <axis', 1)
+    with pytest.raises(NonPlanarJoint, match="roll or yaw"):
+        load_robot(write(tmp_path, text))
+
+
+def test_missing_toe_frame_lists_the_frames(tmp_path):
+    text = shipped_text("table3.urdf").replace("right_toe", "right_tip")
+    with pytest.raises(FrameNotFound, match=r"right_toe.*right_tip") as error:
+        load_robot(write(tmp_path, text))
+    assert "right_tip" in error.value.available
+
+
+def test_non_positive_mass(tmp_path):
+    text = re.sub(r'<mass value="44"/>', '<mass value="-1"/>', shipped_text("table3.urdf"))
+    with pytest.raises(InvalidInertia, match="torso.*not positive"):
+        load_robot(write(tmp_path, text))
+
+
+def test_inertia_not_positive_definite(tmp_path):
+    text = shipped_text("table3.urdf").replace('ixx="2.53"', 'ixx="-2.53"')
+    with pytest.raises(InvalidInertia, match="eigenvalues"):
+        load_robot(write(tmp_path, text))
+
+
+def test_a_renamed_urdf_loads_through_a_mapping(tmp_path):
+    text = shipped_text("table3.urdf").replace("left_knee", "l_knee_pitch")
+    robot = load_robot(write(tmp_path, text), names={"left_knee": "l_knee_pitch"})
+    assert robot.joint_names[1] == "l_knee_pitch"
+
+
+def test_cli_robots_table():
+    out = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "robots"], capture_output=True, text=True,
+                         check=True).stdout
+    assert re.search(r"table3\s.*56\.0", out) and re.search(r"rabbit\s.*39\.0", out)
+
+
+def test_cli_bad_robot_is_one_line_and_non_zero(tmp_path):
+    run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "optimize", "--robot", "asimo"],
+                         capture_output=True, text=True)
+    assert run.returncode != 0
+    assert "unknown robot 'asimo'" in run.stderr and "Traceback" not in run.stderr
