@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+
+from tqdm import tqdm
 
 from .biped import load_robot, shipped_robots
 from .errors import BipedGaitsError
@@ -44,6 +47,35 @@ def _robots(_: argparse.Namespace) -> int:
     return 0
 
 
+def _optimize(arguments: argparse.Namespace) -> int:
+    from .optimize import optimize  # imported here: `biped-gaits robots` stays fast
+
+    with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {arguments.robot}"):
+        result = optimize(arguments.robot, arguments.gait, arguments.speed, samples=arguments.samples,
+                          solver=arguments.solver)
+    out = arguments.out or f"{result.robot['name']}_gait{result.gait}_{result.speed:g}.json"
+    result.save(out)
+    print(f"{result.status}: cost {result.cost:.6g} N² m s, step {result.step_length:.4f} m, half step "
+          f"{result.duration:.4f} s, max violation {result.max_violation:.2g}, {result.solver['iterations']} "
+          f"iterations, {result.solver['time_s']:.2f} s -> {out}")
+    if result.status != "optimal":
+        print(f"biped-gaits: {result.message}", file=sys.stderr)
+    if arguments.plots:
+        from viz.figures import result_figures
+
+        for path in result_figures(result, arguments.plots):
+            print(f"figure {path}")
+    return 0 if result.optimal else EXIT_NOT_OPTIMAL
+
+
+@contextmanager
+def progress(what: str) -> Iterator[None]:
+    """Show a spinner with the elapsed time on stderr while a solve runs."""
+    with tqdm(desc=f"optimizing {what}", bar_format="{desc}: {elapsed}", file=sys.stderr, leave=False) as bar:
+        yield
+        bar.update()
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     top = argparse.ArgumentParser(
@@ -52,6 +84,19 @@ def parser() -> argparse.ArgumentParser:
     commands = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
     robots = commands.add_parser("robots", help="list the robots and their parameters")
     robots.set_defaults(run=_robots)
+    run = commands.add_parser(
+        "optimize", help="optimize one gait at one speed and write its result file",
+        description="Optimize the cyclic gait GAIT of ROBOT at SPEED; write the result file (DESIGN.md section 4).",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    run.add_argument("--robot", default="table3", help="shipped robot name or path of a planar biped .urdf")
+    run.add_argument("--gait", type=int, default=1, help="gait of Table 1 (1..6)")
+    run.add_argument("--speed", type=float, default=0.5, help="walking speed d/T, m/s")
+    run.add_argument("--samples", type=int, default=50, help="evenly spaced output samples per phase")
+    run.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
+    run.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
+    run.add_argument("--solver", choices=("optim", "slsqp"), default="optim",
+                     help="this project's SQP, or SciPy's SLSQP for comparison")
+    run.set_defaults(run=_optimize)
     return top
 
 

@@ -59,12 +59,14 @@ class DoubleSupportDynamics:
 class Impact:
     """Velocity after an inelastic impact (9,) and the impulse on the landing foot (N s).
 
-    ``impulse`` is (Ix, Iz); ``point`` (x, z) where it acts: the impulsive centre of pressure of a flat landing,
-    or the heel.
+    ``impulse`` is (Ix, Iz); ``moment`` the impulsive moment about the contact frame (0 for a point);
+    ``point`` (x, z) where the impulse acts: the impulsive centre of pressure of a flat landing (the contact
+    frame when there is no impulse), or the landing point.
     """
 
     v_plus: np.ndarray
     impulse: np.ndarray
+    moment: float
     point: np.ndarray
 
 
@@ -142,9 +144,10 @@ def impact(biped: Biped, landing: Contact, q: np.ndarray, v_minus: np.ndarray) -
     solution = np.linalg.solve(kkt, np.concatenate([mass @ v_minus, np.zeros(rows)]))
     v_plus, impulse = solution[:9], solution[9:]
     point = frame_position(biped, landing.frame).copy()
-    if landing.flat:
-        point[0] -= impulse[2] / impulse[1]
-    return Impact(v_plus=v_plus, impulse=impulse[:2], point=point)
+    moment = float(impulse[2]) if landing.flat else 0.0
+    if moment != 0.0:
+        point[0] -= moment / impulse[1]
+    return Impact(v_plus=v_plus, impulse=impulse[:2], moment=moment, point=point)
 
 
 def angular_momentum_about(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray) -> float:

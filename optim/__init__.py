@@ -5,6 +5,7 @@ Example:
     >>> r = solve(Problem(objective=lambda x: float((x ** 2).sum()), lb=[1.0, -5.0]), [3.0, 2.0])
     >>> r.status
     'optimal'
+
 """
 
 from optim.errors import BoundsError, InvalidInputError, NonFiniteError, OptimError, OptionError, ShapeError

@@ -22,6 +22,7 @@ class DampedBFGS:
 
     Args:
         n: Dimension.
+
     """
 
     def __init__(self, n: int):

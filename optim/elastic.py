@@ -30,6 +30,7 @@ class ElasticSolution:
     Attributes:
         qp: Solution with ``d``, ``y``, ``z``, ``zbox`` cut to the original sizes.
         linear_violation: ``1'p + 1'q + 1't``, the l1 violation of the linearization.
+
     """
 
     qp: QPSolution
@@ -44,6 +45,7 @@ class ElasticQP:
         m_eq: Number of equality constraints.
         m_in: Number of inequality constraints.
         solver: QP solver to use (separate from the normal-mode solver).
+
     """
 
     def __init__(self, n: int, m_eq: int, m_in: int, solver: DenseQP):

@@ -60,6 +60,7 @@ class Evaluator:
         ShapeError: x0 is not a 1-D array, or bounds do not match it.
         NonFiniteError: x0 contains NaN/inf.
         BoundsError: ``lb > ub`` somewhere, or a bound excludes every real value.
+
     """
 
     def __init__(self, problem: Problem, x0: ArrayLike, finite_difference: str, fd_step: float | None):
@@ -93,7 +94,7 @@ class Evaluator:
     def _vector(self, fun: object, x: FloatArray, m: int, name: str) -> FloatArray:
         if fun is None:
             return np.zeros(0)
-        v = np.asarray(fun(x), dtype=float)  # type: ignore[operator]
+        v: FloatArray = np.asarray(fun(x), dtype=np.float64)  # type: ignore[operator]
         if v.ndim == 0:
             v = v.reshape(1)
         if v.ndim != 1 or (m >= 0 and v.shape[0] != m):
@@ -120,6 +121,7 @@ class Evaluator:
 
         Raises:
             NonFiniteError: Some value or derivative at x0 is NaN/inf.
+
         """
         p = self.values(self.x0.copy())
         self.derivatives(p)
@@ -132,7 +134,7 @@ class Evaluator:
 
     # ------------------------------------------------------------ derivatives
     def _matrix(self, fun: object, x: FloatArray, m: int, name: str) -> FloatArray:
-        jac = np.asarray(fun(x), dtype=float)  # type: ignore[operator]
+        jac: FloatArray = np.asarray(fun(x), dtype=np.float64)  # type: ignore[operator]
         if m == 1 and jac.shape == (self.n,):
             jac = jac.reshape(1, self.n)
         if jac.shape != (m, self.n):

@@ -28,6 +28,7 @@ def forward_steps(x: FloatArray, lb: FloatArray, ub: FloatArray, rel_step: float
     Returns:
         Steps of shape ``(n,)``; negative where a forward step would leave ``ub``.
         Where neither side has room for a full step, the larger side is used.
+
     """
     h = rel_step * np.maximum(1.0, np.abs(x))
     room_up = ub - x

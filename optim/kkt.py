@@ -39,6 +39,7 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
 
     Returns:
         The KKT error.
+
     """
     r = g + je.T @ y + ji.T @ z + zbox
     count = y.size + z.size + zbox.size

@@ -46,6 +46,7 @@ def update_penalty(penalty: float, max_multiplier: float, gd: float, dbd: float,
 
     Returns:
         The new penalty.
+
     """
     required = MULTIPLIER_MARGIN * max_multiplier
     decrease = violation - linear_violation

@@ -32,7 +32,7 @@ class Options:
     initial_penalty: float = 1.0
     max_penalty: float = 1e12
     qp_tol: float | None = None
-    qp_max_iter: int = 10000
+    qp_max_iter: int = 300
 
     @classmethod
     def build(cls, tol: float, max_iter: int, extra: dict[str, Any]) -> Options:
@@ -40,6 +40,7 @@ class Options:
 
         Raises:
             OptionError: Unknown option name or invalid value.
+
         """
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(extra) - known)

@@ -30,6 +30,7 @@ class Problem:
         ineq_jacobian: ``(m_in, n)`` dense Jacobian of ``ineq`` or ``None``.
         lb: Lower bounds, shape ``(n,)`` (``-inf`` for none) or ``None``.
         ub: Upper bounds, shape ``(n,)`` (``+inf`` for none) or ``None``.
+
     """
 
     objective: ScalarFunction

@@ -16,8 +16,11 @@ from numpy.typing import NDArray
 FloatArray = NDArray[np.float64]
 
 _SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
+_MAX_ITER = proxsuite.proxqp.QPSolverOutput.PROXQP_MAX_ITER_REACHED
 _INFEASIBLE = proxsuite.proxqp.QPSolverOutput.PROXQP_PRIMAL_INFEASIBLE
 INFINITY = 1e20
+MAX_INNER_ITER = 100
+ACCEPTABLE_FACTOR = 1e3
 
 
 @dataclass
@@ -31,6 +34,7 @@ class QPSolution:
         zbox: Box multipliers (positive at upper, negative at lower bound).
         ok: Whether proxsuite reported the QP solved.
         infeasible: Whether proxsuite reported it primal infeasible.
+
     """
 
     d: FloatArray
@@ -47,6 +51,7 @@ class DenseQP:
     Args:
         eps_abs: Absolute accuracy asked from proxsuite.
         max_iter: Iteration limit of proxsuite.
+
     """
 
     def __init__(self, eps_abs: float, max_iter: int):
@@ -64,6 +69,7 @@ class DenseQP:
         st.eps_primal_inf = 1e-9
         st.eps_dual_inf = 1e-9
         st.max_iter = self.max_iter
+        st.max_iter_in = MAX_INNER_ITER
         # Without the duality-gap test proxsuite may stop with complementarity errors
         # far above eps_abs on warm starts (bound "active" but not reached).
         st.check_duality_gap = True
@@ -93,7 +99,9 @@ class DenseQP:
         self._qp.solve()
         r = self._qp.results
         status = r.info.status
-        ok = status == _SOLVED and np.all(np.isfinite(r.x))
+        acceptable = self.eps_abs * ACCEPTABLE_FACTOR
+        ok = (status == _SOLVED or (status == _MAX_ITER and r.info.pri_res <= acceptable
+                                    and r.info.dua_res <= acceptable)) and np.all(np.isfinite(r.x))
         n_in = u.size
         return QPSolution(d=np.array(r.x), y=np.array(r.y), z=np.maximum(np.array(r.z[:n_in]), 0.0),
                           zbox=np.array(r.z[n_in:]), ok=bool(ok), infeasible=status == _INFEASIBLE)

@@ -24,6 +24,7 @@ class Multipliers:
         ineq: Multipliers of ``ineq(x) <= 0``, shape ``(m_in,)``, non-negative.
         bounds: Bound multipliers, shape ``(n,)``: positive where the upper bound is
             active, negative where the lower bound is active, zero otherwise.
+
     """
 
     eq: FloatArray
@@ -47,6 +48,7 @@ class IterationRecord:
         elastic: Whether the QP of this iteration was solved in elastic mode.
         second_order_correction: Whether that step used a second-order correction.
         nfev: Objective evaluations so far.
+
     """
 
     iteration: int
@@ -82,6 +84,7 @@ class Result:
         multipliers: Lagrange multipliers at ``x`` (unscaled).
         time_s: Wall-clock time of the solve in seconds.
         history: One :class:`IterationRecord` per iteration.
+
     """
 
     x: FloatArray

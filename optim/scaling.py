@@ -31,6 +31,7 @@ class Scaling:
         objective: Factor for the objective.
         eq: Factors for the equality constraints, shape ``(m_eq,)``.
         ineq: Factors for the inequality constraints, shape ``(m_in,)``.
+
     """
 
     objective: float
@@ -78,6 +79,7 @@ def compute_scaling(
 
     Returns:
         The scaling.
+
     """
     if enabled:
         fs = _factor(np.array([np.max(np.abs(g), initial=0.0)]), max_gradient)

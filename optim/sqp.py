@@ -88,7 +88,7 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
             step), ``second_order_correction`` (True), ``max_backtracks`` (30),
             ``armijo`` (1e-4), ``initial_penalty`` (1), ``max_penalty`` (1e12),
             ``qp_tol`` (proxsuite eps_abs, default min(1e-10, tol/100)),
-            ``qp_max_iter`` (10000).
+            ``qp_max_iter`` (300, proxsuite outer iterations).
 
     Returns:
         The result.
@@ -98,6 +98,7 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
         NonFiniteError: NaN/inf in x0 or in the functions at x0.
         BoundsError: ``lb > ub``.
         OptionError: Unknown or invalid option.
+
     """
     start = time.perf_counter()
     opts = Options.build(tol, max_iter, options)
@@ -186,6 +187,7 @@ class _SQP:
 
         Returns:
             ``(new point, step length, used SOC)`` or None when no acceptable step was found.
+
         """
         d = step.qp.d
         b = self.bfgs.matrix
@@ -253,14 +255,20 @@ class _SQP:
                                                            np.zeros(self.ev.n))
         kkt = np.inf
         nit = 0
+        was_elastic = False
         for k in range(opts.max_iter + 1):
             step = self.compute_step(s, p.x)
             if step is None:
                 if not self.bfgs.fresh:
                     self.bfgs.reset()
                     continue
-                status, message = "failed", "QP subproblem could not be solved even in elastic mode"
+                if was_elastic and last_norm <= LS_FAILURE_INFEASIBLE * (1.0 + float(np.max(np.abs(p.x)))):
+                    status = "infeasible"
+                    message = "elastic iterations stalled at a (near) stationary point of the constraint violation"
+                else:
+                    status, message = "failed", "QP subproblem could not be solved even in elastic mode"
                 break
+            was_elastic = step.elastic
             zbox = self.clean_box(step.qp.zbox)
             kkt = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, step.qp.y, step.qp.z, zbox)
             mult = (step.qp.y, step.qp.z, zbox)
@@ -286,11 +294,12 @@ class _SQP:
                 break
             if k == opts.max_iter:
                 break
-            self.penalty = update_penalty(
-                self.penalty, max(float(np.max(np.abs(step.qp.y), initial=0.0)),
-                                  float(np.max(step.qp.z, initial=0.0))),
-                float(s.g @ step.qp.d), float(step.qp.d @ self.bfgs.matrix @ step.qp.d),
-                s.violation, step.linear_violation, opts.max_penalty)
+            if not step.elastic:  # in elastic mode the steering rule sets the penalty
+                self.penalty = update_penalty(
+                    self.penalty, max(float(np.max(np.abs(step.qp.y), initial=0.0)),
+                                      float(np.max(step.qp.z, initial=0.0))),
+                    float(s.g @ step.qp.d), float(step.qp.d @ self.bfgs.matrix @ step.qp.d),
+                    s.violation, step.linear_violation, opts.max_penalty)
             found = self.line_search(p, s, step)
             if found is None:
                 if not self.bfgs.fresh:

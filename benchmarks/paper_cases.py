@@ -1,0 +1,29 @@
+"""Solve the paper's reference cases on table3 and print cost, duration, step, iterations and wall time.
+
+usage: python benchmarks/paper_cases.py [--solver optim|slsqp] [--save DIR]
+With --save, writes each result with 210 samples per phase (the optimization grid's 20 points are every
+11th sample), as the test data that tests/test_gaits.py re-checks from the file alone.
+"""
+
+import argparse
+from pathlib import Path
+
+from biped_gaits.optimize import optimize
+
+CASES = [(1, 0.5), (2, 0.4), (3, 0.7)]
+CHECK_SAMPLES = 210
+
+parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+parser.add_argument("--solver", default="optim", choices=("optim", "slsqp"))
+parser.add_argument("--save", type=Path)
+arguments = parser.parse_args()
+print(f"{'gait':>4} {'speed':>6} {'status':>15} {'cost N²ms':>11} {'T s':>7} {'d m':>7} {'iter':>5} {'nfev':>6} "
+      f"{'time s':>7} {'viol grid':>9} {'viol between':>12}")
+for gait, speed in CASES:
+    result = optimize("table3", gait, speed, solver=arguments.solver, samples=CHECK_SAMPLES)
+    s = result.solver
+    print(f"{gait:>4} {speed:>6} {result.status:>15} {result.cost:>11.2f} {result.duration:>7.4f} "
+          f"{result.step_length:>7.4f} {s['iterations']:>5} {s['evaluations']:>6} {s['time_s']:>7.1f} "
+          f"{result.max_violation:>9.2g} {result.violations['between_grid_points']:>12.2g}", flush=True)
+    if arguments.save:
+        result.save(arguments.save / f"table3_gait{gait}_{speed:g}.json")

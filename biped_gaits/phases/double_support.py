@@ -1,0 +1,88 @@
+"""Finite double support: back foot on its toe, front foot on its heel (paper section 3.2.3).
+
+The five double-contact chart coordinates (back and front foot pitch, the two knees, the torso pitch; see
+``charts``) follow cubics in time from the state at touchdown to the final state; the hip follows from the
+two contacts. The paper puts the cubics on joints 0, 1, 2, 3, 6 and solves the front heel's closure for
+joints 4, 5 (an arccos); the chart used here reaches the same configurations smoothly, with the same number
+of parameters. The front heel's horizontal force is a quadratic in time (eq. (30)); the torques and the other
+reactions follow from eqs. (14), (16).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import charts, constraints, contact, dynamics
+from ..biped import Biped
+from ..options import GaitOptions
+from ..polynomials import cubic, quadratic_in_time
+from .motion import ContactForce, PhaseMotion
+
+
+def double_support(
+    robot: Biped,
+    back: str,
+    step: float,
+    start: tuple[np.ndarray, np.ndarray],
+    end: tuple[np.ndarray, np.ndarray],
+    duration: float,
+    front_force: np.ndarray,
+    tau: np.ndarray,
+    weights: np.ndarray,
+    t0: float,
+    options: GaitOptions,
+) -> PhaseMotion:
+    """Sample a double support.
+
+    Args:
+        robot: the biped.
+        back: the back leg (the stance leg of the single support before).
+        step: step length d, m.
+        start: ``(q, v)`` (9,) at touchdown, from the previous phase.
+        end: chart coordinates (5,) and their rates (5,) at the end (front foot flat: pitch and rate 0).
+        duration: s.
+        front_force: coefficients (3,) of the front heel's horizontal force, N, N/s, N/s².
+        tau: normalized sample times in [0, 1].
+        weights: quadrature weights on ``tau``.
+        t0: start time in the half step, s.
+        options: constraint settings.
+    """
+    basis = cubic(tau)
+    selectors = charts.coordinate_selectors(robot, back)
+    q0, v0 = start
+    data = np.vstack([selectors @ q0, selectors @ v0 * duration, end[0], end[1] * duration])
+    coordinates = basis.values @ data
+    rates = basis.first @ data / duration
+    accelerations = basis.second @ data / duration**2
+    fx_front = quadratic_in_time(tau, duration, front_force)
+    n = len(tau)
+    q, v, a = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
+    torque, back_force, heel_force, margin = np.zeros((n, 6)), np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n)
+    held = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
+    for k in range(n):
+        q[k], margin[k] = charts.double_contact_configuration(robot, back, step, coordinates[k])
+        contact.update_kinematics(robot, q[k])
+        v[k] = charts.constrained_velocity(robot, held, selectors, rates[k])
+        contact.update_kinematics(robot, q[k], v[k])
+        a[k] = charts.constrained_acceleration(robot, held, selectors, accelerations[k])
+        result = dynamics.double_support_dynamics(robot, back, q[k], v[k], a[k], fx_front[k])
+        torque[k], back_force[k], heel_force[k] = result.tau, result.back_force, result.front_force
+    rear, fore = robot.legs[back], robot.legs[charts.other(back)]
+    toe_point = np.tile([rear.toe_length, 0.0], (n, 1))
+    heel_point = np.tile([step - fore.heel_length, 0.0], (n, 1))
+    leg_scale = robot.leg_length**2
+    return PhaseMotion(
+        kind="double_support", stance=back, t=t0 + tau * duration, q=q, v=v, a=a, tau=torque,
+        contacts=[ContactForce(held[0].body, toe_point, back_force),
+                  ContactForce(held[1].body, heel_point, heel_force)],
+        duration=duration, weights=weights * duration,
+        constraints={
+            "actuators": constraints.actuator_limits(robot, torque, v),
+            "joint_range": constraints.joint_limits(robot, q),
+            "back_support": constraints.support_force(robot, back_force, options.min_normal_force),
+            "front_support": constraints.support_force(robot, heel_force, options.min_normal_force),
+            # The back heel and the front toe stay above the ground: back pitch ≥ 0, front pitch ≤ 0.
+            "feet_above_ground": np.column_stack([-coordinates[:, 0], coordinates[:, 1]]),
+            "reach": -margin / leg_scale,
+        },
+    )

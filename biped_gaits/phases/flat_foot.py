@@ -1,0 +1,80 @@
+"""Single support on a flat stance foot (paper section 3.2.1).
+
+The six joints follow quartics in time through the initial, intermediate (t = T/2) and final configurations
+and the initial and final joint velocities (eq. (19)); the base follows from the flat stance foot, the
+torques and the reaction from eq. (3), the ZMP from eq. (7).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import charts, constraints, contact, dynamics
+from ..biped import Biped
+from ..options import GaitOptions
+from ..polynomials import quartic
+from .motion import ContactForce, PhaseMotion
+
+
+def flat_foot(
+    robot: Biped,
+    stance: str,
+    start: tuple[np.ndarray, np.ndarray],
+    middle: np.ndarray,
+    end: tuple[np.ndarray, np.ndarray],
+    duration: float,
+    tau: np.ndarray,
+    weights: np.ndarray,
+    t0: float,
+    swing_window: tuple[float, float],
+    options: GaitOptions,
+) -> PhaseMotion:
+    """Sample a flat-foot single support.
+
+    Args:
+        robot: the biped.
+        stance: the stance leg; its toe is at ``(l_d, 0)`` (its ankle at x = 0).
+        start: ``(q, v)`` (9,) at the start, from the previous phase.
+        middle: joint angles (6,) at ``T/2``, rad.
+        end: joint angles (6,) and joint velocities (6,) at the end, rad and rad/s.
+        duration: T, s.
+        tau: normalized sample times in [0, 1].
+        weights: quadrature weights on ``tau`` for ``∫₀¹ dτ``.
+        t0: time of the phase start in the half step, s.
+        swing_window: the single support's start and end times, s (for the clearance sinusoid).
+        options: constraint settings.
+    """
+    basis = quartic(tau)
+    q0, v0 = start
+    data = np.vstack([q0[3:], v0[3:] * duration, middle, end[0], end[1] * duration])
+    joints = basis.values @ data
+    rates = basis.first @ data / duration
+    accelerations = basis.second @ data / duration**2
+    n = len(tau)
+    q, v, a = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
+    torque, force, cop, heights = np.zeros((n, 6)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2))
+    leg, swing = robot.legs[stance], robot.legs[charts.other(stance)]
+    held = [contact.flat_contact(robot, stance)]
+    selectors = np.eye(9)[3:]
+    for k in range(n):
+        q[k] = charts.stance_configuration(robot, stance, 0.0, joints[k], leg.toe_length)
+        contact.update_kinematics(robot, q[k])
+        v[k] = charts.constrained_velocity(robot, held, selectors, rates[k])
+        contact.update_kinematics(robot, q[k], v[k])
+        a[k] = charts.constrained_acceleration(robot, held, selectors, accelerations[k])
+        heights[k] = robot.data.oMf[swing.toe_frame].translation[2], robot.data.oMf[swing.heel_frame].translation[2]
+        result = dynamics.flat_foot_dynamics(robot, stance, q[k], v[k], a[k])
+        torque[k], force[k], cop[k] = result.tau, result.force, result.cop
+    t = t0 + tau * duration
+    return PhaseMotion(
+        kind="flat_foot", stance=stance, t=t, q=q, v=v, a=a, tau=torque,
+        contacts=[ContactForce(held[0].body, np.column_stack([cop, np.zeros(n)]), force)],
+        duration=duration, weights=weights * duration,
+        constraints={
+            "actuators": constraints.actuator_limits(robot, torque, v),
+            "joint_range": constraints.joint_limits(robot, q),
+            "support": constraints.support_force(robot, force, options.min_normal_force),
+            "zmp": constraints.centre_of_pressure(cop, -leg.heel_length, leg.toe_length),
+            "clearance": constraints.clearance(heights, t, swing_window, options.clearance),
+        },
+    )

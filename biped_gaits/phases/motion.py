@@ -1,0 +1,55 @@
+"""The sampled motion of one phase, as every phase kind returns it."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class ContactForce:
+    """Ground force on a link: where it acts (N, 2) world (x, z), m, and its value (N, 2) (fx, fz), N."""
+
+    body: str
+    point: np.ndarray
+    force: np.ndarray
+
+
+@dataclass
+class PhaseMotion:
+    """A phase sampled on a grid.
+
+    Attributes:
+        kind: ``"flat_foot"``, ``"toe_rotation"`` or ``"double_support"``.
+        stance: the stance leg (the back leg in double support).
+        t: (N,) times from the start of the half step, s.
+        q, v, a: (N, 9) configuration, velocity, acceleration.
+        tau: (N, 6) joint torques, N m, in ``joint_names`` order.
+        contacts: ground forces on the links in contact.
+        duration: s.
+        weights: (N,) quadrature weights for ``∫ f dt`` over the phase, s.
+        constraints: named (N,) or (N, k) arrays of inequality values, feasible where ``<= 0``, each in its
+            own scaled unit (see ``constraints.py``).
+    """
+
+    kind: str
+    stance: str
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    tau: np.ndarray
+    contacts: list[ContactForce]
+    duration: float
+    weights: np.ndarray
+    constraints: dict[str, np.ndarray] = field(default_factory=dict)
+
+    @property
+    def effort(self) -> float:
+        """``∫ τᵀ τ dt`` over the phase, N² m² s (the integral of eq. (32))."""
+        return float(self.weights @ np.einsum("ij,ij->i", self.tau, self.tau))
+
+    def final_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(q, v)`` at the end of the phase."""
+        return self.q[-1].copy(), self.v[-1].copy()

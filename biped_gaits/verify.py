@@ -1,0 +1,98 @@
+"""Re-check a result file with nothing but the robot's URDF and the file (DESIGN.md section 4).
+
+Independent of how the gait was computed: the equations of motion at every sample with the stated contact
+forces, the contact points fixed, the limits and contact conditions on the samples, the periodicity after
+exchanging the legs, and the cost from a quadrature of the stated torques.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pinocchio as pin
+from scipy.integrate import simpson
+
+from . import contact
+from .biped import Biped, load_robot
+from .options import GaitOptions
+from .result import GaitResult
+
+
+@dataclass
+class Check:
+    """Measured errors of a result (absolute unless named relative)."""
+
+    equations_of_motion: float = 0.0
+    """Largest residual of ``M a + h − Sᵀτ − Σ Jᵀf``, relative to the largest torque limit."""
+    contact_velocity: float = 0.0
+    """Largest velocity of a point in contact, m/s."""
+    periodicity_q: float = 0.0
+    periodicity_v: float = 0.0
+    cost_relative_error: float = 0.0
+    violations: dict[str, float] = field(default_factory=dict)
+    """Largest violation per constraint on the samples, in the units of ``constraints``."""
+
+
+def _frame_of_body(robot: Biped, body: str) -> int:
+    leg = next(leg for leg in robot.legs.values() if robot.model.frames[leg.foot_frame].name == body)
+    return leg.toe_frame
+
+
+def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOptions | None = None) -> Check:
+    """Re-check ``result``; ``robot`` defaults to the one the file names."""
+    robot = robot or load_robot(result.robot["urdf"] or result.robot["name"])
+    options = options or GaitOptions()
+    check = Check()
+    scale = float(robot.torque_limit.max())
+    effort = 0.0
+
+    def worst(name: str, values: np.ndarray) -> None:
+        check.violations[name] = max(check.violations.get(name, -np.inf), float(np.max(values)))
+
+    single = [p for p in result.phases if p["kind"] != "double_support"]
+    swing_window = (float(single[0]["t"][0]), float(single[-1]["t"][-1]))
+    for index, phase in enumerate(result.phases):
+        arrays = result.phase_arrays(index)
+        t, q, v, a, tau = (arrays[k] for k in ("t", "q", "v", "a", "tau"))
+        for k in range(len(t)):
+            contact.update_kinematics(robot, q[k])
+            residual = pin.rnea(robot.model, robot.data, q[k], v[k], a[k]).copy()
+            residual[3:] -= tau[k]
+            for c in phase["contacts"]:
+                frame = _frame_of_body(robot, c["body"])
+                offset = np.asarray(c["point"][k]) - contact.frame_position(robot, frame)
+                jacobian = contact.point_jacobian(robot, frame, offset)
+                residual -= jacobian.T @ np.asarray(c["force"][k])
+                check.contact_velocity = max(check.contact_velocity, float(np.abs(jacobian @ v[k]).max()))
+            check.equations_of_motion = max(check.equations_of_motion, float(np.abs(residual).max()) / scale)
+        weights = simpson(np.eye(len(t)), x=t, axis=0)
+        effort += float(weights @ np.einsum("ij,ij->i", tau, tau))
+        worst("torque", np.abs(tau) / robot.torque_limit - 1.0)
+        worst("joint_velocity", np.abs(v[:, 3:]) / robot.velocity_limit - 1.0)
+        worst("joint_range", np.maximum(q[:, 3:] - robot.upper, robot.lower - q[:, 3:]) / (robot.upper - robot.lower))
+        weight = robot.mass * robot.gravity
+        for c in phase["contacts"]:
+            force = np.asarray(c["force"])
+            worst("normal_force", (options.min_normal_force - force[:, 1]) / weight)
+            worst("friction", (np.abs(force[:, 0]) - robot.friction * force[:, 1]) / weight)
+        if phase["kind"] == "flat_foot":
+            leg = robot.legs[phase["stance_leg"]]
+            cop = np.asarray(phase["contacts"][0]["point"])[:, 0]
+            length = leg.toe_length + leg.heel_length
+            worst("zmp", np.maximum(cop - leg.toe_length, -leg.heel_length - cop) / length)
+        if phase["kind"] != "double_support":
+            swing = robot.legs["right" if phase["stance_leg"] == "left" else "left"]
+            fraction = np.clip((t - swing_window[0]) / (swing_window[1] - swing_window[0]), 0.0, 1.0)
+            floor = options.clearance * np.sin(np.pi * fraction)
+            for k in range(len(t)):
+                pin.framesForwardKinematics(robot.model, robot.data, q[k])
+                lowest = min(robot.data.oMf[f].translation[2] for f in (swing.toe_frame, swing.heel_frame))
+                worst("clearance", np.array([(floor[k] - lowest) / options.clearance]))
+    check.cost_relative_error = abs(effort / result.step_length - result.cost) / result.cost
+    first = result.phase_arrays(0)
+    last = result.phase_arrays(len(result.phases) - 1)
+    v_plus = np.asarray(result.transitions[-1]["v_plus"])
+    check.periodicity_q = float(np.abs(robot.exchange(last["q"][-1], result.step_length) - first["q"][0]).max())
+    check.periodicity_v = float(np.abs(robot.exchange(v_plus) - first["v"][0]).max())
+    return check

@@ -1,0 +1,92 @@
+"""Gaits 1-3: parametrization counts, and the reference results re-checked from their files alone."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from biped_gaits import GaitError, InvalidInput, UnknownGait
+from biped_gaits.gaits import half_step, layout
+from biped_gaits.optimize import optimize
+from biped_gaits.options import GaitOptions
+from biped_gaits.polynomials import cubic, quartic
+from biped_gaits.problem import GaitProblem
+from biped_gaits.result import GaitResult
+from biped_gaits.verify import check_result
+
+DATA = Path(__file__).parent / "data"
+REFERENCE = {1: 0.5, 2: 0.4, 3: 0.7}
+GRID_STRIDE = 11
+"""The reference files hold 210 samples per phase: the 20-point optimization grid is every 11th."""
+EQUATIONS_TOLERANCE = 1e-8
+PERIODICITY_TOLERANCE = 1e-8
+GRID_TOLERANCE = 1e-6
+COST_TOLERANCE = 1e-3
+
+
+@pytest.mark.parametrize(("gait", "count"), [(1, 17), (2, 14), (3, 28)])
+def test_parameter_counts_are_those_of_table_2(table3, gait, count):
+    assert layout(table3, gait, GaitOptions()).size == count
+
+
+def test_polynomials_meet_their_boundary_conditions():
+    tau = np.array([0.0, 0.5, 1.0])
+    basis = quartic(tau)
+    data = np.array([1.0, 2.0, 3.0, 4.0, 5.0])  # y(0), y'(0), y(1/2), y(1), y'(1)
+    assert basis.values @ data == pytest.approx([1.0, 3.0, 4.0])
+    assert (basis.first @ data)[[0, 2]] == pytest.approx([2.0, 5.0])
+    basis = cubic(tau)
+    assert basis.values @ [1.0, 0.0, 2.0, 0.0] == pytest.approx([1.0, 1.5, 2.0])
+
+
+@pytest.mark.parametrize("gait", [1, 2, 3])
+def test_half_step_is_periodic_by_construction(table3, gait):
+    problem = GaitProblem(table3, gait, REFERENCE[gait])
+    step = half_step(table3, gait, problem.parameters(problem.initial_guess()), problem.options)
+    q_start, v_start = step.phases[0].q[0], step.phases[0].v[0]
+    assert np.abs(table3.exchange(step.phases[-1].q[-1], step.step) - q_start).max() <= PERIODICITY_TOLERANCE
+    assert np.abs(table3.exchange(step.transitions[-1].v_plus) - v_start).max() <= PERIODICITY_TOLERANCE
+
+
+@pytest.mark.parametrize("gait", [1, 2, 3])
+def test_reference_result_rechecked_from_its_file(gait):
+    result = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCE[gait]:g}.json")
+    assert result.status == "optimal"
+    assert result.speed == REFERENCE[gait]
+    assert result.step_length / result.duration == pytest.approx(result.speed, rel=1e-6)
+    assert all(len(p["t"]) >= 200 for p in result.phases)
+    check = check_result(result)
+    assert check.equations_of_motion <= EQUATIONS_TOLERANCE
+    assert check.contact_velocity <= 1e-10
+    assert check.periodicity_q <= PERIODICITY_TOLERANCE and check.periodicity_v <= PERIODICITY_TOLERANCE
+    assert check.cost_relative_error <= COST_TOLERANCE
+    # On the optimization grid every constraint holds; between its points the violation is reported.
+    grid = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCE[gait]:g}.json")
+    for phase in grid.phases:
+        for key in ("t", "q", "v", "a", "tau"):
+            phase[key] = phase[key][::GRID_STRIDE]
+        for c in phase["contacts"]:
+            c["point"], c["force"] = c["point"][::GRID_STRIDE], c["force"][::GRID_STRIDE]
+    grid_check = check_result(grid)
+    assert max(grid_check.violations.values()) <= GRID_TOLERANCE, grid_check.violations
+    print(f"gait {gait}: largest violation between grid points {check.violations}")
+
+
+def test_bad_inputs_raise_specific_errors(table3):
+    with pytest.raises(UnknownGait, match="1 to 6"):
+        optimize(table3, 7, 0.5)
+    with pytest.raises(GaitError, match="not implemented"):
+        optimize(table3, 5, 0.5)
+    for speed in (float("nan"), -0.3, 0.0):
+        with pytest.raises(InvalidInput, match="speed"):
+            optimize(table3, 1, speed)
+
+
+def test_cli_rejects_nan_speed_without_writing(tmp_path):
+    out = tmp_path / "r.json"
+    run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "optimize", "--speed", "nan", "--out", str(out)],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and "speed" in run.stderr and "Traceback" not in run.stderr
+    assert not out.exists()

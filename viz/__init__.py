@@ -1,0 +1,1 @@
+"""Figures and meshcat playback of gait results; reads results, never optimizes."""
