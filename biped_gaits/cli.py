@@ -19,6 +19,8 @@ EPILOG = """examples:
   biped-gaits robots                                   the shipped robots and their parameters
   biped-gaits optimize --gait 1 --speed 0.5 --out g1.json --plots plots/
   biped-gaits optimize --robot my_biped.urdf --gait 4 --speed 1.0
+  biped-gaits play g1.json                             watch it in the browser (meshcat, Ctrl-C to stop)
+  biped-gaits play g1.json --html g1.html              the same as one self-contained HTML page
 
 Gaits (Table 1 of the paper): 1 flat foot + impact, 2 flat foot impactless, 3 flat foot + finite double
 support, 4 toe rotation + impact, 5 toe rotation impactless, 6 toe rotation + finite double support.
@@ -65,7 +67,31 @@ def _optimize(arguments: argparse.Namespace) -> int:
 
         for path in result_figures(result, arguments.plots):
             print(f"figure {path}")
+    if arguments.html:
+        from viz import export_html
+
+        print(f"page {export_html(result, arguments.html)}")
     return 0 if result.optimal else EXIT_NOT_OPTIMAL
+
+
+def _play(arguments: argparse.Namespace) -> int:
+    import viz
+
+    from .result import GaitResult
+
+    result = GaitResult.load(arguments.result)
+    if arguments.html:
+        print(f"page {viz.export_html(result, arguments.html)}")
+        return 0
+    playback = viz.play(result)
+    print("biped-gaits: serving on 127.0.0.1; press Ctrl-C to stop", file=sys.stderr)
+    try:
+        playback.server.wait()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        playback.close()
+    return 0
 
 
 @contextmanager
@@ -96,7 +122,15 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
     run.add_argument("--solver", choices=("optim", "slsqp"), default="optim",
                      help="this project's SQP, or SciPy's SLSQP for comparison")
+    run.add_argument("--html", metavar="FILE", help="also write a self-contained HTML page of the gait in 3D")
     run.set_defaults(run=_optimize)
+    play = commands.add_parser(
+        "play", help="watch a result in the browser: live meshcat, or a self-contained HTML page",
+        description="Show several steps of the gait of RESULT in meshcat (served on 127.0.0.1 until Ctrl-C), "
+                    "or write them as one HTML page that needs no server (--html).")
+    play.add_argument("result", metavar="RESULT.json", help="a result file (biped-gaits optimize --out)")
+    play.add_argument("--html", metavar="FILE", help="write the page to FILE and exit instead of serving")
+    play.set_defaults(run=_play)
     return top
 
 

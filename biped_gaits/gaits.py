@@ -5,26 +5,36 @@ them, and the boundary constraints. The state at the start of each phase is the 
 one; the start of the half step is the end of the last phase with the legs exchanged and the impact applied
 (the periodicity relation (18)), so every half step the parameters describe is periodic by construction.
 
-Parameters (all in SI units, rad, s, N):
+Single support is a flat-foot phase, followed in gaits 4-6 by a toe rotation; it ends at touchdown, with the
+front foot flat (gaits 1, 2, 4, 5) or on its heel (gaits 3, 6, then a double support until it is flat).
+Configurations with both feet on the ground use the double-contact chart of ``charts`` (step length, foot
+pitches, knees, torso); the touchdown velocity of an impactless gait is given by the rates of the chart
+coordinates that are free.
 
-========================  =====================================================  ==========================
-block                     meaning                                                gaits: size
-========================  =====================================================  ==========================
-``step``                  step length d (ankle to ankle), m                      all: 1
-``final``                 chart coordinates at the end of single support          1, 2: 3 (knees, torso);
-                          (``charts.COORDINATES``)                               3: 4 (+ front foot pitch)
-``final_rates``           velocity at the end of single support                  1: 6 joint rates;
-                                                                                 2: 3 chart rates; 3: 4
-``duration``              single-support duration, s                             all: 1
-``middle``                joint angles at half the single support                 all: 6
-``ds_final``              chart coordinates at the end of double support          3: 3 (knees, torso) + back
-                                                                                 foot pitch = 4
-``ds_final_rates``        their rates                                            3: 4
-``ds_duration``           double-support duration, s                             3: 1
-``front_force``           front heel horizontal force at τ = 0, 1/2, 1, N         3: 3
-========================  =====================================================  ==========================
+Parameters (SI units, rad, s, N), by block:
 
-Totals 17, 14 and 28 for gaits 1, 2, 3 as in Table 2.
+==================  ==========================================================  ===========================
+block               meaning                                                     size per gait 1 2 3 4 5 6
+==================  ==========================================================  ===========================
+``step``            step length d (ankle to ankle), m                           1 1 1 1 1 1
+``touchdown``       free chart coordinates at touchdown: back foot pitch (4-6),  3 3 4 4 4 5
+                    front foot pitch (3, 6), the two knees, the torso
+``touchdown_rates`` gait 1: joint rates; gait 4: path slopes dq_r/ds (7);        6 3 4 7 4 5
+                    else the rates (per unit ṡ in 5, 6) of the free coordinates
+``heel_off``        joint angles at the end of the flat foot (4-6)              . . . 6 6 6
+``heel_off_rates``  joint rates there (4-6)                                     . . . 6 6 6
+``duration``        flat-foot duration, s                                       1 1 1 1 1 1
+``middle``          joint angles at half the flat-foot phase                    6 6 6 6 6 6
+``initial_rate``    ṡ(0) of the toe rotation, 1/s (4-6)                         . . . 1 1 1
+``ds_final``        back foot pitch, knees, torso at the end of double support  . . 4 . . 4
+``ds_final_rates``  their rates                                                 . . 4 . . 4
+``ds_duration``     double-support duration, s                                  . . 1 . . 1
+``front_force``     front heel horizontal force at τ = 0, 1/2, 1, N             . . 3 . . 3
+==================  ==========================================================  ===========================
+
+Totals 17, 14, 28, 32, 29 and 43, as in Table 2 (the paper's "final configuration" of a flat-foot phase
+followed by a toe rotation is ``heel_off``; its "final configuration" of the toe rotation is ``step`` and
+``touchdown``).
 """
 
 from __future__ import annotations
@@ -35,16 +45,42 @@ import numpy as np
 
 from . import charts, contact, dynamics
 from .biped import Biped
-from .errors import GaitError, UnknownGait
+from .errors import UnknownGait
 from .options import GaitOptions
-from .phases import PhaseMotion, double_support, flat_foot
+from .phases import PhaseMotion, double_support, flat_foot, toe_rotation
 from .quadrature import simpson_weights
 
-IMPLEMENTED_GAITS = (1, 2, 3)
 IMPULSE_SPEED_SCALE = 1.0
 """Impulses are scaled by the robot's momentum at this speed, m/s."""
 STANCE = "left"
 """The stance leg at the start of every half step."""
+PATH_SLOPE_BOUND = 3.0
+"""Bound on the toe rotation's path slopes dq_r/ds, rad."""
+FOOT_RATE_BOUND = 10.0
+"""Bound on foot pitch rates, rad/s."""
+TORSO_RATE_BOUND = 5.0
+"""Bound on torso pitch rates, rad/s."""
+TORSO_BOUND = 0.6
+"""Bound on the torso pitch at touchdown when it is not the start of the half step, rad."""
+
+
+@dataclass(frozen=True)
+class GaitSpec:
+    """A row of Table 1."""
+
+    toe_rotation: bool
+    double_support: bool
+    impact: bool
+
+
+GAITS = {
+    1: GaitSpec(toe_rotation=False, double_support=False, impact=True),
+    2: GaitSpec(toe_rotation=False, double_support=False, impact=False),
+    3: GaitSpec(toe_rotation=False, double_support=True, impact=False),
+    4: GaitSpec(toe_rotation=True, double_support=False, impact=True),
+    5: GaitSpec(toe_rotation=True, double_support=False, impact=False),
+    6: GaitSpec(toe_rotation=True, double_support=True, impact=False),
+}
 
 
 @dataclass(frozen=True)
@@ -148,84 +184,86 @@ class HalfStep:
 
 
 def check_gait(gait: object) -> int:
-    """Return ``gait`` as an implemented gait number, or raise ``UnknownGait``."""
-    if isinstance(gait, bool) or not isinstance(gait, int | np.integer) or not 1 <= int(gait) <= 6:
+    """Return ``gait`` as a gait number of Table 1, or raise ``UnknownGait``."""
+    if isinstance(gait, bool) or not isinstance(gait, int | np.integer) or int(gait) not in GAITS:
         raise UnknownGait(gait)
-    if int(gait) not in IMPLEMENTED_GAITS:
-        raise GaitError(f"gait {gait} (with the toe-rotation sub-phase) is not implemented yet; "
-                        f"choose one of {', '.join(map(str, IMPLEMENTED_GAITS))}")
     return int(gait)
 
 
-def _joint_bounds(robot: Biped) -> tuple[np.ndarray, np.ndarray]:
-    return robot.lower.copy(), robot.upper.copy()
+def _block(name: str, pairs: list[tuple[float, float]]) -> Block:
+    return Block(name, np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
+
+
+def _free_coordinates(spec: GaitSpec) -> list[bool]:
+    """Which chart coordinates (``charts.COORDINATES``) are free at touchdown."""
+    return [spec.toe_rotation, spec.double_support, True, True, True]
 
 
 def layout(robot: Biped, gait: int, options: GaitOptions) -> Layout:
-    """The parameter blocks of a gait with their bounds."""
-    gait = check_gait(gait)
+    """The parameter blocks of a gait with their bounds (see the module's table)."""
+    spec = GAITS[check_gait(gait)]
     knee = robot.legs[STANCE].knee - 3
-    knee_range = (robot.lower[knee], robot.upper[knee])
-    torso = options.torso_pitch_range
-    rate_knee = robot.velocity_limit[knee]
-    foot_rate, torso_rate = 10.0, 5.0
-    heel_pitch = (-0.8, 0.0)
-    toe_pitch = (0.0, 0.8)
-
-    def block(name: str, pairs: list[tuple[float, float]]) -> Block:
-        return Block(name, np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
-
-    knees_torso = [knee_range, knee_range, torso]
-    knees_torso_rates = [(-rate_knee, rate_knee), (-rate_knee, rate_knee), (-torso_rate, torso_rate)]
-    lower, upper = _joint_bounds(robot)
-    blocks = [block("step", [(0.05, 1.5 * robot.leg_length)])]
-    if gait == 1:
-        blocks += [block("final", knees_torso),
-                   block("final_rates", list(zip(-robot.velocity_limit, robot.velocity_limit, strict=True)))]
-    elif gait == 2:
-        blocks += [block("final", knees_torso), block("final_rates", knees_torso_rates)]
+    knee_range = (float(robot.lower[knee]), float(robot.upper[knee]))
+    knee_rate = (-float(robot.velocity_limit[knee]), float(robot.velocity_limit[knee]))
+    closing_torso = options.torso_pitch_range
+    joint_rates = list(zip(-robot.velocity_limit, robot.velocity_limit, strict=True))
+    joint_range = list(zip(robot.lower, robot.upper, strict=True))
+    # Chart coordinates: back foot pitch (heel up), front foot pitch (toe up), knees, torso.
+    touchdown_torso = (-TORSO_BOUND, TORSO_BOUND) if spec.double_support else closing_torso
+    coordinate_bounds = [(0.0, 0.8), (-0.8, 0.0), knee_range, knee_range, touchdown_torso]
+    rate_bounds = [(-FOOT_RATE_BOUND, FOOT_RATE_BOUND)] * 2 + [knee_rate, knee_rate,
+                                                              (-TORSO_RATE_BOUND, TORSO_RATE_BOUND)]
+    free = _free_coordinates(spec)
+    blocks = [_block("step", [(0.05, 1.5 * robot.leg_length)]),
+              _block("touchdown", [b for b, f in zip(coordinate_bounds, free, strict=True) if f])]
+    if spec.impact and not spec.toe_rotation:
+        blocks.append(_block("touchdown_rates", joint_rates))
+    elif spec.impact:
+        blocks.append(_block("touchdown_rates", [(-PATH_SLOPE_BOUND, PATH_SLOPE_BOUND)] * 7))
+    elif spec.toe_rotation:
+        blocks.append(_block("touchdown_rates", [(-PATH_SLOPE_BOUND, PATH_SLOPE_BOUND)] * sum(free)))
     else:
-        blocks += [block("final", [heel_pitch, *knees_torso]),
-                   block("final_rates", [(-foot_rate, foot_rate), *knees_torso_rates])]
-    blocks += [block("duration", [(0.05, options.max_phase_duration)]),
-               Block("middle", lower, upper)]
-    if gait == 3:
+        blocks.append(_block("touchdown_rates", [b for b, f in zip(rate_bounds, free, strict=True) if f]))
+    if spec.toe_rotation:
+        blocks += [_block("heel_off", joint_range), _block("heel_off_rates", joint_rates)]
+    blocks += [_block("duration", [(0.05, options.max_phase_duration)]), _block("middle", joint_range)]
+    if spec.toe_rotation:
+        blocks.append(_block("initial_rate", [(0.5, 40.0)]))
+    if spec.double_support:
         force = robot.friction * robot.mass * robot.gravity
-        blocks += [block("ds_final", [toe_pitch, *knees_torso]),
-                   block("ds_final_rates", [(-foot_rate, foot_rate), *knees_torso_rates]),
-                   block("ds_duration", [(options.min_double_support, options.max_phase_duration / 2)]),
-                   block("front_force", [(-force, force)] * 3)]
+        blocks += [_block("ds_final", [coordinate_bounds[0], knee_range, knee_range, closing_torso]),
+                   _block("ds_final_rates", [rate_bounds[0], knee_rate, knee_rate, rate_bounds[4]]),
+                   _block("ds_duration", [(options.min_double_support, options.max_phase_duration / 2)]),
+                   _block("front_force", [(-force, force)] * 3)]
     return Layout(blocks)
 
 
-def _flat_landing_state(robot: Biped, step: float, final: np.ndarray, rates: np.ndarray, gait: int):
-    """Configuration with both feet flat and the velocity before touchdown (gaits 1, 2)."""
-    chart = np.concatenate([[0.0, 0.0], final])
-    q, margin = charts.double_contact_configuration(robot, STANCE, step, chart)
+def _double_contact_velocity(robot: Biped, q: np.ndarray, back_on_toe: bool, front_on_heel: bool,
+                             free: list[bool], rates: np.ndarray) -> np.ndarray:
+    """Velocity with both feet held (flat, or the back toe / front heel) and the free chart rates given."""
+    back = contact.point_contact(robot, STANCE, "toe") if back_on_toe else contact.flat_contact(robot, STANCE)
+    front_side = charts.other(STANCE)
+    front = (contact.point_contact(robot, front_side, "heel") if front_on_heel
+             else contact.flat_contact(robot, front_side))
     contact.update_kinematics(robot, q)
-    if gait == 1:  # swing foot free: the six joint rates
-        held, selectors, values = [contact.flat_contact(robot, STANCE)], np.eye(9)[3:], rates
-    else:  # impactless: both feet flat and still, the knees' and the torso's rates free
-        held = [contact.flat_contact(robot, STANCE), contact.flat_contact(robot, charts.other(STANCE))]
-        selectors, values = charts.coordinate_selectors(robot, STANCE)[2:], rates
-    return q, charts.constrained_velocity(robot, held, selectors, values), margin
+    selectors = charts.coordinate_selectors(robot, STANCE)[np.array(free)]
+    return charts.constrained_velocity(robot, [back, front], selectors, rates)
 
 
-def _heel_contact_state(robot: Biped, step: float, chart: np.ndarray, rates: np.ndarray, back_flat: bool):
-    """Configuration and velocity with the back foot flat (or on its toe) and the front heel still."""
-    q, margin = charts.double_contact_configuration(robot, STANCE, step, chart)
-    contact.update_kinematics(robot, q)
-    selectors = charts.coordinate_selectors(robot, STANCE)
-    heel = contact.point_contact(robot, charts.other(STANCE), "heel")
-    if back_flat:
-        held = [contact.flat_contact(robot, STANCE), heel]
-        return q, charts.constrained_velocity(robot, held, selectors[1:], rates), margin
-    held = [contact.point_contact(robot, STANCE, "toe"), heel]
-    return q, charts.constrained_velocity(robot, held, selectors, rates), margin
+def _expand(free: list[bool], values: np.ndarray) -> np.ndarray:
+    """Chart coordinates (5,) from the free ones, the others 0."""
+    out = np.zeros(len(free))
+    out[np.array(free)] = values
+    return out
 
 
-def _flat_impact(robot: Biped, q: np.ndarray, v_minus: np.ndarray):
-    """Flat-foot landing with take-off of the stance foot (section 2.3.8): v⁺, the record, its constraints."""
+def _flat_impact(robot: Biped, q: np.ndarray, v_minus: np.ndarray, after_phase: int, back_on_toe: bool):
+    """Flat-foot landing with take-off of the stance foot (section 2.3.8): v⁺, the record, its constraints.
+
+    Constraints: the impulse upward and in the friction cone, its centre of pressure in the landing sole, the
+    old stance foot's points in contact (toe, and heel when flat) leaving upward, the landing sole's points
+    coming down.
+    """
     swing, stance = robot.legs[charts.other(STANCE)], robot.legs[STANCE]
     landing = contact.flat_contact(robot, charts.other(STANCE))
     contact.update_kinematics(robot, q)
@@ -234,16 +272,17 @@ def _flat_impact(robot: Biped, q: np.ndarray, v_minus: np.ndarray):
     ix, iz = result.impulse
     mu = robot.friction
     length = swing.toe_length + swing.heel_length
-    take_off = [contact.point_jacobian(robot, f)[1] @ result.v_plus for f in (stance.toe_frame, stance.heel_frame)]
+    leaving = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
+    take_off = [-(contact.point_jacobian(robot, f)[1] @ result.v_plus) for f in leaving]
     approach = [contact.point_jacobian(robot, f)[1] @ v_minus for f in (swing.toe_frame, swing.heel_frame)]
-    constraints = np.array([
+    values = np.array([
         -iz / momentum, (ix - mu * iz) / momentum, (-ix - mu * iz) / momentum,
         # The impulsive centre of pressure inside the sole, x_toe − M/Iz ∈ [x_heel, x_toe]: 0 ≤ M ≤ L Iz.
         -result.moment / (momentum * length), (result.moment - length * iz) / (momentum * length),
-        -take_off[0], -take_off[1], approach[0], approach[1],
+        *take_off, *approach,
     ])
-    record = Transition(0, "impact", v_minus, result.v_plus, [(landing.body, result.point, result.impulse)])
-    return result.v_plus, record, constraints
+    record = Transition(after_phase, "impact", v_minus, result.v_plus, [(landing.body, result.point, result.impulse)])
+    return result.v_plus, record, values
 
 
 def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samples: int | None = None) -> HalfStep:
@@ -251,43 +290,88 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
 
     Args:
         robot: the biped.
-        gait: 1, 2 or 3.
+        gait: 1..6.
         x: parameters (see the module's table).
         options: constraint settings.
         samples: grid points per phase (default ``options.samples``); the output of a result uses more.
     """
-    gait = check_gait(gait)
+    spec = GAITS[check_gait(gait)]
     p = layout(robot, gait, options).unpack(np.asarray(x, dtype=float))
     n = samples or options.samples
-    tau, weights = np.linspace(0.0, 1.0, n), simpson_weights(n)
-    step, duration = float(p["step"][0]), float(p["duration"][0])
+    grid, weights = np.linspace(0.0, 1.0, n), simpson_weights(n)
+    step, flat_duration = float(p["step"][0]), float(p["duration"][0])
+    free = _free_coordinates(spec)
     boundary: dict[str, np.ndarray] = {}
-    if gait in (1, 2):
-        q_end, v_end, margin = _flat_landing_state(robot, step, p["final"], p["final_rates"], gait)
-        if gait == 1:
-            v_plus, record, boundary["impact"] = _flat_impact(robot, q_end, v_end)
-        else:
-            v_plus, record = v_end, Transition(0, "impactless", v_end, v_end)
-        start = robot.exchange(q_end, shift=step), robot.exchange(v_plus)
-        boundary["reach"] = np.array([-margin / robot.leg_length**2])
-        ss = flat_foot(robot, STANCE, start, p["middle"], (q_end[3:], v_end[3:]), duration, tau, weights, 0.0,
-                       (0.0, duration), options)
-        return HalfStep(gait, step, [ss], [record], boundary)
-    # Gait 3: flat-foot single support, impactless heel touchdown, double support until the front foot is flat.
-    q_touch, v_touch, margin = _heel_contact_state(robot, step, np.concatenate([[0.0], p["final"]]),
-                                                   p["final_rates"], back_flat=True)
-    ds_chart = np.concatenate([p["ds_final"][:1], [0.0], p["ds_final"][1:]])
-    ds_rates = np.concatenate([p["ds_final_rates"][:1], [0.0], p["ds_final_rates"][1:]])
-    q_end, v_end, margin_end = _heel_contact_state(robot, step, ds_chart, ds_rates, back_flat=False)
-    start = robot.exchange(q_end, shift=step), robot.exchange(v_end)
-    ss = flat_foot(robot, STANCE, start, p["middle"], (q_touch[3:], v_touch[3:]), duration, tau, weights, 0.0,
-                   (0.0, duration), options)
-    ds_duration = float(p["ds_duration"][0])
-    # The front heel's force is given by its values at τ = 0, 1/2, 1: the quadratic through them (eq. (30)).
-    f0, fm, f1 = p["front_force"]
-    coefficients = np.array([f0, (-3 * f0 + 4 * fm - f1) / ds_duration, (2 * f0 - 4 * fm + 2 * f1) / ds_duration**2])
-    ds = double_support(robot, STANCE, step, (q_touch, v_touch), (ds_chart, ds_rates), ds_duration, coefficients,
-                        tau, weights, duration, options)
-    boundary["reach"] = np.array([-margin, -margin_end]) / robot.leg_length**2
-    transitions = [Transition(0, "impactless", v_touch, v_touch), Transition(1, "impactless", v_end, v_end)]
-    return HalfStep(gait, step, [ss, ds], transitions, boundary)
+    reach = []
+
+    # Touchdown: the configuration, and the velocity just before (per unit ṡ after a toe rotation).
+    touchdown = _expand(free, p["touchdown"])
+    q_touch, margin = charts.double_contact_configuration(robot, STANCE, step, touchdown)
+    reach.append(margin)
+    if spec.impact and not spec.toe_rotation:
+        contact.update_kinematics(robot, q_touch)
+        v_touch = charts.constrained_velocity(robot, [contact.flat_contact(robot, STANCE)], np.eye(9)[3:],
+                                              p["touchdown_rates"])
+    elif spec.impact:
+        contact.update_kinematics(robot, q_touch)
+        v_touch = charts.constrained_velocity(robot, [contact.point_contact(robot, STANCE, "toe")],
+                                              charts.joint_selectors(robot, STANCE), p["touchdown_rates"])
+    else:
+        v_touch = _double_contact_velocity(robot, q_touch, spec.toe_rotation, spec.double_support, free,
+                                           p["touchdown_rates"])
+
+    phases: list[PhaseMotion] = []
+    transitions: list[Transition] = []
+    if spec.toe_rotation:
+        heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, p["heel_off"], robot.legs[STANCE].toe_length)
+        contact.update_kinematics(robot, heel_off_q)
+        heel_off_v = charts.constrained_velocity(robot, [contact.flat_contact(robot, STANCE)], np.eye(9)[3:],
+                                                 p["heel_off_rates"])
+        selectors = charts.joint_selectors(robot, STANCE)
+        toe, toe_duration = toe_rotation(
+            robot, STANCE, (heel_off_q, heel_off_v), (selectors @ q_touch, selectors @ v_touch),
+            float(p["initial_rate"][0]), grid, weights, flat_duration, 0.0, options)
+        single_end = flat_duration + toe_duration
+        flat_end = (p["heel_off"], p["heel_off_rates"])
+        v_touch = toe.v[-1]  # the path slope times ṡ(1)
+    else:
+        single_end = flat_duration
+        flat_end = (q_touch[3:], v_touch[3:])
+
+    # The end of the half step, and from it (exchanged) its start.
+    if spec.double_support:
+        ds_chart = np.concatenate([p["ds_final"][:1], [0.0], p["ds_final"][1:]])
+        ds_rates = np.concatenate([p["ds_final_rates"][:1], [0.0], p["ds_final_rates"][1:]])
+        q_end, margin = charts.double_contact_configuration(robot, STANCE, step, ds_chart)
+        reach.append(margin)
+        v_end = _double_contact_velocity(robot, q_end, True, True, [True] * 5, ds_rates)
+        v_closing = v_end
+    elif spec.impact:
+        q_end, v_end = q_touch, v_touch
+        v_closing, record, boundary["impact"] = _flat_impact(robot, q_touch, v_touch, int(spec.toe_rotation),
+                                                             spec.toe_rotation)
+    else:
+        q_end, v_end = q_touch, v_touch
+        v_closing = v_touch
+    start = robot.exchange(q_end, shift=step), robot.exchange(v_closing)
+
+    phases.append(flat_foot(robot, STANCE, start, p["middle"], flat_end, flat_duration, grid, weights, 0.0,
+                            (0.0, single_end), options))
+    if spec.toe_rotation:
+        transitions.append(Transition(0, "impactless", heel_off_v, heel_off_v))
+        phases.append(toe)
+    if spec.impact:
+        transitions.append(record)
+    else:
+        transitions.append(Transition(len(phases) - 1, "impactless", v_touch, v_touch))
+    if spec.double_support:
+        ds_duration = float(p["ds_duration"][0])
+        # The front heel's force is the quadratic through its values at τ = 0, 1/2, 1 (eq. (30)).
+        f0, fm, f1 = p["front_force"]
+        coefficients = np.array([f0, (-3 * f0 + 4 * fm - f1) / ds_duration,
+                                 (2 * f0 - 4 * fm + 2 * f1) / ds_duration**2])
+        phases.append(double_support(robot, STANCE, step, (q_touch, v_touch), (ds_chart, ds_rates), ds_duration,
+                                     coefficients, grid, weights, single_end, options))
+        transitions.append(Transition(len(phases) - 1, "impactless", v_end, v_end))
+    boundary["reach"] = -np.array(reach) / robot.leg_length**2
+    return HalfStep(int(gait), step, phases, transitions, boundary)

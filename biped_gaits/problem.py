@@ -13,7 +13,8 @@ import numpy as np
 
 from . import charts
 from .biped import Biped
-from .gaits import STANCE, HalfStep, Layout, half_step, layout
+from .errors import InvalidInput
+from .gaits import GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout
 from .options import GaitOptions
 
 
@@ -81,32 +82,57 @@ def middle_joints(robot: Biped, stance_knee: float, swing_knee: float, swing_thi
 
 
 def kinematic_guess(problem: GaitProblem) -> np.ndarray:
-    """A start any robot can use: a step growing with speed, slightly bent knees, zero boundary rates.
+    """A start any robot can use: a step growing with speed, slightly bent knees, still boundaries.
 
-    Step ``d = leg · (0.45 + 0.35 v)`` (m, v in m/s), the half-step duration ``d / v``, of which 15 % double
-    support for gait 3; knees bent 0.15 rad at touchdown, torso 0.05 rad forward; at mid-swing the hip is above
-    the stance ankle and the swing knee bends 0.8 rad. Every boundary velocity and the front heel's horizontal
-    force start at zero.
+    Step ``d = leg · (0.45 + 0.35 v)`` (m, v in m/s) and the half-step duration ``d / v``, split into flat foot
+    (65 %), toe rotation (20 %, gaits 4-6) and double support (15 %, gaits 3 and 6; the rest is flat foot
+    where a sub-phase is absent). At touchdown the knees bend 0.15 rad, the torso leans 0.05 rad forward, a
+    landing heel points 0.15 rad up and a back heel is 0.15 rad up. At mid-swing the hip is above the stance
+    ankle and the swing knee bends 0.8 rad; at heel-off the joints are half-way between mid-swing and
+    touchdown with the stance foot flat. The toe rotation's path runs straight from heel-off to touchdown at
+    the constant rate 1 / duration, which sets the heel-off joint velocities; the other boundary velocities
+    and the front heel's force start at zero.
     """
-    robot, speed = problem.robot, problem.speed
+    robot, speed, options = problem.robot, problem.speed, problem.options
+    spec = GAITS[problem.gait]
     step = robot.leg_length * (0.45 + 0.35 * speed)
+    if not math.isfinite(step):
+        raise InvalidInput(f"speed {speed!r} m/s: give a finite positive walking speed")
     total = step / speed
-    torso, knee = 0.05, 0.15
-    values: dict[str, np.ndarray] = {"step": np.array([step])}
+    torso, knee, foot = 0.05, 0.15, 0.15
+    double = max(0.15 * total, options.min_double_support + 0.01) if spec.double_support else 0.0
+    toe = 0.2 * total if spec.toe_rotation else 0.0
+    chart = np.array([foot if spec.toe_rotation else 0.0, -foot if spec.double_support else 0.0, knee, knee, torso])
+    free = np.array([spec.toe_rotation, spec.double_support, True, True, True])
+    values: dict[str, np.ndarray] = {
+        "step": np.array([step]), "touchdown": chart[free], "duration": np.array([total - toe - double]),
+        "middle": middle_joints(robot, knee, 0.8, -0.1, torso),
+    }
     for block in problem.layout.blocks:
         if block.name.endswith("rates") or block.name == "front_force":
             values[block.name] = np.zeros(block.size)
-    middle = middle_joints(robot, knee, 0.8, -0.1, torso)
-    values["middle"] = middle
-    if problem.gait in (1, 2):
-        values["final"] = np.array([knee, knee, torso])
-        values["duration"] = np.array([total])
-    else:
-        ds = max(0.15 * total, problem.options.min_double_support + 0.01)
-        values["final"] = np.array([-0.15, knee, knee, torso])
-        values["duration"] = np.array([total - ds])
-        values["ds_final"] = np.array([0.15, knee, knee, torso])
-        values["ds_duration"] = np.array([ds])
-    if not math.isfinite(step):
-        raise ValueError("speed must be finite")
+    if spec.toe_rotation:
+        q_touch, _ = charts.double_contact_configuration(robot, STANCE, step, chart)
+        heel_off = 0.5 * (values["middle"] + q_touch[3:])
+        stance = robot.legs[STANCE]
+        heel_off[stance.ankle - 3] = -torso - heel_off[stance.hip - 3] - heel_off[stance.knee - 3]
+        values["heel_off"] = heel_off
+        selectors = charts.joint_selectors(robot, STANCE)
+        heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, heel_off, stance.toe_length)
+        straight = selectors @ q_touch - selectors @ heel_off_q
+        values["touchdown_rates"] = straight if spec.impact else _chart_slope(spec, straight)
+        values["initial_rate"] = np.array([1.0 / toe])
+        values["heel_off_rates"] = straight[1:] / toe  # the straight path's joint slopes times ṡ(0)
+    if spec.double_support:
+        values["ds_final"] = np.array([foot, knee, knee, torso])
+        values["ds_duration"] = np.array([double])
     return problem.layout.pack(values)
+
+
+def _chart_slope(spec: GaitSpec, straight: np.ndarray) -> np.ndarray:
+    """Chart-coordinate slopes of the straight path: back foot pitch, (front foot pitch,) knees, torso."""
+    # straight = [foot pitch, hip, knee, ankle (stance), hip, knee, ankle (swing)] differences.
+    back_pitch, stance_knee, swing_knee = straight[0], straight[2], straight[5]
+    torso = straight[0] - straight[1] - straight[2] - straight[3]
+    front = [0.0] if spec.double_support else []
+    return np.array([back_pitch, *front, stance_knee, swing_knee, torso])

@@ -71,4 +71,4 @@ class Options:
     @property
     def qp_eps(self) -> float:
         """Absolute accuracy requested from the QP solver."""
-        return self.qp_tol if self.qp_tol is not None else min(1e-10, 1e-2 * self.tol)
+        return self.qp_tol if self.qp_tol is not None else min(1e-9, 1e-2 * self.tol)

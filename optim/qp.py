@@ -21,6 +21,8 @@ _INFEASIBLE = proxsuite.proxqp.QPSolverOutput.PROXQP_PRIMAL_INFEASIBLE
 INFINITY = 1e20
 MAX_INNER_ITER = 100
 ACCEPTABLE_FACTOR = 1e3
+# proxsuite's default 1e-4 reports feasible but degenerate QPs infeasible.
+PRIMAL_INFEASIBILITY_EPS = 1e-9
 
 
 @dataclass
@@ -51,12 +53,15 @@ class DenseQP:
     Args:
         eps_abs: Absolute accuracy asked from proxsuite.
         max_iter: Iteration limit of proxsuite.
+        mu: Initial proximal penalty ``default_mu_in``/``default_mu_eq`` of proxsuite, or
+            None for its default; 1e-4 is much faster on the LP-like elastic QPs.
 
     """
 
-    def __init__(self, eps_abs: float, max_iter: int):
+    def __init__(self, eps_abs: float, max_iter: int, mu: float | None = None):
         self.eps_abs = eps_abs
         self.max_iter = max_iter
+        self.mu = mu
         self._qp: proxsuite.proxqp.dense.QP | None = None
         self._dims: tuple[int, int, int] = (-1, -1, -1)
         self._lower = np.zeros(0)
@@ -64,17 +69,21 @@ class DenseQP:
     def _fresh(self, n: int, n_eq: int, n_in: int) -> proxsuite.proxqp.dense.QP:
         qp = proxsuite.proxqp.dense.QP(n, n_eq, n_in, True)
         st = qp.settings
+        # Absolute *and* relative accuracy: the scaled SQP data have entries up to
+        # ~100, and a purely absolute 1e-10 test is below what proxsuite's ALM reaches
+        # on degenerate sampled constraints (it then runs to max_iter at seconds per
+        # solve).  The duality-gap test is off for the same reason; complementarity
+        # is checked by the SQP's own KKT test.
         st.eps_abs = self.eps_abs
-        st.eps_rel = 0.0
-        st.eps_primal_inf = 1e-9
-        st.eps_dual_inf = 1e-9
+        st.eps_rel = self.eps_abs
+        st.eps_primal_inf = PRIMAL_INFEASIBILITY_EPS
+        st.eps_dual_inf = PRIMAL_INFEASIBILITY_EPS
         st.max_iter = self.max_iter
         st.max_iter_in = MAX_INNER_ITER
-        # Without the duality-gap test proxsuite may stop with complementarity errors
-        # far above eps_abs on warm starts (bound "active" but not reached).
-        st.check_duality_gap = True
-        st.eps_duality_gap_abs = self.eps_abs
-        st.eps_duality_gap_rel = 0.0
+        st.check_duality_gap = False
+        if self.mu is not None:
+            st.default_mu_in = self.mu
+            st.default_mu_eq = self.mu
         st.verbose = False
         self._lower = np.full(n_in, -INFINITY)
         return qp

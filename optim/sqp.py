@@ -31,6 +31,10 @@ ROUNDOFF = 10.0 * float(np.finfo(float).eps)
 LS_FAILURE_INFEASIBLE = 1e-6
 NOISE_FRACTION = 0.1
 MAX_SOC = 3
+NORMAL_QP_MAX_ITER = 150
+ELASTIC_QP_MU = 1e-4
+CONSISTENT_FRACTION = 1e-10
+MAX_NORMAL_MULTIPLIER = 1e4
 
 
 @dataclass
@@ -54,6 +58,11 @@ class _Step:
     elastic: bool
     linear_violation: float
     feasibility_reduction: float
+
+
+def _max_multiplier(sol: QPSolution) -> float:
+    """Largest equality/inequality multiplier magnitude of a QP solution."""
+    return max(float(np.max(np.abs(sol.y), initial=0.0)), float(np.max(sol.z, initial=0.0)))
 
 
 def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 500,
@@ -87,7 +96,7 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
             ``finite_difference`` ("forward" or "central"), ``fd_step`` (relative
             step), ``second_order_correction`` (True), ``max_backtracks`` (30),
             ``armijo`` (1e-4), ``initial_penalty`` (1), ``max_penalty`` (1e12),
-            ``qp_tol`` (proxsuite eps_abs, default min(1e-10, tol/100)),
+            ``qp_tol`` (proxsuite eps_abs and eps_rel, default min(1e-9, tol/100)),
             ``qp_max_iter`` (300, proxsuite outer iterations).
 
     Returns:
@@ -121,8 +130,10 @@ class _SQP:
         self.callback = callback
         self.start = start
         self.bfgs = DampedBFGS(ev.n)
-        self.normal = DenseQP(opts.qp_eps, opts.qp_max_iter)
-        self.elastic = ElasticQP(ev.n, ev.m_eq, ev.m_in, DenseQP(opts.qp_eps, opts.qp_max_iter))
+        # A normal QP that does not converge quickly is usually (nearly) inconsistent:
+        # the elastic QP, which is always feasible, is then the cheaper way forward.
+        self.normal = DenseQP(opts.qp_eps, min(opts.qp_max_iter, NORMAL_QP_MAX_ITER))
+        self.elastic = ElasticQP(ev.n, ev.m_eq, ev.m_in, DenseQP(opts.qp_eps, opts.qp_max_iter, ELASTIC_QP_MU))
         self.penalty = opts.initial_penalty
         self.history: list[IterationRecord] = []
         self.finite_lb = np.isfinite(ev.lb)
@@ -158,11 +169,16 @@ class _SQP:
         lbox = self.ev.lb - x
         ubox = self.ev.ub - x
         sol = self.normal.solve(b, s.g, s.je, -s.c, s.ji, -s.h, lbox, ubox)
-        if sol.ok:
+        if sol.ok and _max_multiplier(sol) <= MAX_NORMAL_MULTIPLIER:
             return _Step(qp=sol, elastic=False, linear_violation=0.0, feasibility_reduction=s.violation)
+        # Infeasible, unsolved, or a nearly inconsistent linearization (huge
+        # multipliers, which would blow up the l1 penalty): take the elastic step.
         el = self.elastic.solve(b, s.g, s.je, s.ji, s.c, s.h, lbox, ubox, self.penalty)
         if not el.qp.ok:
             return None
+        if el.linear_violation <= CONSISTENT_FRACTION * max(1.0, s.violation):
+            # proxsuite wrongly gave up on a consistent linearization: a normal step.
+            return _Step(qp=el.qp, elastic=False, linear_violation=0.0, feasibility_reduction=s.violation)
         reduction = s.violation
         if el.linear_violation > 0.0:
             zero = np.zeros_like(s.g)
@@ -262,7 +278,8 @@ class _SQP:
                 if not self.bfgs.fresh:
                     self.bfgs.reset()
                     continue
-                if was_elastic and last_norm <= LS_FAILURE_INFEASIBLE * (1.0 + float(np.max(np.abs(p.x)))):
+                tiny = last_norm <= LS_FAILURE_INFEASIBLE * (1.0 + float(np.max(np.abs(p.x))))
+                if was_elastic and self.violation(p) > opts.feasibility_tol and tiny:
                     status = "infeasible"
                     message = "elastic iterations stalled at a (near) stationary point of the constraint violation"
                 else:
@@ -296,8 +313,7 @@ class _SQP:
                 break
             if not step.elastic:  # in elastic mode the steering rule sets the penalty
                 self.penalty = update_penalty(
-                    self.penalty, max(float(np.max(np.abs(step.qp.y), initial=0.0)),
-                                      float(np.max(step.qp.z, initial=0.0))),
+                    self.penalty, _max_multiplier(step.qp),
                     float(s.g @ step.qp.d), float(step.qp.d @ self.bfgs.matrix @ step.qp.d),
                     s.violation, step.linear_violation, opts.max_penalty)
             found = self.line_search(p, s, step)
@@ -305,7 +321,8 @@ class _SQP:
                 if not self.bfgs.fresh:
                     self.bfgs.reset()
                     continue
-                if step.elastic and step.feasibility_reduction <= LS_FAILURE_INFEASIBLE * max(1.0, s.violation):
+                stalled = step.feasibility_reduction <= LS_FAILURE_INFEASIBLE * max(1.0, s.violation)
+                if step.elastic and viol > opts.feasibility_tol and stalled:
                     status = "infeasible"
                     message = "line search stalled at a (near) stationary point of the constraint violation"
                 else:

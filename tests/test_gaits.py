@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from biped_gaits import GaitError, InvalidInput, UnknownGait
+from biped_gaits import InvalidInput, UnknownGait
 from biped_gaits.gaits import half_step, layout
 from biped_gaits.optimize import optimize
 from biped_gaits.options import GaitOptions
@@ -26,7 +26,7 @@ GRID_TOLERANCE = 1e-6
 COST_TOLERANCE = 1e-3
 
 
-@pytest.mark.parametrize(("gait", "count"), [(1, 17), (2, 14), (3, 28)])
+@pytest.mark.parametrize(("gait", "count"), [(1, 17), (2, 14), (3, 28), (4, 32), (5, 29), (6, 43)])
 def test_parameter_counts_are_those_of_table_2(table3, gait, count):
     assert layout(table3, gait, GaitOptions()).size == count
 
@@ -77,8 +77,6 @@ def test_reference_result_rechecked_from_its_file(gait):
 def test_bad_inputs_raise_specific_errors(table3):
     with pytest.raises(UnknownGait, match="1 to 6"):
         optimize(table3, 7, 0.5)
-    with pytest.raises(GaitError, match="not implemented"):
-        optimize(table3, 5, 0.5)
     for speed in (float("nan"), -0.3, 0.0):
         with pytest.raises(InvalidInput, match="speed"):
             optimize(table3, 1, speed)
