@@ -2,7 +2,7 @@
 
 from .double_support import double_support
 from .flat_foot import flat_foot
-from .toe_rotation import toe_rotation
 from .motion import ContactForce, PhaseMotion
+from .toe_rotation import toe_rotation
 
 __all__ = ["ContactForce", "PhaseMotion", "double_support", "flat_foot", "toe_rotation"]

@@ -1,0 +1,156 @@
+"""Browser playback: the walk's frames, the self-contained page in headless Chromium, the live server."""
+
+import colorsys
+import re
+import shutil
+import subprocess
+import urllib.request
+from pathlib import Path
+
+import matplotlib.image
+import numpy as np
+import pytest
+
+import viz
+from biped_gaits import load_robot
+from biped_gaits.cli import main
+from biped_gaits.result import GaitResult
+from viz.animation import walk
+from viz.robot_geometry import stick_figure, visual_model
+
+DATA = Path(__file__).parent / "data"
+GAIT1 = DATA / "table3_gait1_0.5.json"
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+WINDOW = (960, 540)
+HUES = {"torso": (200.0, 230.0), "left leg": (5.0, 25.0), "right leg": (30.0, 50.0)}
+"""Hue ranges (degrees) of the shipped URDFs' colours under meshcat's lights: blue, orange, yellow."""
+MIN_SATURATION = 0.4
+MIN_PIXELS = 200
+"""Fewest pixels of each robot colour in a 960 x 540 screenshot."""
+MIN_SHIFT = 50
+"""Fewest pixels the robot's centroid moves between t = 0.2 s and t = 2.5 s (about 1.1 m of walking)."""
+
+
+@pytest.fixture(scope="module")
+def gait1() -> GaitResult:
+    return GaitResult.load(GAIT1)
+
+
+@pytest.mark.parametrize("name", ["table3_gait1_0.5", "table3_gait3_0.7"])
+def test_half_steps_advance_by_the_step_length_with_the_legs_exchanged(name, table3):
+    result = GaitResult.load(DATA / f"{name}.json")
+    period = 40  # frames a half step
+    motion = walk(result, table3, half_steps=4, fps=period / result.duration)
+    assert len(motion.t) == 4 * period + 1
+    assert motion.t[-1] == pytest.approx(4 * result.duration)
+    for frame in range(len(motion.t) - period - 1):  # the last frame ends a half step, the others start one
+        later = frame + period
+        np.testing.assert_allclose(motion.q[later], table3.exchange(motion.q[frame], -result.step_length),
+                                   atol=1e-9)
+        for side, other in (("left", "right"), ("right", "left")):
+            np.testing.assert_allclose(motion.contact_force[other][later], motion.contact_force[side][frame],
+                                       atol=1e-9)
+            if np.any(motion.contact_force[side][frame]):
+                np.testing.assert_allclose(motion.contact_point[other][later],
+                                           motion.contact_point[side][frame] + [result.step_length, 0.0],
+                                           atol=1e-9)
+    # The first half step is the file's own: its first sample, its stance foot, its force.
+    first = result.phases[0]
+    np.testing.assert_allclose(motion.q[0], first["q"][0])
+    np.testing.assert_allclose(motion.contact_force[result.stance_leg][0], first["contacts"][0]["force"][0])
+    assert motion.q[-1, 0] - motion.q[0, 0] == pytest.approx(4 * result.step_length)
+
+
+def test_zmp_is_the_flat_foot_centre_of_pressure(gait1, table3):
+    motion = walk(gait1, table3, half_steps=1, fps=50.0)
+    np.testing.assert_allclose(motion.zmp[0], gait1.phases[0]["contacts"][0]["point"][0][0])
+
+
+def test_stick_figure_when_the_urdf_has_no_visuals(tmp_path, table3):
+    urdf = (Path(__file__).parents[1] / "urdf" / "table3.urdf").read_text()
+    bare = tmp_path / "bare.urdf"
+    bare.write_text(re.sub(r"<visual>.*?</visual>", "", urdf, flags=re.S))
+    robot = load_robot(bare)
+    geometry = visual_model(robot)
+    assert geometry.ngeoms == stick_figure(robot).ngeoms > 12
+    assert visual_model(table3).ngeoms == 7  # the shipped boxes: torso and three per leg
+
+
+def _screenshot(page: Path, seconds: float, out: Path, profile: Path) -> np.ndarray:
+    assert CHROMIUM, "chromium is not installed: the browser test needs it (.ci/run installs it)"
+    command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
+               "--disable-background-networking", f"--user-data-dir={profile}", "--hide-scrollbars",
+               f"--window-size={WINDOW[0]},{WINDOW[1]}", "--virtual-time-budget=3000", f"--screenshot={out}",
+               f"{page.resolve().as_uri()}#t={seconds}"]
+    subprocess.run(command, check=True, capture_output=True, timeout=60)
+    return matplotlib.image.imread(out)[..., :3]
+
+
+def _robot_pixels(image: np.ndarray) -> dict[str, np.ndarray]:
+    """Boolean masks of the pixels of each robot colour."""
+    hsv = np.apply_along_axis(lambda rgb: colorsys.rgb_to_hsv(*rgb), 2, image[::2, ::2])
+    hue, saturation = hsv[..., 0] * 360.0, hsv[..., 1]
+    return {part: (saturation > MIN_SATURATION) & (low <= hue) & (hue <= high)
+            for part, (low, high) in HUES.items()}
+
+
+def test_exported_page_shows_the_robot_walking(gait1, tmp_path):
+    page = viz.export_html(gait1, tmp_path / "gait1.html")
+    text = page.read_text()
+    assert set(re.findall(r"https?://[^\s\"'<>)]+", text)) <= {"http://www.w3.org/1999/xhtml"}
+    assert not re.search(r"<(script|link|img)[^>]+(src|href)=", text)
+
+    early = _robot_pixels(_screenshot(page, 0.2, tmp_path / "early.png", tmp_path / "profile"))
+    late = _robot_pixels(_screenshot(page, 2.5, tmp_path / "late.png", tmp_path / "profile"))
+    centroids = []
+    for masks in (early, late):
+        for part, mask in masks.items():
+            assert 4 * mask.sum() > MIN_PIXELS, f"no {part} drawn"
+        _, columns = np.nonzero(masks["left leg"] | masks["right leg"] | masks["torso"])
+        centroids.append(2 * columns.mean())
+        # The legs stand under the torso: their pixels are below the torso's in the image.
+        assert np.nonzero(masks["left leg"])[0].mean() > np.nonzero(masks["torso"])[0].mean()
+    assert centroids[1] - centroids[0] > MIN_SHIFT, f"the robot did not walk forward: {centroids}"
+
+
+def test_live_server_listens_on_localhost_only(gait1):
+    playback = viz.play(gait1, half_steps=1)
+    try:
+        assert playback.url.startswith("http://127.0.0.1:")
+        port = int(playback.url.split(":")[2].split("/")[0])
+        with urllib.request.urlopen(playback.url, timeout=10) as response:
+            assert response.status == 200
+        listening = _listening_addresses(port)
+        assert listening and listening <= {"0100007F"}, f"port {port} listens on {listening}"
+    finally:
+        playback.close()
+
+
+def _listening_addresses(port: int) -> set[str]:
+    """Local addresses (hex, as in /proc/net/tcp*) of the sockets listening on ``port``."""
+    found = set()
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        for line in Path(table).read_text().splitlines()[1:]:
+            local, state = line.split()[1], line.split()[3]
+            address, hex_port = local.split(":")
+            if state == "0A" and int(hex_port, 16) == port:
+                found.add(address)
+    return found
+
+
+def test_cli_play_html(tmp_path, capsys):
+    out = tmp_path / "page.html"
+    assert main(["play", str(GAIT1), "--html", str(out)]) == 0
+    assert out.stat().st_size > 100_000
+    assert str(out) in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("content", [None, "{not json", '{"schema": "other"}'])
+def test_cli_play_bad_input_is_one_line(tmp_path, capsys, content):
+    path = tmp_path / "bad.json"
+    if content is not None:
+        path.write_text(content)
+    assert main(["play", str(path), "--html", str(tmp_path / "x.html")]) == 2
+    error = capsys.readouterr().err
+    assert error.startswith("biped-gaits: error:") and error.count("\n") == 1
+    assert not (tmp_path / "x.html").exists()
