@@ -10,16 +10,19 @@ from pathlib import Path
 
 from biped_gaits.optimize import optimize
 
-CASES = [(1, 0.5), (2, 0.4), (3, 0.7)]
+CASES = [(1, 0.5), (2, 0.4), (3, 0.7), (4, 1.2), (5, 1.2), (6, 1.2)]
 CHECK_SAMPLES = 210
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--solver", default="optim", choices=("optim", "slsqp"))
 parser.add_argument("--save", type=Path)
+parser.add_argument("--gaits", default="1,2,3,4,5,6", help="comma-separated gaits to run")
 arguments = parser.parse_args()
 print(f"{'gait':>4} {'speed':>6} {'status':>15} {'cost N²ms':>11} {'T s':>7} {'d m':>7} {'iter':>5} {'nfev':>6} "
       f"{'time s':>7} {'viol grid':>9} {'viol between':>12}")
 for gait, speed in CASES:
+    if str(gait) not in arguments.gaits.split(","):
+        continue
     result = optimize("table3", gait, speed, solver=arguments.solver, samples=CHECK_SAMPLES)
     s = result.solver
     print(f"{gait:>4} {speed:>6} {result.status:>15} {result.cost:>11.2f} {result.duration:>7.4f} "

@@ -163,7 +163,7 @@ def constrained_velocity(
     """
     system = np.vstack([constraint_jacobian(biped, contacts), selectors])
     rhs = np.concatenate([np.zeros(system.shape[0] - len(rates)), rates])
-    return np.linalg.solve(system, rhs)
+    return _solve(system, rhs)
 
 
 def constrained_acceleration(
@@ -175,4 +175,16 @@ def constrained_acceleration(
     """
     system = np.vstack([constraint_jacobian(biped, contacts), selectors])
     rhs = np.concatenate([-constraint_drift(biped, contacts), accelerations])
-    return np.linalg.solve(system, rhs)
+    return _solve(system, rhs)
+
+
+def _solve(system: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solve the square system, or in least squares where it is singular.
+
+    The system is singular only at a degenerate chart (the legs aligned, ``margin = 0``); the least-squares
+    solution keeps the evaluation finite while the ``reach`` constraint reports the problem.
+    """
+    try:
+        return np.linalg.solve(system, rhs)
+    except np.linalg.LinAlgError:
+        return np.linalg.lstsq(system, rhs, rcond=None)[0]

@@ -6,11 +6,14 @@ import argparse
 import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
+from pathlib import Path
 
 from tqdm import tqdm
 
 from .biped import load_robot, shipped_robots
-from .errors import BipedGaitsError
+from .errors import BipedGaitsError, InvalidInput
+from .gaits import check_gait
+from .options import GaitOptions
 
 EXIT_NOT_OPTIMAL = 1
 EXIT_BAD_INPUT = 2
@@ -54,7 +57,7 @@ def _optimize(arguments: argparse.Namespace) -> int:
 
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {arguments.robot}"):
         result = optimize(arguments.robot, arguments.gait, arguments.speed, samples=arguments.samples,
-                          solver=arguments.solver)
+                          solver=arguments.solver, options=grid_options(arguments.grid))
     out = arguments.out or f"{result.robot['name']}_gait{result.gait}_{result.speed:g}.json"
     result.save(out)
     print(f"{result.status}: cost {result.cost:.6g} N² m s, step {result.step_length:.4f} m, half step "
@@ -74,6 +77,26 @@ def _optimize(arguments: argparse.Namespace) -> int:
     return 0 if result.optimal else EXIT_NOT_OPTIMAL
 
 
+def _plot(arguments: argparse.Namespace) -> int:
+    from viz.figures import result_figures
+    from viz.sweep_figures import sweep_figures
+
+    from .result import GaitResult
+    from .sweep import Store
+
+    source = Path(arguments.source)
+    if source.is_dir():
+        results = Store(source).results()
+        if not results:
+            raise InvalidInput(f"'{source}' holds no result files: give a sweep directory (biped-gaits sweep --out)")
+        written = sweep_figures(results, arguments.out or source)
+    else:
+        written = result_figures(GaitResult.load(source), arguments.out or source.parent)
+    for path in written:
+        print(f"figure {path}")
+    return 0
+
+
 def _play(arguments: argparse.Namespace) -> int:
     import viz
 
@@ -91,6 +114,45 @@ def _play(arguments: argparse.Namespace) -> int:
         pass
     finally:
         playback.close()
+    return 0
+
+
+def grid_options(points: int) -> GaitOptions:
+    """Default constraint settings with ``points`` grid points per phase."""
+    if points < 3:
+        raise InvalidInput(f"--grid {points}: give at least 3 grid points per phase")
+    return GaitOptions(samples=points)
+
+
+def _sweep(arguments: argparse.Namespace) -> int:
+    from .sweep import Store, parse_speeds, sweep
+
+    try:
+        speeds = parse_speeds(arguments.speeds)
+        gaits = [int(g) for g in arguments.gaits.split(",")]
+    except ValueError as error:
+        raise InvalidInput(str(error) if "speeds" in str(error) else
+                           f"gaits '{arguments.gaits}': write gait numbers separated by commas, e.g. 1,4") from error
+    for gait in gaits:
+        check_gait(gait)
+    store = Store(Path(arguments.out))
+    if store.directory.is_dir() and any(store.directory.glob("gait*_*.json")) and not arguments.resume:
+        raise InvalidInput(f"'{arguments.out}' already holds results: pass --resume to continue that sweep, "
+                           "or choose another --out")
+    with tqdm(total=len(speeds) * len(gaits), desc=f"sweep {arguments.robot}", unit="gait",
+              file=sys.stderr) as bar:
+        def advance(done: int, total: int) -> None:
+            bar.n = done
+            bar.refresh()
+
+        results = sweep(arguments.robot, gaits, speeds, store.directory, workers=arguments.workers,
+                        progress=advance, samples=arguments.samples, solver=arguments.solver,
+                        options=grid_options(arguments.grid))
+    for gait in gaits:
+        reached = [r.speed for r in results if r.gait == gait and r.optimal]
+        top = f"up to {max(reached):g} m/s" if reached else "no optimal speed"
+        print(f"gait {gait}: {len(reached)} of {len(speeds)} speeds optimal, {top}")
+    print(f"results and index.json in {store.directory}")
     return 0
 
 
@@ -122,6 +184,8 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
     run.add_argument("--solver", choices=("optim", "slsqp"), default="optim",
                      help="this project's SQP, or SciPy's SLSQP for comparison")
+    run.add_argument("--grid", type=int, default=GaitOptions.samples,
+                     help="constraint grid points per phase (the paper's 20)")
     run.add_argument("--html", metavar="FILE", help="also write a self-contained HTML page of the gait in 3D")
     run.set_defaults(run=_optimize)
     play = commands.add_parser(
@@ -131,6 +195,28 @@ def parser() -> argparse.ArgumentParser:
     play.add_argument("result", metavar="RESULT.json", help="a result file (biped-gaits optimize --out)")
     play.add_argument("--html", metavar="FILE", help="write the page to FILE and exit instead of serving")
     play.set_defaults(run=_play)
+    plot = commands.add_parser(
+        "plot", help="figures of a result (stick diagram, torques, forces, ZMP) or of a sweep (cost-speed curves)",
+        description="Draw the figures of RESULT.json, or of every result in SWEEP_DIR, as PNG and SVG.")
+    plot.add_argument("source", metavar="RESULT.json|SWEEP_DIR", help="a result file or a sweep directory")
+    plot.add_argument("--out", metavar="DIR", help="where to write the figures (default: beside the source)")
+    plot.set_defaults(run=_plot)
+    sweep = commands.add_parser(
+        "sweep", help="optimize gaits over a range of speeds by continuation into a resumable directory",
+        description="Solve each gait at each speed, warm-starting every speed from its solved neighbour; one "
+                    "result file per (gait, speed) and an index.json in --out. A killed run continues with "
+                    "--resume.", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    sweep.add_argument("--robot", default="table3", help="shipped robot name or path of a planar biped .urdf")
+    sweep.add_argument("--gaits", default="1,2,3,4,5,6", help="comma-separated gaits of Table 1")
+    sweep.add_argument("--speeds", default="0.1:1.5:0.1", help="START:STOP:STEP (m/s, STOP included) or a list")
+    sweep.add_argument("--out", default="sweep", help="directory of the results")
+    sweep.add_argument("--workers", type=int, default=2, help="worker processes (one gait each)")
+    sweep.add_argument("--resume", action="store_true", help="keep the results already in --out")
+    sweep.add_argument("--samples", type=int, default=50, help="evenly spaced output samples per phase")
+    sweep.add_argument("--solver", choices=("optim", "slsqp"), default="optim", help="the NLP solver")
+    sweep.add_argument("--grid", type=int, default=GaitOptions.samples,
+                       help="constraint grid points per phase (the paper's 20)")
+    sweep.set_defaults(run=_sweep)
     return top
 
 

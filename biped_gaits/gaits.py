@@ -250,6 +250,12 @@ def _double_contact_velocity(robot: Biped, q: np.ndarray, back_on_toe: bool, fro
     return charts.constrained_velocity(robot, [back, front], selectors, rates)
 
 
+def _flat_stance_velocity(robot: Biped, q: np.ndarray, joint_rates: np.ndarray) -> np.ndarray:
+    """Velocity with the stance foot flat and still and the joint rates (6,) given."""
+    contact.update_kinematics(robot, q)
+    return charts.constrained_velocity(robot, [contact.flat_contact(robot, STANCE)], np.eye(9)[3:], joint_rates)
+
+
 def _expand(free: list[bool], values: np.ndarray) -> np.ndarray:
     """Chart coordinates (5,) from the free ones, the others 0."""
     out = np.zeros(len(free))
@@ -309,9 +315,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
     q_touch, margin = charts.double_contact_configuration(robot, STANCE, step, touchdown)
     reach.append(margin)
     if spec.impact and not spec.toe_rotation:
-        contact.update_kinematics(robot, q_touch)
-        v_touch = charts.constrained_velocity(robot, [contact.flat_contact(robot, STANCE)], np.eye(9)[3:],
-                                              p["touchdown_rates"])
+        v_touch = _flat_stance_velocity(robot, q_touch, p["touchdown_rates"])
     elif spec.impact:
         contact.update_kinematics(robot, q_touch)
         v_touch = charts.constrained_velocity(robot, [contact.point_contact(robot, STANCE, "toe")],
@@ -324,9 +328,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
     transitions: list[Transition] = []
     if spec.toe_rotation:
         heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, p["heel_off"], robot.legs[STANCE].toe_length)
-        contact.update_kinematics(robot, heel_off_q)
-        heel_off_v = charts.constrained_velocity(robot, [contact.flat_contact(robot, STANCE)], np.eye(9)[3:],
-                                                 p["heel_off_rates"])
+        heel_off_v = _flat_stance_velocity(robot, heel_off_q, p["heel_off_rates"])
         selectors = charts.joint_selectors(robot, STANCE)
         toe, toe_duration = toe_rotation(
             robot, STANCE, (heel_off_q, heel_off_v), (selectors @ q_touch, selectors @ v_touch),

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from scipy.optimize import minimize
-
-import optim
 
 from .biped import Biped, load_robot
 from .errors import InvalidInput
@@ -24,26 +24,54 @@ FEASIBILITY_TOLERANCE = 1e-6
 DENSE_SAMPLES = 200
 """Samples per phase of the check between the optimization grid points."""
 SOLVERS = ("optim", "slsqp")
+PHASE_ONE_ITERATIONS = 1000
+"""Iteration limit of the violation minimization after a failed solve."""
+INFEASIBILITY_THRESHOLD = 1e-3
+"""Smallest violation (scaled units) at a stationary point of the violation for the status ``infeasible``;
+between ``FEASIBILITY_TOLERANCE`` and this the result is ``failed``, not proven infeasible."""
 
 
-def _solve_optim(problem: GaitProblem, y0: np.ndarray, max_iter: int, tol: float) -> dict[str, Any]:
-    n = len(y0)
-    nlp = optim.Problem(objective=problem.objective, eq=problem.equalities, ineq=problem.inequalities,
-                        lb=-np.ones(n), ub=np.ones(n))
-    result = optim.solve(nlp, y0, tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2)
-    return {"x": result.x, "status": result.status, "message": result.message, "iterations": result.nit,
-            "evaluations": result.nfev, "kkt_error": result.kkt_error}
+Functions = tuple[Callable[[np.ndarray], float], Callable[[np.ndarray], np.ndarray],
+                  Callable[[np.ndarray], np.ndarray]]
 
 
-def _solve_slsqp(problem: GaitProblem, y0: np.ndarray, max_iter: int, tol: float) -> dict[str, Any]:
-    result = minimize(
-        problem.objective, y0, method="SLSQP", bounds=[(-1.0, 1.0)] * len(y0),
-        constraints=[{"type": "eq", "fun": problem.equalities},
-                     {"type": "ineq", "fun": lambda y: -problem.inequalities(y)}],
+def _solve(solver: str, functions: Functions, bounds: tuple[np.ndarray, np.ndarray], x0: np.ndarray,
+           max_iter: int, tol: float) -> dict[str, Any]:
+    """Minimize ``objective`` s.t. ``eq = 0``, ``ineq <= 0`` and the bounds with ``solver``."""
+    objective, eq, ineq = functions
+    lower, upper = bounds
+    if solver == "optim":
+        import optim  # this project's SQP; SciPy's SLSQP below needs no import of it
+
+        result = optim.solve(optim.Problem(objective=objective, eq=eq, ineq=ineq, lb=lower, ub=upper), x0, tol=tol,
+                             max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2)
+        return {"x": result.x, "status": result.status, "message": result.message, "iterations": result.nit,
+                "evaluations": result.nfev, "kkt_error": result.kkt_error}
+    scipy_result = minimize(
+        objective, x0, method="SLSQP", bounds=list(zip(lower, upper, strict=True)),
+        constraints=[{"type": "eq", "fun": eq}, {"type": "ineq", "fun": lambda x: -ineq(x)}],
         options={"maxiter": max_iter, "ftol": tol})
-    status = {0: "optimal", 9: "iteration_limit", 4: "infeasible"}.get(int(result.status), "failed")
-    return {"x": result.x, "status": status, "message": str(result.message), "iterations": int(result.nit),
-            "evaluations": int(result.nfev)}
+    status = {0: "optimal", 9: "iteration_limit", 4: "infeasible"}.get(int(scipy_result.status), "failed")
+    return {"x": scipy_result.x, "status": status, "message": str(scipy_result.message),
+            "iterations": int(scipy_result.nit), "evaluations": int(scipy_result.nfev)}
+
+
+def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int) -> tuple[np.ndarray, float, bool]:
+    """Minimize the squared constraint violation over the bounds from ``y0`` (a phase-1 problem, L-BFGS-B).
+
+    ``½ Σ max(0, c_in)² + ½ Σ c_eq²``. Returns the point, its largest violation and whether L-BFGS-B converged
+    (a stationary point of the violation: a local certificate that no nearby point is feasible).
+    """
+
+    def squared_violation(y: np.ndarray) -> float:
+        excess = np.maximum(problem.inequalities(y), 0.0)
+        return 0.5 * float(excess @ excess + np.sum(problem.equalities(y) ** 2))
+
+    run = minimize(squared_violation, y0, method="L-BFGS-B", bounds=[(-1.0, 1.0)] * len(y0),
+                   options={"maxiter": max_iter, "ftol": 1e-12, "gtol": 1e-9})
+    y = np.asarray(run.x)
+    violation = max(float(np.max(problem.inequalities(y))), float(np.max(np.abs(problem.equalities(y)))), 0.0)
+    return y, violation, bool(run.success)
 
 
 def _violations(problem: GaitProblem, y: np.ndarray, samples: int | None = None) -> tuple[dict[str, float], float]:
@@ -67,6 +95,7 @@ def optimize(
     solver: str = "optim",
     max_iter: int = 300,
     tol: float = 1e-6,
+    retried: bool = False,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
 
@@ -81,6 +110,7 @@ def optimize(
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).
         max_iter: iteration limit of the solver.
         tol: the solver's optimality tolerance.
+        retried: set on the one retry from a feasible point found after a failed solve.
 
     Returns:
         The result, ``status == "optimal"`` only when the solver converged and every constraint holds on the
@@ -95,6 +125,7 @@ def optimize(
     if solver not in SOLVERS:
         raise InvalidInput(f"unknown solver '{solver}': give one of {', '.join(SOLVERS)}")
     problem = GaitProblem(robot, gait, float(speed), options)
+    options = problem.options
     if start is None:
         y0 = problem.initial_guess()
     else:
@@ -103,7 +134,9 @@ def optimize(
             raise InvalidInput(f"start must be {problem.layout.size} finite parameters for gait {gait}")
         y0 = np.clip(problem.scaled(start), -1.0, 1.0)
     began = time.perf_counter()
-    run = (_solve_optim if solver == "optim" else _solve_slsqp)(problem, y0, max_iter, tol)
+    n = problem.layout.size
+    run = _solve(solver, (problem.objective, problem.equalities, problem.inequalities), (-np.ones(n), np.ones(n)),
+                 y0, max_iter, tol)
     elapsed = time.perf_counter() - began
     y = np.asarray(run["x"], dtype=float)
     grid, grid_cost = _violations(problem, y)
@@ -111,7 +144,21 @@ def optimize(
     status, message = run["status"], run["message"]
     if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
         status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
-    elif status != "optimal":
+    elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
+        # Is there a feasible point at all? Minimize the violation from where the solver stopped.
+        y_best, violation, converged = smallest_violation(problem, y, PHASE_ONE_ITERATIONS)
+        if violation <= FEASIBILITY_TOLERANCE and not retried:
+            return optimize(robot, gait, speed, options=options, start=problem.parameters(y_best), samples=samples,
+                            solver=solver, max_iter=max_iter, tol=tol, retried=True)
+        if converged and violation > INFEASIBILITY_THRESHOLD:
+            status, y = "infeasible", y_best
+            grid, grid_cost = _violations(problem, y)
+            max_violation = max(grid.values())
+            message = (f"gait {gait} of {robot.name} cannot walk at {speed:g} m/s: the smallest constraint "
+                       f"violation found is {violation:.3g} (a stationary point of the violation)")
+        else:
+            message += (f"; minimizing the violation from there reached {violation:.3g}"
+                        f"{'' if converged else ' without converging'}")
         worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
         message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)
     dense, cost = _violations(problem, y, DENSE_SAMPLES)
@@ -123,6 +170,7 @@ def optimize(
         cost=cost, step_length=output.step, duration=output.duration, max_violation=max_violation,
         solver=solver_record, parameters=problem.parameters(y).tolist(),
         phases=phase_records(output), transitions=transition_records(output),
+        options=asdict(problem.options),
         violations={"grid": max_violation, "between_grid_points": max(dense.values()),
                     **{f"grid.{k}": v for k, v in grid.items()}},
     )

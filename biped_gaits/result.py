@@ -10,15 +10,16 @@ import json
 import math
 import os
 import tempfile
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .biped import Biped
+from .biped import Biped, load_robot
 from .errors import ResultFileError
-from .gaits import STANCE, HalfStep
+from .gaits import STANCE, HalfStep, half_step
+from .options import GaitOptions
 
 SCHEMA = "biped-gaits.result/1"
 STATUSES = ("optimal", "infeasible", "iteration_limit", "failed")
@@ -83,6 +84,7 @@ class GaitResult:
     transitions: list[dict[str, Any]]
     stance_leg: str = STANCE
     violations: dict[str, float] = field(default_factory=dict)
+    options: dict[str, Any] = field(default_factory=dict)
     schema: str = SCHEMA
 
     @property
@@ -120,6 +122,19 @@ class GaitResult:
             raise ResultFileError(f"'{path}' is not a {SCHEMA} result file")
         known = set(cls.__dataclass_fields__)
         return cls(**{k: v for k, v in document.items() if k in known})
+
+    def gait_options(self) -> GaitOptions:
+        """The constraint settings the gait was optimized with."""
+        values = dict(self.options)
+        if "torso_pitch_range" in values:
+            values["torso_pitch_range"] = tuple(values["torso_pitch_range"])
+        return GaitOptions(**values)
+
+    def resampled(self, samples: int, robot: Biped | None = None) -> GaitResult:
+        """The same gait with ``samples`` samples per phase, recomputed from its parameters."""
+        robot = robot or load_robot(self.robot["urdf"] or self.robot["name"])
+        step = half_step(robot, self.gait, np.asarray(self.parameters), self.gait_options(), samples)
+        return replace(self, phases=phase_records(step), transitions=transition_records(step))
 
     def phase_arrays(self, index: int) -> dict[str, np.ndarray]:
         """The sampled arrays of phase ``index`` as numpy arrays (t, q, v, a, tau)."""

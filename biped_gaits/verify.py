@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 from scipy.integrate import simpson
 
-from . import contact
+from . import contact, dynamics
 from .biped import Biped, load_robot
 from .options import GaitOptions
 from .result import GaitResult
@@ -29,6 +29,11 @@ class Check:
     """Largest velocity of a point in contact, m/s."""
     periodicity_q: float = 0.0
     periodicity_v: float = 0.0
+    under_actuation: float = 0.0
+    """Toe rotation: largest ``|σ̇ − m g (x_G − x_toe)|`` (rate of the angular momentum about the toe against the
+    moment of gravity, the only external force but the toe's reaction), relative to ``m g l``."""
+    toe_centre_of_pressure: float = 0.0
+    """Toe rotation: largest distance from the point where the ground force acts to the toe, m."""
     cost_relative_error: float = 0.0
     violations: dict[str, float] = field(default_factory=dict)
     """Largest violation per constraint on the samples, in the units of ``constraints``."""
@@ -66,6 +71,14 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
                 residual -= jacobian.T @ np.asarray(c["force"][k])
                 check.contact_velocity = max(check.contact_velocity, float(np.abs(jacobian @ v[k]).max()))
             check.equations_of_motion = max(check.equations_of_motion, float(np.abs(residual).max()) / scale)
+            if phase["kind"] == "toe_rotation":
+                toe = contact.frame_position(robot, robot.legs[phase["stance_leg"]].toe_frame).copy()
+                point = np.asarray(phase["contacts"][0]["point"][k])
+                check.toe_centre_of_pressure = max(check.toe_centre_of_pressure, float(np.abs(point - toe).max()))
+                rate = dynamics.angular_momentum_rate_about(robot, toe, q[k], v[k], a[k])
+                moment = dynamics.gravity_moment_about(robot, toe, q[k])
+                balance = abs(rate - moment) / (robot.mass * robot.gravity * robot.leg_length)
+                check.under_actuation = max(check.under_actuation, balance)
         weights = simpson(np.eye(len(t)), x=t, axis=0)
         effort += float(weights @ np.einsum("ij,ij->i", tau, tau))
         worst("torque", np.abs(tau) / robot.torque_limit - 1.0)

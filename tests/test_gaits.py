@@ -1,4 +1,4 @@
-"""Gaits 1-3: parametrization counts, and the reference results re-checked from their files alone."""
+"""Gaits 1-6: parametrization counts, and the reference results re-checked from their files alone."""
 
 import subprocess
 import sys
@@ -17,13 +17,14 @@ from biped_gaits.result import GaitResult
 from biped_gaits.verify import check_result
 
 DATA = Path(__file__).parent / "data"
-REFERENCE = {1: 0.5, 2: 0.4, 3: 0.7}
+REFERENCE = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
 GRID_STRIDE = 11
 """The reference files hold 210 samples per phase: the 20-point optimization grid is every 11th."""
 EQUATIONS_TOLERANCE = 1e-8
 PERIODICITY_TOLERANCE = 1e-8
 GRID_TOLERANCE = 1e-6
 COST_TOLERANCE = 1e-3
+UNDER_ACTUATION_TOLERANCE = 1e-8
 
 
 @pytest.mark.parametrize(("gait", "count"), [(1, 17), (2, 14), (3, 28), (4, 32), (5, 29), (6, 43)])
@@ -41,7 +42,7 @@ def test_polynomials_meet_their_boundary_conditions():
     assert basis.values @ [1.0, 0.0, 2.0, 0.0] == pytest.approx([1.0, 1.5, 2.0])
 
 
-@pytest.mark.parametrize("gait", [1, 2, 3])
+@pytest.mark.parametrize("gait", [1, 2, 3, 4, 5, 6])
 def test_half_step_is_periodic_by_construction(table3, gait):
     problem = GaitProblem(table3, gait, REFERENCE[gait])
     step = half_step(table3, gait, problem.parameters(problem.initial_guess()), problem.options)
@@ -50,7 +51,7 @@ def test_half_step_is_periodic_by_construction(table3, gait):
     assert np.abs(table3.exchange(step.transitions[-1].v_plus) - v_start).max() <= PERIODICITY_TOLERANCE
 
 
-@pytest.mark.parametrize("gait", [1, 2, 3])
+@pytest.mark.parametrize("gait", [1, 2, 3, 4, 5, 6])
 def test_reference_result_rechecked_from_its_file(gait):
     result = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCE[gait]:g}.json")
     assert result.status == "optimal"
@@ -62,6 +63,10 @@ def test_reference_result_rechecked_from_its_file(gait):
     assert check.contact_velocity <= 1e-10
     assert check.periodicity_q <= PERIODICITY_TOLERANCE and check.periodicity_v <= PERIODICITY_TOLERANCE
     assert check.cost_relative_error <= COST_TOLERANCE
+    if gait >= 4:  # the toe rotation: the robot turns freely about the toe (eq. (11)), the ground force acts there
+        assert any(p["kind"] == "toe_rotation" for p in result.phases)
+        assert check.under_actuation <= UNDER_ACTUATION_TOLERANCE
+        assert check.toe_centre_of_pressure <= 1e-12
     # On the optimization grid every constraint holds; between its points the violation is reported.
     grid = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCE[gait]:g}.json")
     for phase in grid.phases:

@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pinocchio as pin
+from matplotlib.figure import Figure
 
 from biped_gaits import load_robot
 from biped_gaits.result import GaitResult
@@ -53,7 +54,7 @@ def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8) -> 
     axes.set_title(f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s: half step "
                    f"(left leg solid, right dashed)")
     axes.legend(loc="upper right", fontsize=8)
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
 def time_histories(result: GaitResult, path: Path) -> list[Path]:
@@ -77,10 +78,11 @@ def time_histories(result: GaitResult, path: Path) -> list[Path]:
     cop_axes.set_ylabel("centre of pressure x (m)")
     cop_axes.set_xlabel("time (s)")
     figure.suptitle(f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s, cost {result.cost:.4g} N² m s")
-    return _save(figure, path)
+    return save_figure(figure, path)
 
 
-def _save(figure, path: Path) -> list[Path]:
+def save_figure(figure: Figure, path: Path) -> list[Path]:
+    """Save a figure as PNG and SVG next to each other; close it; return the files."""
     path.parent.mkdir(parents=True, exist_ok=True)
     written = []
     for extension in FORMATS:

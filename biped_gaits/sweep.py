@@ -1,0 +1,240 @@
+"""Gaits over walking speeds: continuation, the largest reachable speed, and a resumable store on disk.
+
+Continuation (DESIGN.md section 3): each speed starts from the parameters of its solved neighbour; when that
+start does not end optimal, the kinematic guess is tried too and the better result is kept. A speed counts
+as reachable by a gait when its optimization ends ``optimal`` (every constraint holds on the grid).
+
+The store is a directory with one result file per (gait, speed), ``gait{G}_{speed:.3f}.json``, each written
+atomically, and ``index.json`` listing them; a run killed at any point and resumed skips the files that exist.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .biped import Biped, load_robot
+from .optimize import optimize
+from .result import GaitResult
+
+SPEED_DIGITS = 3
+"""Speeds are rounded to mm/s in file names and comparisons."""
+
+
+def result_name(gait: int, speed: float) -> str:
+    """File name of one (gait, speed) in a store."""
+    return f"gait{gait}_{speed:.{SPEED_DIGITS}f}.json"
+
+
+def _better(first: GaitResult | None, second: GaitResult) -> GaitResult:
+    """The optimal one of two results, the cheaper when both are."""
+    if first is None or (second.optimal and (not first.optimal or second.cost < first.cost)):
+        return second
+    return first
+
+
+def solve_with_continuation(
+    robot: Biped, gait: int, speed: float, neighbour: GaitResult | None, **options: Any
+) -> GaitResult:
+    """Optimize from the neighbour's parameters, and from the kinematic guess when that is not optimal."""
+    result = None
+    if neighbour is not None and neighbour.optimal:
+        result = optimize(robot, gait, speed, start=np.asarray(neighbour.parameters), **options)
+        if result.optimal:
+            return result
+    return _better(result, optimize(robot, gait, speed, **options))
+
+
+@dataclass
+class Store:
+    """A sweep directory: result files and their index."""
+
+    directory: Path
+
+    def path(self, gait: int, speed: float) -> Path:
+        """Where the result of (gait, speed) lives."""
+        return self.directory / result_name(gait, speed)
+
+    def load(self, gait: int, speed: float) -> GaitResult | None:
+        """The stored result, or None."""
+        path = self.path(gait, speed)
+        return GaitResult.load(path) if path.is_file() else None
+
+    def save(self, result: GaitResult) -> Path:
+        """Store a result (atomically) and rewrite the index."""
+        path = result.save(self.path(result.gait, result.speed))
+        self.write_index()
+        return path
+
+    def results(self) -> list[GaitResult]:
+        """Every stored result, by gait then speed."""
+        found = [GaitResult.load(p) for p in sorted(self.directory.glob("gait*_*.json"))]
+        return sorted(found, key=lambda r: (r.gait, r.speed))
+
+    def write_index(self) -> None:
+        """``index.json``: gait, speed, status, cost and file of every stored result (written atomically)."""
+        rows = [{"gait": r.gait, "speed": r.speed, "status": r.status, "cost": r.cost,
+                 "file": result_name(r.gait, r.speed)} for r in self.results()]
+        handle, temporary = tempfile.mkstemp(dir=self.directory, prefix=".index.", suffix=".tmp")
+        with os.fdopen(handle, "w") as stream:
+            json.dump({"results": rows}, stream, indent=1)
+        os.replace(temporary, self.directory / "index.json")
+
+
+def sweep_gait(
+    robot: Biped | str,
+    gait: int,
+    speeds: Iterable[float],
+    store: Store | None = None,
+    on_result: Callable[[GaitResult], None] | None = None,
+    **options: Any,
+) -> list[GaitResult]:
+    """Solve one gait over speeds by continuation in both directions; stored results are reused (resume).
+
+    Upward first, each speed started from its slower solved neighbour; then downward, where a speed that did
+    not end optimal is tried again from its faster solved neighbour (the better result is kept).
+
+    Args:
+        robot: the biped or its name / URDF path.
+        gait: 1..6.
+        speeds: m/s, solved in increasing order.
+        store: where results are written and read back; None keeps them in memory only.
+        on_result: called after each speed (e.g. to advance a progress bar).
+        options: passed to ``optimize`` (solver, samples, ...).
+    """
+    robot = robot if isinstance(robot, Biped) else load_robot(robot)
+    ordered = sorted(round(float(s), SPEED_DIGITS) for s in speeds)
+    results: dict[float, GaitResult] = {}
+    neighbour: GaitResult | None = None
+    for speed in ordered:  # upward, each speed from its slower solved neighbour
+        stored = store.load(gait, speed) if store else None
+        results[speed] = stored or _keep(store, solve_with_continuation(robot, gait, speed, neighbour, **options))
+        neighbour = results[speed] if results[speed].optimal else neighbour
+        if on_result:
+            on_result(results[speed])
+    neighbour = None
+    for speed in reversed(ordered):  # downward over the failures, from the faster solved neighbour
+        if not results[speed].optimal and neighbour is not None:
+            retry = optimize(robot, gait, speed, start=np.asarray(neighbour.parameters), **options)
+            results[speed] = _keep(store, _better(results[speed], retry))
+        neighbour = results[speed] if results[speed].optimal else neighbour
+    return [results[speed] for speed in ordered]
+
+
+def _keep(store: Store | None, result: GaitResult) -> GaitResult:
+    """Save a result in the store (when there is one) and return it."""
+    if store:
+        store.save(result)
+    return result
+
+
+def max_speed(
+    robot: Biped | str,
+    gait: int,
+    start: GaitResult,
+    increment: float = 0.1,
+    resolution: float = 0.01,
+    limit: float = 5.0,
+    **options: Any,
+) -> tuple[float, GaitResult]:
+    """The largest speed the gait reaches, starting from an optimal result.
+
+    Steps of ``increment`` (m/s) by continuation, then bisection down to ``resolution`` between the last
+    reachable and the first unreachable speed.
+
+    Returns:
+        The speed and its optimal result.
+    """
+    if not start.optimal:
+        raise ValueError("max_speed needs an optimal starting result")
+    robot = robot if isinstance(robot, Biped) else load_robot(robot)
+    best, low, high = start, start.speed, None
+    while high is None and low + increment <= limit:
+        result = solve_with_continuation(robot, gait, round(low + increment, SPEED_DIGITS), best, **options)
+        if result.optimal:
+            best, low = result, result.speed
+        else:
+            high = result.speed
+    if high is None:
+        return low, best
+    while high - low > resolution:
+        middle = round(0.5 * (low + high), SPEED_DIGITS)
+        result = solve_with_continuation(robot, gait, middle, best, **options)
+        if result.optimal:
+            best, low = result, middle
+        else:
+            high = middle
+    return low, best
+
+
+def parse_speeds(text: str) -> list[float]:
+    """Speeds from ``START:STOP:STEP`` (inclusive of STOP) or a comma-separated list, m/s."""
+    try:
+        if ":" in text:
+            start, stop, step = (float(v) for v in text.split(":"))
+            if not step > 0 or stop < start:
+                raise ValueError
+            count = int(np.floor((stop - start) / step + 1e-9)) + 1
+            return [round(start + i * step, SPEED_DIGITS) for i in range(count)]
+        return [round(float(v), SPEED_DIGITS) for v in text.split(",")]
+    except ValueError as error:
+        raise ValueError(f"speeds '{text}': write START:STOP:STEP with STEP > 0, e.g. 0.1:1.5:0.1, "
+                         "or a list 0.3,0.5") from error
+
+
+def _sweep_worker(arguments: tuple[str, int, list[float], str, dict[str, Any]]) -> int:
+    robot, gait, speeds, directory, options = arguments
+    return len(sweep_gait(robot, gait, speeds, Store(Path(directory)), **options))
+
+
+def sweep(
+    robot: str,
+    gaits: Iterable[int],
+    speeds: Iterable[float],
+    directory: str | Path,
+    workers: int = 1,
+    progress: Callable[[int, int], None] | None = None,
+    **options: Any,
+) -> list[GaitResult]:
+    """Sweep gaits over speeds into a store, one gait per worker process; resumes what the store holds.
+
+    Args:
+        robot: shipped robot name or URDF path (each worker loads it).
+        gaits: gait numbers.
+        speeds: m/s.
+        directory: the store.
+        workers: processes (1 runs in this process).
+        progress: called as ``progress(done, total)`` while the sweep runs.
+        options: passed to ``optimize``.
+    """
+    from concurrent.futures import ProcessPoolExecutor, wait
+
+    store = Store(Path(directory))
+    store.directory.mkdir(parents=True, exist_ok=True)
+    speeds, gaits = list(speeds), list(gaits)
+    total = len(speeds) * len(gaits)
+    tasks = [(robot, gait, speeds, str(store.directory), options) for gait in gaits]
+    if workers <= 1:
+        done = 0
+        for task in tasks:
+            done += _sweep_worker(task)
+            if progress:
+                progress(done, total)
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            pending = {pool.submit(_sweep_worker, task) for task in tasks}
+            while pending:
+                finished, pending = wait(pending, timeout=1.0)
+                for future in finished:
+                    future.result()
+                if progress:
+                    progress(len(list(store.directory.glob("gait*_*.json"))), total)
+    store.write_index()
+    return store.results()

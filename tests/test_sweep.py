@@ -1,0 +1,55 @@
+"""Sweeps: continuation over speed, the store, and a killed run resumed to the same results."""
+
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from biped_gaits.options import GaitOptions
+from biped_gaits.sweep import Store, parse_speeds, sweep
+
+SPEEDS = [0.5, 0.55]
+GRID = 8
+OPTIONS = {"solver": "slsqp", "samples": 5, "options": GaitOptions(samples=GRID)}
+
+
+def test_parse_speeds():
+    assert parse_speeds("0.1:0.5:0.1") == [0.1, 0.2, 0.3, 0.4, 0.5]
+    assert parse_speeds("0.3,0.7") == [0.3, 0.7]
+    with pytest.raises(ValueError, match="START:STOP:STEP"):
+        parse_speeds("1:0:0.1")
+
+
+def test_killed_sweep_resumes_to_the_uninterrupted_results(tmp_path):
+    reference = sweep("table3", [1], SPEEDS, tmp_path / "reference", **OPTIONS)
+    assert [r.speed for r in reference] == SPEEDS
+    assert all(r.optimal for r in reference)
+    assert (tmp_path / "reference" / "index.json").is_file()
+
+    killed = tmp_path / "killed"
+    command = [sys.executable, "-m", "biped_gaits.cli", "sweep", "--gaits", "1", "--speeds", "0.5,0.55",
+               "--out", str(killed), "--workers", "1", "--solver", "slsqp", "--samples", "5", "--grid", str(GRID)]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while not list(killed.glob("gait*_*.json")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    stored = sorted(p.name for p in killed.glob("gait*_*.json"))
+    assert 1 <= len(stored) < len(SPEEDS), stored
+
+    resumed = sweep("table3", [1], SPEEDS, killed, **OPTIONS)
+    assert [(r.speed, r.status) for r in resumed] == [(r.speed, r.status) for r in reference]
+    for ours, theirs in zip(resumed, reference, strict=True):
+        assert ours.cost == pytest.approx(theirs.cost, rel=1e-9)
+        assert ours.parameters == pytest.approx(theirs.parameters, rel=1e-9, abs=1e-12)
+    assert len(Store(killed).results()) == len(SPEEDS)
+
+
+def test_cli_sweep_refuses_to_overwrite_without_resume(tmp_path):
+    (tmp_path / "gait1_0.500.json").write_text("{}")
+    run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "sweep", "--out", str(tmp_path)],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and "--resume" in run.stderr

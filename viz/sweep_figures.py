@@ -1,0 +1,93 @@
+"""Figures of a sweep: cost against speed, the best gait per speed, the largest speed per gait.
+
+The cost-speed curves are the paper's figures 4, 17 and 18.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+from biped_gaits.result import GaitResult
+
+from .figures import save_figure
+
+GAIT_LABELS = {1: "1 flat, impact", 2: "2 flat, impactless", 3: "3 flat, double support",
+               4: "4 toe, impact", 5: "5 toe, impactless", 6: "6 toe, double support"}
+GAIT_STYLES = {1: ("tab:blue", "-"), 2: ("tab:orange", "-"), 3: ("tab:green", "-"),
+               4: ("tab:blue", "--"), 5: ("tab:orange", "--"), 6: ("tab:green", "--")}
+
+
+def optimal_by_gait(results: list[GaitResult]) -> dict[int, list[GaitResult]]:
+    """The optimal results of each gait, by increasing speed."""
+    table: dict[int, list[GaitResult]] = {}
+    for result in sorted(results, key=lambda r: (r.gait, r.speed)):
+        if result.optimal:
+            table.setdefault(result.gait, []).append(result)
+    return table
+
+
+def best_gait_per_speed(results: list[GaitResult]) -> dict[float, GaitResult]:
+    """The cheapest optimal result at each speed."""
+    best: dict[float, GaitResult] = {}
+    for result in results:
+        if result.optimal and (result.speed not in best or result.cost < best[result.speed].cost):
+            best[result.speed] = result
+    return dict(sorted(best.items()))
+
+
+def cost_against_speed(results: list[GaitResult], path: Path) -> list[Path]:
+    """The criterion (32) of every optimal gait against the walking speed, one line a gait."""
+    figure, axes = plt.subplots(figsize=(8, 5))
+    for gait, rows in optimal_by_gait(results).items():
+        color, style = GAIT_STYLES[gait]
+        axes.plot([r.speed for r in rows], [r.cost for r in rows], style, marker="o", ms=3, color=color,
+                  label=GAIT_LABELS[gait])
+    axes.set_xlabel("walking speed (m/s)")
+    axes.set_ylabel("criterion (32), N² m s")
+    axes.set_yscale("log")
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend(fontsize=8)
+    axes.set_title(f"{_robot_name(results)}: cost of the optimal gaits")
+    return save_figure(figure, path)
+
+
+def best_gait(results: list[GaitResult], path: Path) -> list[Path]:
+    """Which gait is cheapest at each speed."""
+    best = best_gait_per_speed(results)
+    figure, axes = plt.subplots(figsize=(8, 2.8))
+    axes.scatter(list(best), [r.gait for r in best.values()], c=[GAIT_STYLES[r.gait][0] for r in best.values()])
+    axes.set_yticks(range(1, 7), [GAIT_LABELS[g] for g in range(1, 7)], fontsize=8)
+    axes.set_xlabel("walking speed (m/s)")
+    axes.set_title(f"{_robot_name(results)}: the cheapest gait at each speed")
+    axes.grid(True, alpha=0.3)
+    return save_figure(figure, path)
+
+
+def maximum_speed(results: list[GaitResult], path: Path) -> list[Path]:
+    """The largest speed at which each gait ended optimal."""
+    table = optimal_by_gait(results)
+    figure, axes = plt.subplots(figsize=(8, 3.5))
+    gaits = sorted(table)
+    axes.barh([GAIT_LABELS[g] for g in gaits], [table[g][-1].speed for g in gaits],
+              color=[GAIT_STYLES[g][0] for g in gaits], hatch=None)
+    axes.set_xlabel("largest optimal walking speed (m/s)")
+    axes.set_title(f"{_robot_name(results)}: how fast each gait goes")
+    return save_figure(figure, path)
+
+
+def _robot_name(results: list[GaitResult]) -> str:
+    return results[0].robot["name"] if results else "no results"
+
+
+def sweep_figures(results: list[GaitResult], directory: str | Path) -> list[Path]:
+    """Every sweep figure into ``directory`` (PNG and SVG); return the files written."""
+    directory = Path(directory)
+    name = _robot_name(results)
+    return (cost_against_speed(results, directory / f"{name}_cost_speed")
+            + best_gait(results, directory / f"{name}_best_gait")
+            + maximum_speed(results, directory / f"{name}_max_speed"))
