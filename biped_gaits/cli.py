@@ -97,6 +97,20 @@ def _plot(arguments: argparse.Namespace) -> int:
     return 0
 
 
+def _report(arguments: argparse.Namespace) -> int:
+    from viz.report import write_report
+
+    from .sweep import Store
+
+    source = Path(arguments.source or f"sweep/{arguments.robot}")
+    results = Store(source).results() if source.is_dir() else []
+    if not results:
+        raise InvalidInput(f"'{source}' holds no result files: run `biped-gaits sweep --robot {arguments.robot} "
+                           f"--out {source}` first, or give a sweep directory")
+    print(f"report {write_report(results, arguments.out or source)}")
+    return 0
+
+
 def _play(arguments: argparse.Namespace) -> int:
     import viz
 
@@ -164,6 +178,16 @@ def progress(what: str) -> Iterator[None]:
         bar.update()
 
 
+def _add_problem_options(command: argparse.ArgumentParser) -> None:
+    """The options of every command that optimizes: robot, output samples, solver, constraint grid."""
+    command.add_argument("--robot", default="table3", help="shipped robot name or path of a planar biped .urdf")
+    command.add_argument("--samples", type=int, default=50, help="evenly spaced output samples per phase")
+    command.add_argument("--solver", choices=("optim", "slsqp"), default="optim",
+                         help="this project's SQP, or SciPy's SLSQP for comparison")
+    command.add_argument("--grid", type=int, default=GaitOptions.samples,
+                         help="constraint grid points per phase (the paper's 20)")
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     top = argparse.ArgumentParser(
@@ -176,16 +200,11 @@ def parser() -> argparse.ArgumentParser:
         "optimize", help="optimize one gait at one speed and write its result file",
         description="Optimize the cyclic gait GAIT of ROBOT at SPEED; write the result file (DESIGN.md section 4).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    run.add_argument("--robot", default="table3", help="shipped robot name or path of a planar biped .urdf")
+    _add_problem_options(run)
     run.add_argument("--gait", type=int, default=1, help="gait of Table 1 (1..6)")
     run.add_argument("--speed", type=float, default=0.5, help="walking speed d/T, m/s")
-    run.add_argument("--samples", type=int, default=50, help="evenly spaced output samples per phase")
     run.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
     run.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
-    run.add_argument("--solver", choices=("optim", "slsqp"), default="optim",
-                     help="this project's SQP, or SciPy's SLSQP for comparison")
-    run.add_argument("--grid", type=int, default=GaitOptions.samples,
-                     help="constraint grid points per phase (the paper's 20)")
     run.add_argument("--html", metavar="FILE", help="also write a self-contained HTML page of the gait in 3D")
     run.set_defaults(run=_optimize)
     play = commands.add_parser(
@@ -201,21 +220,24 @@ def parser() -> argparse.ArgumentParser:
     plot.add_argument("source", metavar="RESULT.json|SWEEP_DIR", help="a result file or a sweep directory")
     plot.add_argument("--out", metavar="DIR", help="where to write the figures (default: beside the source)")
     plot.set_defaults(run=_plot)
+    report = commands.add_parser(
+        "report", help="one Markdown page of a sweep: figures, best gait per speed, maximum speeds, toe gains",
+        description="Write REPORT.md and its figures for the sweep in SWEEP_DIR (default sweep/ROBOT).")
+    report.add_argument("source", nargs="?", metavar="SWEEP_DIR", help="a sweep directory")
+    report.add_argument("--robot", default="table3", help="the robot, for the default directory sweep/ROBOT")
+    report.add_argument("--out", metavar="DIR", help="where to write the report (default: the sweep directory)")
+    report.set_defaults(run=_report)
     sweep = commands.add_parser(
         "sweep", help="optimize gaits over a range of speeds by continuation into a resumable directory",
         description="Solve each gait at each speed, warm-starting every speed from its solved neighbour; one "
                     "result file per (gait, speed) and an index.json in --out. A killed run continues with "
                     "--resume.", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-    sweep.add_argument("--robot", default="table3", help="shipped robot name or path of a planar biped .urdf")
+    _add_problem_options(sweep)
     sweep.add_argument("--gaits", default="1,2,3,4,5,6", help="comma-separated gaits of Table 1")
     sweep.add_argument("--speeds", default="0.1:1.5:0.1", help="START:STOP:STEP (m/s, STOP included) or a list")
     sweep.add_argument("--out", default="sweep", help="directory of the results")
     sweep.add_argument("--workers", type=int, default=2, help="worker processes (one gait each)")
     sweep.add_argument("--resume", action="store_true", help="keep the results already in --out")
-    sweep.add_argument("--samples", type=int, default=50, help="evenly spaced output samples per phase")
-    sweep.add_argument("--solver", choices=("optim", "slsqp"), default="optim", help="the NLP solver")
-    sweep.add_argument("--grid", type=int, default=GaitOptions.samples,
-                       help="constraint grid points per phase (the paper's 20)")
     sweep.set_defaults(run=_sweep)
     return top
 

@@ -4,6 +4,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -53,3 +54,23 @@ def test_cli_sweep_refuses_to_overwrite_without_resume(tmp_path):
     run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "sweep", "--out", str(tmp_path)],
                          capture_output=True, text=True)
     assert run.returncode == 2 and "--resume" in run.stderr
+
+
+def test_report_and_figures_of_a_store(tmp_path):
+    from biped_gaits.result import GaitResult
+    from biped_gaits.sweep import result_name
+    from viz.report import write_report
+
+    data = Path(__file__).parent / "data"
+    for path in sorted(data.glob("table3_gait*.json")):
+        result = GaitResult.load(path)
+        result.save(tmp_path / result_name(result.gait, result.speed))
+    results = Store(tmp_path).results()
+    report = write_report(results, tmp_path / "report").read_text()
+    assert "## Maximum speed per gait" in report and "4 toe, impact" in report
+    assert "| 4 vs 1 |" in report  # the toe-rotation comparison row exists
+    for figure in ("cost_speed", "best_gait", "max_speed"):
+        assert (tmp_path / "report" / f"table3_{figure}.png").stat().st_size > 5000
+    run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "plot", str(tmp_path), "--out", str(tmp_path / "p")],
+                         capture_output=True, text=True, check=True)
+    assert "table3_cost_speed.svg" in run.stdout

@@ -1,0 +1,80 @@
+"""A one-page Markdown report of a sweep.
+
+Figures, the best gait per speed band, the maximum speed per gait, and what the toe-rotation sub-phase buys
+(gait 4 against 1, 5 against 2, 6 against 3).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from biped_gaits.result import GaitResult
+
+from .sweep_figures import GAIT_LABELS, best_gait_per_speed, optimal_by_gait, sweep_figures
+
+TOE_PAIRS = ((1, 4), (2, 5), (3, 6))
+"""(without, with) the toe rotation, the other sub-phases equal."""
+
+
+def speed_bands(results: list[GaitResult]) -> list[tuple[float, float, int]]:
+    """Contiguous speed ranges (from, to, gait) over which the same gait is the cheapest."""
+    bands: list[tuple[float, float, int]] = []
+    for speed, result in best_gait_per_speed(results).items():
+        if bands and bands[-1][2] == result.gait:
+            bands[-1] = (bands[-1][0], speed, result.gait)
+        else:
+            bands.append((speed, speed, result.gait))
+    return bands
+
+
+def toe_rotation_gains(results: list[GaitResult]) -> list[dict[str, str]]:
+    """Per pair of gaits: the cost ratio at their common speeds and the extra maximum speed."""
+    table = optimal_by_gait(results)
+    rows = []
+    for without, with_toe in TOE_PAIRS:
+        if without not in table or with_toe not in table:
+            continue
+        plain = {r.speed: r.cost for r in table[without]}
+        toe = {r.speed: r.cost for r in table[with_toe]}
+        common = sorted(set(plain) & set(toe))
+        ratios = [toe[s] / plain[s] for s in common]
+        rows.append({
+            "pair": f"{with_toe} vs {without}",
+            "speeds": f"{common[0]:g}–{common[-1]:g}" if common else "none",
+            "ratio": f"{min(ratios):.2f} to {max(ratios):.2f}" if ratios else "–",
+            "fastest": f"{common[-1]:g}: {ratios[-1]:.2f}" if ratios else "–",
+            "extra_speed": f"{table[with_toe][-1].speed - table[without][-1].speed:+.2f}",
+        })
+    return rows
+
+
+def write_report(results: list[GaitResult], directory: str | Path) -> Path:
+    """Write ``REPORT.md`` with its figures into ``directory``; return the report's path."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    figures = [p for p in sweep_figures(results, directory) if p.suffix == ".png"]
+    name = results[0].robot["name"] if results else "no results"
+    table = optimal_by_gait(results)
+    lines = [f"# {name}: optimal gaits over walking speed", ""]
+    solved = sum(r.optimal for r in results)
+    lines += [f"{solved} optimal of {len(results)} optimizations (robot mass {results[0].robot['mass']:.2f} kg)."
+              if results else "No results.", ""]
+    lines += [f"![{p.stem}]({p.name})" for p in figures] + [""]
+    lines += ["## Cheapest gait per speed band", "", "| speeds (m/s) | gait | cost range (N² m s) |", "|---|---|---|"]
+    best = best_gait_per_speed(results)
+    for start, stop, gait in speed_bands(results):
+        costs = [r.cost for s, r in best.items() if start <= s <= stop]
+        lines.append(f"| {start:g}–{stop:g} | {GAIT_LABELS[gait]} | {min(costs):.4g}–{max(costs):.4g} |")
+    lines += ["", "## Maximum speed per gait", "", "| gait | largest optimal speed (m/s) | cost there (N² m s) |",
+              "|---|---|---|"]
+    for gait in sorted(table):
+        fastest = table[gait][-1]
+        lines.append(f"| {GAIT_LABELS[gait]} | {fastest.speed:g} | {fastest.cost:.4g} |")
+    lines += ["", "## What the toe rotation buys", "",
+              "| gaits | common speeds (m/s) | cost ratio with/without | at the fastest common speed | extra max speed "
+              "(m/s) |", "|---|---|---|---|---|"]
+    for row in toe_rotation_gains(results):
+        lines.append(f"| {row['pair']} | {row['speeds']} | {row['ratio']} | {row['fastest']} | {row['extra_speed']} |")
+    path = directory / "REPORT.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
