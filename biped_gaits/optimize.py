@@ -144,6 +144,8 @@ def optimize(
     status, message = run["status"], run["message"]
     if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
         status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
+    elif status == "infeasible" and max_violation <= FEASIBILITY_TOLERANCE:
+        status, message = "failed", f"{message}, but the point it stopped at is feasible"
     elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
         # Is there a feasible point at all? Minimize the violation from where the solver stopped.
         y_best, violation, converged = smallest_violation(problem, y, PHASE_ONE_ITERATIONS)
@@ -156,7 +158,8 @@ def optimize(
             max_violation = max(grid.values())
             message = (f"gait {gait} of {robot.name} cannot walk at {speed:g} m/s: the smallest constraint "
                        f"violation found is {violation:.3g} (a stationary point of the violation)")
-        else:
+        else:  # the solver's own verdict stands only where the violation minimization confirms it
+            status = "failed" if status == "infeasible" else status
             message += (f"; minimizing the violation from there reached {violation:.3g}"
                         f"{'' if converged else ' without converging'}")
         worst = sorted(grid.items(), key=lambda item: -item[1])[:3]

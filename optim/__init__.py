@@ -1,4 +1,4 @@
-"""General-purpose SQP solver with proxsuite QP subproblems.
+"""General-purpose SQP solver with Lawson–Hanson (NNLS) QP subproblems.
 
 Example:
     >>> from optim import Problem, solve

@@ -10,15 +10,18 @@ FloatArray = NDArray[np.float64]
 DAMPING_THRESHOLD = 0.2
 MAX_DIAGONAL = 1e12
 MIN_DIAGONAL = 1e-12
+MAX_CONDITION = 1e10
 
 
 class DampedBFGS:
     """Positive-definite quasi-Newton matrix with Powell's damping.
 
-    The matrix starts as the identity; the first update rescales it by
-    ``y'y / s'y`` (Shanno–Phua) before applying the BFGS formula.  Damping replaces
+    The matrix starts as the identity; the first update after a (re)start sets it to
+    ``(y'y / s'y) I`` (Shanno–Phua) before applying the BFGS formula.  Damping replaces
     ``y`` by ``theta*y + (1-theta)*B s`` whenever ``s'y < 0.2 s'Bs``, which keeps
-    ``B`` positive definite.
+    ``B`` positive definite.  When the update makes ``B`` ill-conditioned (condition
+    number above ``MAX_CONDITION``) it restarts from the scaled identity
+    ``(y'y / s'y) I`` of the latest (damped) pair.
 
     Args:
         n: Dimension.
@@ -30,10 +33,10 @@ class DampedBFGS:
         self.fresh = True
         self._bs = np.empty(n)
 
-    def reset(self) -> None:
-        """Return to the (unscaled) identity."""
+    def reset(self, scale: float = 1.0) -> None:
+        """Return to ``scale`` times the identity."""
         self.matrix[...] = 0.0
-        np.fill_diagonal(self.matrix, 1.0)
+        np.fill_diagonal(self.matrix, scale)
         self.fresh = True
 
     def update(self, s: FloatArray, y: FloatArray) -> None:
@@ -49,7 +52,7 @@ class DampedBFGS:
             sy = float(s @ y)
             yy = float(y @ y)
             if sy > 1e-12 * np.sqrt(ss * yy):
-                b *= np.clip(yy / sy, MIN_DIAGONAL, MAX_DIAGONAL)
+                self.reset(float(np.clip(yy / sy, MIN_DIAGONAL, MAX_DIAGONAL)))
         np.dot(b, s, out=self._bs)
         bs = self._bs
         sbs = float(s @ bs)
@@ -64,8 +67,11 @@ class DampedBFGS:
         b += np.outer(y, y / sy) - np.outer(bs, bs / sbs)
         b += b.T
         b *= 0.5
-        diag = np.diagonal(b)
-        if not np.all(np.isfinite(diag)) or diag.min() <= MIN_DIAGONAL or diag.max() > MAX_DIAGONAL:
+        if not np.all(np.isfinite(b)):
             self.reset()
+            return
+        eig = np.linalg.eigvalsh(b)
+        if eig[0] <= MIN_DIAGONAL or eig[-1] > MAX_DIAGONAL or eig[-1] > MAX_CONDITION * eig[0]:
+            self.reset(float(np.clip(float(y @ y) / sy, MIN_DIAGONAL, MAX_DIAGONAL)))
             return
         self.fresh = False

@@ -1,95 +1,68 @@
-"""Elastic (l1-penalized) QP subproblem for inconsistent linearizations.
+"""Elastic QP subproblem for inconsistent linearizations.
 
-With slacks ``p, q >= 0`` (equalities) and ``t >= 0`` (the *soft* inequalities) it solves::
+With slacks ``p, q >= 0`` (equalities) and ``t >= 0`` (the inequalities violated at the
+current point, set ``V``) it solves::
 
-    min  0.5 d'Bd + g'd + w (1'p + 1'q + 1't)
-    s.t. Je d - p + q = -c,   Ji_S d - t <= -h_S,   Ji_H d <= -h_H,
+    min  0.5 d'Bd + g'd + sum_k w_k (s_k + SLACK_CURVATURE s_k^2 / 2)   over slacks s = (p, q, t)
+    s.t. c + Je d = p - q,   h_V + Ji_V d <= t,   h_S + Ji_S d <= 0,
          lb - x <= d <= ub - x,  p, q, t >= 0
 
-Only inequalities that are violated or nearly active at the current point
-(``h_i > -ELASTIC_MARGIN``, the set ``S``) get a slack; the others (``H``) stay
-hard.  ``d = 0`` is then always feasible (iterates stay within the bounds), while
-the QP has ``n + 2 m_eq + |S|`` variables instead of ``n + 2 m_eq + m_in`` — with
-hundreds of sampled inequalities this is the difference between milliseconds and
-seconds per dense QP solve.  With ``g = 0`` it is the feasibility (minimum
-linearized violation) QP.
+``d = 0`` with slacks equal to the current violations is feasible by construction,
+so the QP is always consistent.  The small quadratic slack term keeps the Hessian
+positive definite for the least-distance solver; otherwise the penalty is the
+exact l1 penalty ``sum w_k s_k`` (SNOPT's elastic mode), with per-row weights so
+that the QP minimizes the model of the SQP's per-constraint l1 merit function.
+With ``g = 0`` and large weights it is the feasibility (minimum linearized
+violation) QP.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 from numpy.typing import NDArray
 
-from optim.qp import DenseQP, QPSolution
+from optim.qp import QPSolution, solve_qp
 
 FloatArray = NDArray[np.float64]
 
-SLACK_REGULARIZATION = 1e-10
-ELASTIC_MARGIN = 1e-6
+SLACK_CURVATURE = 1e-2
 
 
-@dataclass
-class ElasticSolution:
-    """Solution of the elastic QP restricted to the original variables.
-
-    Attributes:
-        qp: Solution with ``d``, ``y``, ``z``, ``zbox`` cut to the original sizes.
-        linear_violation: ``1'p + 1'q + 1't``, the l1 violation of the linearization.
-
-    """
-
-    qp: QPSolution
-    linear_violation: float
-
-
-class ElasticQP:
-    """Builds and solves the elastic QP.
+def solve_elastic(bmat: FloatArray, g: FloatArray, je: FloatArray, c: FloatArray, gmat: FloatArray,
+                  u: FloatArray, soft: NDArray[np.intp], eq_weights: FloatArray,
+                  soft_weights: FloatArray) -> QPSolution | None:
+    """Solve the elastic QP.
 
     Args:
-        n: Number of variables.
-        m_eq: Number of equality constraints.
-        m_in: Number of inequality constraints.
-        solver: QP solver to use (separate from the normal-mode solver).
+        bmat: Positive definite Hessian, ``(n, n)``.
+        g: Gradient.
+        je: Equality Jacobian; the linearized equalities are ``c + je d = 0``.
+        c: Equality values.
+        gmat: Inequality rows ``gmat d <= u`` (linearized inequalities, then bound rows).
+        u: Their right-hand sides.
+        soft: Indices of the rows of ``gmat`` that get a slack (those violated at ``d = 0``).
+        eq_weights: Weights of the slacks ``p`` and ``q`` of each equality.
+        soft_weights: Weights of the slacks of the rows ``soft``.
+
+    Returns:
+        ``d`` with the multipliers of the original rows, or None if the
+        least-distance solver failed numerically.
 
     """
-
-    def __init__(self, n: int, m_eq: int, m_in: int, solver: DenseQP):
-        self.n, self.m_eq, self.m_in = n, m_eq, m_in
-        self.solver = solver
-
-    def solve(self, b: FloatArray, g: FloatArray, je: FloatArray, ji: FloatArray, c: FloatArray,
-              h: FloatArray, lbox: FloatArray, ubox: FloatArray, weight: float) -> ElasticSolution:
-        """Solve the elastic QP for the scaled linearization ``(g, je, ji, c, h)``."""
-        n, m_eq = self.n, self.m_eq
-        soft = np.flatnonzero(h > -ELASTIC_MARGIN)
-        big = n + 2 * m_eq + soft.size
-        hess = np.zeros((big, big))
-        hess[:n, :n] = b
-        idx = np.arange(n, big)
-        hess[idx, idx] = SLACK_REGULARIZATION
-        grad = np.full(big, weight)
-        grad[:n] = g
-        a = np.zeros((m_eq, big))
-        a[:, :n] = je
-        a[:, n:n + m_eq] = -np.eye(m_eq)
-        a[:, n + m_eq:n + 2 * m_eq] = np.eye(m_eq)
-        cmat = np.zeros((self.m_in, big))
-        cmat[:, :n] = ji
-        cmat[soft, n + 2 * m_eq + np.arange(soft.size)] = -1.0
-        lo = np.zeros(big)
-        lo[:n] = lbox
-        hi = np.full(big, np.inf)
-        hi[:n] = ubox
-        sol = self.solver.solve(hess, grad, a, -c, cmat, -h, lo, hi)
-        if sol.infeasible:  # impossible (d = 0 is feasible): a bad warm start; retry cold
-            self.solver.forget()
-            sol = self.solver.solve(hess, grad, a, -c, cmat, -h, lo, hi)
-        d = np.clip(sol.d[:n], lbox, ubox)
-        # An inexact (iteration-limited) solution is still a usable step: its l1
-        # linearized violation is measured directly instead of read off the slacks.
-        usable = bool(sol.ok or (not sol.infeasible and np.all(np.isfinite(d))))
-        linear = float(np.abs(c + je @ d).sum() + np.maximum(h + ji @ d, 0.0).sum()) if usable else np.inf
-        cut = QPSolution(d=d, y=sol.y, z=sol.z, zbox=sol.zbox[:n], ok=usable, infeasible=sol.infeasible)
-        return ElasticSolution(qp=cut, linear_violation=linear)
+    n, m_eq, m = g.size, c.size, u.size
+    ns = 2 * m_eq + soft.size
+    big = np.zeros((n + ns, n + ns))
+    big[:n, :n] = bmat
+    idx = np.arange(n, n + ns)
+    weights = np.concatenate([eq_weights, eq_weights, soft_weights])
+    big[idx, idx] = SLACK_CURVATURE * weights
+    grad = np.concatenate([g, weights])
+    a = np.hstack([je, -np.eye(m_eq), np.eye(m_eq), np.zeros((m_eq, soft.size))])
+    rows = np.zeros((m + ns, n + ns))
+    rows[:m, :n] = gmat
+    rows[soft, n + 2 * m_eq + np.arange(soft.size)] = -1.0
+    rows[m:, n:] = -np.eye(ns)
+    sol = solve_qp(big, grad, a, -c, rows, np.concatenate([u, np.zeros(ns)]))
+    if sol is None:
+        return None
+    return QPSolution(d=sol.d[:n], y=sol.y, z=sol.z[:m])

@@ -29,10 +29,8 @@ class Options:
     second_order_correction: bool = True
     max_backtracks: int = 30
     armijo: float = 1e-4
-    initial_penalty: float = 1.0
+    elastic_weight: float = 100.0
     max_penalty: float = 1e12
-    qp_tol: float | None = None
-    qp_max_iter: int = 300
 
     @classmethod
     def build(cls, tol: float, max_iter: int, extra: dict[str, Any]) -> Options:
@@ -52,7 +50,7 @@ class Options:
 
     def _validate(self) -> None:
         positive = ("tol", "feasibility_tol", "infeasibility_tol", "scaling_max_gradient",
-                    "initial_penalty", "max_penalty")
+                    "elastic_weight", "max_penalty")
         for name in positive:
             value = getattr(self, name)
             if not value > 0:
@@ -63,12 +61,5 @@ class Options:
             raise OptionError(f"finite_difference must be 'forward' or 'central'; got {self.finite_difference!r}.")
         if self.fd_step is not None and not self.fd_step > 0:
             raise OptionError(f"fd_step must be > 0 or None; got {self.fd_step!r}.")
-        if self.qp_tol is not None and not self.qp_tol > 0:
-            raise OptionError(f"qp_tol must be > 0 or None; got {self.qp_tol!r}.")
         if self.max_backtracks < 1 or not 0 < self.armijo < 0.5:
             raise OptionError("max_backtracks must be >= 1 and armijo in (0, 0.5).")
-
-    @property
-    def qp_eps(self) -> float:
-        """Absolute accuracy requested from the QP solver."""
-        return self.qp_tol if self.qp_tol is not None else min(1e-9, 1e-2 * self.tol)

@@ -1,8 +1,15 @@
-"""Thin wrapper around ``proxsuite.proxqp.dense.QP`` with object re-use and warm starts.
+"""Dense strictly convex QP by Lawson–Hanson least-distance programming (as in Kraft's SLSQP).
 
-Solves ``min 0.5 d'Hd + g'd  s.t.  A d = b,  C d <= u,  lbox <= d <= ubox``.
-The proxsuite object is kept and updated (warm-started from its previous solution)
-while the dimensions stay the same.
+Solves ``min 0.5 d'Bd + g'd  s.t.  A d = b,  G d <= u`` with ``B`` positive definite.
+The equalities are eliminated by a QR factorization of ``A'`` (``d = d_p + Z v``); with
+the Cholesky factor ``L L' = Z'BZ`` and ``w = L'v + L^{-1} Z'(g + B d_p)`` the problem is
+the least-distance program ``min ||w||  s.t.  E w >= f``, whose solution follows from one
+non-negative least-squares problem ``min ||[E'; f'] y - e||, y >= 0`` (Lawson & Hanson,
+*Solving Least Squares Problems*, ch. 23).  The active-set NNLS returns exact
+multipliers ``z >= 0`` with exact complementarity, also when the active rows are
+degenerate (more active rows than variables), and reports inconsistent constraints
+reliably (zero NNLS residual) — an iterative ALM/interior QP solver gives neither on
+the nearly-parallel sampled constraints of trajectory problems.
 """
 
 from __future__ import annotations
@@ -10,19 +17,20 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import proxsuite
 from numpy.typing import NDArray
+from scipy.linalg import solve_triangular
+from scipy.optimize import nnls
 
 FloatArray = NDArray[np.float64]
 
-_SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
-_MAX_ITER = proxsuite.proxqp.QPSolverOutput.PROXQP_MAX_ITER_REACHED
-_INFEASIBLE = proxsuite.proxqp.QPSolverOutput.PROXQP_PRIMAL_INFEASIBLE
-INFINITY = 1e20
-MAX_INNER_ITER = 100
-ACCEPTABLE_FACTOR = 1e3
-# proxsuite's default 1e-4 reports feasible but degenerate QPs infeasible.
-PRIMAL_INFEASIBILITY_EPS = 1e-9
+RANK_TOL = 1e-10
+"""Equality Jacobians with ``|R_ii| <= RANK_TOL * max |R_jj|`` count as rank deficient."""
+INCONSISTENT_TOL = 1e-10
+"""``1 - f'y`` of the NNLS solution below this: the constraints are inconsistent."""
+FEASIBILITY_TOL = 1e-8
+"""Relative violation of ``G d <= u`` above which a computed solution counts as infeasible."""
+NNLS_ITER_FACTOR = 10
+"""NNLS iteration limit, in multiples of the number of constraint rows."""
 
 
 @dataclass
@@ -31,91 +39,117 @@ class QPSolution:
 
     Attributes:
         d: Primal solution.
-        y: Multipliers of ``A d = b``.
-        z: Multipliers of ``C d <= u`` (non-negative).
-        zbox: Box multipliers (positive at upper, negative at lower bound).
-        ok: Whether proxsuite reported the QP solved.
-        infeasible: Whether proxsuite reported it primal infeasible.
+        y: Multipliers of ``A d = b`` (any sign).
+        z: Multipliers of ``G d <= u`` (non-negative).
 
     """
 
     d: FloatArray
     y: FloatArray
     z: FloatArray
-    zbox: FloatArray
-    ok: bool
-    infeasible: bool
 
 
-class DenseQP:
-    """Re-usable proxsuite dense QP solver.
+def _null_space(a: FloatArray, b: FloatArray, n: int) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
+    """Particular solution, null-space basis and QR factors of ``A d = b``; None if rank deficient."""
+    m = a.shape[0]
+    if m == 0:
+        return np.zeros(n), np.eye(n), np.zeros((n, 0)), np.zeros((0, 0))
+    if m > n:
+        return None
+    q, r = np.linalg.qr(a.T, mode="complete")
+    r = r[:m]
+    diag = np.abs(np.diag(r))
+    if diag.min() <= RANK_TOL * max(diag.max(), 1.0):
+        return None
+    q1 = q[:, :m]
+    dp = q1 @ solve_triangular(r, b, trans="T")
+    return dp, q[:, m:], q1, r
+
+
+def _least_distance(e: FloatArray, f: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+    """``min ||w||  s.t.  E w >= f`` by NNLS: ``(w, multipliers)``, or None if inconsistent.
+
+    ``f`` is normalized first: the NNLS residual ``1 - f'y = 1 / (1 + ||w||^2)`` would
+    otherwise look like an inconsistency for long steps.
+    """
+    k = e.shape[1]
+    size = max(1.0, float(np.max(np.abs(f))))
+    f = f / size
+    mat = np.vstack([e.T, f[None, :]])
+    rhs = np.zeros(k + 1)
+    rhs[k] = 1.0
+    try:
+        y, _ = nnls(mat, rhs, maxiter=NNLS_ITER_FACTOR * max(mat.shape))
+    except RuntimeError:
+        return None
+    denom = 1.0 - float(f @ y)
+    if denom <= INCONSISTENT_TOL:
+        return None
+    return e.T @ y * (size / denom), y * (size / denom)
+
+
+def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+             u: FloatArray) -> QPSolution | None:
+    """Solve the QP; None when the constraints are inconsistent (or ``Z'BZ`` is not positive definite).
 
     Args:
-        eps_abs: Absolute accuracy asked from proxsuite.
-        max_iter: Iteration limit of proxsuite.
-        mu: Initial proximal penalty ``default_mu_in``/``default_mu_eq`` of proxsuite, or
-            None for its default; 1e-4 is much faster on the LP-like elastic QPs.
+        bmat: Positive definite Hessian ``B``, ``(n, n)``.
+        g: Gradient, ``(n,)``.
+        a: Equality matrix ``(m_e, n)``.
+        b: Equality right-hand side ``(m_e,)``.
+        gmat: Inequality matrix ``(m, n)``.
+        u: Inequality right-hand side ``(m,)``.
+
+    Returns:
+        The solution, or None.
 
     """
-
-    def __init__(self, eps_abs: float, max_iter: int, mu: float | None = None):
-        self.eps_abs = eps_abs
-        self.max_iter = max_iter
-        self.mu = mu
-        self._qp: proxsuite.proxqp.dense.QP | None = None
-        self._dims: tuple[int, int, int] = (-1, -1, -1)
-        self._lower = np.zeros(0)
-
-    def _fresh(self, n: int, n_eq: int, n_in: int) -> proxsuite.proxqp.dense.QP:
-        qp = proxsuite.proxqp.dense.QP(n, n_eq, n_in, True)
-        st = qp.settings
-        # Absolute *and* relative accuracy: the scaled SQP data have entries up to
-        # ~100, and a purely absolute 1e-10 test is below what proxsuite's ALM reaches
-        # on degenerate sampled constraints (it then runs to max_iter at seconds per
-        # solve).  The duality-gap test is off for the same reason; complementarity
-        # is checked by the SQP's own KKT test.
-        st.eps_abs = self.eps_abs
-        st.eps_rel = self.eps_abs
-        st.eps_primal_inf = PRIMAL_INFEASIBILITY_EPS
-        st.eps_dual_inf = PRIMAL_INFEASIBILITY_EPS
-        st.max_iter = self.max_iter
-        st.max_iter_in = MAX_INNER_ITER
-        st.check_duality_gap = False
-        if self.mu is not None:
-            st.default_mu_in = self.mu
-            st.default_mu_eq = self.mu
-        st.verbose = False
-        self._lower = np.full(n_in, -INFINITY)
-        return qp
-
-    def solve(self, h: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, c: FloatArray,
-              u: FloatArray, lbox: FloatArray, ubox: FloatArray) -> QPSolution:
-        """Solve the QP; warm-start from the previous solution when dimensions match."""
-        dims = (g.size, b.size, u.size)
-        a_ = a if b.size else None
-        b_ = b if b.size else None
-        c_ = c if u.size else None
-        u_ = u if u.size else None
-        if self._qp is None or dims != self._dims:
-            self._qp = self._fresh(*dims)
-            self._dims = dims
-            l_ = self._lower if u.size else None
-            self._qp.init(h, g, a_, b_, c_, l_, u_, lbox, ubox)
-        else:
-            self._qp.settings.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
-            l_ = self._lower if u.size else None
-            self._qp.update(h, g, a_, b_, c_, l_, u_, lbox, ubox)
-        self._qp.solve()
-        r = self._qp.results
-        status = r.info.status
-        acceptable = self.eps_abs * ACCEPTABLE_FACTOR
-        ok = (status == _SOLVED or (status == _MAX_ITER and r.info.pri_res <= acceptable
-                                    and r.info.dua_res <= acceptable)) and np.all(np.isfinite(r.x))
-        n_in = u.size
-        return QPSolution(d=np.array(r.x), y=np.array(r.y), z=np.maximum(np.array(r.z[:n_in]), 0.0),
-                          zbox=np.array(r.z[n_in:]), ok=bool(ok), infeasible=status == _INFEASIBLE)
-
-    def forget(self) -> None:
-        """Drop the stored proxsuite object (next solve starts cold)."""
-        self._qp = None
-        self._dims = (-1, -1, -1)
+    n = g.size
+    basis = _null_space(a, b, n)
+    if basis is None:
+        return None
+    dp, zb, q1, r = basis
+    gz = gmat @ zb
+    slack = u - gmat @ dp
+    if zb.shape[1] == 0:
+        if np.any(slack < -RANK_TOL * (1.0 + np.abs(u))):
+            return None
+        z = np.zeros(u.size)
+        v = np.zeros(0)
+    else:
+        try:
+            chol = np.linalg.cholesky(zb.T @ bmat @ zb)
+        except np.linalg.LinAlgError:
+            return None
+        q = zb.T @ (g + bmat @ dp)
+        lq = solve_triangular(chol, q, lower=True)
+        e = -solve_triangular(chol, gz.T, lower=True).T
+        f = e @ lq - slack
+        # Rows constant on the null space are dropped (they must hold at d_p); the others
+        # are equilibrated (does not change the feasible set; multipliers rescale back).
+        norms = np.linalg.norm(e, axis=1)
+        live = np.linalg.norm(gz, axis=1) > RANK_TOL * np.linalg.norm(gmat, axis=1)
+        if np.any(slack[~live] < -RANK_TOL * (1.0 + np.abs(u[~live]))):
+            return None
+        scale = 1.0 / norms[live]
+        es, fs = e[live] * scale[:, None], f[live] * scale
+        z = np.zeros(u.size)
+        w = np.zeros(zb.shape[1])
+        if fs.size:
+            ldp = _least_distance(es, fs)
+            if ldp is None:
+                return None
+            w, z[live] = ldp[0], ldp[1] * scale
+        v = solve_triangular(chol.T, w - lq, lower=False)
+    d = dp + zb @ v
+    # A (nearly) inconsistent system can pass the NNLS residual test with a "solution"
+    # that violates the constraints: check primal feasibility directly.
+    if np.any(gmat @ d - u > FEASIBILITY_TOL * (1.0 + np.abs(u))):
+        return None
+    yeq = np.zeros(a.shape[0])
+    if a.shape[0]:
+        grad = bmat @ d + g + gmat.T @ z
+        yeq = -solve_triangular(r, q1.T @ grad)
+    if not (np.all(np.isfinite(d)) and np.all(np.isfinite(z)) and np.all(np.isfinite(yeq))):
+        return None
+    return QPSolution(d=d, y=yeq, z=z)

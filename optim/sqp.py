@@ -11,13 +11,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from optim.bfgs import DampedBFGS
-from optim.elastic import ElasticQP
+from optim.elastic import solve_elastic
 from optim.evaluator import Evaluator, Point
 from optim.kkt import kkt_error, max_violation
-from optim.merit import l1_violation, merit, predicted_reduction, update_penalty
+from optim.merit import Penalties, l1_violation
 from optim.options import Options
 from optim.problem import Problem
-from optim.qp import DenseQP, QPSolution
+from optim.qp import solve_qp
 from optim.result import IterationRecord, Multipliers, Result
 from optim.scaling import Scaling, compute_scaling
 
@@ -27,14 +27,14 @@ Callback = Callable[[IterationRecord], bool | None]
 STEERING_FRACTION = 0.1
 STEERING_GROWTH = 10.0
 MAX_STEERING = 6
+FEASIBILITY_WEIGHT = 1e6
 ROUNDOFF = 10.0 * float(np.finfo(float).eps)
 LS_FAILURE_INFEASIBLE = 1e-6
 NOISE_FRACTION = 0.1
 MAX_SOC = 3
-NORMAL_QP_MAX_ITER = 150
-ELASTIC_QP_MU = 1e-4
-CONSISTENT_FRACTION = 1e-10
-MAX_NORMAL_MULTIPLIER = 1e4
+MIN_BACKTRACK = 0.1
+MAX_BACKTRACK = 0.5
+HESSIAN_MULTIPLIER_CAP = 1e3
 
 
 @dataclass
@@ -52,25 +52,32 @@ class _Scaled:
 
 @dataclass
 class _Step:
-    """A QP step with its multipliers and linearized violation."""
+    """A QP step with its multipliers.
 
-    qp: QPSolution
+    ``feasibility_reduction`` is the largest achievable reduction of the linearized
+    l1 violation (the current violation for a normal step).
+    """
+
+    d: FloatArray
+    y: FloatArray
+    z: FloatArray
+    zbox: FloatArray
     elastic: bool
-    linear_violation: float
     feasibility_reduction: float
 
 
-def _max_multiplier(sol: QPSolution) -> float:
-    """Largest equality/inequality multiplier magnitude of a QP solution."""
-    return max(float(np.max(np.abs(sol.y), initial=0.0)), float(np.max(sol.z, initial=0.0)))
+def _linear_violation(s: _Scaled, d: FloatArray) -> float:
+    """l1 violation of the linearized constraints after the step ``d``."""
+    return l1_violation(s.c + s.je @ d, s.h + s.ji @ d)
 
 
 def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 500,
           callback: Callback | None = None, **options: Any) -> Result:
-    """Minimize ``problem`` from ``x0`` by SQP with damped BFGS and proxsuite QPs.
+    """Minimize ``problem`` from ``x0`` by SQP with damped BFGS and least-distance (NNLS) QPs.
 
     Each iteration solves a QP for the scaled problem (elastic l1 version when the
-    linearization is inconsistent), picks the l1 penalty from the multipliers,
+    linearization is inconsistent), updates the per-constraint l1 penalties from the
+    multipliers (Powell),
     and runs a backtracking line search on the l1 merit function with one
     second-order correction to avoid the Maratos effect.
 
@@ -95,9 +102,8 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
             ``ineq_scale`` (explicit factors, override automatic scaling),
             ``finite_difference`` ("forward" or "central"), ``fd_step`` (relative
             step), ``second_order_correction`` (True), ``max_backtracks`` (30),
-            ``armijo`` (1e-4), ``initial_penalty`` (1), ``max_penalty`` (1e12),
-            ``qp_tol`` (proxsuite eps_abs and eps_rel, default min(1e-9, tol/100)),
-            ``qp_max_iter`` (300, proxsuite outer iterations).
+            ``armijo`` (1e-4), ``elastic_weight`` (100, initial elastic slack weight),
+            ``max_penalty`` (1e12, cap of the merit and elastic weights).
 
     Returns:
         The result.
@@ -130,14 +136,13 @@ class _SQP:
         self.callback = callback
         self.start = start
         self.bfgs = DampedBFGS(ev.n)
-        # A normal QP that does not converge quickly is usually (nearly) inconsistent:
-        # the elastic QP, which is always feasible, is then the cheaper way forward.
-        self.normal = DenseQP(opts.qp_eps, min(opts.qp_max_iter, NORMAL_QP_MAX_ITER))
-        self.elastic = ElasticQP(ev.n, ev.m_eq, ev.m_in, DenseQP(opts.qp_eps, opts.qp_max_iter, ELASTIC_QP_MU))
-        self.penalty = opts.initial_penalty
+        self.penalties = Penalties(ev.m_eq, ev.m_in, opts.max_penalty)
+        self.weight = opts.elastic_weight
         self.history: list[IterationRecord] = []
-        self.finite_lb = np.isfinite(ev.lb)
-        self.finite_ub = np.isfinite(ev.ub)
+        self.upper = np.flatnonzero(np.isfinite(ev.ub))
+        self.lower = np.flatnonzero(np.isfinite(ev.lb))
+        eye = np.eye(ev.n)
+        self.box_rows = np.vstack([eye[self.upper], -eye[self.lower]])
 
     # ------------------------------------------------------------ helpers
     def scaled(self, p: Point) -> _Scaled:
@@ -151,73 +156,79 @@ class _SQP:
     def merit_at(self, p: Point) -> float:
         if not (np.isfinite(p.f) and np.all(np.isfinite(p.c)) and np.all(np.isfinite(p.h))):
             return np.inf
-        viol = l1_violation(self.sc.eq * p.c, self.sc.ineq * p.h)
-        return merit(self.sc.objective * p.f, viol, self.penalty)
+        return self.penalties.merit(self.sc.objective * p.f, self.sc.eq * p.c, self.sc.ineq * p.h)
 
     def violation(self, p: Point) -> float:
         return max_violation(p.c, p.h, p.x, self.ev.lb, self.ev.ub)
 
-    def clean_box(self, zbox: FloatArray) -> FloatArray:
-        z = zbox.copy()
-        z[(z > 0) & ~self.finite_ub] = 0.0
-        z[(z < 0) & ~self.finite_lb] = 0.0
-        return z
+    def rows(self, s: _Scaled, x: FloatArray, h: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Inequality rows ``G d <= u`` of the QP: linearized constraints, then finite bounds."""
+        gmat = np.vstack([s.ji, self.box_rows])
+        u = np.concatenate([-h, self.ev.ub[self.upper] - x[self.upper], x[self.lower] - self.ev.lb[self.lower]])
+        return gmat, u
+
+    def split(self, z: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Inequality multipliers and signed bound multipliers from the QP row multipliers."""
+        m, nu = self.ev.m_in, self.upper.size
+        zbox = np.zeros(self.ev.n)
+        zbox[self.upper] += z[m:m + nu]
+        zbox[self.lower] -= z[m + nu:]
+        return z[:m], zbox
 
     # --------------------------------------------------------------- step
     def compute_step(self, s: _Scaled, x: FloatArray) -> _Step | None:
+        """Normal QP step, or the relaxed (elastic) step when the linearization is inconsistent."""
         b = self.bfgs.matrix
-        lbox = self.ev.lb - x
-        ubox = self.ev.ub - x
-        sol = self.normal.solve(b, s.g, s.je, -s.c, s.ji, -s.h, lbox, ubox)
-        if sol.ok and _max_multiplier(sol) <= MAX_NORMAL_MULTIPLIER:
-            return _Step(qp=sol, elastic=False, linear_violation=0.0, feasibility_reduction=s.violation)
-        # Infeasible, unsolved, or a nearly inconsistent linearization (huge
-        # multipliers, which would blow up the l1 penalty): take the elastic step.
-        el = self.elastic.solve(b, s.g, s.je, s.ji, s.c, s.h, lbox, ubox, self.penalty)
-        if not el.qp.ok:
+        gmat, u = self.rows(s, x, s.h)
+        sol = solve_qp(b, s.g, s.je, -s.c, gmat, u)
+        if sol is not None:
+            z, zbox = self.split(sol.z)
+            return _Step(d=sol.d, y=sol.y, z=z, zbox=zbox, elastic=False, feasibility_reduction=s.violation)
+        soft = np.flatnonzero(s.h > 0.0)
+        feas = solve_elastic(b, np.zeros_like(s.g), s.je, s.c, gmat, u, soft, np.full(s.c.size, FEASIBILITY_WEIGHT),
+                             np.full(soft.size, FEASIBILITY_WEIGHT))
+        if feas is None:
             return None
-        if el.linear_violation <= CONSISTENT_FRACTION * max(1.0, s.violation):
-            # proxsuite wrongly gave up on a consistent linearization: a normal step.
-            return _Step(qp=el.qp, elastic=False, linear_violation=0.0, feasibility_reduction=s.violation)
-        reduction = s.violation
-        if el.linear_violation > 0.0:
-            zero = np.zeros_like(s.g)
-            feas = self.elastic.solve(b, zero, s.je, s.ji, s.c, s.h, lbox, ubox, self.penalty)
-            if feas.qp.ok:
-                reduction = max(s.violation - feas.linear_violation, 0.0)
-                for _ in range(MAX_STEERING):
-                    if (s.violation - el.linear_violation >= STEERING_FRACTION * reduction
-                            or self.penalty >= self.opts.max_penalty):
-                        break
-                    self.penalty = min(self.penalty * STEERING_GROWTH, self.opts.max_penalty)
-                    trial = self.elastic.solve(b, s.g, s.je, s.ji, s.c, s.h, lbox, ubox, self.penalty)
-                    if not trial.qp.ok:
-                        break
-                    el = trial
-        return _Step(qp=el.qp, elastic=True, linear_violation=el.linear_violation,
-                     feasibility_reduction=reduction)
+        achievable = max(s.violation - _linear_violation(s, feas.d), 0.0)
+        el = None
+        for _ in range(MAX_STEERING + 1):
+            eq_w = np.maximum(self.penalties.eq, self.weight)
+            soft_w = np.maximum(self.penalties.ineq[soft], self.weight)
+            el = solve_elastic(b, s.g, s.je, s.c, gmat, u, soft, eq_w, soft_w)
+            if el is not None and s.violation - _linear_violation(s, el.d) >= STEERING_FRACTION * achievable:
+                break
+            if self.weight >= self.opts.max_penalty:
+                break
+            self.weight = min(self.weight * STEERING_GROWTH, self.opts.max_penalty)
+        if el is None:
+            return None
+        # The merit function gets the weights the elastic QP minimized (descent direction).
+        self.penalties.raise_to(eq_w, soft, soft_w)
+        z, zbox = self.split(el.z)
+        return _Step(d=el.d, y=el.y, z=z, zbox=zbox, elastic=True, feasibility_reduction=achievable)
 
     # -------------------------------------------------------- line search
     def line_search(self, p: Point, s: _Scaled, step: _Step) -> tuple[Point, float, bool] | None:
-        """Backtracking on the l1 merit with one second-order correction.
+        """Backtracking on the l1 merit with second-order corrections of the full step.
 
         Returns:
             ``(new point, step length, used SOC)`` or None when no acceptable step was found.
 
         """
-        d = step.qp.d
-        b = self.bfgs.matrix
+        d = step.d
         gd = float(s.g @ d)
-        dbd = float(d @ b @ d)
-        pred = predicted_reduction(gd, dbd, self.penalty, s.violation, step.linear_violation)
-        phi0 = merit(s.f, s.violation, self.penalty)
+        weighted = self.penalties.weighted_violation(s.c, s.h)
+        slope = gd + self.penalties.weighted_violation(s.c + s.je @ d, s.h + s.ji @ d) - weighted
+        dbd = float(d @ self.bfgs.matrix @ d)
+        phi0 = s.f + weighted
         slack = ROUNDOFF * max(1.0, abs(phi0))
+        descent = min(slope, 0.0)
         lb, ub = self.ev.lb, self.ev.ub
         alpha = 1.0
         for _ in range(self.opts.max_backtracks):
             trial = self.ev.values(np.clip(p.x + alpha * d, lb, ub))
             phi = self.merit_at(trial)
-            if phi <= phi0 - self.opts.armijo * alpha * pred + slack or self.feasible_decrease(
+            if phi <= phi0 + self.opts.armijo * alpha * descent + slack or self.feasible_decrease(
                     p, trial, s.f, alpha * gd + 0.5 * alpha * alpha * dbd):
                 return trial, alpha, False
             if alpha == 1.0 and self.opts.second_order_correction and not step.elastic and np.isfinite(phi):
@@ -227,14 +238,14 @@ class _SQP:
                     corrected = self.second_order_correction(p, s, corrected.x - p.x, corrected)
                     if corrected is None:
                         break
-                    if self.merit_at(corrected) <= phi0 - self.opts.armijo * pred + slack:
+                    if self.merit_at(corrected) <= phi0 + self.opts.armijo * descent + slack:
                         return corrected, 1.0, True
             if np.isfinite(phi):
-                denom = 2.0 * (phi - phi0 + alpha * pred)
-                new = alpha * alpha * pred / denom if denom > 0 else 0.5 * alpha
-                alpha = float(np.clip(new, 0.1 * alpha, 0.5 * alpha))
+                curvature = phi - phi0 - alpha * slope
+                new = -slope * alpha * alpha / (2.0 * curvature) if curvature > 0 and slope < 0 else 0.5 * alpha
+                alpha = float(np.clip(new, MIN_BACKTRACK * alpha, MAX_BACKTRACK * alpha))
             else:
-                alpha *= 0.1
+                alpha *= MIN_BACKTRACK
         return None
 
     def feasible_decrease(self, p: Point, trial: Point, f0: float, model: float) -> bool:
@@ -251,11 +262,12 @@ class _SQP:
         return f1 <= f0 + self.opts.armijo * model + ROUNDOFF * max(1.0, abs(f0))
 
     def second_order_correction(self, p: Point, s: _Scaled, d: FloatArray, trial: Point) -> Point | None:
+        """Step of the QP whose constraints are shifted by the trial point's linearization error."""
         c_t = self.sc.eq * trial.c
         h_t = self.sc.ineq * trial.h
-        sol = self.normal.solve(self.bfgs.matrix, s.g, s.je, s.je @ d - c_t, s.ji, s.ji @ d - h_t,
-                                self.ev.lb - p.x, self.ev.ub - p.x)
-        if not sol.ok:
+        gmat, u = self.rows(s, p.x, h_t - s.ji @ d)
+        sol = solve_qp(self.bfgs.matrix, s.g, s.je, s.je @ d - c_t, gmat, u)
+        if sol is None:
             return None
         return self.ev.values(np.clip(p.x + sol.d, self.ev.lb, self.ev.ub))
 
@@ -286,18 +298,19 @@ class _SQP:
                     status, message = "failed", "QP subproblem could not be solved even in elastic mode"
                 break
             was_elastic = step.elastic
-            zbox = self.clean_box(step.qp.zbox)
-            kkt = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, step.qp.y, step.qp.z, zbox)
-            mult = (step.qp.y, step.qp.z, zbox)
+            kkt = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, step.y, step.z, step.zbox)
+            mult = (step.y, step.z, step.zbox)
             viol = self.violation(p)
+            if not step.elastic:
+                self.penalties.update(step.y, step.z)
             record = IterationRecord(iteration=k, x=p.x.copy(), fun=p.f, max_violation=viol, kkt_error=kkt,
-                                     step_norm=last_norm, step_size=last_alpha, penalty=self.penalty,
+                                     step_norm=last_norm, step_size=last_alpha, penalty=self.penalties.largest,
                                      elastic=step.elastic, second_order_correction=last_soc, nfev=self.ev.nfev)
             self.history.append(record)
             if opts.verbose:
                 print(f"{k:4d} f={p.f: .10e} viol={viol:.2e} kkt={kkt:.2e} |d|={last_norm:.2e} "
-                      f"a={last_alpha:.3f} nu={self.penalty:.2e}{' E' if step.elastic else ''}"
-                      f"{' S' if last_soc else ''}")
+                      f"a={last_alpha:.3f} rho={self.penalties.largest:.2e}"
+                      f"{' E' if step.elastic else ''}{' S' if last_soc else ''}")
             if viol <= opts.feasibility_tol and kkt <= opts.tol:
                 status, message = "optimal", "KKT conditions satisfied to the requested tolerance"
                 break
@@ -311,11 +324,6 @@ class _SQP:
                 break
             if k == opts.max_iter:
                 break
-            if not step.elastic:  # in elastic mode the steering rule sets the penalty
-                self.penalty = update_penalty(
-                    self.penalty, _max_multiplier(step.qp),
-                    float(s.g @ step.qp.d), float(step.qp.d @ self.bfgs.matrix @ step.qp.d),
-                    s.violation, step.linear_violation, opts.max_penalty)
             found = self.line_search(p, s, step)
             if found is None:
                 if not self.bfgs.fresh:
@@ -333,7 +341,11 @@ class _SQP:
             new, last_alpha, last_soc = found
             self.ev.derivatives(new)
             s_new = self.scaled(new)
-            y, z = step.qp.y, step.qp.z
+            # Multipliers of degenerate (nearly dependent or vanishing-gradient) active rows
+            # reach 1e6-1e9; times finite-difference Jacobian noise they would swamp the
+            # Lagrangian gradient difference, so the Hessian update uses capped ones.
+            y = np.clip(step.y, -HESSIAN_MULTIPLIER_CAP, HESSIAN_MULTIPLIER_CAP)
+            z = np.minimum(step.z, HESSIAN_MULTIPLIER_CAP)
             grad_diff = s_new.g - s.g + (s_new.je - s.je).T @ y + (s_new.ji - s.ji).T @ z
             dx = new.x - p.x
             last_norm = float(np.max(np.abs(dx)))
