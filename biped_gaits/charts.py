@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from .biped import Biped, Leg
-from .contact import Contact, constraint_drift, constraint_jacobian
+from .contact import Contact, constraint_drift, constraint_jacobian, update_drifts, update_kinematics
 
 COORDINATES = ("back_pitch", "front_pitch", "back_knee", "front_knee", "torso_pitch")
 """Coordinates of the double-contact chart besides the step length (rad)."""
@@ -176,6 +176,28 @@ def constrained_acceleration(
     system = np.vstack([constraint_jacobian(biped, contacts), selectors])
     rhs = np.concatenate([-constraint_drift(biped, contacts), accelerations])
     return _solve(system, rhs)
+
+
+def constrained_motion(
+    biped: Biped, contacts: list[Contact], selectors: np.ndarray, q: np.ndarray, rates: np.ndarray,
+    accelerations: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Velocity and acceleration (9,) at ``q`` with the contacts held and the selected rates given.
+
+    One factorization of the constraint system serves both; leaves ``biped.data`` with the Jacobians and frame
+    placements at ``q`` and the velocities at ``(q, v)``.
+    """
+    update_kinematics(biped, q)
+    system = np.vstack([constraint_jacobian(biped, contacts), selectors])
+    try:
+        inverse = np.linalg.inv(system)
+    except np.linalg.LinAlgError:
+        inverse = np.linalg.pinv(system)
+    held = system.shape[0] - len(rates)
+    v = inverse @ np.concatenate([np.zeros(held), rates])
+    update_drifts(biped, q, v)
+    a = inverse @ np.concatenate([-constraint_drift(biped, contacts), accelerations])
+    return v, a
 
 
 def _solve(system: np.ndarray, rhs: np.ndarray) -> np.ndarray:

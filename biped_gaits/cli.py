@@ -201,8 +201,8 @@ def parser() -> argparse.ArgumentParser:
         description="Optimize the cyclic gait GAIT of ROBOT at SPEED; write the result file (DESIGN.md section 4).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     _add_problem_options(run)
-    run.add_argument("--gait", type=int, default=1, help="gait of Table 1 (1..6)")
-    run.add_argument("--speed", type=float, default=0.5, help="walking speed d/T, m/s")
+    run.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
+    run.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
     run.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
     run.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
     run.add_argument("--html", metavar="FILE", help="also write a self-contained HTML page of the gait in 3D")

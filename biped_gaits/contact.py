@@ -59,6 +59,14 @@ def update_kinematics(biped: Biped, q: np.ndarray, v: np.ndarray | None = None) 
     pin.updateFramePlacements(model, data)
 
 
+def update_drifts(biped: Biped, q: np.ndarray, v: np.ndarray) -> None:
+    """Velocities and zero-acceleration drifts of every joint for ``(q, v)``.
+
+    Keeps the Jacobians and frame placements of a previous ``update_kinematics(biped, q)`` at the same ``q``.
+    """
+    pin.forwardKinematics(biped.model, biped.data, q, v, np.zeros(biped.model.nv))
+
+
 def frame_position(biped: Biped, frame: int) -> np.ndarray:
     """World (x, z) of a frame's origin, m."""
     return biped.data.oMf[frame].translation[[0, 2]]

@@ -144,21 +144,21 @@ def optimize(
     status, message = run["status"], run["message"]
     if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
         status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
-    elif status == "infeasible" and max_violation <= FEASIBILITY_TOLERANCE:
-        status, message = "failed", f"{message}, but the point it stopped at is feasible"
     elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
         # Is there a feasible point at all? Minimize the violation from where the solver stopped.
         y_best, violation, converged = smallest_violation(problem, y, PHASE_ONE_ITERATIONS)
         if violation <= FEASIBILITY_TOLERANCE and not retried:
             return optimize(robot, gait, speed, options=options, start=problem.parameters(y_best), samples=samples,
                             solver=solver, max_iter=max_iter, tol=tol, retried=True)
-        if converged and violation > INFEASIBILITY_THRESHOLD:
+        proven = converged or status == "infeasible"  # a stationary point of the violation, ours or the solver's
+        if proven and violation > INFEASIBILITY_THRESHOLD:
             status, y = "infeasible", y_best
             grid, grid_cost = _violations(problem, y)
             max_violation = max(grid.values())
             message = (f"gait {gait} of {robot.name} cannot walk at {speed:g} m/s: the smallest constraint "
-                       f"violation found is {violation:.3g} (a stationary point of the violation)")
-        else:  # the solver's own verdict stands only where the violation minimization confirms it
+                       f"violation found is {violation:.3g} ({message}; minimizing the violation "
+                       f"{'converged' if converged else 'did not do better'})")
+        else:
             status = "failed" if status == "infeasible" else status
             message += (f"; minimizing the violation from there reached {violation:.3g}"
                         f"{'' if converged else ' without converging'}")

@@ -61,10 +61,7 @@ def double_support(
     held = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
     for k in range(n):
         q[k], margin[k] = charts.double_contact_configuration(robot, back, step, coordinates[k])
-        contact.update_kinematics(robot, q[k])
-        v[k] = charts.constrained_velocity(robot, held, selectors, rates[k])
-        contact.update_kinematics(robot, q[k], v[k])
-        a[k] = charts.constrained_acceleration(robot, held, selectors, accelerations[k])
+        v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
         result = dynamics.double_support_dynamics(robot, back, q[k], v[k], a[k], fx_front[k])
         torque[k], back_force[k], heel_force[k] = result.tau, result.back_force, result.front_force
     rear, fore = robot.legs[back], robot.legs[charts.other(back)]

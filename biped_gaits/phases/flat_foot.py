@@ -58,10 +58,7 @@ def flat_foot(
     selectors = np.eye(9)[3:]
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, 0.0, joints[k], leg.toe_length)
-        contact.update_kinematics(robot, q[k])
-        v[k] = charts.constrained_velocity(robot, held, selectors, rates[k])
-        contact.update_kinematics(robot, q[k], v[k])
-        a[k] = charts.constrained_acceleration(robot, held, selectors, accelerations[k])
+        v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
         heights[k] = robot.data.oMf[swing.toe_frame].translation[2], robot.data.oMf[swing.heel_frame].translation[2]
         result = dynamics.flat_foot_dynamics(robot, stance, q[k], v[k], a[k])
         torque[k], force[k], cop[k] = result.tau, result.force, result.cop

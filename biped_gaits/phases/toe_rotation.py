@@ -74,10 +74,7 @@ def toe_rotation(
     inertia, inertia_rate, gravity_moment, heights = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2))
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, path[k, 0], path[k, 1:], leg.toe_length)
-        contact.update_kinematics(robot, q[k])
-        v1[k] = charts.constrained_velocity(robot, held, selectors, slope[k])
-        contact.update_kinematics(robot, q[k], v1[k])
-        a1[k] = charts.constrained_acceleration(robot, held, selectors, curvature[k])
+        v1[k], a1[k] = charts.constrained_motion(robot, held, selectors, q[k], slope[k], curvature[k])
         heights[k] = robot.data.oMf[swing.toe_frame].translation[2], robot.data.oMf[swing.heel_frame].translation[2]
         inertia[k] = dynamics.angular_momentum_about(robot, toe, q[k], v1[k])
         inertia_rate[k] = dynamics.angular_momentum_rate_about(robot, toe, q[k], v1[k], a1[k])
