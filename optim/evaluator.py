@@ -84,6 +84,7 @@ class Evaluator:
         self.central = finite_difference == "central"
         default = CENTRAL_REL_STEP if self.central else FORWARD_REL_STEP
         self.rel_step = default if fd_step is None else float(fd_step)
+        self._default_step = fd_step is None
         self.nfev = 0
         self.m_eq = 0
         self.m_in = 0
@@ -160,6 +161,20 @@ class Evaluator:
             p.ji = self._matrix(pr.ineq_jacobian, x, self.m_in, "ineq_jacobian")
         if p.g is None or p.je is None or p.ji is None:
             self._finite_differences(p)
+
+    @property
+    def forward_differences(self) -> bool:
+        """True while some derivative is approximated by forward differences."""
+        pr = self.problem
+        analytic = pr.gradient is not None and (self.m_eq == 0 or pr.eq_jacobian is not None) and (
+            self.m_in == 0 or pr.ineq_jacobian is not None)
+        return not (analytic or self.central)
+
+    def use_central(self) -> None:
+        """Switch to central differences (and, unless ``fd_step`` was given, their step)."""
+        self.central = True
+        if self._default_step:
+            self.rel_step = CENTRAL_REL_STEP
 
     def _finite_differences(self, p: Point) -> None:
         need_g, need_e, need_i = p.g is None, p.je is None, p.ji is None

@@ -1,13 +1,20 @@
-"""KKT error (scaled) and constraint violation (unscaled)."""
+"""KKT error (scaled), least-squares multiplier estimate and constraint violation (unscaled)."""
 
 from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.optimize import nnls
 
 FloatArray = NDArray[np.float64]
 
 MULTIPLIER_NORMALIZATION = 100.0
+ACTIVE_TOL = 1e-3
+"""Near-active tolerance of :func:`least_squares_multipliers` (scaled units, see there)."""
+EQ_RANK_TOL = 1e-10
+"""Singular values of the equality Jacobian below this (relative) are treated as zero."""
+NNLS_ITER_FACTOR = 10
+"""NNLS iteration limit, in multiples of the larger matrix dimension."""
 
 
 def max_violation(c: FloatArray, h: FloatArray, x: FloatArray, lb: FloatArray, ub: FloatArray) -> float:
@@ -51,3 +58,70 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
     if active.any():
         comp = max(comp, float(np.max(np.abs(zbox[active]) * dist[active])))
     return max(float(np.max(np.abs(r), initial=0.0)), comp) / sd
+
+
+def least_squares_multipliers(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: FloatArray,
+                              lb: FloatArray, ub: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Least-squares multiplier estimate at ``x``: the best KKT certificate over a near-active set.
+
+    The QP multipliers certify stationarity only as well as the QP step is small, and on
+    degenerate active sets (more near-active rows than variables, nearly dependent or
+    vanishing-gradient rows) they are neither unique nor small.  This estimate instead
+    solves, at the point itself,
+
+        min  ||P (g + J_A' lam)||^2 + sum_i (lam_i h_i)^2 + sum_j (lam_j dist_j)^2,   lam >= 0,
+
+    with one scipy NNLS.  ``A`` holds the near-active inequalities and bounds; ``P`` is
+    the orthogonal projector onto the null space of ``je`` (it eliminates the free
+    equality multipliers, recovered afterwards as ``mu = -(je')^+ (g + J_A' lam)``); the
+    second and third sums weigh complementarity against stationarity, so a row of ``A``
+    that is not quite active only gets a multiplier when that pays off in both parts of
+    :func:`kkt_error`.  Near-active means, in scaled units, ``h_i >= -ACTIVE_TOL *
+    max(1, ||grad h_i||_inf)`` (the row's value, or its linearized distance to the
+    boundary times the gradient, within ``ACTIVE_TOL``), and for a bound a distance
+    ``<= ACTIVE_TOL * max(1, |bound|)``.  Any multipliers with ``lam >= 0`` give a valid
+    KKT error, so the result may be combined with the QP's by taking the smaller error.
+
+    Args:
+        g: Scaled objective gradient.
+        je: Scaled equality Jacobian.
+        ji: Scaled inequality Jacobian.
+        h: Scaled inequality values.
+        x: Point.
+        lb: Lower bounds.
+        ub: Upper bounds.
+
+    Returns:
+        ``(y, z, zbox)`` in the layout of :func:`kkt_error`.
+
+    """
+    n = g.size
+    rows = np.flatnonzero(h >= -ACTIVE_TOL * np.maximum(1.0, np.max(np.abs(ji), axis=1, initial=0.0)))
+    dist_up = ub - x
+    dist_lo = x - lb
+    up = np.flatnonzero(np.isfinite(ub) & (dist_up <= ACTIVE_TOL * np.maximum(1.0, np.abs(ub))))
+    lo = np.flatnonzero(np.isfinite(lb) & (dist_lo <= ACTIVE_TOL * np.maximum(1.0, np.abs(lb))))
+    eye = np.eye(n)
+    cols = np.vstack([ji[rows], eye[up], -eye[lo]]).T
+    gaps = np.abs(np.concatenate([h[rows], dist_up[up], dist_lo[lo]]))
+    if je.shape[0]:
+        basis, sv, _ = np.linalg.svd(je.T, full_matrices=False)
+        basis = basis[:, sv > EQ_RANK_TOL * max(float(sv.max(initial=0.0)), 1.0)]
+        proj = eye - basis @ basis.T
+    else:
+        proj = eye
+    lam = np.zeros(cols.shape[1])
+    if lam.size:
+        mat = np.vstack([proj @ cols, np.diag(gaps)])
+        rhs = np.concatenate([-(proj @ g), np.zeros(lam.size)])
+        try:
+            lam, _ = nnls(mat, rhs, maxiter=NNLS_ITER_FACTOR * max(mat.shape))
+        except RuntimeError:
+            lam = np.zeros(cols.shape[1])
+    y = np.asarray(np.linalg.lstsq(je.T, -(g + cols @ lam), rcond=None)[0], dtype=float)
+    z = np.zeros(h.size)
+    z[rows] = lam[:rows.size]
+    zbox = np.zeros(n)
+    zbox[up] = lam[rows.size:rows.size + up.size]
+    zbox[lo] = -lam[rows.size + up.size:]
+    return y, z, zbox

@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 from optim.bfgs import DampedBFGS
 from optim.elastic import solve_elastic
 from optim.evaluator import Evaluator, Point
-from optim.kkt import kkt_error, max_violation
+from optim.kkt import kkt_error, least_squares_multipliers, max_violation
 from optim.merit import Penalties, l1_violation
 from optim.options import Options
 from optim.problem import Problem
@@ -28,10 +28,17 @@ STEERING_FRACTION = 0.1
 STEERING_GROWTH = 10.0
 MAX_STEERING = 6
 FEASIBILITY_WEIGHT = 1e6
+FEASIBILITY_WEIGHT_STEP = 100.0
 ROUNDOFF = 10.0 * float(np.finfo(float).eps)
 LS_FAILURE_INFEASIBLE = 1e-6
 NOISE_FRACTION = 0.1
 MAX_SOC = 3
+INFEASIBLE_STALL = 3
+CENTRAL_SWITCH_STEP = 1e-6
+"""Largest last step (inf-norm) at a feasible non-stationary point that switches
+forward to central differences (once), as SNOPT does near an optimum."""
+"""Consecutive elastic iterations with (near) zero achievable violation reduction before
+``"infeasible"``: one feasibility-QP estimate, e.g. at x0, is not a certificate."""
 MIN_BACKTRACK = 0.1
 MAX_BACKTRACK = 0.5
 HESSIAN_MULTIPLIER_CAP = 1e3
@@ -185,17 +192,19 @@ class _SQP:
             z, zbox = self.split(sol.z)
             return _Step(d=sol.d, y=sol.y, z=z, zbox=zbox, elastic=False, feasibility_reduction=s.violation)
         soft = np.flatnonzero(s.h > 0.0)
-        feas = solve_elastic(b, np.zeros_like(s.g), s.je, s.c, gmat, u, soft, np.full(s.c.size, FEASIBILITY_WEIGHT),
-                             np.full(soft.size, FEASIBILITY_WEIGHT))
-        if feas is None:
+        achievable = self.achievable_reduction(s, b, gmat, u, soft)
+        if achievable is None:
             return None
-        achievable = max(s.violation - _linear_violation(s, feas.d), 0.0)
         el = None
         for _ in range(MAX_STEERING + 1):
-            eq_w = np.maximum(self.penalties.eq, self.weight)
-            soft_w = np.maximum(self.penalties.ineq[soft], self.weight)
-            el = solve_elastic(b, s.g, s.je, s.c, gmat, u, soft, eq_w, soft_w)
-            if el is not None and s.violation - _linear_violation(s, el.d) >= STEERING_FRACTION * achievable:
+            w_eq = np.maximum(self.penalties.eq, self.weight)
+            w_soft = np.maximum(self.penalties.ineq[soft], self.weight)
+            trial = solve_elastic(b, s.g, s.je, s.c, gmat, u, soft, w_eq, w_soft)
+            if trial is None:
+                # Larger weights only make the least-distance problem worse conditioned.
+                break
+            el, eq_w, soft_w = trial, w_eq, w_soft
+            if s.violation - _linear_violation(s, el.d) >= STEERING_FRACTION * achievable:
                 break
             if self.weight >= self.opts.max_penalty:
                 break
@@ -206,6 +215,27 @@ class _SQP:
         self.penalties.raise_to(eq_w, soft, soft_w)
         z, zbox = self.split(el.z)
         return _Step(d=el.d, y=el.y, z=z, zbox=zbox, elastic=True, feasibility_reduction=achievable)
+
+    def achievable_reduction(self, s: _Scaled, b: FloatArray, gmat: FloatArray, u: FloatArray,
+                             soft: NDArray[np.intp]) -> float | None:
+        """Reduction of the linearized l1 violation achieved by the feasibility (``g = 0``) elastic QP.
+
+        The slack weight ``FEASIBILITY_WEIGHT`` makes the QP nearly the l1 violation
+        minimization, but it also makes the least-distance problem ill-conditioned
+        (relative errors ~ weight * eps * condition), and its primal check may then
+        reject the solution.  The weight is then lowered by ``FEASIBILITY_WEIGHT_STEP``
+        down to ``elastic_weight``: any solved weight gives a valid (lower) estimate.
+        None when no weight gives a solution.
+        """
+        weight = FEASIBILITY_WEIGHT
+        while True:
+            feas = solve_elastic(b, np.zeros_like(s.g), s.je, s.c, gmat, u, soft, np.full(s.c.size, weight),
+                                 np.full(soft.size, weight))
+            if feas is not None:
+                return max(s.violation - _linear_violation(s, feas.d), 0.0)
+            if weight <= self.opts.elastic_weight:
+                return None
+            weight = max(weight / FEASIBILITY_WEIGHT_STEP, self.opts.elastic_weight)
 
     # -------------------------------------------------------- line search
     def line_search(self, p: Point, s: _Scaled, step: _Step) -> tuple[Point, float, bool] | None:
@@ -284,6 +314,7 @@ class _SQP:
         kkt = np.inf
         nit = 0
         was_elastic = False
+        stall = 0
         for k in range(opts.max_iter + 1):
             step = self.compute_step(s, p.x)
             if step is None:
@@ -301,6 +332,21 @@ class _SQP:
             kkt = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, step.y, step.z, step.zbox)
             mult = (step.y, step.z, step.zbox)
             viol = self.violation(p)
+            if viol <= opts.feasibility_tol and kkt > opts.tol:
+                # Degenerate active sets: the QP multipliers may be a poor certificate.
+                ls = least_squares_multipliers(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub)
+                kkt_ls = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, *ls)
+                if opts.verbose:
+                    print(f"     least-squares KKT {kkt_ls:.2e}")
+                if kkt_ls < kkt:
+                    kkt, mult = kkt_ls, ls
+                if kkt > opts.tol and k > 0 and last_norm <= CENTRAL_SWITCH_STEP and self.ev.forward_differences:
+                    # Feasible, tiny steps, yet not stationary: forward-difference noise
+                    # (O(sqrt(eps)) relative) is the likely floor; refine the derivatives.
+                    self.ev.use_central()
+                    self.ev.derivatives(p)
+                    s = self.scaled(p)
+                    continue
             if not step.elastic:
                 self.penalties.update(step.y, step.z)
             record = IterationRecord(iteration=k, x=p.x.copy(), fun=p.f, max_violation=viol, kkt_error=kkt,
@@ -314,8 +360,9 @@ class _SQP:
             if viol <= opts.feasibility_tol and kkt <= opts.tol:
                 status, message = "optimal", "KKT conditions satisfied to the requested tolerance"
                 break
-            if (step.elastic and viol > opts.feasibility_tol
-                    and step.feasibility_reduction <= opts.infeasibility_tol * max(1.0, s.violation)):
+            stationary = step.feasibility_reduction <= opts.infeasibility_tol * max(1.0, s.violation)
+            stall = stall + 1 if step.elastic and viol > opts.feasibility_tol and stationary else 0
+            if stall >= INFEASIBLE_STALL:
                 status = "infeasible"
                 message = "converged to a stationary point of the constraint violation"
                 break
@@ -330,7 +377,7 @@ class _SQP:
                     self.bfgs.reset()
                     continue
                 stalled = step.feasibility_reduction <= LS_FAILURE_INFEASIBLE * max(1.0, s.violation)
-                if step.elastic and viol > opts.feasibility_tol and stalled:
+                if step.elastic and viol > opts.feasibility_tol and stalled and k >= INFEASIBLE_STALL:
                     status = "infeasible"
                     message = "line search stalled at a (near) stationary point of the constraint violation"
                 else:
