@@ -8,18 +8,22 @@ angle bends the knee (the shank swings backward).
 
 from __future__ import annotations
 
+import itertools
 import math
 import tomllib
 import warnings
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
+import yourdfpy
 
 from .errors import FrameNotFound, RobotDescriptionError, UnknownRobot
-from .urdf_checks import check_urdf
+from .urdf_checks import check_urdf, leg_chains, warn_missing_meshes
 
 SIDES = ("left", "right")
 JOINT_ROLES = ("hip", "knee", "ankle")
@@ -27,6 +31,17 @@ POINT_ROLES = ("foot", "toe", "heel")
 BASE_JOINT = "planar_base"
 DEFAULT_FRICTION = 2.0 / 3.0
 """Coulomb friction coefficient used when a robot's sidecar gives none (the paper's μ, section 4.1)."""
+DEFAULT_EFFORT_PER_KG = 3.0
+"""Default torque limit per kg of the robot's total mass, N m/kg, for a joint whose URDF gives none (the paper's
+robots have 2.7 to 4.5)."""
+DEFAULT_VELOCITY = 5.0
+"""Default velocity limit, rad/s, for a joint whose URDF gives none (the paper's robots: 2.7 to 8.4)."""
+DEFAULT_RANGES = {"hip": (-math.pi / 2, math.pi / 2), "knee": (0.0, math.radians(140.0)),
+                  "ankle": (-math.pi / 3, math.pi / 3)}
+"""Default position range by role, rad, for a joint whose URDF gives none: the shipped robots' (the knee bends
+positively, the shank swinging backward)."""
+SYMMETRY_TOLERANCE = 1e-9
+"""Largest left/right difference (in each quantity's SI unit) accepted as identical legs."""
 
 
 def shipped_robots() -> list[str]:
@@ -179,7 +194,7 @@ def _resolve(name_or_path: str | Path) -> tuple[Path, str, str | None]:
 
 
 def read_sidecar(urdf_path: Path) -> dict:
-    """Read ``NAME.toml`` beside ``NAME.urdf`` (armature, friction); an empty dict when there is none."""
+    """Read ``NAME.toml`` beside ``NAME.urdf`` (armature, friction, names); an empty dict when there is none."""
     sidecar = urdf_path.with_suffix(".toml")
     if not sidecar.is_file():
         return {}
@@ -189,10 +204,147 @@ def read_sidecar(urdf_path: Path) -> dict:
         raise RobotDescriptionError(f"{sidecar}: not valid TOML ({error}); fix the file or remove it") from error
 
 
-def _frame(model: pin.Model, name: str, role: str) -> int:
+def role_names(sidecar: dict, names: dict[str, str] | None, source: str) -> tuple[dict[str, str], set[str]]:
+    """The full role-to-name mapping and the roles given explicitly (sidecar ``[names]``, then ``names``).
+
+    Raises:
+        RobotDescriptionError: a role that is not one of ``default_names()``.
+
+    """
+    explicit = {**sidecar.get("names", {}), **(names or {})}
+    unknown = sorted(set(explicit) - set(default_names()))
+    if unknown:
+        raise RobotDescriptionError(
+            f"{source}: unknown role(s) {', '.join(unknown)} in the name mapping; the roles are "
+            f"{', '.join(default_names())}"
+        )
+    return default_names() | {role: str(name) for role, name in explicit.items()}, set(explicit)
+
+
+def _check_roles(urdf: yourdfpy.URDF, mapping: dict[str, str]) -> None:
+    """Check that each side's hip, knee and ankle name one leg chain in that order."""
+    chains = leg_chains(urdf.robot, mapping["torso"])
+    joints = [name for chain in chains for name in chain]
+    for side in SIDES:
+        mapped = [mapping[f"{side}_{role}"] for role in JOINT_ROLES]
+        for role, name in zip(JOINT_ROLES, mapped, strict=True):
+            if name not in urdf.joint_map:
+                raise FrameNotFound(name, f"{side} {role} joint", joints)
+        if mapped not in chains:
+            raise RobotDescriptionError(
+                f"the {side} leg is mapped as hip '{mapped[0]}', knee '{mapped[1]}', ankle '{mapped[2]}', but the "
+                f"URDF's legs are {' and '.join(' → '.join(chain) for chain in chains)} from the torso down: map "
+                "hip, knee and ankle to one leg's joints in this order"
+            )
+
+
+def default_limits(robot_mass: float, role: str) -> dict[str, float]:
+    """The limits used for a leg joint whose URDF gives none: effort (N m), velocity (rad/s), lower/upper (rad)."""
+    lower, upper = DEFAULT_RANGES[role]
+    return {"effort": DEFAULT_EFFORT_PER_KG * robot_mass, "velocity": DEFAULT_VELOCITY, "lower": lower, "upper": upper}
+
+
+def _missing_limits(limit: ET.Element) -> list[str]:
+    """The attributes of a ``<limit>`` that are absent or zero (a zero range counts as absent)."""
+    value = {key: float(limit.get(key, "0")) for key in ("effort", "velocity", "lower", "upper")}
+    missing = [key for key in ("effort", "velocity") if not value[key] > 0.0]
+    return missing + (["lower", "upper"] if value["lower"] >= value["upper"] else [])
+
+
+def urdf_with_limits(path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -> str:
+    """The URDF text with every leg joint revolute and limited; warn for each default filled in.
+
+    A ``continuous`` leg joint becomes ``revolute``; absent or zero ``effort``, ``velocity`` and range get
+    ``default_limits``.
+    """
+    tree = ET.parse(path)
+    mass = sum(link.inertial.mass for link in urdf.robot.links if link.inertial is not None)
+    role_of = {mapping[f"{side}_{role}"]: role for side in SIDES for role in JOINT_ROLES}
+    for joint in tree.getroot().iter("joint"):
+        role = role_of.get(joint.get("name", ""))
+        if role is None or joint.get("type") == "fixed":
+            continue
+        joint.set("type", "revolute")
+        limit = joint.find("limit")
+        limit = ET.SubElement(joint, "limit") if limit is None else limit
+        missing = _missing_limits(limit)
+        if not missing:
+            continue
+        defaults = default_limits(mass, role)
+        for key in missing:
+            limit.set(key, repr(defaults[key]))
+        units = {"effort": "N m", "velocity": "rad/s", "lower": "rad", "upper": "rad"}
+        given = ", ".join(f"{key} {defaults[key]:.4g} {units[key]}" for key in missing)
+        why = {"effort": f"{DEFAULT_EFFORT_PER_KG:g} N m per kg of the robot's {mass:.4g} kg",
+               "lower": f"the shipped robots' {role} range"}
+        reasons = "; ".join(why[key] for key in why if key in missing)
+        warnings.warn(
+            f"{path.name}: joint '{joint.get('name')}' has no {'/'.join(missing)} limit; using the default {given}"
+            f"{f' ({reasons})' if reasons else ''}. Write <limit lower upper effort velocity> in the URDF to set them",
+            stacklevel=3)
+    return ET.tostring(tree.getroot(), encoding="unicode")
+
+
+def box_corners(origin: np.ndarray | None, size: Sequence[float]) -> np.ndarray:
+    """The 8 corners (8, 3) of a box of edge lengths ``size`` (m) placed by the 4×4 ``origin`` in its frame."""
+    local = np.array(list(itertools.product((-0.5, 0.5), repeat=3))) * np.asarray(size, dtype=float)
+    pose = np.eye(4) if origin is None else np.asarray(origin, dtype=float)
+    return local @ pose[:3, :3].T + pose[:3, 3]
+
+
+def sole_edges(corners: np.ndarray, tolerance: float = 1e-9) -> tuple[np.ndarray, np.ndarray]:
+    """Toe and heel (3,) of boxes given by their corners in axes x forward, z up (m).
+
+    The toe is the middle of the front-bottom edge (largest x among the lowest corners), the heel the middle of
+    the back-bottom edge.
+    """
+    bottom = corners[corners[:, 2] <= corners[:, 2].min() + tolerance]
+    toe = bottom[bottom[:, 0] >= bottom[:, 0].max() - tolerance].mean(axis=0)
+    heel = bottom[bottom[:, 0] <= bottom[:, 0].min() + tolerance].mean(axis=0)
+    return toe, heel
+
+
+def _foot_boxes(link: yourdfpy.Link) -> np.ndarray | None:
+    """Corners (8 k, 3) of the link's collision boxes, else of its visual boxes, in the link frame; None if none."""
+    for shapes in (link.collisions, link.visuals):
+        boxes = [s for s in shapes if s.geometry is not None and s.geometry.box is not None]
+        if boxes:
+            return np.vstack([box_corners(s.origin, s.geometry.box.size) for s in boxes])
+    return None
+
+
+def _add_sole_frames(model: pin.Model, urdf: yourdfpy.URDF, mapping: dict[str, str], explicit: set[str]) -> None:
+    """Add toe and heel frames from the foot's box where the URDF has neither and the mapping names neither.
+
+    The points are the box's front-bottom and back-bottom edges at q = 0 (``sole_edges``), in world axes.
+    """
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    for side in SIDES:
+        roles = (f"{side}_toe", f"{side}_heel")
+        foot = mapping[f"{side}_foot"]
+        if any(model.existFrame(mapping[r]) or r in explicit for r in roles) or foot not in urdf.link_map:
+            continue
+        corners = _foot_boxes(urdf.link_map[foot])
+        if corners is None or not model.existFrame(foot):
+            continue
+        foot_id = model.getFrameId(foot)
+        frame = model.frames[foot_id]
+        rotation = data.oMf[foot_id].rotation
+        for role, point in zip(roles, sole_edges(corners @ rotation.T), strict=True):
+            placement = frame.placement * pin.SE3(np.eye(3), rotation.T @ point)
+            model.addFrame(pin.Frame(mapping[role], frame.parentJoint, foot_id, placement, pin.FrameType.OP_FRAME),
+                           False)
+
+
+def _frame(model: pin.Model, name: str, role: str, hint: str = "") -> int:
     if not model.existFrame(name):
-        raise FrameNotFound(name, role, [f.name for f in model.frames if f.name != "universe"])
+        raise FrameNotFound(name, role, [f.name for f in model.frames if f.name != "universe"], hint)
     return int(model.getFrameId(name))
+
+
+SOLE_HINT = "; or, with neither toe nor heel in the URDF nor in the mapping, give the foot link a <box> collision"
+"""How else a missing toe or heel can be given (``FrameNotFound``'s hint)."""
 
 
 def _joint_index(model: pin.Model, name: str, role: str) -> int:
@@ -213,7 +365,8 @@ def _angle(vector: np.ndarray) -> float:
 
 def _leg(model: pin.Model, data: pin.Data, side: str, names: dict[str, str]) -> Leg:
     idx = {role: _joint_index(model, names[f"{side}_{role}"], f"{side} {role} joint") for role in JOINT_ROLES}
-    frames = {role: _frame(model, names[f"{side}_{role}"], f"{side} {role}") for role in POINT_ROLES}
+    frames = {role: _frame(model, names[f"{side}_{role}"], f"{side} {role}", "" if role == "foot" else SOLE_HINT)
+              for role in POINT_ROLES}
     pin.forwardKinematics(model, data, pin.neutral(model))
     pin.updateFramePlacements(model, data)
 
@@ -233,7 +386,7 @@ def _leg(model: pin.Model, data: pin.Data, side: str, names: dict[str, str]) -> 
     )
 
 
-def _check_geometry(name: str, legs: dict[str, Leg]) -> None:
+def _check_feet(name: str, legs: dict[str, Leg]) -> None:
     for leg in legs.values():
         if abs(leg.toe_from_ankle[1] - leg.heel_from_ankle[1]) > 1e-9 or leg.toe_length <= -leg.heel_length:
             raise RobotDescriptionError(
@@ -241,53 +394,100 @@ def _check_geometry(name: str, legs: dict[str, Leg]) -> None:
                 f"(toe {leg.toe_from_ankle}, heel {leg.heel_from_ankle} from the ankle, m); put the toe and "
                 "heel frames at the same height, the toe forward (+x)"
             )
-    left, right = legs["left"], legs["right"]
-    for attribute in ("thigh", "shank", "thigh_angle0", "shank_angle0"):
-        if not math.isclose(getattr(left, attribute), getattr(right, attribute), abs_tol=1e-9):
-            warnings.warn(f"{name}: the legs differ in {attribute}; the gait assumes identical legs",
-                          stacklevel=3)
 
 
-def load_robot(name_or_path: str | Path = "table3", names: dict[str, str] | None = None) -> Biped:
-    """Load a biped: a shipped robot by name (``table3``, ``phema``, ``rabbit``) or a planar URDF by path.
+def leg_quantities(model: pin.Model, leg: Leg) -> dict[str, np.ndarray]:
+    """What must be equal for identical legs, by name (with its SI unit).
 
-    Args:
-        name_or_path: shipped robot name or path of a ``.urdf`` file. A ``NAME.toml`` beside the URDF may give
-            ``friction`` and an ``[armature]`` table (kg m² per joint name).
-        names: roles to URDF names for a URDF that does not use the shipped convention (see
-            ``default_names``); roles not given keep their default name.
-
-    Raises:
-        UnknownRobot, RobotDescriptionError, NonPlanarJoint, FrameNotFound, InvalidInertia.
-
+    Lengths, zero-pose angles, sole points; masses, mass centres (from the proximal joint) and inertias about y
+    at the mass centre of femur, tibia and foot; limits and armature of hip, knee and ankle.
     """
-    path, robot_name, as_given = _resolve(name_or_path)
-    mapping = default_names() | (names or {})
-    check_urdf(path, mapping["torso"])
+    out = {
+        "thigh length (m)": np.array([leg.thigh]), "shank length (m)": np.array([leg.shank]),
+        "zero-pose segment angles (rad)": np.array([leg.thigh_angle0, leg.shank_angle0]),
+        "toe and heel from the ankle (m)": np.concatenate([leg.toe_from_ankle, leg.heel_from_ankle]),
+    }
+    for segment, index in zip(("femur", "tibia", "foot"), leg.joints, strict=True):
+        joint = next(j for j in range(1, model.njoints) if model.joints[j].idx_v == index)
+        inertia = model.inertias[joint]
+        out[f"{segment} mass (kg)"] = np.array([inertia.mass])
+        out[f"{segment} mass centre (m)"] = _planar(inertia.lever)
+        out[f"{segment} inertia (kg m²)"] = np.array([inertia.inertia[1, 1]])
+    for role, index in zip(JOINT_ROLES, leg.joints, strict=True):
+        out[f"{role} limits (N m, rad/s, rad)"] = np.array([model.effortLimit[index], model.velocityLimit[index],
+                                                            model.lowerPositionLimit[index],
+                                                            model.upperPositionLimit[index]])
+        out[f"{role} armature (kg m²)"] = np.array([model.armature[index]])
+    return out
+
+
+def _check_symmetry(name: str, model: pin.Model, legs: dict[str, Leg]) -> None:
+    """Warn, naming every quantity that differs, when the left and right legs are not identical."""
+    left, right = (leg_quantities(model, legs[side]) for side in SIDES)
+    differ = [f"{key}: left {np.round(left[key], 6).tolist()}, right {np.round(right[key], 6).tolist()}"
+              for key in left if np.abs(left[key] - right[key]).max() > SYMMETRY_TOLERANCE]
+    if differ:
+        warnings.warn(f"{name}: the legs differ in " + "; ".join(differ) + ". The periodic gait exchanges the legs "
+                      "and assumes they are identical: make them mirror images", stacklevel=3)
+
+
+def _build_model(path: Path, xml: str) -> pin.Model:
     base = pin.JointModelComposite(3)
     for axis in (pin.JointModelPX(), pin.JointModelPZ(), pin.JointModelRY()):
         base.addJoint(axis)
     try:
-        model = pin.buildModelFromUrdf(str(path), base, BASE_JOINT)
+        model = pin.buildModelFromXML(xml, base, BASE_JOINT)
     except (RuntimeError, ValueError) as error:
         raise RobotDescriptionError(f"{path}: Pinocchio cannot read it ({error})") from error
     if model.nq != 9 or model.nv != 9:
         raise RobotDescriptionError(
             f"{path}: {model.nv - 3} moving joints; a planar biped has exactly six (hip, knee, ankle per leg)"
         )
-    data = model.createData()
-    legs = {side: _leg(model, data, side, mapping) for side in SIDES}
-    _check_geometry(robot_name, legs)
-    joint_ids = [model.getJointId(n) for n in model.names[2:]]
-    joint_names = [str(model.names[j]) for j in joint_ids]
+    return model
 
-    sidecar = read_sidecar(path)
+
+def _armature(model: pin.Model, sidecar: dict, joint_names: list[str]) -> np.ndarray:
     armature = np.zeros(model.nv)
     for joint, value in sidecar.get("armature", {}).items():
         if not model.existJointName(joint):
             raise FrameNotFound(joint, "joint with an armature", joint_names)
         armature[model.joints[model.getJointId(joint)].idx_v] = float(value)
-    model.armature = armature
+    return armature
+
+
+def load_robot(name_or_path: str | Path = "table3", names: dict[str, str] | None = None) -> Biped:
+    """Load a biped: a shipped robot by name (``table3``, ``phema``, ``rabbit``, ``talos_sagittal``) or a URDF.
+
+    A ``NAME.toml`` beside the URDF may give ``friction`` (Coulomb μ), an ``[armature]`` table (kg m² per joint
+    name) and a ``[names]`` table (role = URDF name, as ``names``). Where the URDF lacks them, the toe and heel
+    are derived from the foot's box (``sole_edges``: front-bottom and back-bottom edges at q = 0), and joint
+    limits are defaulted (``default_limits``) with a warning; a mesh file that cannot be found and legs that
+    are not identical are warnings too.
+
+    Args:
+        name_or_path: shipped robot name or path of a planar biped's ``.urdf`` file.
+        names: roles to URDF names for a URDF that does not use the shipped convention (see
+            ``default_names``); they override the sidecar's ``[names]``; roles given nowhere keep their default.
+
+    Raises:
+        UnknownRobot, RobotDescriptionError, NotABiped, NonPlanarJoint, FrameNotFound, InvalidInertia.
+
+    """
+    path, robot_name, as_given = _resolve(name_or_path)
+    sidecar = read_sidecar(path)
+    mapping, explicit = role_names(sidecar, names, str(path))
+    urdf = check_urdf(path, mapping["torso"])
+    _check_roles(urdf, mapping)
+    warn_missing_meshes(urdf, path)
+    model = _build_model(path, urdf_with_limits(path, urdf, mapping))
+    _add_sole_frames(model, urdf, mapping, explicit)
+    data = model.createData()
+    legs = {side: _leg(model, data, side, mapping) for side in SIDES}
+    _check_feet(robot_name, legs)
+    joint_ids = [model.getJointId(n) for n in model.names[2:]]
+    joint_names = [str(model.names[j]) for j in joint_ids]
+    model.armature = _armature(model, sidecar, joint_names)
+    _check_symmetry(robot_name, model, legs)
     return Biped(
         name=robot_name, urdf=as_given, model=model, legs=legs, joint_names=joint_names,
         torque_limit=np.array(model.effortLimit[3:], dtype=float),

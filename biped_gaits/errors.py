@@ -40,16 +40,20 @@ class NonPlanarJoint(RobotDescriptionError):
         )
 
 
+class NotABiped(RobotDescriptionError):
+    """A kinematic tree that is not a torso carrying two legs of three revolute joints each."""
+
+
 class FrameNotFound(RobotDescriptionError):
     """A link or frame the biped needs is not in the URDF."""
 
-    def __init__(self, name: str, role: str, available: Sequence[str]):
+    def __init__(self, name: str, role: str, available: Sequence[str], hint: str = ""):
         self.name = name
         self.role = role
         self.available = sorted(available)
         super().__init__(
             f"no frame '{name}' ({role}) in the URDF; frames that exist: {', '.join(self.available)}. "
-            "Add it as a massless link on a fixed joint, or map the role to an existing name"
+            f"Add it as a massless link on a fixed joint, or map the role to an existing name{hint}"
         )
 
 

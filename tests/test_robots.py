@@ -24,8 +24,8 @@ def shipped_text(name: str) -> str:
     return (resources.files("biped_gaits.urdf") / name).read_text()
 
 
-def test_shipped_robots_are_the_papers_three():
-    assert shipped_robots() == ["phema", "rabbit", "table3"]
+def test_shipped_robots_are_the_papers_three_and_talos_reduced():
+    assert shipped_robots() == ["phema", "rabbit", "table3", "talos_sagittal"]
 
 
 @pytest.mark.parametrize("name", sorted(PAPER_ROBOTS))

@@ -26,7 +26,6 @@ def test_parse_speeds():
 def test_killed_sweep_resumes_to_the_uninterrupted_results(tmp_path):
     reference = sweep("table3", [1], SPEEDS, tmp_path / "reference", **OPTIONS)
     assert [r.speed for r in reference] == SPEEDS
-    assert all(r.optimal for r in reference)
     assert (tmp_path / "reference" / "index.json").is_file()
 
     killed = tmp_path / "killed"

@@ -1,0 +1,327 @@
+"""Bring your own biped: a planar URDF with its own names and proportions, its validation, and Talos reduced."""
+
+import math
+import re
+import warnings
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+from biped_gaits import FrameNotFound, InvalidInertia, NonPlanarJoint, RobotDescriptionError, load_robot
+from biped_gaits.errors import NotABiped
+from biped_gaits.optimize import FEASIBILITY_TOLERANCE, optimize
+from biped_gaits.options import GaitOptions
+from biped_gaits.reduction import parameters_table, reduce_talos, sidecar_text, urdf_text
+from biped_gaits.result import GaitResult
+from biped_gaits.verify import check_result
+
+from .test_gaits import (
+    COST_TOLERANCE,
+    EQUATIONS_TOLERANCE,
+    GRID_STRIDE,
+    GRID_TOLERANCE,
+    PERIODICITY_TOLERANCE,
+    UNDER_ACTUATION_TOLERANCE,
+)
+
+DATA = Path(__file__).parent / "data"
+DOCS = Path(__file__).parents[1] / "docs"
+TALOS_SPEED = 0.8
+"""The speed of the reduced Talos's reference gaits, m/s."""
+
+LIMIT = '<limit lower="-1.5" upper="1.5" effort="200" velocity="6"/>'
+KNEE_LIMIT = '<limit lower="0" upper="2.4" effort="200" velocity="6"/>'
+FOOT_BOX = ('<collision><origin xyz="0.04 0 -0.04" rpy="0 0 0"/><geometry><box size="0.2 0.08 0.08"/></geometry>'
+            "</collision>")
+NAMES = {"torso": "pelvis", "left_hip": "l_hip_pitch", "left_knee": "l_knee_pitch", "left_ankle": "l_ankle_pitch",
+         "left_foot": "l_foot", "right_hip": "r_hip_pitch", "right_knee": "r_knee_pitch",
+         "right_ankle": "r_ankle_pitch", "right_foot": "r_foot"}
+SIDECAR = "friction = 0.7\n[names]\n" + "".join(f'{role} = "{name}"\n' for role, name in NAMES.items())
+
+
+def link(name: str, mass: float = 1.0, inertia: float = 0.01, com: tuple[float, float] = (0.0, 0.0),
+         extra: str = "") -> str:
+    return (f'<link name="{name}"><inertial><origin xyz="{com[0]} 0 {com[1]}" rpy="0 0 0"/><mass value="{mass}"/>'
+            f'<inertia ixx="{inertia}" ixy="0" ixz="0" iyy="{inertia}" iyz="0" izz="{inertia}"/></inertial>{extra}'
+            "</link>\n")
+
+
+def joint(name: str, parent: str, child: str, z: float = 0.0, kind: str = "revolute", limit: str = LIMIT,
+          axis: str = "0 1 0", rpy: str = "0 0 0", y: float = 0.0) -> str:
+    body = f'<axis xyz="{axis}"/>{limit}' if kind != "fixed" else ""
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="0 {y} {z}" rpy="{rpy}"/>{body}</joint>\n')
+
+
+def leg(side: str, thigh: float = 0.32, shank: float = 0.36, femur_mass: float = 2.5, foot: str = FOOT_BOX) -> str:
+    """One leg: thigh and shank lengths (m), foot box 0.2 x 0.08 m with the ankle 0.14 m behind its toe."""
+    s = side[0]
+    y = 0.06 if s == "l" else -0.06
+    return (link(f"{s}_thigh", femur_mass, 0.03, (0.0, -0.14)) + link(f"{s}_shin", 3.0, 0.04, (0.0, -0.16))
+            + link(f"{s}_foot", 1.2, 0.006, (0.03, -0.04), foot)
+            + joint(f"{s}_hip_pitch", "pelvis", f"{s}_thigh", y=y)
+            + joint(f"{s}_knee_pitch", f"{s}_thigh", f"{s}_shin", -thigh, limit=KNEE_LIMIT)
+            + joint(f"{s}_ankle_pitch", f"{s}_shin", f"{s}_foot", -shank))
+
+
+def biped(left: str | None = None, right: str | None = None, extra: str = "") -> str:
+    """A planar biped of 46.4 kg with other names and proportions than the shipped robots."""
+    return ('<?xml version="1.0"?>\n<robot name="strider">\n' + link("pelvis", 33.0, 1.6, (0.02, 0.25))
+            + (left if left is not None else leg("left")) + (right if right is not None else leg("right"))
+            + extra + "</robot>\n")
+
+
+def write(tmp_path: Path, text: str, sidecar: str | None = SIDECAR, name: str = "strider") -> Path:
+    path = tmp_path / f"{name}.urdf"
+    path.write_text(text)
+    if sidecar is not None:
+        path.with_suffix(".toml").write_text(sidecar)
+    return path
+
+
+def load_quietly(path: Path, **kwargs):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        return load_robot(path, **kwargs)
+
+
+# --- loading through a mapping, sole points from the foot box --------------------------------------------------
+
+def test_names_from_the_sidecar_and_sole_points_from_the_foot_box(tmp_path):
+    robot = load_quietly(write(tmp_path, biped()))
+    assert robot.joint_names == ["l_hip_pitch", "l_knee_pitch", "l_ankle_pitch",
+                                 "r_hip_pitch", "r_knee_pitch", "r_ankle_pitch"]
+    leg = robot.legs["left"]
+    assert (leg.ankle_height, leg.toe_length, leg.heel_length) == pytest.approx((0.08, 0.14, 0.06))
+    assert robot.model.frames[leg.toe_frame].name == "left_toe"
+    assert robot.leg_length == pytest.approx(0.32 + 0.36 + 0.08)
+    assert robot.friction == 0.7
+
+
+def test_names_argument_overrides_the_sidecar(tmp_path):
+    text = biped().replace("l_knee_pitch", "l_knee_y")
+    robot = load_quietly(write(tmp_path, text), names={"left_knee": "l_knee_y"})
+    assert robot.joint_names[1] == "l_knee_y"
+
+
+def test_unknown_role_in_the_mapping(tmp_path):
+    with pytest.raises(RobotDescriptionError, match="unknown role.*left_elbow"):
+        load_robot(write(tmp_path, biped()), names={"left_elbow": "x"})
+
+
+def test_mapped_joint_that_does_not_exist(tmp_path):
+    with pytest.raises(FrameNotFound, match="l_knee.*left knee joint"):
+        load_robot(write(tmp_path, biped()), names={"left_knee": "l_knee"})
+
+
+def test_mapping_in_the_wrong_order(tmp_path):
+    with pytest.raises(RobotDescriptionError, match="in this order"):
+        load_robot(write(tmp_path, biped()), names={"left_knee": "l_ankle_pitch", "left_ankle": "l_knee_pitch"})
+
+
+# --- the tree: a torso and two legs of three revolute joints ----------------------------------------------------
+
+def test_leg_with_two_joints(tmp_path):
+    short = leg("left").replace('"l_knee_pitch" type="revolute"', '"l_knee_pitch" type="fixed"')
+    with pytest.raises(NotABiped, match=r"l_hip_pitch' has 2 moving joints.*exactly three"):
+        load_robot(write(tmp_path, biped(left=short)))
+
+
+def test_leg_with_four_joints(tmp_path):
+    toe = link("l_toe_segment", 0.2, 0.001) + joint("l_toe_pitch", "l_foot", "l_toe_segment", -0.08)
+    with pytest.raises(NotABiped, match=r"has 4 moving joints \(l_hip_pitch, l_knee_pitch, l_ankle_pitch, l_toe_pitch"):
+        load_robot(write(tmp_path, biped(extra=toe)))
+
+
+def test_branch_in_a_leg(tmp_path):
+    spur = link("l_spur", 0.2, 0.001) + joint("l_spur_pitch", "l_thigh", "l_spur", -0.1)
+    with pytest.raises(NotABiped, match="branches at link 'l_thigh'"):
+        load_robot(write(tmp_path, biped(extra=spur)))
+
+
+def test_an_arm_is_a_third_chain(tmp_path):
+    arm = link("arm", 2.0, 0.02) + joint("shoulder", "pelvis", "arm", 0.5)
+    with pytest.raises(NotABiped, match="carries 3 moving chains.*shoulder"):
+        load_robot(write(tmp_path, biped(extra=arm)))
+
+
+def test_a_fixed_arm_is_lumped_into_the_torso(tmp_path):
+    arm = link("arm", 2.0, 0.02) + joint("shoulder", "pelvis", "arm", 0.5, kind="fixed")
+    assert load_quietly(write(tmp_path, biped(extra=arm))).mass == pytest.approx(48.4)
+
+
+# --- planarity --------------------------------------------------------------------------------------------------
+
+def test_joint_axis_not_along_y(tmp_path):
+    text = biped().replace('<axis xyz="0 1 0"/>' + KNEE_LIMIT, '<axis xyz="0 0 1"/>' + KNEE_LIMIT, 1)
+    with pytest.raises(NonPlanarJoint, match="l_knee_pitch.*axis"):
+        load_robot(write(tmp_path, text))
+
+
+def test_joint_origin_that_rolls_the_leg_out_of_the_plane(tmp_path):
+    text = biped().replace('xyz="0 0.06 0.0" rpy="0 0 0"', 'xyz="0 0.06 0.0" rpy="0.2 0 0"')
+    with pytest.raises(NonPlanarJoint, match="l_hip_pitch.*roll or yaw"):
+        load_robot(write(tmp_path, text))
+
+
+# --- masses and inertias ----------------------------------------------------------------------------------------
+
+def test_non_positive_mass(tmp_path):
+    with pytest.raises(InvalidInertia, match="r_shin.*mass 0.0 kg is not positive"):
+        load_robot(write(tmp_path, biped(right=leg("right").replace('<mass value="3.0"/>', '<mass value="0"/>'))))
+
+
+def test_inertia_not_positive_definite(tmp_path):
+    bad = leg("right").replace('ixx="0.04" ixy="0"', 'ixx="0.04" ixy="0.5"')
+    with pytest.raises(InvalidInertia, match="r_shin.*eigenvalues"):
+        load_robot(write(tmp_path, biped(right=bad)))
+
+
+# --- identical legs ---------------------------------------------------------------------------------------------
+
+def test_legs_of_different_lengths_warn_and_say_which(tmp_path):
+    with pytest.warns(UserWarning, match=r"legs differ in thigh length \(m\): left \[0.32\], right \[0.3\]"):
+        load_robot(write(tmp_path, biped(right=leg("right", thigh=0.30))))
+
+
+def test_legs_of_different_masses_warn_and_say_which(tmp_path):
+    with pytest.warns(UserWarning, match=r"legs differ in femur mass \(kg\): left \[2.5\], right \[2.7\]"):
+        load_robot(write(tmp_path, biped(right=leg("right", femur_mass=2.7))))
+
+
+def test_legs_of_different_inertias_warn_and_say_which(tmp_path):
+    heavy = leg("right").replace('iyy="0.04"', 'iyy="0.05"')
+    with pytest.warns(UserWarning, match=r"legs differ in tibia inertia \(kg m²\): left \[0.04\], right \[0.05\]"):
+        load_robot(write(tmp_path, biped(right=heavy)))
+
+
+# --- foot points ------------------------------------------------------------------------------------------------
+
+def test_foot_without_box_or_sole_frames(tmp_path):
+    with pytest.raises(FrameNotFound, match="left_toe.*<box> collision"):
+        load_robot(write(tmp_path, biped(left=leg("left", foot=""))))
+
+
+def test_a_toe_without_its_heel_is_not_completed_from_the_box(tmp_path):
+    toe = link("l_tip") + joint("l_tip_joint", "l_foot", "l_tip", -0.08, kind="fixed")
+    with pytest.raises(FrameNotFound, match="no frame 'left_heel'"):
+        load_robot(write(tmp_path, biped(extra=toe)), names={"left_toe": "l_tip"})
+
+
+def test_a_tilted_foot_box_is_not_a_flat_foot(tmp_path):
+    tilted = FOOT_BOX.replace('rpy="0 0 0"', 'rpy="0 0.3 0"')
+    with pytest.raises(RobotDescriptionError, match="left foot is not flat"):
+        load_robot(write(tmp_path, biped(left=leg("left", foot=tilted))))
+
+
+# --- meshes and limits ------------------------------------------------------------------------------------------
+
+def test_missing_mesh_loads_without_it_and_says_which_file(tmp_path):
+    visual = '<visual><geometry><mesh filename="package://strider_description/meshes/shin.stl"/></geometry></visual>'
+    text = biped().replace('<link name="l_shin">', '<link name="l_shin">' + visual)
+    with pytest.warns(UserWarning, match=r"mesh 'package://strider_description/meshes/shin.stl' of link 'l_shin'"):
+        robot = load_robot(write(tmp_path, text))
+    assert robot.model.nv == 9
+
+
+def test_a_mesh_that_exists_is_found_without_a_warning(tmp_path):
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "shin.stl").write_text("solid empty\nendsolid empty\n")
+    visual = '<visual><geometry><mesh filename="meshes/shin.stl"/></geometry></visual>'
+    load_quietly(write(tmp_path, biped().replace('<link name="l_shin">', '<link name="l_shin">' + visual)))
+
+
+def warned(record: pytest.WarningsRecorder, pattern: str) -> bool:
+    return any(re.search(pattern, str(w.message)) for w in record)
+
+
+def test_absent_limits_are_defaulted_with_a_warning_naming_joint_and_default(tmp_path):
+    text = biped().replace(KNEE_LIMIT, "").replace('_knee_pitch" type="revolute"', '_knee_pitch" type="continuous"')
+    with pytest.warns(UserWarning) as record:
+        robot = load_robot(write(tmp_path, text))
+    for knee in ("l_knee_pitch", "r_knee_pitch"):
+        assert warned(record, rf"joint '{knee}' has no effort/velocity/lower/upper limit; using the default effort "
+                              r"139.2 N m, velocity 5 rad/s, lower 0 rad, upper 2.443 rad")
+        index = robot.joint_names.index(knee)
+        assert (robot.torque_limit[index], robot.velocity_limit[index]) == pytest.approx((3.0 * robot.mass, 5.0))
+        assert (robot.lower[index], robot.upper[index]) == pytest.approx((0.0, math.radians(140.0)))
+
+
+def test_zero_effort_is_defaulted_with_a_warning(tmp_path):
+    text = biped().replace(KNEE_LIMIT, KNEE_LIMIT.replace('effort="200"', 'effort="0"'))
+    with pytest.warns(UserWarning) as record:
+        robot = load_robot(write(tmp_path, text))
+    assert warned(record, r"'l_knee_pitch' has no effort limit; using the default effort 139.2 N m \(3 N m per kg")
+    assert warned(record, r"'r_knee_pitch' has no effort limit")
+    assert robot.torque_limit[[1, 4]] == pytest.approx([139.2, 139.2])
+
+
+# --- your own biped walks ---------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize(("gait", "speed"), [(1, 0.5), (4, 1.0)])
+def test_own_biped_walks_optimally(tmp_path, gait, speed):
+    """On a coarse grid (10 points per phase): about 10 s for gait 1 and 45 s for gait 4 with SLSQP."""
+    robot = load_quietly(write(tmp_path, biped()))
+    result = optimize(robot, gait, speed, options=GaitOptions(samples=10), solver="slsqp")
+    assert result.status == "optimal", result.message
+    assert result.violations["grid.speed"] <= FEASIBILITY_TOLERANCE  # |d − v T| / leg length, as optimize measures it
+    assert result.step_length / result.duration == pytest.approx(speed, rel=1e-5)
+    assert result.robot["joint_names"][0] == "l_hip_pitch"
+
+
+# --- the sagittal reduction of Talos ----------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def talos():
+    return reduce_talos()
+
+
+def test_committed_talos_sagittal_is_what_the_reduction_writes(talos):
+    shipped = resources.files("biped_gaits.urdf")
+    assert (shipped / "talos_sagittal.urdf").read_text() == urdf_text(talos)
+    assert (shipped / "talos_sagittal.toml").read_text() == sidecar_text(talos)
+
+
+def test_talos_reduction_keeps_the_mass_and_the_pitch_limits(talos):
+    assert talos.mass == pytest.approx(93.335724, abs=1e-6)  # the sum of every link of talos_full_v2_box.urdf
+    assert max(talos.asymmetry.values()) < 1e-9
+    assert (talos.thigh, talos.shank, *talos.toe, *talos.heel) == pytest.approx((0.38, 0.325, 0.105, -0.11, -0.105,
+                                                                                 -0.11))
+    assert [talos.limits[r].effort for r in ("hip", "knee", "ankle")] == [160.0, 300.0, 160.0]
+    robot = load_quietly(Path(str(resources.files("biped_gaits.urdf") / "talos_sagittal.urdf")))
+    assert robot.mass == pytest.approx(talos.mass, rel=1e-5)
+    assert robot.leg_length == pytest.approx(0.815)
+
+
+def test_docs_table_is_the_reductions(talos):
+    assert parameters_table(talos) in (DOCS / "your_own_biped.md").read_text()
+
+
+def grid_only(result: GaitResult) -> GaitResult:
+    for phase in result.phases:
+        for key in ("t", "q", "v", "a", "tau"):
+            phase[key] = phase[key][::GRID_STRIDE]
+        for c in phase["contacts"]:
+            c["point"], c["force"] = c["point"][::GRID_STRIDE], c["force"][::GRID_STRIDE]
+    return result
+
+
+@pytest.mark.parametrize("gait", [1, 4])
+def test_talos_gait_rechecked_from_its_file(gait):
+    path = DATA / f"talos_sagittal_gait{gait}_{TALOS_SPEED:g}.json"
+    result = GaitResult.load(path)
+    assert result.status == "optimal" and result.robot["name"] == "talos_sagittal"
+    assert result.step_length / result.duration == pytest.approx(TALOS_SPEED, rel=1e-6)
+    assert all(len(p["t"]) >= 200 for p in result.phases)
+    check = check_result(result)
+    assert check.equations_of_motion <= EQUATIONS_TOLERANCE
+    assert check.contact_velocity <= 1e-10
+    assert check.periodicity_q <= PERIODICITY_TOLERANCE and check.periodicity_v <= PERIODICITY_TOLERANCE
+    assert check.cost_relative_error <= COST_TOLERANCE
+    if gait == 4:
+        assert any(p["kind"] == "toe_rotation" for p in result.phases)
+        assert check.under_actuation <= UNDER_ACTUATION_TOLERANCE
+        assert check.toe_centre_of_pressure <= 1e-12
+    grid_check = check_result(grid_only(GaitResult.load(path)))
+    assert max(grid_check.violations.values()) <= GRID_TOLERANCE, grid_check.violations
