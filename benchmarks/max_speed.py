@@ -4,7 +4,7 @@ Starts from the reference results in tests/data (table3) or from an optimization
 steps the speed up by --increment with each solve warm-started from the last optimal one, and bisects
 between the last optimal and the first non-optimal speed down to --resolution.
 
-usage: python benchmarks/max_speed.py [--robot table3] [--gaits 1,2,3,4,5,6] [--workers 2] [--solver slsqp]
+usage: python benchmarks/max_speed.py [--robot table3] [--gaits 1,2,3,4,5,6] [--workers 2] [--solvers optim,slsqp]
 """
 
 import argparse
@@ -26,11 +26,11 @@ def one_gait(job):
     if files:
         start = GaitResult.load(files[0])
     else:
-        start = optimize(robot, gait, arguments.start_speed, solver=arguments.solver)
+        start = optimize(robot, gait, arguments.start_speed, solver=arguments.solvers.split(",")[0])
     if not start.optimal:
         return gait, None, None, time.perf_counter() - began
     speed, result = max_speed(robot, gait, start, increment=arguments.increment, resolution=arguments.resolution,
-                              solver=arguments.solver, samples=5)
+                              solvers=tuple(arguments.solvers.split(",")), samples=5)
     return gait, speed, result, time.perf_counter() - began
 
 
@@ -38,7 +38,7 @@ parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.R
 parser.add_argument("--robot", default="table3")
 parser.add_argument("--gaits", default="1,2,3,4,5,6")
 parser.add_argument("--workers", type=int, default=2)
-parser.add_argument("--solver", default="slsqp", choices=("optim", "slsqp"))
+parser.add_argument("--solvers", default="optim,slsqp", help="solvers tried in turn at each speed")
 parser.add_argument("--increment", type=float, default=0.2)
 parser.add_argument("--resolution", type=float, default=0.025)
 parser.add_argument("--start-speed", type=float, default=0.5)

@@ -160,7 +160,7 @@ def _sweep(arguments: argparse.Namespace) -> int:
             bar.refresh()
 
         results = sweep(arguments.robot, gaits, speeds, store.directory, workers=arguments.workers,
-                        progress=advance, samples=arguments.samples, solver=arguments.solver,
+                        progress=advance, samples=arguments.samples, solvers=(arguments.solver,),
                         options=grid_options(arguments.grid))
     for gait in gaits:
         reached = [r.speed for r in results if r.gait == gait and r.optimal]

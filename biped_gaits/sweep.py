@@ -41,15 +41,32 @@ def _better(first: GaitResult | None, second: GaitResult) -> GaitResult:
 
 
 def solve_with_continuation(
-    robot: Biped, gait: int, speed: float, neighbour: GaitResult | None, **options: Any
+    robot: Biped,
+    gait: int,
+    speed: float,
+    neighbour: GaitResult | None,
+    solvers: tuple[str, ...] = ("optim",),
+    kinematic: bool = True,
+    **options: Any,
 ) -> GaitResult:
-    """Optimize from the neighbour's parameters, and from the kinematic guess when that is not optimal."""
-    result = None
-    if neighbour is not None and neighbour.optimal:
-        result = optimize(robot, gait, speed, start=np.asarray(neighbour.parameters), **options)
-        if result.optimal:
-            return result
-    return _better(result, optimize(robot, gait, speed, **options))
+    """Optimize until a run ends optimal; otherwise return the best result found.
+
+    Runs from the neighbour's parameters, then (``kinematic``) from the kinematic guess, each with every solver
+    in turn.
+
+    Raises:
+        ValueError: when there is no start to try (no optimal neighbour and ``kinematic`` false).
+    """
+    starts = [np.asarray(neighbour.parameters)] if neighbour is not None and neighbour.optimal else []
+    runs = [(start, solver) for start in [*starts, *([None] if kinematic else [])] for solver in solvers]
+    if not runs:
+        raise ValueError("no start to try: give an optimal neighbour or allow the kinematic guess")
+    best = optimize(robot, gait, speed, start=runs[0][0], solver=runs[0][1], **options)
+    for start, solver in runs[1:]:
+        if best.optimal:
+            break
+        best = _better(best, optimize(robot, gait, speed, start=start, solver=solver, **options))
+    return best
 
 
 @dataclass
@@ -107,7 +124,7 @@ def sweep_gait(
         speeds: m/s, solved in increasing order.
         store: where results are written and read back; None keeps them in memory only.
         on_result: called after each speed (e.g. to advance a progress bar).
-        options: passed to ``optimize`` (solver, samples, ...).
+        options: passed to ``solve_with_continuation`` (``solvers``) and ``optimize`` (samples, ...).
     """
     robot = robot if isinstance(robot, Biped) else load_robot(robot)
     ordered = sorted(round(float(s), SPEED_DIGITS) for s in speeds)
@@ -122,7 +139,7 @@ def sweep_gait(
     neighbour = None
     for speed in reversed(ordered):  # downward over the failures, from the faster solved neighbour
         if not results[speed].optimal and neighbour is not None:
-            retry = optimize(robot, gait, speed, start=np.asarray(neighbour.parameters), **options)
+            retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
             results[speed] = _keep(store, _better(results[speed], retry))
         neighbour = results[speed] if results[speed].optimal else neighbour
     return [results[speed] for speed in ordered]
