@@ -93,3 +93,14 @@ def test_cli_rejects_nan_speed_without_writing(tmp_path):
                          capture_output=True, text=True)
     assert run.returncode == 2 and "speed" in run.stderr and "Traceback" not in run.stderr
     assert not out.exists()
+
+
+def test_unreachable_speed_ends_infeasible_with_a_message_and_a_non_zero_exit(tmp_path):
+    out = tmp_path / "fast.json"
+    run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "optimize", "--gait", "1", "--speed", "4",
+                          "--grid", "8", "--samples", "5", "--out", str(out)], capture_output=True, text=True)
+    assert run.returncode == 1
+    assert "cannot walk at 4 m/s" in run.stderr and "Traceback" not in run.stderr
+    result = GaitResult.load(out)
+    assert result.status == "infeasible" and "cannot walk at 4 m/s" in result.message
+    assert result.max_violation > 1e-3
