@@ -14,17 +14,10 @@ from biped_gaits.options import GaitOptions
 from biped_gaits.polynomials import cubic, quartic
 from biped_gaits.problem import GaitProblem
 from biped_gaits.result import GaitResult
-from biped_gaits.verify import check_result
+from tests.recheck import PERIODICITY_TOLERANCE, assert_rechecked
 
 DATA = Path(__file__).parent / "data"
 REFERENCE = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
-GRID_STRIDE = 11
-"""The reference files hold 210 samples per phase: the 20-point optimization grid is every 11th."""
-EQUATIONS_TOLERANCE = 1e-8
-PERIODICITY_TOLERANCE = 1e-8
-GRID_TOLERANCE = 1e-6
-COST_TOLERANCE = 1e-3
-UNDER_ACTUATION_TOLERANCE = 1e-8
 
 
 @pytest.mark.parametrize(("gait", "count"), [(1, 17), (2, 14), (3, 28), (4, 32), (5, 29), (6, 43)])
@@ -53,29 +46,7 @@ def test_half_step_is_periodic_by_construction(table3, gait):
 
 @pytest.mark.parametrize("gait", [1, 2, 3, 4, 5, 6])
 def test_reference_result_rechecked_from_its_file(gait):
-    result = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCE[gait]:g}.json")
-    assert result.status == "optimal"
-    assert result.speed == REFERENCE[gait]
-    assert result.step_length / result.duration == pytest.approx(result.speed, rel=1e-6)
-    assert all(len(p["t"]) >= 200 for p in result.phases)
-    check = check_result(result)
-    assert check.equations_of_motion <= EQUATIONS_TOLERANCE
-    assert check.contact_velocity <= 1e-10
-    assert check.periodicity_q <= PERIODICITY_TOLERANCE and check.periodicity_v <= PERIODICITY_TOLERANCE
-    assert check.cost_relative_error <= COST_TOLERANCE
-    if gait >= 4:  # the toe rotation: the robot turns freely about the toe (eq. (11)), the ground force acts there
-        assert any(p["kind"] == "toe_rotation" for p in result.phases)
-        assert check.under_actuation <= UNDER_ACTUATION_TOLERANCE
-        assert check.toe_centre_of_pressure <= 1e-12
-    # On the optimization grid every constraint holds; between its points the violation is reported.
-    grid = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCE[gait]:g}.json")
-    for phase in grid.phases:
-        for key in ("t", "q", "v", "a", "tau"):
-            phase[key] = phase[key][::GRID_STRIDE]
-        for c in phase["contacts"]:
-            c["point"], c["force"] = c["point"][::GRID_STRIDE], c["force"][::GRID_STRIDE]
-    grid_check = check_result(grid)
-    assert max(grid_check.violations.values()) <= GRID_TOLERANCE, grid_check.violations
+    check = assert_rechecked(DATA / f"table3_gait{gait}_{REFERENCE[gait]:g}.json", REFERENCE[gait])
     print(f"gait {gait}: largest violation between grid points {check.violations}")
 
 
