@@ -12,7 +12,8 @@ from biped_gaits import FrameNotFound, InvalidInertia, NonPlanarJoint, RobotDesc
 from biped_gaits.errors import NotABiped
 from biped_gaits.optimize import FEASIBILITY_TOLERANCE, optimize
 from biped_gaits.options import GaitOptions
-from biped_gaits.reduction import parameters_table, reduce_talos, sidecar_text, urdf_text
+from biped_gaits.planar_urdf import sidecar_text, urdf_text
+from biped_gaits.reduction import parameters_table, planar, reduce_talos
 from biped_gaits.result import GaitResult
 from tests.recheck import assert_rechecked
 
@@ -270,8 +271,8 @@ def talos():
 
 def test_committed_talos_sagittal_is_what_the_reduction_writes(talos):
     shipped = resources.files("biped_gaits.urdf")
-    assert (shipped / "talos_sagittal.urdf").read_text() == urdf_text(talos)
-    assert (shipped / "talos_sagittal.toml").read_text() == sidecar_text(talos)
+    assert (shipped / "talos_sagittal.urdf").read_text() == urdf_text(planar(talos))
+    assert (shipped / "talos_sagittal.toml").read_text() == sidecar_text(planar(talos))
 
 
 def test_talos_reduction_keeps_the_mass_and_the_pitch_limits(talos):

@@ -17,7 +17,8 @@ from biped_gaits import (
     load_robot,
     shipped_robots,
 )
-from biped_gaits.paper_robots import PAPER_ROBOTS, sidecar_text, urdf_text
+from biped_gaits.paper_robots import PAPER_ROBOTS, planar
+from biped_gaits.planar_urdf import sidecar_text, urdf_text
 
 
 def shipped_text(name: str) -> str:
@@ -31,8 +32,8 @@ def test_shipped_robots_are_the_papers_three_and_talos_reduced():
 @pytest.mark.parametrize("name", sorted(PAPER_ROBOTS))
 def test_committed_urdfs_are_what_the_generator_writes(name):
     robot = PAPER_ROBOTS[name]
-    assert shipped_text(f"{name}.urdf") == urdf_text(robot)
-    assert shipped_text(f"{name}.toml") == sidecar_text(robot)
+    assert shipped_text(f"{name}.urdf") == urdf_text(planar(robot))
+    assert shipped_text(f"{name}.toml") == sidecar_text(planar(robot))
 
 
 def test_limits_and_armature_reach_the_model(rabbit):
