@@ -31,6 +31,8 @@ class GaitProblem:
         self.layout: Layout = layout(robot, gait, self.options)
         self.center = 0.5 * (self.layout.upper + self.layout.lower)
         self.half_width = 0.5 * (self.layout.upper - self.layout.lower)
+        # (m g l)² · 0.01 s/m: the weight's moment at one leg length, squared, held 10 ms per metre (N² m s);
+        # it brings the paper robots' criterion to order 1.
         self.cost_scale = (robot.mass * robot.gravity * robot.leg_length) ** 2 * 0.01
         self._cache: tuple[bytes, HalfStep] | None = None
 

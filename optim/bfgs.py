@@ -17,11 +17,19 @@ class DampedBFGS:
     """Positive-definite quasi-Newton matrix with Powell's damping.
 
     The matrix starts as the identity; the first update after a (re)start sets it to
-    ``(y'y / s'y) I`` (Shanno–Phua) before applying the BFGS formula.  Damping replaces
-    ``y`` by ``theta*y + (1-theta)*B s`` whenever ``s'y < 0.2 s'Bs``, which keeps
-    ``B`` positive definite.  When the update makes ``B`` ill-conditioned (condition
-    number above ``MAX_CONDITION``) it restarts from the scaled identity
-    ``(y'y / s'y) I`` of the latest (damped) pair.
+    ``(s'y / s's) I`` before applying the BFGS formula.  Damping replaces ``y`` by
+    ``theta*y + (1-theta)*B s`` whenever ``s'y < 0.2 s'Bs``, which keeps ``B`` positive
+    definite.  When the update makes ``B`` ill-conditioned (condition number above
+    ``MAX_CONDITION``) it restarts from the scaled identity ``(s'y / s's) I`` of the
+    latest (damped) pair.
+
+    The scale is the curvature along the step (Rayleigh quotient), not the Shanno–Phua
+    ``y'y / s'y``, which is the largest curvature the step sees (Cauchy–Schwarz: ``s'y /
+    s's <= y'y / s'y``).  Damping lets an update lower the curvature along ``s`` only by
+    the factor 0.2, while raising it is unrestricted; on constrained problems the
+    Lagrangian's few stiff directions (constraint curvature times large multipliers)
+    would otherwise put every eigenvalue up there and shrink all steps for many
+    iterations.
 
     Args:
         n: Dimension.
@@ -52,7 +60,7 @@ class DampedBFGS:
             sy = float(s @ y)
             yy = float(y @ y)
             if sy > 1e-12 * np.sqrt(ss * yy):
-                self.reset(float(np.clip(yy / sy, MIN_DIAGONAL, MAX_DIAGONAL)))
+                self.reset(float(np.clip(sy / ss, MIN_DIAGONAL, MAX_DIAGONAL)))
         np.dot(b, s, out=self._bs)
         bs = self._bs
         sbs = float(s @ bs)
@@ -72,6 +80,6 @@ class DampedBFGS:
             return
         eig = np.linalg.eigvalsh(b)
         if eig[0] <= MIN_DIAGONAL or eig[-1] > MAX_DIAGONAL or eig[-1] > MAX_CONDITION * eig[0]:
-            self.reset(float(np.clip(float(y @ y) / sy, MIN_DIAGONAL, MAX_DIAGONAL)))
+            self.reset(float(np.clip(sy / ss, MIN_DIAGONAL, MAX_DIAGONAL)))
             return
         self.fresh = False

@@ -34,11 +34,17 @@ LS_FAILURE_INFEASIBLE = 1e-6
 NOISE_FRACTION = 0.1
 MAX_SOC = 3
 INFEASIBLE_STALL = 3
+"""Consecutive elastic iterations with (near) zero achievable violation reduction before
+``"infeasible"``: one feasibility-QP estimate, e.g. at x0, is not a certificate."""
 CENTRAL_SWITCH_STEP = 1e-6
 """Largest last step (inf-norm) at a feasible non-stationary point that switches
 forward to central differences (once), as SNOPT does near an optimum."""
-"""Consecutive elastic iterations with (near) zero achievable violation reduction before
-``"infeasible"``: one feasibility-QP estimate, e.g. at x0, is not a certificate."""
+CENTRAL_SWITCH_FLAT = 5
+"""Consecutive steps that changed the scaled objective by at most ``tol * max(1, |f|)``
+(SLSQP's stop test) after which a nearly feasible, non-stationary point also switches
+to central differences: the forward-difference error is then the likely KKT floor."""
+CENTRAL_SWITCH_VIOLATION = 100.0
+"""Largest violation, in multiples of ``feasibility_tol``, of a "nearly feasible" point."""
 MIN_BACKTRACK = 0.1
 MAX_BACKTRACK = 0.5
 HESSIAN_MULTIPLIER_CAP = 1e3
@@ -85,8 +91,10 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
     Each iteration solves a QP for the scaled problem (elastic l1 version when the
     linearization is inconsistent), updates the per-constraint l1 penalties from the
     multipliers (Powell),
-    and runs a backtracking line search on the l1 merit function with one
-    second-order correction to avoid the Maratos effect.
+    and runs a backtracking line search on the l1 merit function with second-order
+    corrections of a rejected full step that increased the violation (Maratos effect).
+    Forward differences switch to central ones once the point is (nearly) feasible but
+    the steps or the objective changes have become negligible.
 
     Convergence (``"optimal"``) requires, at the same point, the scaled KKT error
     (see :func:`optim.kkt.kkt_error`, with the QP multipliers) ``<= tol`` and the
@@ -262,14 +270,9 @@ class _SQP:
                     p, trial, s.f, alpha * gd + 0.5 * alpha * alpha * dbd):
                 return trial, alpha, False
             if alpha == 1.0 and self.opts.second_order_correction and not step.elastic and np.isfinite(phi):
-                corrected: Point | None = trial
-                for _ in range(MAX_SOC):
-                    assert corrected is not None
-                    corrected = self.second_order_correction(p, s, corrected.x - p.x, corrected)
-                    if corrected is None:
-                        break
-                    if self.merit_at(corrected) <= phi0 + self.opts.armijo * descent + slack:
-                        return corrected, 1.0, True
+                corrected = self.corrections(p, s, trial, phi0 + self.opts.armijo * descent + slack, slack)
+                if corrected is not None:
+                    return corrected, 1.0, True
             if np.isfinite(phi):
                 curvature = phi - phi0 - alpha * slope
                 new = -slope * alpha * alpha / (2.0 * curvature) if curvature > 0 and slope < 0 else 0.5 * alpha
@@ -290,6 +293,28 @@ class _SQP:
             return False
         f1 = self.sc.objective * trial.f
         return f1 <= f0 + self.opts.armijo * model + ROUNDOFF * max(1.0, abs(f0))
+
+    def corrections(self, p: Point, s: _Scaled, trial: Point, target: float, noise: float) -> Point | None:
+        """Up to ``MAX_SOC`` second-order corrections of a rejected full step; the first with merit ``<= target``.
+
+        A correction only helps against the Maratos effect, where the step is spoiled by the
+        curvature of the constraints: it is tried only while the (scaled l1) violation at the
+        trial point exceeds the current one by more than ``noise``, and each correction must
+        reduce that violation for the next to be tried.  With linear constraints, or when the
+        full step was rejected for the objective's sake, no evaluation is spent on it.
+        """
+        current = s.violation
+        for _ in range(MAX_SOC):
+            violation = l1_violation(self.sc.eq * trial.c, self.sc.ineq * trial.h)
+            if not violation > current + noise:
+                return None
+            corrected = self.second_order_correction(p, s, trial.x - p.x, trial)
+            if corrected is None:
+                return None
+            if self.merit_at(corrected) <= target:
+                return corrected
+            trial, current = corrected, violation
+        return None
 
     def second_order_correction(self, p: Point, s: _Scaled, d: FloatArray, trial: Point) -> Point | None:
         """Step of the QP whose constraints are shifted by the trial point's linearization error."""
@@ -315,6 +340,7 @@ class _SQP:
         nit = 0
         was_elastic = False
         stall = 0
+        flat = 0
         for k in range(opts.max_iter + 1):
             step = self.compute_step(s, p.x)
             if step is None:
@@ -340,13 +366,15 @@ class _SQP:
                     print(f"     least-squares KKT {kkt_ls:.2e}")
                 if kkt_ls < kkt:
                     kkt, mult = kkt_ls, ls
-                if kkt > opts.tol and k > 0 and last_norm <= CENTRAL_SWITCH_STEP and self.ev.forward_differences:
-                    # Feasible, tiny steps, yet not stationary: forward-difference noise
-                    # (O(sqrt(eps)) relative) is the likely floor; refine the derivatives.
-                    self.ev.use_central()
-                    self.ev.derivatives(p)
-                    s = self.scaled(p)
-                    continue
+            stalled_near_optimum = (viol <= opts.feasibility_tol and last_norm <= CENTRAL_SWITCH_STEP) or (
+                viol <= CENTRAL_SWITCH_VIOLATION * opts.feasibility_tol and flat >= CENTRAL_SWITCH_FLAT)
+            if kkt > opts.tol and k > 0 and stalled_near_optimum and self.ev.forward_differences:
+                # (Nearly) feasible, no progress, yet not stationary: forward-difference noise
+                # (O(sqrt(eps)) relative) is the likely floor; refine the derivatives.
+                self.ev.use_central()
+                self.ev.derivatives(p)
+                s = self.scaled(p)
+                continue
             if not step.elastic:
                 self.penalties.update(step.y, step.z)
             record = IterationRecord(iteration=k, x=p.x.copy(), fun=p.f, max_violation=viol, kkt_error=kkt,
@@ -396,6 +424,7 @@ class _SQP:
             grad_diff = s_new.g - s.g + (s_new.je - s.je).T @ y + (s_new.ji - s.ji).T @ z
             dx = new.x - p.x
             last_norm = float(np.max(np.abs(dx)))
+            flat = flat + 1 if abs(s_new.f - s.f) <= opts.tol * max(1.0, abs(s.f)) else 0
             self.bfgs.update(dx, grad_diff)
             p, s = new, s_new
             nit += 1
