@@ -10,26 +10,29 @@ FloatArray = NDArray[np.float64]
 DAMPING_THRESHOLD = 0.2
 MAX_DIAGONAL = 1e12
 MIN_DIAGONAL = 1e-12
-MAX_CONDITION = 1e10
+MAX_CONDITION = 1e8
+"""Condition number above which the matrix restarts: beyond it the steps follow the few
+stiff eigen-directions only (and the least-distance QPs lose accuracy)."""
 
 
 class DampedBFGS:
     """Positive-definite quasi-Newton matrix with Powell's damping.
 
     The matrix starts as the identity; the first update after a (re)start sets it to
-    ``(s'y / s's) I`` before applying the BFGS formula.  Damping replaces ``y`` by
+    ``(|y| / |s|) I`` before applying the BFGS formula.  Damping replaces ``y`` by
     ``theta*y + (1-theta)*B s`` whenever ``s'y < 0.2 s'Bs``, which keeps ``B`` positive
     definite.  When the update makes ``B`` ill-conditioned (condition number above
-    ``MAX_CONDITION``) it restarts from the scaled identity ``(s'y / s's) I`` of the
+    ``MAX_CONDITION``) it restarts from the scaled identity ``(|y| / |s|) I`` of the
     latest (damped) pair.
 
-    The scale is the curvature along the step (Rayleigh quotient), not the Shanno–Phua
-    ``y'y / s'y``, which is the largest curvature the step sees (Cauchy–Schwarz: ``s'y /
-    s's <= y'y / s'y``).  Damping lets an update lower the curvature along ``s`` only by
-    the factor 0.2, while raising it is unrestricted; on constrained problems the
-    Lagrangian's few stiff directions (constraint curvature times large multipliers)
-    would otherwise put every eigenvalue up there and shrink all steps for many
-    iterations.
+    The scale ``|y| / |s|`` is the geometric mean of the curvature along the step,
+    ``s'y / s's``, and the Shanno–Phua ``y'y / s'y``, the largest curvature the step
+    sees (Cauchy–Schwarz puts it between the two).  Damping lets an update lower the
+    curvature along ``s`` only by the factor 0.2, while raising it is unrestricted: with
+    Shanno–Phua the few stiff directions of a constrained Lagrangian (constraint
+    curvature times large multipliers) put every eigenvalue up there and shrink all
+    steps for hundreds of iterations; the Rayleigh quotient alone goes to the other
+    extreme when ``s'y`` is nearly zero (long steps that the line search cuts down).
 
     Args:
         n: Dimension.
@@ -39,6 +42,7 @@ class DampedBFGS:
     def __init__(self, n: int):
         self.matrix = np.eye(n)
         self.fresh = True
+        self.identity = True
         self._bs = np.empty(n)
 
     def reset(self, scale: float = 1.0) -> None:
@@ -46,6 +50,7 @@ class DampedBFGS:
         self.matrix[...] = 0.0
         np.fill_diagonal(self.matrix, scale)
         self.fresh = True
+        self.identity = scale == 1.0
 
     def update(self, s: FloatArray, y: FloatArray) -> None:
         """Apply the damped BFGS update for step ``s`` and gradient change ``y``.
@@ -60,7 +65,7 @@ class DampedBFGS:
             sy = float(s @ y)
             yy = float(y @ y)
             if sy > 1e-12 * np.sqrt(ss * yy):
-                self.reset(float(np.clip(sy / ss, MIN_DIAGONAL, MAX_DIAGONAL)))
+                self.reset(float(np.clip(np.sqrt(yy / ss), MIN_DIAGONAL, MAX_DIAGONAL)))
         np.dot(b, s, out=self._bs)
         bs = self._bs
         sbs = float(s @ bs)
@@ -80,6 +85,7 @@ class DampedBFGS:
             return
         eig = np.linalg.eigvalsh(b)
         if eig[0] <= MIN_DIAGONAL or eig[-1] > MAX_DIAGONAL or eig[-1] > MAX_CONDITION * eig[0]:
-            self.reset(float(np.clip(sy / ss, MIN_DIAGONAL, MAX_DIAGONAL)))
+            self.reset(float(np.clip(np.sqrt(float(y @ y) / ss), MIN_DIAGONAL, MAX_DIAGONAL)))
             return
         self.fresh = False
+        self.identity = False

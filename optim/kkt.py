@@ -29,8 +29,12 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
 
     Stationarity is ``||g + je'y + ji'z + zbox||_inf`` and complementarity
     ``max(z_i |h_i|, |zbox_i| * distance to its bound)``, both divided by
-    ``s_d = max(1, mean(|multipliers|) / 100)`` as in IPOPT, so that large
-    multipliers do not make the test unreachable.  All inputs are in scaled units.
+    ``s_d = max(1, min(mean(|multipliers|), T) / 100)``, so that large multipliers do
+    not make the test unreachable.  IPOPT uses the mean alone; the largest term
+    ``T = ||(|je|'|y| + |ji|'|z| + |zbox|)||_inf`` of the stationarity sum bounds it so
+    that a huge multiplier of a row with a vanishing gradient (degenerate active sets:
+    such multipliers cost nothing in the sum) cannot loosen the test.  All inputs are
+    in scaled units.
 
     Args:
         g: Scaled objective gradient.
@@ -51,7 +55,8 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
     r = g + je.T @ y + ji.T @ z + zbox
     count = y.size + z.size + zbox.size
     mean = (np.abs(y).sum() + z.sum() + np.abs(zbox).sum()) / count
-    sd = max(1.0, mean / MULTIPLIER_NORMALIZATION)
+    terms = float(np.max(np.abs(je).T @ np.abs(y) + np.abs(ji).T @ np.abs(z) + np.abs(zbox), initial=0.0))
+    sd = max(1.0, min(mean, terms) / MULTIPLIER_NORMALIZATION)
     comp = float(np.max(z * np.abs(h), initial=0.0))
     dist = np.where(zbox > 0, ub - x, x - lb)
     active = zbox != 0

@@ -28,7 +28,8 @@ RANK_TOL = 1e-10
 INCONSISTENT_TOL = 1e-10
 """``1 - f'y`` of the NNLS solution below this: the constraints are inconsistent."""
 FEASIBILITY_TOL = 1e-8
-"""Relative violation of ``G d <= u`` above which a computed solution counts as infeasible."""
+"""Violation of a row of ``G d <= u``, relative to ``1 + |u_i| + |G_i| |d|``, above which a
+computed solution counts as infeasible."""
 NNLS_ITER_FACTOR = 10
 """NNLS iteration limit, in multiples of the number of constraint rows."""
 
@@ -143,8 +144,9 @@ def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat
         v = solve_triangular(chol.T, w - lq, lower=False)
     d = dp + zb @ v
     # A (nearly) inconsistent system can pass the NNLS residual test with a "solution"
-    # that violates the constraints: check primal feasibility directly.
-    if np.any(gmat @ d - u > FEASIBILITY_TOL * (1.0 + np.abs(u))):
+    # that violates the constraints: check primal feasibility directly, relative to the
+    # size of the terms of each row (roundoff in ``G d`` grows with ``|G| |d|``).
+    if np.any(gmat @ d - u > FEASIBILITY_TOL * (1.0 + np.abs(u) + np.abs(gmat) @ np.abs(d))):
         return None
     yeq = np.zeros(a.shape[0])
     if a.shape[0]:

@@ -33,6 +33,10 @@ ROUNDOFF = 10.0 * float(np.finfo(float).eps)
 LS_FAILURE_INFEASIBLE = 1e-6
 NOISE_FRACTION = 0.1
 MAX_SOC = 3
+SOC_MERIT_RATIO = 1.0
+"""Largest merit increase of the full step, in multiples of the predicted decrease, that is
+still worth second-order corrections: the Maratos effect raises the merit by about as much
+as the (second-order) decrease the step predicts, a far worse full step needs a shorter one."""
 INFEASIBLE_STALL = 3
 """Consecutive elastic iterations with (near) zero achievable violation reduction before
 ``"infeasible"``: one feasibility-QP estimate, e.g. at x0, is not a certificate."""
@@ -269,7 +273,8 @@ class _SQP:
             if phi <= phi0 + self.opts.armijo * alpha * descent + slack or self.feasible_decrease(
                     p, trial, s.f, alpha * gd + 0.5 * alpha * alpha * dbd):
                 return trial, alpha, False
-            if alpha == 1.0 and self.opts.second_order_correction and not step.elastic and np.isfinite(phi):
+            if (alpha == 1.0 and self.opts.second_order_correction and not step.elastic and np.isfinite(phi)
+                    and phi - phi0 <= -SOC_MERIT_RATIO * descent):
                 corrected = self.corrections(p, s, trial, phi0 + self.opts.armijo * descent + slack, slack)
                 if corrected is not None:
                     return corrected, 1.0, True
@@ -298,22 +303,25 @@ class _SQP:
         """Up to ``MAX_SOC`` second-order corrections of a rejected full step; the first with merit ``<= target``.
 
         A correction only helps against the Maratos effect, where the step is spoiled by the
-        curvature of the constraints: it is tried only while the (scaled l1) violation at the
-        trial point exceeds the current one by more than ``noise``, and each correction must
-        reduce that violation for the next to be tried.  With linear constraints, or when the
-        full step was rejected for the objective's sake, no evaluation is spent on it.
+        curvature of the constraints: it is tried only when the (scaled l1) violation at the
+        trial point exceeds the current one by more than ``noise``, and another one only
+        while each correction reduces the violation of the point it corrects.  With linear
+        constraints, or when the full step was rejected for the objective's sake, no
+        evaluation is spent on it.
         """
-        current = s.violation
+        previous = l1_violation(self.sc.eq * trial.c, self.sc.ineq * trial.h)
+        if not previous > s.violation + noise:
+            return None
         for _ in range(MAX_SOC):
-            violation = l1_violation(self.sc.eq * trial.c, self.sc.ineq * trial.h)
-            if not violation > current + noise:
-                return None
             corrected = self.second_order_correction(p, s, trial.x - p.x, trial)
             if corrected is None:
                 return None
             if self.merit_at(corrected) <= target:
                 return corrected
-            trial, current = corrected, violation
+            violation = l1_violation(self.sc.eq * corrected.c, self.sc.ineq * corrected.h)
+            if not violation < previous:
+                return None
+            trial, previous = corrected, violation
         return None
 
     def second_order_correction(self, p: Point, s: _Scaled, d: FloatArray, trial: Point) -> Point | None:
@@ -344,7 +352,7 @@ class _SQP:
         for k in range(opts.max_iter + 1):
             step = self.compute_step(s, p.x)
             if step is None:
-                if not self.bfgs.fresh:
+                if not self.bfgs.identity:
                     self.bfgs.reset()
                     continue
                 tiny = last_norm <= LS_FAILURE_INFEASIBLE * (1.0 + float(np.max(np.abs(p.x))))
@@ -401,7 +409,7 @@ class _SQP:
                 break
             found = self.line_search(p, s, step)
             if found is None:
-                if not self.bfgs.fresh:
+                if not self.bfgs.identity:
                     self.bfgs.reset()
                     continue
                 stalled = step.feasibility_reduction <= LS_FAILURE_INFEASIBLE * max(1.0, s.violation)
