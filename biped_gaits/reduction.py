@@ -76,8 +76,8 @@ class SagittalReduction:
 
     @property
     def mass(self) -> float:
-        """Total mass, kg."""
-        return self.segments["torso"].mass + 2.0 * sum(self.segments[s].mass for s in SEGMENTS[1:])
+        """Total mass, kg (that of the planar biped written from it)."""
+        return planar(self).mass
 
 
 def talos_urdf() -> Path:
