@@ -28,7 +28,13 @@ from .urdf_checks import check_urdf, leg_chains, warn_missing_meshes
 SIDES = ("left", "right")
 JOINT_ROLES = ("hip", "knee", "ankle")
 POINT_ROLES = ("foot", "toe", "heel")
-BASE_JOINT = "planar_base"
+BASE_JOINTS = (("base_x", pin.JointModelPX), ("base_z", pin.JointModelPZ), ("planar_base", pin.JointModelRY))
+"""The planar base: translations along world x and z, then the pitch about y, as three simple joints.
+
+Separate joints rather than one ``JointModelComposite``: Pinocchio's derivative algorithms
+(``computeRNEADerivatives``, ``computeForwardKinematicsDerivatives``) are wrong for a composite whose motion
+subspace depends on its own configuration (tested in tests/test_derivatives.py)."""
+BASE_JOINT = BASE_JOINTS[-1][0]
 DEFAULT_FRICTION = 2.0 / 3.0
 """Coulomb friction coefficient used when a robot's sidecar gives none (the paper's μ, section 4.1)."""
 DEFAULT_EFFORT_PER_KG = 3.0
@@ -135,6 +141,7 @@ class Biped:
     data: pin.Data = field(init=False, repr=False)
     mass: float = field(init=False)
     exchange_index: np.ndarray = field(init=False, repr=False)
+    revolute_chains: dict[int, tuple[list[int], np.ndarray]] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.data = self.model.createData()
@@ -143,6 +150,15 @@ class Biped:
         left, right = self.legs["left"], self.legs["right"]
         index[left.joints], index[right.joints] = right.joints, left.joints
         self.exchange_index = index
+        self.revolute_chains = {}
+
+    def revolute_chain(self, frame: int) -> tuple[list[int], np.ndarray]:
+        """The revolute joints from the world to a frame (the base pitch first) and their velocity indices."""
+        if frame not in self.revolute_chains:
+            model = self.model
+            joints = [j for j in model.supports[model.frames[frame].parentJoint] if model.joints[j].idx_v >= 2]
+            self.revolute_chains[frame] = joints, np.array([model.joints[j].idx_v for j in joints])
+        return self.revolute_chains[frame]
 
     @property
     def armature(self) -> np.ndarray:
@@ -349,7 +365,7 @@ SOLE_HINT = "; or, with neither toe nor heel in the URDF nor in the mapping, giv
 
 def _joint_index(model: pin.Model, name: str, role: str) -> int:
     if not model.existJointName(name):
-        raise FrameNotFound(name, role, [n for n in model.names if n not in ("universe", BASE_JOINT)])
+        raise FrameNotFound(name, role, [n for n in model.names if n != "universe" and n not in dict(BASE_JOINTS)])
     joint_id = model.getJointId(name)
     return int(model.joints[joint_id].idx_v)
 
@@ -432,13 +448,16 @@ def _check_symmetry(name: str, model: pin.Model, legs: dict[str, Leg]) -> None:
 
 
 def _build_model(path: Path, xml: str) -> pin.Model:
-    base = pin.JointModelComposite(3)
-    for axis in (pin.JointModelPX(), pin.JointModelPZ(), pin.JointModelRY()):
-        base.addJoint(axis)
+    """The URDF's links on the planar base ``BASE_JOINTS`` (q = x, z, pitch, then the URDF's joints)."""
     try:
-        model = pin.buildModelFromXML(xml, base, BASE_JOINT)
+        links = pin.buildModelFromXML(xml)
     except (RuntimeError, ValueError) as error:
         raise RobotDescriptionError(f"{path}: Pinocchio cannot read it ({error})") from error
+    base, parent = pin.Model(), 0
+    for name, joint in BASE_JOINTS:
+        parent = base.addJoint(parent, joint(), pin.SE3.Identity(), name)
+        frame = base.addJointFrame(parent)
+    model = pin.appendModel(base, links, frame, pin.SE3.Identity())
     if model.nq != 9 or model.nv != 9:
         raise RobotDescriptionError(
             f"{path}: {model.nv - 3} moving joints; a planar biped has exactly six (hip, knee, ankle per leg)"
@@ -484,8 +503,7 @@ def load_robot(name_or_path: str | Path = "table3", names: dict[str, str] | None
     data = model.createData()
     legs = {side: _leg(model, data, side, mapping) for side in SIDES}
     _check_feet(robot_name, legs)
-    joint_ids = [model.getJointId(n) for n in model.names[2:]]
-    joint_names = [str(model.names[j]) for j in joint_ids]
+    joint_names = [str(name) for name in model.names[1 + len(BASE_JOINTS):]]
     model.armature = _armature(model, sidecar, joint_names)
     _check_symmetry(robot_name, model, legs)
     return Biped(

@@ -35,6 +35,10 @@ def other(side: str) -> str:
     return "right" if side == "left" else "left"
 
 
+OMEGA = np.array([[0.0, 1.0], [-1.0, 0.0]])
+"""``Ω (x, z) = (z, −x)``: ``e_y × r`` in the plane, and ``d/dθ rotate(θ, r) = Ω rotate(θ, r)``."""
+
+
 def rotate(angle: float, vector: np.ndarray) -> np.ndarray:
     """Rotate a planar (x, z) vector by ``angle`` about +y (positive turns +x towards −z)."""
     c, s = math.cos(angle), math.sin(angle)
@@ -131,12 +135,7 @@ def double_contact_configuration(
     """
     back_pitch, front_pitch, back_knee, front_knee, torso_pitch = chart
     rear, fore = biped.legs[back], biped.legs[other(back)]
-    back_ankle = np.array([rear.toe_from_ankle[0], 0.0]) - rotate(back_pitch, rear.toe_from_ankle)
-    front_ankle = np.array([step + fore.heel_from_ankle[0], 0.0]) - rotate(front_pitch, fore.heel_from_ankle)
-    r1, _ = leg_reach(rear, back_knee)
-    r2, _ = leg_reach(fore, front_knee)
-    c1 = back_ankle - rotate(torso_pitch, rear.hip_point)
-    c2 = front_ankle - rotate(torso_pitch, fore.hip_point)
+    back_ankle, front_ankle, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)
     between = c2 - c1
     distance = float(np.linalg.norm(between))
     unit = between / distance
@@ -151,6 +150,44 @@ def double_contact_configuration(
         hip_point = base + rotate(torso_pitch, leg.hip_point)
         q[leg.joints] = _leg_joints(leg, torso_pitch, ankle - hip_point, knee, pitch)
     return q, float(margin)
+
+
+def _hip_circles(biped: Biped, back: str, step: float, chart: np.ndarray) -> tuple:
+    """Ankles (x, z) of the double-contact chart and the circles the hip lies on: centres c1, c2, radii r1, r2."""
+    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = chart
+    rear, fore = biped.legs[back], biped.legs[other(back)]
+    back_ankle = np.array([rear.toe_from_ankle[0], 0.0]) - rotate(back_pitch, rear.toe_from_ankle)
+    front_ankle = np.array([step + fore.heel_from_ankle[0], 0.0]) - rotate(front_pitch, fore.heel_from_ankle)
+    r1, _ = leg_reach(rear, back_knee)
+    r2, _ = leg_reach(fore, front_knee)
+    c1 = back_ankle - rotate(torso_pitch, rear.hip_point)
+    c2 = front_ankle - rotate(torso_pitch, fore.hip_point)
+    return back_ankle, front_ankle, c1, c2, r1, r2
+
+
+def reach_margin_gradient(biped: Biped, back: str, step: float, chart: np.ndarray) -> np.ndarray:
+    """Gradient (6,) of the margin ``h²`` of ``double_contact_configuration`` with respect to (step, chart)."""
+    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = chart
+    rear, fore = biped.legs[back], biped.legs[other(back)]
+    _, _, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)
+    d_c1, d_c2, d_r1, d_r2 = np.zeros((2, 6)), np.zeros((2, 6)), np.zeros(6), np.zeros(6)
+    d_c1[:, 1] = -OMEGA @ rotate(back_pitch, rear.toe_from_ankle)
+    d_c1[:, 5] = -OMEGA @ rotate(torso_pitch, rear.hip_point)
+    d_c2[:, 0] = 1.0, 0.0
+    d_c2[:, 2] = -OMEGA @ rotate(front_pitch, fore.heel_from_ankle)
+    d_c2[:, 5] = -OMEGA @ rotate(torso_pitch, fore.hip_point)
+    d_r1[3], d_r2[4] = _reach_slope(rear, back_knee, r1), _reach_slope(fore, front_knee, r2)
+    between = c2 - c1
+    distance = float(np.linalg.norm(between))
+    d_distance = between @ (d_c2 - d_c1) / distance
+    along = (distance**2 + r1**2 - r2**2) / (2.0 * distance)
+    d_along = (distance * d_distance + r1 * d_r1 - r2 * d_r2) / distance - along * d_distance / distance
+    return 2.0 * r1 * d_r1 - 2.0 * along * d_along
+
+
+def _reach_slope(leg: Leg, knee: float, reach: float) -> float:
+    """d(hip-to-ankle distance)/d(knee angle), m/rad (``leg_reach``)."""
+    return -leg.thigh * leg.shank * math.sin(knee + leg.shank_angle0 - leg.thigh_angle0) / reach
 
 
 def constrained_velocity(

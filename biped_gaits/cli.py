@@ -57,7 +57,8 @@ def _optimize(arguments: argparse.Namespace) -> int:
 
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {arguments.robot}"):
         result = optimize(arguments.robot, arguments.gait, arguments.speed, samples=arguments.samples,
-                          solver=arguments.solver, options=grid_options(arguments.grid))
+                          solver=arguments.solver, options=grid_options(arguments.grid),
+                          derivatives=arguments.derivatives)
     out = arguments.out or f"{result.robot['name']}_gait{result.gait}_{result.speed:g}.json"
     result.save(out)
     print(f"{result.status}: cost {result.cost:.6g} N² m s, step {result.step_length:.4f} m, half step "
@@ -204,6 +205,8 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
     run.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
     run.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
+    run.add_argument("--derivatives", choices=("auto", "exact", "finite_differences"), default="auto",
+                     help="exact: Pinocchio's analytic derivatives (gaits 1, 2 for now); auto: exact where available")
     run.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
     run.add_argument("--html", metavar="FILE", help="also write a self-contained HTML page of the gait in 3D")
     run.set_defaults(run=_optimize)

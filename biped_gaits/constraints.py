@@ -41,12 +41,61 @@ def centre_of_pressure(cop: np.ndarray, heel_x: float, toe_x: float) -> np.ndarr
 
 
 def clearance(heights: np.ndarray, t: np.ndarray, window: tuple[float, float], height: float) -> np.ndarray:
-    """Swing-foot points above ``height · sin(π (t − t0) / (t1 − t0))`` over the single support: (N, k).
+    """Swing-foot points above ``height · sin(π (t − t0) / (t1 − t0))`` over the single support: (N', k).
 
-    At the ends of the window the sinusoid is 0 and the points are on the ground by construction; those rows
-    are kept (they read 0 − z ≤ 0) so that every sample has the same shape.
+    Only the samples strictly inside the window: at its ends the sinusoid is 0 and the points are on the ground
+    by construction (rows ``0 − z`` that are 0 to rounding whatever the parameters: kept, their linearization
+    ``±1e-17 + 0 · d <= 0`` would be inconsistent).
     """
+    phase, inside = _window_phase(t, window)
+    floor = height * np.sin(np.pi * phase[inside])
+    return (floor[:, None] - heights[inside]) / height
+
+
+def _window_phase(t: np.ndarray, window: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
+    """``(t − t0) / (t1 − t0)`` and the samples strictly inside the window (beyond rounding of its ends)."""
     start, end = window
-    phase = np.clip((t - start) / (end - start), 0.0, 1.0)
-    floor = height * np.sin(np.pi * phase)
-    return (floor[:, None] - heights) / height
+    phase = (t - start) / (end - start)
+    return phase, (phase > WINDOW_END_TOLERANCE) & (phase < 1.0 - WINDOW_END_TOLERANCE)
+
+
+WINDOW_END_TOLERANCE = 1e-9
+"""Samples within this fraction of the clearance window's ends are at its ends."""
+
+
+# Tangents (derivatives with respect to the n gait parameters, a trailing axis of length n) of the above.
+
+
+def actuator_limits_tangent(robot: Biped, tau: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Tangent (N, 24, n) of ``actuator_limits`` from those of ``tau`` (N, 6, n) and ``v`` (N, 9, n)."""
+    torque = tau / robot.torque_limit[:, None]
+    speed = v[:, 3:] / robot.velocity_limit[:, None]
+    return np.concatenate([torque, -torque, speed, -speed], axis=1)
+
+
+def joint_limits_tangent(robot: Biped, q: np.ndarray) -> np.ndarray:
+    """Tangent (N, 12, n) of ``joint_limits`` from that of ``q`` (N, 9, n)."""
+    joints = q[:, 3:] / (robot.upper - robot.lower)[:, None]
+    return np.concatenate([joints, -joints], axis=1)
+
+
+def support_force_tangent(robot: Biped, force: np.ndarray) -> np.ndarray:
+    """Tangent (N, 3, n) of ``support_force`` from that of the force (N, 2, n)."""
+    fx, fz = force[:, 0], force[:, 1]
+    mu = robot.friction
+    return np.stack([-fz, fx - mu * fz, -fx - mu * fz], axis=1) / (robot.mass * robot.gravity)
+
+
+def centre_of_pressure_tangent(cop: np.ndarray, heel_x: float, toe_x: float) -> np.ndarray:
+    """Tangent (N, 2, n) of ``centre_of_pressure`` from that of the ZMP (N, n)."""
+    return np.stack([cop, -cop], axis=1) / (toe_x - heel_x)
+
+
+def clearance_tangent(heights: np.ndarray, t: np.ndarray, times: np.ndarray, window: tuple[float, float],
+                      window_tangent: np.ndarray, height: float) -> np.ndarray:
+    """Tangent (N', k, n) of ``clearance`` from those of the heights (N, k, n), times (N, n), window (2, n)."""
+    start, end = window
+    phase, inside = _window_phase(t, window)
+    moved = (times - window_tangent[0] - phase[:, None] * (window_tangent[1] - window_tangent[0])) / (end - start)
+    floor = height * np.pi * np.cos(np.pi * phase)[:, None] * moved
+    return ((floor[:, None, :] - heights) / height)[inside]

@@ -30,10 +30,11 @@ from .contact import Contact, constraint_jacobian, frame_jacobian, frame_positio
 
 @dataclass(frozen=True)
 class FlatFootDynamics:
-    """Torques (6,), ground force (fx, fz) and centre of pressure x (the ZMP) of a flat stance foot."""
+    """A flat stance foot's torques (6,), ground force (fx, fz), moment about the toe frame (N m) and ZMP x."""
 
     tau: np.ndarray
     force: np.ndarray
+    moment: float
     cop: float
 
 
@@ -88,7 +89,7 @@ def flat_foot_dynamics(biped: Biped, side: str, q: np.ndarray, v: np.ndarray, a:
     toe = frame_position(biped, contact_frame)
     # The moment about the toe of a force fz at x_cop on the ground is -(x_cop - x_toe) fz.
     cop = toe[0] - wrench[2] / wrench[1]
-    return FlatFootDynamics(tau=tau, force=wrench[:2], cop=float(cop))
+    return FlatFootDynamics(tau=tau, force=wrench[:2], moment=float(wrench[2]), cop=float(cop))
 
 
 def toe_dynamics(biped: Biped, side: str, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> ToeDynamics:

@@ -43,9 +43,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import charts, contact, dynamics
+from . import charts, contact, derivatives, dynamics
 from .biped import Biped
-from .errors import UnknownGait
+from .errors import GaitError, UnknownGait
 from .options import GaitOptions
 from .phases import PhaseMotion, double_support, flat_foot, toe_rotation
 from .quadrature import simpson_weights
@@ -155,6 +155,8 @@ class HalfStep:
     phases: list[PhaseMotion]
     transitions: list[Transition]
     boundary: dict[str, np.ndarray]
+    step_tangent: np.ndarray | None = None
+    boundary_jacobians: dict[str, np.ndarray] | None = None
 
     @property
     def duration(self) -> float:
@@ -171,6 +173,24 @@ class HalfStep:
         parts = [np.ravel(c) for p in self.phases for c in p.constraints.values()]
         parts += [np.ravel(c) for c in self.boundary.values()]
         return np.concatenate(parts)
+
+    def cost_gradient(self) -> np.ndarray:
+        """Gradient (n,) of ``cost`` (needs a half step built with ``tangents``)."""
+        efforts = [p.jacobians.effort for p in self.phases if p.jacobians is not None]
+        assert self.step_tangent is not None and len(efforts) == len(self.phases), "built without tangents"
+        return np.sum(efforts, axis=0) / self.step - self.cost * self.step_tangent / self.step
+
+    def duration_gradient(self) -> np.ndarray:
+        """Gradient (n,) of ``duration``."""
+        return np.sum([p.jacobians.duration for p in self.phases if p.jacobians is not None], axis=0)
+
+    def inequality_jacobian(self) -> np.ndarray:
+        """Jacobian (m, n) of ``inequalities``."""
+        assert self.step_tangent is not None and self.boundary_jacobians is not None, "built without tangents"
+        width = len(self.step_tangent)
+        parts = [c.reshape(-1, width) for p in self.phases if p.jacobians for c in p.jacobians.constraints.values()]
+        parts += [c.reshape(-1, width) for c in self.boundary_jacobians.values()]
+        return np.vstack(parts)
 
     def inequality_names(self) -> list[str]:
         """One label per inequality, in the order of ``inequalities``."""
@@ -291,7 +311,67 @@ def _flat_impact(robot: Biped, q: np.ndarray, v_minus: np.ndarray, after_phase: 
     return result.v_plus, record, values
 
 
-def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samples: int | None = None) -> HalfStep:
+def _flat_impact_tangent(robot: Biped, q: np.ndarray, v_minus: np.ndarray, record: Transition, dq: np.ndarray,
+                         dv_minus: np.ndarray, back_on_toe: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Tangents of ``_flat_impact``'s ``v⁺`` (9, n) and constraint values (k, n).
+
+    By differentiating ``M (v⁺ − v⁻) = Jᵀ Λ``, ``J v⁺ = 0``.
+    """
+    swing, stance = robot.legs[charts.other(STANCE)], robot.legs[STANCE]
+    landing = contact.flat_contact(robot, charts.other(STANCE))
+    v_plus = record.v_plus
+    derivatives.kinematics_derivatives(robot, q, v_minus)
+    approach = [derivatives.point_motion(robot, f) for f in (swing.toe_frame, swing.heel_frame)]
+    derivatives.kinematics_derivatives(robot, q, v_plus)
+    leaving = [derivatives.point_motion(robot, f) for f in
+               ([stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame])]
+    held = derivatives.HeldContacts.of(robot, [landing])
+    impulse = record.impulses[0][2]
+    mass = dynamics.mass_matrix(robot, q)
+    bending = (derivatives.mass_product_q(robot, q, v_plus - v_minus)
+               - derivatives.force_hessian(robot, landing.frame, impulse))
+    kkt = np.block([[mass, -held.jacobian.T], [held.jacobian, np.zeros((3, 3))]])
+    solution = np.linalg.solve(kkt, np.vstack([mass @ dv_minus - bending @ dq, -held.velocity_q @ dq]))
+    dv_plus, (dix, diz, dmoment) = solution[:9], solution[9:]
+    momentum, mu, length = robot.mass * IMPULSE_SPEED_SCALE, robot.friction, swing.toe_length + swing.heel_length
+    rows = [
+        -diz / momentum, (dix - mu * diz) / momentum, (-dix - mu * diz) / momentum,
+        -dmoment / (momentum * length), (dmoment - length * diz) / (momentum * length),
+        *[-(m.velocity_q[1] @ dq + m.jacobian[1] @ dv_plus) for m in leaving],
+        *[m.velocity_q[1] @ dq + m.jacobian[1] @ dv_minus for m in approach],
+    ]
+    return dv_plus, np.array(rows)
+
+
+def _double_contact_tangent(robot: Biped, q: np.ndarray, step_tangent: np.ndarray,
+                            chart_tangent: np.ndarray) -> np.ndarray:
+    """Tangent (9, n) of ``charts.double_contact_configuration``.
+
+    The chart coordinates are given, the back toe fixed and the front heel at ``x = step + const``.
+    """
+    derivatives.kinematics_derivatives(robot, q, np.zeros(9))
+    held = derivatives.HeldContacts.of(robot, [contact.point_contact(robot, STANCE, "toe"),
+                                               contact.point_contact(robot, charts.other(STANCE), "heel")])
+    position = np.zeros((4, len(step_tangent)))
+    position[2] = step_tangent
+    return derivatives.constrained_tangents(held, charts.coordinate_selectors(robot, STANCE), chart_tangent,
+                                            np.zeros_like(chart_tangent), held_position=position)[0]
+
+
+def _velocity_tangent(robot: Biped, q: np.ndarray, v: np.ndarray, contacts: list[contact.Contact],
+                      selectors: np.ndarray, dq: np.ndarray, rates: np.ndarray) -> np.ndarray:
+    """Tangent (9, n) of a velocity with ``contacts`` held and ``selectors @ v`` of tangent ``rates``."""
+    derivatives.kinematics_derivatives(robot, q, v)
+    held = derivatives.HeldContacts.of(robot, contacts)
+    return derivatives.constrained_tangents(held, selectors, None, rates, configuration=dq)[1]
+
+
+EXACT_GRADIENT_GAITS = frozenset({1, 2})
+"""Gaits whose half step can be built with tangents (``half_step(..., tangents=...)``)."""
+
+
+def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samples: int | None = None,
+              tangents: np.ndarray | None = None) -> HalfStep:
     """Build the half step of ``gait`` from its parameter vector ``x``.
 
     Args:
@@ -300,6 +380,8 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         x: parameters (see the module's table).
         options: constraint settings.
         samples: grid points per phase (default ``options.samples``); the output of a result uses more.
+        tangents: to differentiate, the tangent of ``x`` (len(x), n), e.g. the identity; the half step then
+            carries the Jacobians of its criterion, duration and inequalities (gaits ``EXACT_GRADIENT_GAITS``).
     """
     spec = GAITS[check_gait(gait)]
     p = layout(robot, gait, options).unpack(np.asarray(x, dtype=float))
@@ -309,13 +391,27 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
     free = _free_coordinates(spec)
     boundary: dict[str, np.ndarray] = {}
     reach = []
+    if tangents is not None and gait not in EXACT_GRADIENT_GAITS:
+        raise GaitError(f"exact derivatives are available for gaits {sorted(EXACT_GRADIENT_GAITS)}, not gait {gait}: "
+                        "use finite differences")
+    seed = layout(robot, gait, options).unpack(tangents) if tangents is not None else {}
 
     # Touchdown: the configuration, and the velocity just before (per unit ṡ after a toe rotation).
     touchdown = _expand(free, p["touchdown"])
     q_touch, margin = charts.double_contact_configuration(robot, STANCE, step, touchdown)
     reach.append(margin)
+    if seed:
+        step_tangent = seed["step"][0]
+        chart_tangent = np.zeros((5, len(step_tangent)))
+        chart_tangent[np.array(free)] = seed["touchdown"]
+        dq_touch = _double_contact_tangent(robot, q_touch, step_tangent, chart_tangent)
+        reach_tangents = [charts.reach_margin_gradient(robot, STANCE, step, touchdown)
+                          @ np.vstack([step_tangent, chart_tangent])]
     if spec.impact and not spec.toe_rotation:
         v_touch = _flat_stance_velocity(robot, q_touch, p["touchdown_rates"])
+        if seed:
+            dv_touch = _velocity_tangent(robot, q_touch, v_touch, [contact.flat_contact(robot, STANCE)],
+                                         np.eye(9)[3:], dq_touch, seed["touchdown_rates"])
     elif spec.impact:
         contact.update_kinematics(robot, q_touch)
         v_touch = charts.constrained_velocity(robot, [contact.point_contact(robot, STANCE, "toe")],
@@ -323,6 +419,11 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
     else:
         v_touch = _double_contact_velocity(robot, q_touch, spec.toe_rotation, spec.double_support, free,
                                            p["touchdown_rates"])
+        if seed:
+            feet = [contact.flat_contact(robot, STANCE), contact.flat_contact(robot, charts.other(STANCE))]
+            dv_touch = _velocity_tangent(robot, q_touch, v_touch, feet,
+                                         charts.coordinate_selectors(robot, STANCE)[np.array(free)], dq_touch,
+                                         seed["touchdown_rates"])
 
     phases: list[PhaseMotion] = []
     transitions: list[Transition] = []
@@ -352,13 +453,27 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         q_end, v_end = q_touch, v_touch
         v_closing, record, boundary["impact"] = _flat_impact(robot, q_touch, v_touch, int(spec.toe_rotation),
                                                              spec.toe_rotation)
+        if seed:
+            dq_end = dq_touch
+            dv_closing, impact_tangent = _flat_impact_tangent(robot, q_touch, v_touch, record, dq_touch, dv_touch,
+                                                              spec.toe_rotation)
     else:
         q_end, v_end = q_touch, v_touch
         v_closing = v_touch
+        if seed:
+            dq_end, dv_closing = dq_touch, dv_touch
     start = robot.exchange(q_end, shift=step), robot.exchange(v_closing)
+    flat_tangents = None
+    if seed:
+        start_q = dq_end[robot.exchange_index]
+        start_q[0] -= step_tangent
+        zero = np.zeros_like(step_tangent)
+        flat_tangents = {"start_q": start_q, "start_v": dv_closing[robot.exchange_index], "middle": seed["middle"],
+                         "end_q": dq_touch[3:], "end_v": dv_touch[3:], "duration": seed["duration"][0], "t0": zero,
+                         "window": np.vstack([zero, seed["duration"][0]])}
 
     phases.append(flat_foot(robot, STANCE, start, p["middle"], flat_end, flat_duration, grid, weights, 0.0,
-                            (0.0, single_end), options))
+                            (0.0, single_end), options, flat_tangents))
     if spec.toe_rotation:
         transitions.append(Transition(0, "impactless", heel_off_v, heel_off_v))
         phases.append(toe)
@@ -376,4 +491,8 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
                                      coefficients, grid, weights, single_end, options))
         transitions.append(Transition(len(phases) - 1, "impactless", v_end, v_end))
     boundary["reach"] = -np.array(reach) / robot.leg_length**2
-    return HalfStep(int(gait), step, phases, transitions, boundary)
+    if not seed:
+        return HalfStep(int(gait), step, phases, transitions, boundary)
+    boundary_jacobians = {"impact": impact_tangent} if spec.impact else {}
+    boundary_jacobians["reach"] = -np.array(reach_tangents) / robot.leg_length**2
+    return HalfStep(int(gait), step, phases, transitions, boundary, step_tangent, boundary_jacobians)

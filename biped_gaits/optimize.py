@@ -14,7 +14,7 @@ from scipy.optimize import minimize
 
 from .biped import Biped, load_robot
 from .errors import InvalidInput
-from .gaits import check_gait, half_step
+from .gaits import EXACT_GRADIENT_GAITS, check_gait, half_step
 from .options import GaitOptions
 from .problem import GaitProblem
 from .result import GaitResult, phase_records, robot_record, transition_records
@@ -31,44 +31,59 @@ INFEASIBILITY_THRESHOLD = 1e-3
 between ``FEASIBILITY_TOLERANCE`` and this the result is ``failed``, not proven infeasible."""
 
 
-Functions = tuple[Callable[[np.ndarray], float], Callable[[np.ndarray], np.ndarray],
-                  Callable[[np.ndarray], np.ndarray]]
+DERIVATIVES = ("auto", "exact", "finite_differences")
 
 
-def _solve(solver: str, functions: Functions, bounds: tuple[np.ndarray, np.ndarray], x0: np.ndarray,
-           max_iter: int, tol: float) -> dict[str, Any]:
-    """Minimize ``objective`` s.t. ``eq = 0``, ``ineq <= 0`` and the bounds with ``solver``."""
-    objective, eq, ineq = functions
-    lower, upper = bounds
+def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_iter: int,
+           tol: float) -> dict[str, Any]:
+    """Minimize the criterion s.t. the speed equality, the inequalities and ``-1 <= y <= 1`` with ``solver``.
+
+    With ``exact``, the derivatives are Pinocchio's (``GaitProblem.differentiate``), else finite differences.
+    """
+    n = problem.layout.size
+    lower, upper = -np.ones(n), np.ones(n)
+    objective, eq, ineq = problem.objective, problem.equalities, problem.inequalities
+    gradient: Callable | None = problem.objective_gradient if exact else None
+    eq_jacobian: Callable | None = problem.equality_jacobian if exact else None
+    ineq_jacobian: Callable | None = problem.inequality_jacobian if exact else None
     if solver == "optim":
         import optim  # this project's SQP; SciPy's SLSQP below needs no import of it
 
-        result = optim.solve(optim.Problem(objective=objective, eq=eq, ineq=ineq, lb=lower, ub=upper), x0, tol=tol,
-                             max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2)
+        result = optim.solve(optim.Problem(objective=objective, gradient=gradient, eq=eq, eq_jacobian=eq_jacobian,
+                                           ineq=ineq, ineq_jacobian=ineq_jacobian, lb=lower, ub=upper), x0,
+                             tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2)
         return {"x": result.x, "status": result.status, "message": result.message, "iterations": result.nit,
                 "evaluations": result.nfev, "kkt_error": result.kkt_error}
     scipy_result = minimize(
-        objective, x0, method="SLSQP", bounds=list(zip(lower, upper, strict=True)),
-        constraints=[{"type": "eq", "fun": eq}, {"type": "ineq", "fun": lambda x: -ineq(x)}],
+        objective, x0, method="SLSQP", jac=gradient, bounds=list(zip(lower, upper, strict=True)),
+        constraints=[{"type": "eq", "fun": eq, **({"jac": eq_jacobian} if exact else {})},
+                     {"type": "ineq", "fun": lambda x: -ineq(x),
+                      **({"jac": lambda x: -problem.inequality_jacobian(x)} if exact else {})}],
         options={"maxiter": max_iter, "ftol": tol})
     status = {0: "optimal", 9: "iteration_limit", 4: "infeasible"}.get(int(scipy_result.status), "failed")
     return {"x": scipy_result.x, "status": status, "message": str(scipy_result.message),
             "iterations": int(scipy_result.nit), "evaluations": int(scipy_result.nfev)}
 
 
-def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int) -> tuple[np.ndarray, float, bool]:
+def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
+                       exact: bool = False) -> tuple[np.ndarray, float, bool]:
     """Minimize the squared constraint violation over the bounds from ``y0`` (a phase-1 problem, L-BFGS-B).
 
-    ``½ Σ max(0, c_in)² + ½ Σ c_eq²``. Returns the point, its largest violation and whether L-BFGS-B converged
-    (a stationary point of the violation: a local certificate that no nearby point is feasible).
+    ``½ Σ max(0, c_in)² + ½ Σ c_eq²``, with its exact gradient ``J_inᵀ max(0, c_in) + J_eqᵀ c_eq`` when
+    ``exact``. Returns the point, its largest violation and whether L-BFGS-B converged (a stationary point of
+    the violation: a local certificate that no nearby point is feasible).
     """
 
     def squared_violation(y: np.ndarray) -> float:
         excess = np.maximum(problem.inequalities(y), 0.0)
         return 0.5 * float(excess @ excess + np.sum(problem.equalities(y) ** 2))
 
-    run = minimize(squared_violation, y0, method="L-BFGS-B", bounds=[(-1.0, 1.0)] * len(y0),
-                   options={"maxiter": max_iter, "ftol": 1e-12, "gtol": 1e-9})
+    def gradient(y: np.ndarray) -> np.ndarray:
+        excess = np.maximum(problem.inequalities(y), 0.0)
+        return problem.inequality_jacobian(y).T @ excess + problem.equality_jacobian(y).T @ problem.equalities(y)
+
+    run = minimize(squared_violation, y0, jac=gradient if exact else None, method="L-BFGS-B",
+                   bounds=[(-1.0, 1.0)] * len(y0), options={"maxiter": max_iter, "ftol": 1e-12, "gtol": 1e-9})
     y = np.asarray(run.x)
     violation = max(float(np.max(problem.inequalities(y))), float(np.max(np.abs(problem.equalities(y)))), 0.0)
     return y, violation, bool(run.success)
@@ -95,6 +110,7 @@ def optimize(
     solver: str = "optim",
     max_iter: int = 300,
     tol: float = 1e-6,
+    derivatives: str = "auto",
     retried: bool = False,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
@@ -110,6 +126,8 @@ def optimize(
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).
         max_iter: iteration limit of the solver.
         tol: the solver's optimality tolerance.
+        derivatives: ``"exact"`` (Pinocchio's analytic derivatives; gaits ``gaits.EXACT_GRADIENT_GAITS``),
+            ``"finite_differences"``, or ``"auto"``: exact where available.
         retried: set on the one retry from a feasible point found after a failed solve.
 
     Returns:
@@ -124,7 +142,14 @@ def optimize(
         raise InvalidInput(f"samples {samples}: give at least 2 output samples per phase")
     if solver not in SOLVERS:
         raise InvalidInput(f"unknown solver '{solver}': give one of {', '.join(SOLVERS)}")
+    if derivatives not in DERIVATIVES:
+        raise InvalidInput(f"unknown derivatives '{derivatives}': give one of {', '.join(DERIVATIVES)}")
     problem = GaitProblem(robot, gait, float(speed), options)
+    if derivatives == "exact" and not problem.has_exact_derivatives:
+        raise InvalidInput(f"exact derivatives are available for gaits {sorted(EXACT_GRADIENT_GAITS)}, not gait "
+                           f"{gait}: give derivatives='finite_differences' or 'auto'")
+    exact = derivatives != "finite_differences" and problem.has_exact_derivatives
+    problem.differentiate_every_evaluation = exact and solver == "optim"
     options = problem.options
     if start is None:
         y0 = problem.initial_guess()
@@ -134,9 +159,7 @@ def optimize(
             raise InvalidInput(f"start must be {problem.layout.size} finite parameters for gait {gait}")
         y0 = np.clip(problem.scaled(start), -1.0, 1.0)
     began = time.perf_counter()
-    n = problem.layout.size
-    run = _solve(solver, (problem.objective, problem.equalities, problem.inequalities), (-np.ones(n), np.ones(n)),
-                 y0, max_iter, tol)
+    run = _solve(solver, problem, exact, y0, max_iter, tol)
     elapsed = time.perf_counter() - began
     y = np.asarray(run["x"], dtype=float)
     grid, grid_cost = _violations(problem, y)
@@ -146,10 +169,10 @@ def optimize(
         status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
     elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
         # Is there a feasible point at all? Minimize the violation from where the solver stopped.
-        y_best, violation, converged = smallest_violation(problem, y, PHASE_ONE_ITERATIONS)
+        y_best, violation, converged = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
         if violation <= FEASIBILITY_TOLERANCE and not retried:
             return optimize(robot, gait, speed, options=options, start=problem.parameters(y_best), samples=samples,
-                            solver=solver, max_iter=max_iter, tol=tol, retried=True)
+                            solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives, retried=True)
         proven = converged or status == "infeasible"  # a stationary point of the violation, ours or the solver's
         if proven and violation > INFEASIBILITY_THRESHOLD:
             status, y = "infeasible", y_best
@@ -167,7 +190,8 @@ def optimize(
     dense, cost = _violations(problem, y, DENSE_SAMPLES)
     output = half_step(robot, gait, problem.parameters(y), problem.options, samples)
     details = {k: v for k, v in run.items() if k not in ("x", "status", "message")}
-    solver_record = {"name": solver, "time_s": elapsed, "grid_cost": grid_cost, **details}
+    solver_record = {"name": solver, "time_s": elapsed, "grid_cost": grid_cost,
+                     "derivatives": "exact" if exact else "finite_differences", **details}
     return GaitResult(
         robot=robot_record(robot), gait=gait, speed=float(speed), status=status, message=message,
         cost=cost, step_length=output.step, duration=output.duration, max_violation=max_violation,

@@ -14,15 +14,15 @@ import numpy as np
 from . import charts
 from .biped import Biped
 from .errors import InvalidInput
-from .gaits import GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout
+from .gaits import EXACT_GRADIENT_GAITS, GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout
 from .options import GaitOptions
 
 
 class GaitProblem:
     """The half step of one gait at one speed, as functions of the scaled variables ``y``.
 
-    Evaluations are cached on the last ``y``: the objective, the constraints and their finite differences
-    share one half-step evaluation per point.
+    Evaluations are cached on the last ``y``: the objective and the constraints share one half-step evaluation
+    per point, their derivatives one evaluation with tangents (``has_exact_derivatives``).
     """
 
     def __init__(self, robot: Biped, gait: int, speed: float, options: GaitOptions | None = None):
@@ -35,6 +35,15 @@ class GaitProblem:
         # it brings the paper robots' criterion to order 1.
         self.cost_scale = (robot.mass * robot.gravity * robot.leg_length) ** 2 * 0.01
         self._cache: tuple[bytes, HalfStep] | None = None
+        self._derivative_cache: tuple[bytes, HalfStep] | None = None
+        self.differentiate_every_evaluation = False
+        """Build every evaluation with tangents: cheaper than a second build when a solver asks for the
+        derivatives at nearly every point it evaluates (an SQP whose first trial step is accepted)."""
+
+    @property
+    def has_exact_derivatives(self) -> bool:
+        """Whether this gait's derivatives come from Pinocchio's analytic ones (else: finite differences)."""
+        return self.gait in EXACT_GRADIENT_GAITS
 
     def parameters(self, y: np.ndarray) -> np.ndarray:
         """Parameters (SI) from scaled variables."""
@@ -46,10 +55,35 @@ class GaitProblem:
 
     def evaluate(self, y: np.ndarray) -> HalfStep:
         """The half step at scaled point ``y`` (cached)."""
+        if self.differentiate_every_evaluation:
+            return self.differentiate(y)
         key = np.asarray(y, dtype=float).tobytes()
         if self._cache is None or self._cache[0] != key:
             self._cache = (key, half_step(self.robot, self.gait, self.parameters(y), self.options))
         return self._cache[1]
+
+    def differentiate(self, y: np.ndarray) -> HalfStep:
+        """The half step at ``y`` with the Jacobians with respect to ``y`` (cached)."""
+        key = np.asarray(y, dtype=float).tobytes()
+        if self._derivative_cache is None or self._derivative_cache[0] != key:
+            step = half_step(self.robot, self.gait, self.parameters(y), self.options,
+                             tangents=np.diag(self.half_width))
+            self._derivative_cache = self._cache = (key, step)
+        return self._derivative_cache[1]
+
+    def objective_gradient(self, y: np.ndarray) -> np.ndarray:
+        """Gradient (n,) of ``objective``."""
+        return self.differentiate(y).cost_gradient() / self.cost_scale
+
+    def equality_jacobian(self, y: np.ndarray) -> np.ndarray:
+        """Jacobian (1, n) of ``equalities``."""
+        step = self.differentiate(y)
+        assert step.step_tangent is not None
+        return ((step.step_tangent - self.speed * step.duration_gradient()) / self.robot.leg_length)[None, :]
+
+    def inequality_jacobian(self, y: np.ndarray) -> np.ndarray:
+        """Jacobian (m, n) of ``inequalities``."""
+        return self.differentiate(y).inequality_jacobian()
 
     def objective(self, y: np.ndarray) -> float:
         """Criterion (32) in units of ``cost_scale``."""

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import charts, constraints, contact, dynamics
+from .. import charts, constraints, contact, derivatives, dynamics
 from ..biped import Biped
 from ..options import GaitOptions
-from ..polynomials import quartic
-from .motion import ContactForce, PhaseMotion
+from ..polynomials import Basis, quartic
+from .motion import ContactForce, PhaseJacobians, PhaseMotion
 
 
 def flat_foot(
@@ -28,6 +28,7 @@ def flat_foot(
     t0: float,
     swing_window: tuple[float, float],
     options: GaitOptions,
+    tangents: dict[str, np.ndarray] | None = None,
 ) -> PhaseMotion:
     """Sample a flat-foot single support.
 
@@ -43,6 +44,9 @@ def flat_foot(
         t0: time of the phase start in the half step, s.
         swing_window: the single support's start and end times, s (for the clearance sinusoid).
         options: constraint settings.
+        tangents: to differentiate (see ``derivatives``), the tangents of the inputs: ``start_q``, ``start_v``
+            (9, n), ``middle``, ``end_q``, ``end_v`` (6, n), ``duration``, ``t0`` (n,), ``window`` (2, n).
+            The result then carries ``jacobians``.
     """
     basis = quartic(tau)
     q0, v0 = start
@@ -56,14 +60,31 @@ def flat_foot(
     leg, swing = robot.legs[stance], robot.legs[charts.other(stance)]
     held = [contact.flat_contact(robot, stance)]
     selectors = np.eye(9)[3:]
+    if tangents is not None:
+        width = len(tangents["duration"])
+        joint_tangents = _joint_tangents(basis, (rates, accelerations), duration, start, end, tangents)
+        dq, dv, da = (np.zeros((n, 9, width)) for _ in range(3))
+        dtorque, dforce, dcop, dheights = np.zeros((n, 6, width)), np.zeros((n, 2, width)), np.zeros((n, width)), \
+            np.zeros((n, 2, width))
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, 0.0, joints[k], leg.toe_length)
         v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
         heights[k] = robot.data.oMf[swing.toe_frame].translation[2], robot.data.oMf[swing.heel_frame].translation[2]
         result = dynamics.flat_foot_dynamics(robot, stance, q[k], v[k], a[k])
         torque[k], force[k], cop[k] = result.tau, result.force, result.cop
+        if tangents is not None:
+            derivatives.kinematics_derivatives(robot, q[k], v[k], a[k])
+            contacts = derivatives.HeldContacts.of(robot, held)
+            dq[k], dv[k], da[k] = derivatives.constrained_tangents(contacts, selectors, *(t[k] for t in joint_tangents))
+            rhs = derivatives.inverse_dynamics_tangent(robot, q[k], v[k], a[k], dq[k], dv[k], da[k])
+            basis_columns = np.hstack([selectors.T, contacts.jacobian.T])
+            unknowns = derivatives.reaction_tangent(robot, basis_columns, rhs, dq[k], [(held[0].frame, result.force)])
+            dtorque[k], dforce[k] = unknowns[:6], unknowns[6:8]
+            # cop = x_toe − m_y / f_z with the toe fixed.
+            dcop[k] = -(unknowns[8] * result.force[1] - result.moment * unknowns[7]) / result.force[1] ** 2
+            dheights[k] = [contact.frame_jacobian(robot, f)[1] @ dq[k] for f in (swing.toe_frame, swing.heel_frame)]
     t = t0 + tau * duration
-    return PhaseMotion(
+    motion = PhaseMotion(
         kind="flat_foot", stance=stance, t=t, q=q, v=v, a=a, tau=torque,
         contacts=[ContactForce(held[0].body, np.column_stack([cop, np.zeros(n)]), force)],
         duration=duration, weights=weights * duration,
@@ -75,3 +96,35 @@ def flat_foot(
             "clearance": constraints.clearance(heights, t, swing_window, options.clearance),
         },
     )
+    if tangents is not None:
+        times = tangents["t0"][None, :] + np.outer(tau, tangents["duration"])
+        weights_tangent = np.outer(weights, tangents["duration"])
+        motion.jacobians = PhaseJacobians.of(motion, dtorque, weights_tangent, tangents["duration"], dq[-1], dv[-1], {
+            "actuators": constraints.actuator_limits_tangent(robot, dtorque, dv),
+            "joint_range": constraints.joint_limits_tangent(robot, dq),
+            "support": constraints.support_force_tangent(robot, dforce),
+            "zmp": constraints.centre_of_pressure_tangent(dcop, -leg.heel_length, leg.toe_length),
+            "clearance": constraints.clearance_tangent(dheights, t, times, swing_window, tangents["window"],
+                                                       options.clearance),
+        })
+    return motion
+
+
+def _joint_tangents(basis: Basis, derivatives_in_time: tuple[np.ndarray, np.ndarray], duration: float,
+                    start: tuple[np.ndarray, np.ndarray], end: tuple[np.ndarray, np.ndarray],
+                    tangents: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Tangents (N, 6, n) of the joint angles, rates and accelerations on the grid (chain rule through eq. (19))."""
+    rates, accelerations = derivatives_in_time
+    d_duration = tangents["duration"]
+    d_data = np.stack([
+        tangents["start_q"][3:],
+        tangents["start_v"][3:] * duration + np.outer(start[1][3:], d_duration),
+        tangents["middle"],
+        tangents["end_q"],
+        tangents["end_v"] * duration + np.outer(end[1], d_duration),
+    ])
+    joints = np.einsum("kr,rjn->kjn", basis.values, d_data)
+    joint_rates = np.einsum("kr,rjn->kjn", basis.first, d_data) / duration - rates[:, :, None] * d_duration / duration
+    joint_accelerations = (np.einsum("kr,rjn->kjn", basis.second, d_data) / duration**2
+                           - 2.0 * accelerations[:, :, None] * d_duration / duration)
+    return joints, joint_rates, joint_accelerations

@@ -17,6 +17,32 @@ class ContactForce:
 
 
 @dataclass
+class PhaseJacobians:
+    """Derivatives of a phase's outputs with respect to the n gait parameters (``derivatives``).
+
+    Attributes:
+        constraints: per name, (N, k, n): the tangent of each value of ``PhaseMotion.constraints``.
+        effort: (n,) gradient of ``PhaseMotion.effort``.
+        duration: (n,) gradient of the duration.
+        final_q, final_v: (9, n) tangents of ``final_state()``.
+    """
+
+    constraints: dict[str, np.ndarray]
+    effort: np.ndarray
+    duration: np.ndarray
+    final_q: np.ndarray
+    final_v: np.ndarray
+
+    @classmethod
+    def of(cls, motion: PhaseMotion, torque: np.ndarray, weights: np.ndarray, duration: np.ndarray,
+           final_q: np.ndarray, final_v: np.ndarray, constraints: dict[str, np.ndarray]) -> PhaseJacobians:
+        """From the tangents of the torques (N, 6, n) and of the quadrature weights (N, n) of ``motion``."""
+        squares = np.einsum("ij,ij->i", motion.tau, motion.tau)
+        effort = squares @ weights + 2.0 * np.einsum("i,ij,ijn->n", motion.weights, motion.tau, torque)
+        return cls(constraints, effort, duration, final_q, final_v)
+
+
+@dataclass
 class PhaseMotion:
     """A phase sampled on a grid.
 
@@ -31,6 +57,7 @@ class PhaseMotion:
         weights: (N,) quadrature weights for ``∫ f dt`` over the phase, s.
         constraints: named (N,) or (N, k) arrays of inequality values, feasible where ``<= 0``, each in its
             own scaled unit (see ``constraints.py``).
+        jacobians: their derivatives, when the phase was sampled with tangents.
     """
 
     kind: str
@@ -44,6 +71,7 @@ class PhaseMotion:
     duration: float
     weights: np.ndarray
     constraints: dict[str, np.ndarray] = field(default_factory=dict)
+    jacobians: PhaseJacobians | None = None
 
     @property
     def effort(self) -> float:

@@ -1,0 +1,149 @@
+"""Pinocchio-based derivatives against central finite differences of the quantities they differentiate."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from biped_gaits import charts, contact, derivatives, dynamics
+from biped_gaits.biped import load_robot
+from biped_gaits.gaits import EXACT_GRADIENT_GAITS, half_step
+from biped_gaits.phases import flat_foot
+from biped_gaits.problem import GaitProblem
+from biped_gaits.quadrature import simpson_weights
+
+ROBOT = load_robot("table3")
+STEP = 1e-6
+
+
+def central(function, x):
+    """Central differences (m, n) of ``function`` at ``x``."""
+    return np.column_stack([(function(x + STEP * e) - function(x - STEP * e)) / (2 * STEP) for e in np.eye(len(x))])
+
+
+def random_state(seed):
+    rng = np.random.default_rng(seed)
+    q = ROBOT.neutral() + 0.4 * rng.standard_normal(9)
+    return q, rng.standard_normal(9), rng.standard_normal(9)
+
+
+def frame_motion(q, v, a, frame):
+    pin.forwardKinematics(ROBOT.model, ROBOT.data, q, v, a)
+    pin.updateFramePlacements(ROBOT.model, ROBOT.data)
+    velocity = pin.getFrameVelocity(ROBOT.model, ROBOT.data, frame, contact.LWA).vector[contact.PLANAR_ROWS]
+    acceleration = pin.getFrameClassicalAcceleration(ROBOT.model, ROBOT.data, frame, contact.LWA)
+    return velocity, acceleration.vector[contact.PLANAR_ROWS]
+
+
+@pytest.mark.parametrize("seed", range(3))
+@pytest.mark.parametrize("frame_of", ["toe_frame", "heel_frame", "foot_frame"])
+def test_point_motion_matches_differences_of_pinocchio_frame_motion(seed, frame_of):
+    q, v, a = random_state(seed)
+    frame = getattr(ROBOT.legs["right"], frame_of)
+    derivatives.kinematics_derivatives(ROBOT, q, v, a)
+    motion = derivatives.point_motion(ROBOT, frame)
+    velocity, acceleration = frame_motion(q, v, a, frame)
+    np.testing.assert_allclose(motion.velocity, velocity, atol=1e-12)
+    np.testing.assert_allclose(motion.acceleration, acceleration, atol=1e-11)
+    np.testing.assert_allclose(motion.velocity_q, central(lambda x: frame_motion(x, v, a, frame)[0], q), atol=1e-7)
+    np.testing.assert_allclose(motion.jacobian, central(lambda x: frame_motion(q, x, a, frame)[0], v), atol=1e-7)
+    np.testing.assert_allclose(motion.acceleration_q, central(lambda x: frame_motion(x, v, a, frame)[1], q), atol=1e-6)
+    np.testing.assert_allclose(motion.acceleration_v, central(lambda x: frame_motion(q, x, a, frame)[1], v), atol=1e-6)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_force_hessian_is_the_derivative_of_the_generalized_force(seed):
+    q, _, _ = random_state(seed)
+    frame, force = ROBOT.legs["left"].heel_frame, np.array([30.0, 400.0])
+
+    def generalized_force(x):
+        contact.update_kinematics(ROBOT, x)
+        return contact.frame_jacobian(ROBOT, frame)[:2].T @ force
+
+    contact.update_kinematics(ROBOT, q)
+    np.testing.assert_allclose(derivatives.force_hessian(ROBOT, frame, force), central(generalized_force, q), atol=1e-6)
+
+
+def test_rnea_derivatives_are_right_on_the_planar_base():
+    """The base is three simple joints: Pinocchio's derivatives are wrong for a configuration-dependent composite."""
+    q, v, a = random_state(4)
+    dq = np.eye(9)
+    tangent = derivatives.inverse_dynamics_tangent(ROBOT, q, v, a, dq, 0 * dq, 0 * dq)
+    np.testing.assert_allclose(tangent, central(lambda x: dynamics.inverse_dynamics(ROBOT, x, v, a), q), atol=1e-5)
+    w = np.arange(9.0)
+    np.testing.assert_allclose(derivatives.mass_product_q(ROBOT, q, w),
+                               central(lambda x: dynamics.mass_matrix(ROBOT, x) @ w, q), atol=1e-5)
+
+
+def stance_state(joints, rates, accelerations):
+    """Flat stance foot: the constrained state from the joints and their rates and accelerations (18,) stacked."""
+    held = [contact.flat_contact(ROBOT, "left")]
+    q = charts.stance_configuration(ROBOT, "left", 0.0, joints, ROBOT.legs["left"].toe_length)
+    v, a = charts.constrained_motion(ROBOT, held, np.eye(9)[3:], q, rates, accelerations)
+    return q, v, a
+
+
+def test_constrained_tangents_match_differences_of_the_flat_stance_chart():
+    rng = np.random.default_rng(5)
+    x = np.concatenate([0.3 * rng.standard_normal(6) + [0.2, 0.4, -0.3, -0.3, 0.5, 0.1], rng.standard_normal(12)])
+    q, v, a = stance_state(x[:6], x[6:12], x[12:])
+    derivatives.kinematics_derivatives(ROBOT, q, v, a)
+    held = derivatives.HeldContacts.of(ROBOT, [contact.flat_contact(ROBOT, "left")])
+    seed = np.eye(18)
+    dq, dv, da = derivatives.constrained_tangents(held, np.eye(9)[3:], seed[:6], seed[6:12], seed[12:])
+    for tangent, index in ((dq, 0), (dv, 1), (da, 2)):
+        np.testing.assert_allclose(tangent, central(lambda y, i=index: stance_state(y[:6], y[6:12], y[12:])[i], x),
+                                   atol=1e-6)
+
+
+def flat_foot_inputs():
+    """A flat-foot phase's inputs (31,) at gait 1's kinematic start: start joints and rates, middle, end, T."""
+    problem = GaitProblem(ROBOT, 1, 0.5)
+    x = problem.parameters(problem.initial_guess())
+    phase = half_step(ROBOT, 1, x, problem.options).phases[0]
+    middle = problem.layout.unpack(x)["middle"]
+    return np.concatenate([phase.q[0][3:], phase.v[0][3:], middle, phase.q[-1][3:], phase.v[-1][3:],
+                           [phase.duration]]), problem.options
+
+
+def sampled_flat_foot(x, options, tangents=None):
+    start = np.concatenate([np.zeros(3), x[:6]]), np.concatenate([np.zeros(3), x[6:12]])
+    grid = np.linspace(0.0, 1.0, 7)
+    return flat_foot(ROBOT, "left", start, x[12:18], (x[18:24], x[24:30]), x[30], grid, simpson_weights(7), 0.1,
+                     (0.1, 0.1 + 1.2 * x[30]), options, tangents)
+
+
+def test_flat_foot_jacobians_match_central_differences():
+    x, options = flat_foot_inputs()
+    seed = np.eye(len(x))
+    pad = np.zeros((3, len(x)))
+    tangents = {"start_q": np.vstack([pad, seed[:6]]), "start_v": np.vstack([pad, seed[6:12]]),
+                "middle": seed[12:18], "end_q": seed[18:24], "end_v": seed[24:30], "duration": seed[30],
+                "t0": np.zeros(len(x)), "window": np.vstack([np.zeros(len(x)), 1.2 * seed[30]])}
+    motion = sampled_flat_foot(x, options, tangents)
+    assert motion.jacobians is not None
+    for name, jacobian in motion.jacobians.constraints.items():
+        expected = central(lambda y, key=name: np.ravel(sampled_flat_foot(y, options).constraints[key]), x)
+        np.testing.assert_allclose(jacobian.reshape(-1, len(x)), expected, atol=1e-6, err_msg=name)
+    effort = central(lambda y: np.array([sampled_flat_foot(y, options).effort]), x)[0]
+    np.testing.assert_allclose(motion.jacobians.effort, effort, rtol=1e-6)
+    final = central(lambda y: np.concatenate(sampled_flat_foot(y, options).final_state()), x)
+    np.testing.assert_allclose(np.vstack([motion.jacobians.final_q, motion.jacobians.final_v]), final, atol=1e-6)
+
+
+@pytest.mark.parametrize("gait", sorted(EXACT_GRADIENT_GAITS))
+def test_half_step_jacobians_match_central_differences(gait):
+    problem = GaitProblem(ROBOT, gait, 0.5)
+    x = problem.parameters(problem.initial_guess() * 0.9 + 0.01)
+    step = half_step(ROBOT, gait, x, problem.options, samples=7, tangents=np.eye(len(x)))
+
+    def values(y):
+        other = half_step(ROBOT, gait, y, problem.options, samples=7)
+        return np.concatenate([[other.cost, other.duration], other.inequalities()])
+
+    expected = central(values, x)
+    np.testing.assert_allclose(step.cost_gradient(), expected[0], rtol=1e-6, atol=1e-6 * abs(step.cost))
+    np.testing.assert_allclose(step.duration_gradient(), expected[1], atol=1e-8)
+    jacobian = step.inequality_jacobian()
+    names = step.inequality_names()
+    worst = np.abs(jacobian - expected[2:]).max(axis=1)
+    assert worst.max() < 1e-5, names[int(worst.argmax())]
