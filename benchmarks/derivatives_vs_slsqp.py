@@ -1,7 +1,7 @@
 """Exact derivatives against finite differences, optim against SciPy's SLSQP, on the paper's six cases.
 
 For each case (table3: gait 1 at 0.5 m/s, gait 2 at 0.4, gait 3 at 0.7, gaits 4, 5, 6 at 1.2) and each method
-— optim or SLSQP, with Pinocchio's analytic derivatives (``exact``, gaits 1 and 2 for now) or finite
+— optim or SLSQP, with exact derivatives (chained from Pinocchio's analytic ones) or finite
 differences — the same problem from the same kinematic start: status, time to the end of the solve,
 iterations, function evaluations, cost and largest violation on the grid; then the ratio of each method's
 time to that of optim with exact derivatives. With ``--sweep``, the time of a sweep over the given gaits
@@ -18,7 +18,6 @@ from pathlib import Path
 
 import numpy as np
 
-from biped_gaits.gaits import EXACT_GRADIENT_GAITS
 from biped_gaits.optimize import optimize
 from biped_gaits.sweep import sweep
 
@@ -39,9 +38,6 @@ for gait in (int(g) for g in arguments.gaits.split(",")):
     speed, reference = CASES[gait], None
     for name in methods:
         solver, derivatives = METHODS[name]
-        if derivatives == "exact" and gait not in EXACT_GRADIENT_GAITS:
-            print(f"{gait:>4} {speed:>4} {name:>12} {'(no exact derivatives for this gait yet)':>40}", flush=True)
-            continue
         began = time.perf_counter()
         result = optimize("table3", gait, speed, solver=solver, derivatives=derivatives)
         elapsed = time.perf_counter() - began

@@ -205,8 +205,8 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
     run.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
     run.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
-    run.add_argument("--derivatives", choices=("auto", "exact", "finite_differences"), default="auto",
-                     help="exact: Pinocchio's analytic derivatives (gaits 1, 2 for now); auto: exact where available")
+    run.add_argument("--derivatives", choices=("exact", "finite_differences"), default="exact",
+                     help="exact: chained from Pinocchio's analytic derivatives; finite_differences: the solver's")
     run.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
     run.add_argument("--html", metavar="FILE", help="also write a self-contained HTML page of the gait in 3D")
     run.set_defaults(run=_optimize)

@@ -171,17 +171,61 @@ def mass_product_q(biped: Biped, q: np.ndarray, w: np.ndarray) -> np.ndarray:
     return by_q - pin.computeGeneralizedGravityDerivatives(model, data, q)
 
 
-def reaction_tangent(biped: Biped, basis: np.ndarray, dynamics_tangent: np.ndarray, dq: np.ndarray,
-                     forces: list[tuple[int, np.ndarray]]) -> np.ndarray:
+def sample_tangents(biped: Biped, contacts: list[Contact], selectors: np.ndarray,
+                    state: tuple[np.ndarray, np.ndarray, np.ndarray], coordinates: tuple[np.ndarray, ...],
+                    held_position: np.ndarray | None = None) -> tuple[HeldContacts, tuple[np.ndarray, ...]]:
+    """The held contacts at a sampled state ``(q, v, a)`` and the tangents ``(dq, dv, da)`` of the state.
+
+    ``coordinates``: the tangents of ``S q``, ``S v``, ``S a`` (``constrained_tangents``).
+    """
+    kinematics_derivatives(biped, *state)
+    held = HeldContacts.of(biped, contacts)
+    coordinate, rate, acceleration = coordinates
+    return held, constrained_tangents(held, selectors, coordinate, rate, acceleration, held_position=held_position)
+
+
+def unknowns_tangent(biped: Biped, state: tuple[np.ndarray, ...], tangents: tuple[np.ndarray, ...],
+                     columns: np.ndarray, forces: list[tuple[int, np.ndarray]], rows: np.ndarray | None = None,
+                     given: np.ndarray | None = None) -> np.ndarray:
     """Tangent of the unknowns ``u`` (torques, then contact forces) of ``B(q) u = M a + h − (given forces)``.
 
     Args:
         biped: the robot, its data at the state (frame placements).
-        basis: ``B`` (9, 9): the columns ``Sᵀ`` of the torques, then ``Jᵀ`` of each unknown force component.
-        dynamics_tangent: (9, n) tangent of the right-hand side at constant ``q`` in ``B``.
-        dq: (9, n) tangent of ``q``.
+        state: ``(q, v, a)``.
+        tangents: their tangents ``(dq, dv, da)`` (9, n).
+        columns: ``B`` (9, k): the columns ``Sᵀ`` of the torques, then ``Jᵀ`` of each unknown force component.
         forces: every contact force (frame, world force (fx, fz)) at its value; their ``∂(Jᵀ f)/∂q`` moves to
             the right-hand side.
+        rows: the k equations that give the unknowns (all 9 by default; the others are left over, as the
+            under-actuated row of a toe rotation).
+        given: (9, n) the tangent of the given forces' ``Jᵀ f`` at constant ``q``.
     """
+    rhs = inverse_dynamics_tangent(biped, *state, *tangents)
     bending = sum((force_hessian(biped, frame, force) for frame, force in forces), np.zeros((9, 9)))
-    return np.linalg.solve(basis, dynamics_tangent - bending @ dq)
+    rhs = rhs - bending @ tangents[0] - (0.0 if given is None else given)
+    selected = slice(None) if rows is None else rows
+    return np.linalg.solve(columns[selected], rhs[selected])
+
+
+def momentum_tangents(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                      dq: np.ndarray, dv: np.ndarray, da: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Tangents (n,) of the angular momentum about a fixed ground point, of its rate and of gravity's moment.
+
+    The quantities of ``dynamics.angular_momentum_about``, ``angular_momentum_rate_about`` and
+    ``gravity_moment_about``: ``σ = L_G + ((c − p) × h)_y``, ``σ̇ = L̇_G + ((c − p) × ḣ)_y`` with ``h = m v_G``,
+    and ``m g (x_G − x_p)``, from ``computeCentroidalDynamicsDerivatives``, the centroidal map and
+    ``jacobianCenterOfMass``.
+    """
+    model, data = biped.model, biped.data
+    h_q, rate_q, rate_v, rate_a = pin.computeCentroidalDynamicsDerivatives(model, data, q, v, a)
+    momentum, rate = data.hg.vector.copy(), data.dhg.vector.copy()
+    lever = data.com[0][[0, 2]] - point
+    centroidal_map = pin.computeCentroidalMap(model, data, q)
+    com = pin.jacobianCenterOfMass(model, data, q)[[0, 2]] @ dq
+    d_momentum = h_q @ dq + centroidal_map @ dv
+    d_rate = rate_q @ dq + rate_v @ dv + rate_a @ da
+
+    def about_point(value: np.ndarray, tangent: np.ndarray) -> np.ndarray:
+        return (tangent[4] + com[1] * value[0] + lever[1] * tangent[0] - com[0] * value[2] - lever[0] * tangent[2])
+
+    return about_point(momentum, d_momentum), about_point(rate, d_rate), biped.mass * biped.gravity * com[0]

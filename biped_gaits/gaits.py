@@ -45,7 +45,7 @@ import numpy as np
 
 from . import charts, contact, derivatives, dynamics
 from .biped import Biped
-from .errors import GaitError, UnknownGait
+from .errors import UnknownGait
 from .options import GaitOptions
 from .phases import PhaseMotion, double_support, flat_foot, toe_rotation
 from .quadrature import simpson_weights
@@ -258,27 +258,34 @@ def layout(robot: Biped, gait: int, options: GaitOptions) -> Layout:
     return Layout(blocks)
 
 
-def _double_contact_velocity(robot: Biped, q: np.ndarray, back_on_toe: bool, front_on_heel: bool,
-                             free: list[bool], rates: np.ndarray) -> np.ndarray:
-    """Velocity with both feet held (flat, or the back toe / front heel) and the free chart rates given."""
-    back = contact.point_contact(robot, STANCE, "toe") if back_on_toe else contact.flat_contact(robot, STANCE)
+def _touchdown_contacts(robot: Biped, spec: GaitSpec) -> tuple[list[contact.Contact], np.ndarray]:
+    """The contacts held at touchdown and the selectors whose rates ``touchdown_rates`` gives (module table).
+
+    Gait 1: the stance foot flat, the joint rates; gait 4: the stance toe, the path slopes ``dq_r/ds``; the
+    impactless gaits: both feet (the back one flat or on its toe, the front one flat or on its heel) and the
+    rates of the free chart coordinates (per unit ``ṡ`` after a toe rotation).
+    """
+    if spec.impact and not spec.toe_rotation:
+        return [contact.flat_contact(robot, STANCE)], np.eye(9)[3:]
+    if spec.impact:
+        return [contact.point_contact(robot, STANCE, "toe")], charts.joint_selectors(robot, STANCE)
+    back = contact.point_contact(robot, STANCE, "toe") if spec.toe_rotation else contact.flat_contact(robot, STANCE)
     front_side = charts.other(STANCE)
-    front = (contact.point_contact(robot, front_side, "heel") if front_on_heel
+    front = (contact.point_contact(robot, front_side, "heel") if spec.double_support
              else contact.flat_contact(robot, front_side))
-    contact.update_kinematics(robot, q)
-    selectors = charts.coordinate_selectors(robot, STANCE)[np.array(free)]
-    return charts.constrained_velocity(robot, [back, front], selectors, rates)
+    return [back, front], charts.coordinate_selectors(robot, STANCE)[np.array(_free_coordinates(spec))]
 
 
-def _flat_stance_velocity(robot: Biped, q: np.ndarray, joint_rates: np.ndarray) -> np.ndarray:
-    """Velocity with the stance foot flat and still and the joint rates (6,) given."""
+def _held_velocity(robot: Biped, q: np.ndarray, contacts: list[contact.Contact], selectors: np.ndarray,
+                   rates: np.ndarray) -> np.ndarray:
+    """Velocity (9,) at ``q`` with ``contacts`` held and ``selectors @ v = rates``."""
     contact.update_kinematics(robot, q)
-    return charts.constrained_velocity(robot, [contact.flat_contact(robot, STANCE)], np.eye(9)[3:], joint_rates)
+    return charts.constrained_velocity(robot, contacts, selectors, rates)
 
 
 def _expand(free: list[bool], values: np.ndarray) -> np.ndarray:
-    """Chart coordinates (5,) from the free ones, the others 0."""
-    out = np.zeros(len(free))
+    """Chart coordinates (5,) (or their tangents (5, n)) from the free ones, the others 0."""
+    out = np.zeros((len(free), *values.shape[1:]))
     out[np.array(free)] = values
     return out
 
@@ -360,14 +367,15 @@ def _double_contact_tangent(robot: Biped, q: np.ndarray, step_tangent: np.ndarra
 
 def _velocity_tangent(robot: Biped, q: np.ndarray, v: np.ndarray, contacts: list[contact.Contact],
                       selectors: np.ndarray, dq: np.ndarray, rates: np.ndarray) -> np.ndarray:
-    """Tangent (9, n) of a velocity with ``contacts`` held and ``selectors @ v`` of tangent ``rates``."""
+    """Tangent (9, n) of ``_held_velocity`` from those of ``q`` (9, n) and of the rates (k, n)."""
     derivatives.kinematics_derivatives(robot, q, v)
     held = derivatives.HeldContacts.of(robot, contacts)
     return derivatives.constrained_tangents(held, selectors, None, rates, configuration=dq)[1]
 
 
-EXACT_GRADIENT_GAITS = frozenset({1, 2})
-"""Gaits whose half step can be built with tangents (``half_step(..., tangents=...)``)."""
+def _middle_zero(values: np.ndarray) -> np.ndarray:
+    """Chart coordinates (5, ...) of the end of a double support from ``ds_final`` (4, ...): front pitch 0."""
+    return np.concatenate([values[:1], np.zeros((1, *values.shape[1:])), values[1:]])
 
 
 def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samples: int | None = None,
@@ -381,96 +389,107 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         options: constraint settings.
         samples: grid points per phase (default ``options.samples``); the output of a result uses more.
         tangents: to differentiate, the tangent of ``x`` (len(x), n), e.g. the identity; the half step then
-            carries the Jacobians of its criterion, duration and inequalities (gaits ``EXACT_GRADIENT_GAITS``).
+            carries the Jacobians of its criterion, duration and inequalities (``derivatives``). Each
+            quantity ``name`` below has its tangent ``d_name`` (9, n) or (n,).
     """
     spec = GAITS[check_gait(gait)]
-    p = layout(robot, gait, options).unpack(np.asarray(x, dtype=float))
+    plan = layout(robot, gait, options)
+    p = plan.unpack(np.asarray(x, dtype=float))
+    seed = plan.unpack(tangents) if tangents is not None else None
     n = samples or options.samples
     grid, weights = np.linspace(0.0, 1.0, n), simpson_weights(n)
     step, flat_duration = float(p["step"][0]), float(p["duration"][0])
     free = _free_coordinates(spec)
     boundary: dict[str, np.ndarray] = {}
-    reach = []
-    if tangents is not None and gait not in EXACT_GRADIENT_GAITS:
-        raise GaitError(f"exact derivatives are available for gaits {sorted(EXACT_GRADIENT_GAITS)}, not gait {gait}: "
-                        "use finite differences")
-    seed = layout(robot, gait, options).unpack(tangents) if tangents is not None else {}
+    boundary_jacobians: dict[str, np.ndarray] = {}
+    reach, d_reach = [], []
+    if seed is not None:
+        d_step, d_flat_duration = seed["step"][0], seed["duration"][0]
+        zero = np.zeros_like(d_step)
 
     # Touchdown: the configuration, and the velocity just before (per unit ṡ after a toe rotation).
     touchdown = _expand(free, p["touchdown"])
     q_touch, margin = charts.double_contact_configuration(robot, STANCE, step, touchdown)
     reach.append(margin)
-    if seed:
-        step_tangent = seed["step"][0]
-        chart_tangent = np.zeros((5, len(step_tangent)))
-        chart_tangent[np.array(free)] = seed["touchdown"]
-        dq_touch = _double_contact_tangent(robot, q_touch, step_tangent, chart_tangent)
-        reach_tangents = [charts.reach_margin_gradient(robot, STANCE, step, touchdown)
-                          @ np.vstack([step_tangent, chart_tangent])]
-    if spec.impact and not spec.toe_rotation:
-        v_touch = _flat_stance_velocity(robot, q_touch, p["touchdown_rates"])
-        if seed:
-            dv_touch = _velocity_tangent(robot, q_touch, v_touch, [contact.flat_contact(robot, STANCE)],
-                                         np.eye(9)[3:], dq_touch, seed["touchdown_rates"])
-    elif spec.impact:
-        contact.update_kinematics(robot, q_touch)
-        v_touch = charts.constrained_velocity(robot, [contact.point_contact(robot, STANCE, "toe")],
-                                              charts.joint_selectors(robot, STANCE), p["touchdown_rates"])
-    else:
-        v_touch = _double_contact_velocity(robot, q_touch, spec.toe_rotation, spec.double_support, free,
-                                           p["touchdown_rates"])
-        if seed:
-            feet = [contact.flat_contact(robot, STANCE), contact.flat_contact(robot, charts.other(STANCE))]
-            dv_touch = _velocity_tangent(robot, q_touch, v_touch, feet,
-                                         charts.coordinate_selectors(robot, STANCE)[np.array(free)], dq_touch,
-                                         seed["touchdown_rates"])
+    touch_contacts, touch_selectors = _touchdown_contacts(robot, spec)
+    v_touch = _held_velocity(robot, q_touch, touch_contacts, touch_selectors, p["touchdown_rates"])
+    if seed is not None:
+        d_touchdown = _expand(free, seed["touchdown"])
+        dq_touch = _double_contact_tangent(robot, q_touch, d_step, d_touchdown)
+        d_reach.append(charts.reach_margin_gradient(robot, STANCE, step, touchdown) @ np.vstack([d_step, d_touchdown]))
+        dv_touch = _velocity_tangent(robot, q_touch, v_touch, touch_contacts, touch_selectors, dq_touch,
+                                     seed["touchdown_rates"])
 
     phases: list[PhaseMotion] = []
     transitions: list[Transition] = []
+    flat_stance = [contact.flat_contact(robot, STANCE)]
     if spec.toe_rotation:
         heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, p["heel_off"], robot.legs[STANCE].toe_length)
-        heel_off_v = _flat_stance_velocity(robot, heel_off_q, p["heel_off_rates"])
+        heel_off_v = _held_velocity(robot, heel_off_q, flat_stance, np.eye(9)[3:], p["heel_off_rates"])
         selectors = charts.joint_selectors(robot, STANCE)
+        toe_tangents = None
+        if seed is not None:
+            derivatives.kinematics_derivatives(robot, heel_off_q, heel_off_v)
+            dq_heel_off, dv_heel_off = derivatives.constrained_tangents(
+                derivatives.HeldContacts.of(robot, flat_stance), np.eye(9)[3:], seed["heel_off"],
+                seed["heel_off_rates"])
+            toe_tangents = {"start_q": dq_heel_off, "start_v": dv_heel_off, "end_path": selectors @ dq_touch,
+                            "end_slope": selectors @ dv_touch, "initial_rate": seed["initial_rate"][0],
+                            "t0": d_flat_duration, "swing_start": zero}
         toe, toe_duration = toe_rotation(
             robot, STANCE, (heel_off_q, heel_off_v), (selectors @ q_touch, selectors @ v_touch),
-            float(p["initial_rate"][0]), grid, weights, flat_duration, 0.0, options)
+            float(p["initial_rate"][0]), grid, weights, flat_duration, 0.0, options, toe_tangents)
         single_end = flat_duration + toe_duration
         flat_end = (p["heel_off"], p["heel_off_rates"])
         v_touch = toe.v[-1]  # the path slope times ṡ(1)
+        if seed is not None:
+            assert toe.jacobians is not None
+            d_flat_end = seed["heel_off"], seed["heel_off_rates"]
+            dv_touch = toe.jacobians.final_v
+            d_single_end = d_flat_duration + toe.jacobians.duration
     else:
         single_end = flat_duration
         flat_end = (q_touch[3:], v_touch[3:])
+        if seed is not None:
+            d_flat_end, d_single_end = (dq_touch[3:], dv_touch[3:]), d_flat_duration
 
     # The end of the half step, and from it (exchanged) its start.
     if spec.double_support:
-        ds_chart = np.concatenate([p["ds_final"][:1], [0.0], p["ds_final"][1:]])
-        ds_rates = np.concatenate([p["ds_final_rates"][:1], [0.0], p["ds_final_rates"][1:]])
+        ds_chart, ds_rates = _middle_zero(p["ds_final"]), _middle_zero(p["ds_final_rates"])
         q_end, margin = charts.double_contact_configuration(robot, STANCE, step, ds_chart)
         reach.append(margin)
-        v_end = _double_contact_velocity(robot, q_end, True, True, [True] * 5, ds_rates)
+        ds_contacts = [contact.point_contact(robot, STANCE, "toe"),
+                       contact.point_contact(robot, charts.other(STANCE), "heel")]
+        chart_selectors = charts.coordinate_selectors(robot, STANCE)
+        v_end = _held_velocity(robot, q_end, ds_contacts, chart_selectors, ds_rates)
         v_closing = v_end
+        if seed is not None:
+            d_ds_chart, d_ds_rates = _middle_zero(seed["ds_final"]), _middle_zero(seed["ds_final_rates"])
+            dq_end = _double_contact_tangent(robot, q_end, d_step, d_ds_chart)
+            d_reach.append(charts.reach_margin_gradient(robot, STANCE, step, ds_chart)
+                           @ np.vstack([d_step, d_ds_chart]))
+            dv_closing = _velocity_tangent(robot, q_end, v_end, ds_contacts, chart_selectors, dq_end, d_ds_rates)
     elif spec.impact:
         q_end, v_end = q_touch, v_touch
         v_closing, record, boundary["impact"] = _flat_impact(robot, q_touch, v_touch, int(spec.toe_rotation),
                                                              spec.toe_rotation)
-        if seed:
+        if seed is not None:
             dq_end = dq_touch
-            dv_closing, impact_tangent = _flat_impact_tangent(robot, q_touch, v_touch, record, dq_touch, dv_touch,
-                                                              spec.toe_rotation)
+            dv_closing, boundary_jacobians["impact"] = _flat_impact_tangent(robot, q_touch, v_touch, record, dq_touch,
+                                                                            dv_touch, spec.toe_rotation)
     else:
         q_end, v_end = q_touch, v_touch
         v_closing = v_touch
-        if seed:
+        if seed is not None:
             dq_end, dv_closing = dq_touch, dv_touch
     start = robot.exchange(q_end, shift=step), robot.exchange(v_closing)
     flat_tangents = None
-    if seed:
+    if seed is not None:
         start_q = dq_end[robot.exchange_index]
-        start_q[0] -= step_tangent
-        zero = np.zeros_like(step_tangent)
+        start_q[0] -= d_step
         flat_tangents = {"start_q": start_q, "start_v": dv_closing[robot.exchange_index], "middle": seed["middle"],
-                         "end_q": dq_touch[3:], "end_v": dv_touch[3:], "duration": seed["duration"][0], "t0": zero,
-                         "window": np.vstack([zero, seed["duration"][0]])}
+                         "end_q": d_flat_end[0], "end_v": d_flat_end[1], "duration": d_flat_duration, "t0": zero,
+                         "window": np.vstack([zero, d_single_end])}
 
     phases.append(flat_foot(robot, STANCE, start, p["middle"], flat_end, flat_duration, grid, weights, 0.0,
                             (0.0, single_end), options, flat_tangents))
@@ -487,12 +506,16 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         f0, fm, f1 = p["front_force"]
         coefficients = np.array([f0, (-3 * f0 + 4 * fm - f1) / ds_duration,
                                  (2 * f0 - 4 * fm + 2 * f1) / ds_duration**2])
+        ds_tangents = None
+        if seed is not None:
+            ds_tangents = {"start_q": dq_touch, "start_v": dv_touch, "end_chart": d_ds_chart, "end_rates": d_ds_rates,
+                           "duration": seed["ds_duration"][0], "front_force": seed["front_force"], "step": d_step,
+                           "t0": d_single_end}
         phases.append(double_support(robot, STANCE, step, (q_touch, v_touch), (ds_chart, ds_rates), ds_duration,
-                                     coefficients, grid, weights, single_end, options))
+                                     coefficients, grid, weights, single_end, options, ds_tangents))
         transitions.append(Transition(len(phases) - 1, "impactless", v_end, v_end))
     boundary["reach"] = -np.array(reach) / robot.leg_length**2
-    if not seed:
+    if seed is None:
         return HalfStep(int(gait), step, phases, transitions, boundary)
-    boundary_jacobians = {"impact": impact_tangent} if spec.impact else {}
-    boundary_jacobians["reach"] = -np.array(reach_tangents) / robot.leg_length**2
-    return HalfStep(int(gait), step, phases, transitions, boundary, step_tangent, boundary_jacobians)
+    boundary_jacobians["reach"] = -np.array(d_reach) / robot.leg_length**2
+    return HalfStep(int(gait), step, phases, transitions, boundary, d_step, boundary_jacobians)

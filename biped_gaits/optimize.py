@@ -14,7 +14,7 @@ from scipy.optimize import minimize
 
 from .biped import Biped, load_robot
 from .errors import InvalidInput
-from .gaits import EXACT_GRADIENT_GAITS, check_gait, half_step
+from .gaits import check_gait, half_step
 from .options import GaitOptions
 from .problem import GaitProblem
 from .result import GaitResult, phase_records, robot_record, transition_records
@@ -31,7 +31,7 @@ INFEASIBILITY_THRESHOLD = 1e-3
 between ``FEASIBILITY_TOLERANCE`` and this the result is ``failed``, not proven infeasible."""
 
 
-DERIVATIVES = ("auto", "exact", "finite_differences")
+DERIVATIVES = ("exact", "finite_differences")
 
 
 def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_iter: int,
@@ -110,7 +110,7 @@ def optimize(
     solver: str = "optim",
     max_iter: int = 300,
     tol: float = 1e-6,
-    derivatives: str = "auto",
+    derivatives: str = "exact",
     retried: bool = False,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
@@ -126,8 +126,8 @@ def optimize(
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).
         max_iter: iteration limit of the solver.
         tol: the solver's optimality tolerance.
-        derivatives: ``"exact"`` (Pinocchio's analytic derivatives; gaits ``gaits.EXACT_GRADIENT_GAITS``),
-            ``"finite_differences"``, or ``"auto"``: exact where available.
+        derivatives: ``"exact"`` (from Pinocchio's analytic derivatives, ``GaitProblem.differentiate``) or
+            ``"finite_differences"`` (the solver's).
         retried: set on the one retry from a feasible point found after a failed solve.
 
     Returns:
@@ -145,10 +145,7 @@ def optimize(
     if derivatives not in DERIVATIVES:
         raise InvalidInput(f"unknown derivatives '{derivatives}': give one of {', '.join(DERIVATIVES)}")
     problem = GaitProblem(robot, gait, float(speed), options)
-    if derivatives == "exact" and not problem.has_exact_derivatives:
-        raise InvalidInput(f"exact derivatives are available for gaits {sorted(EXACT_GRADIENT_GAITS)}, not gait "
-                           f"{gait}: give derivatives='finite_differences' or 'auto'")
-    exact = derivatives != "finite_differences" and problem.has_exact_derivatives
+    exact = derivatives == "exact"
     problem.differentiate_every_evaluation = exact and solver == "optim"
     options = problem.options
     if start is None:

@@ -61,3 +61,29 @@ def quadratic_in_time(tau: np.ndarray, duration: float, coefficients: np.ndarray
     """``d0 + d1 t + d2 t²`` at ``t = τ T`` (eq. (30)), coefficients in N, N/s, N/s²."""
     t = np.asarray(tau) * duration
     return coefficients[0] + coefficients[1] * t + coefficients[2] * t * t
+
+
+def timed_tangents(basis: Basis, data: np.ndarray, data_tangent: np.ndarray, duration: float,
+                   duration_tangent: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Tangents (N, m, n) of a motion in time ``t = τ T``: ``B @ data``, ``B′ @ data / T``, ``B″ @ data / T²``.
+
+    Args:
+        basis: the basis on the grid.
+        data: (r, m) boundary data (velocities already multiplied by T).
+        data_tangent: (r, m, n) its tangent.
+        duration: T, s.
+        duration_tangent: (n,) tangent of T.
+    """
+    rates = basis.first @ data / duration
+    accelerations = basis.second @ data / duration**2
+    ratio = duration_tangent / duration
+    return (np.einsum("kr,rjn->kjn", basis.values, data_tangent),
+            np.einsum("kr,rjn->kjn", basis.first, data_tangent) / duration - rates[:, :, None] * ratio,
+            np.einsum("kr,rjn->kjn", basis.second, data_tangent) / duration**2
+            - 2.0 * accelerations[:, :, None] * ratio)
+
+
+def times_duration_tangent(rate: np.ndarray, rate_tangent: np.ndarray, duration: float,
+                           duration_tangent: np.ndarray) -> np.ndarray:
+    """Tangent (m, n) of a boundary datum ``rate · T`` (a velocity in units of the normalized time)."""
+    return rate_tangent * duration + np.outer(rate, duration_tangent)

@@ -14,7 +14,7 @@ import numpy as np
 from . import charts
 from .biped import Biped
 from .errors import InvalidInput
-from .gaits import EXACT_GRADIENT_GAITS, GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout
+from .gaits import GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout
 from .options import GaitOptions
 
 
@@ -22,7 +22,7 @@ class GaitProblem:
     """The half step of one gait at one speed, as functions of the scaled variables ``y``.
 
     Evaluations are cached on the last ``y``: the objective and the constraints share one half-step evaluation
-    per point, their derivatives one evaluation with tangents (``has_exact_derivatives``).
+    per point, their derivatives one evaluation with tangents (``differentiate``).
     """
 
     def __init__(self, robot: Biped, gait: int, speed: float, options: GaitOptions | None = None):
@@ -39,11 +39,6 @@ class GaitProblem:
         self.differentiate_every_evaluation = False
         """Build every evaluation with tangents: cheaper than a second build when a solver asks for the
         derivatives at nearly every point it evaluates (an SQP whose first trial step is accepted)."""
-
-    @property
-    def has_exact_derivatives(self) -> bool:
-        """Whether this gait's derivatives come from Pinocchio's analytic ones (else: finite differences)."""
-        return self.gait in EXACT_GRADIENT_GAITS
 
     def parameters(self, y: np.ndarray) -> np.ndarray:
         """Parameters (SI) from scaled variables."""

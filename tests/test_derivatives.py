@@ -1,17 +1,21 @@
 """Pinocchio-based derivatives against central finite differences of the quantities they differentiate."""
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from biped_gaits import charts, contact, derivatives, dynamics
 from biped_gaits.biped import load_robot
-from biped_gaits.gaits import EXACT_GRADIENT_GAITS, half_step
-from biped_gaits.phases import flat_foot
+from biped_gaits.gaits import half_step
+from biped_gaits.phases import double_support, flat_foot, toe_rotation
 from biped_gaits.problem import GaitProblem
 from biped_gaits.quadrature import simpson_weights
+from biped_gaits.result import GaitResult
 
 ROBOT = load_robot("table3")
+DATA = Path(__file__).parent / "data"
 STEP = 1e-6
 
 
@@ -130,10 +134,16 @@ def test_flat_foot_jacobians_match_central_differences():
     np.testing.assert_allclose(np.vstack([motion.jacobians.final_q, motion.jacobians.final_v]), final, atol=1e-6)
 
 
-@pytest.mark.parametrize("gait", sorted(EXACT_GRADIENT_GAITS))
+REFERENCES = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
+"""The reference cases of tests/data (table3)."""
+
+
+@pytest.mark.parametrize("gait", sorted(REFERENCES))
 def test_half_step_jacobians_match_central_differences(gait):
-    problem = GaitProblem(ROBOT, gait, 0.5)
-    x = problem.parameters(problem.initial_guess() * 0.9 + 0.01)
+    """At a point near the reference optimum (every existence condition of the toe rotation holds)."""
+    problem = GaitProblem(ROBOT, gait, REFERENCES[gait])
+    reference = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCES[gait]:g}.json")
+    x = problem.parameters(np.clip(problem.scaled(np.array(reference.parameters)) + 0.01, -1.0, 1.0))
     step = half_step(ROBOT, gait, x, problem.options, samples=7, tangents=np.eye(len(x)))
 
     def values(y):
@@ -145,5 +155,80 @@ def test_half_step_jacobians_match_central_differences(gait):
     np.testing.assert_allclose(step.duration_gradient(), expected[1], atol=1e-8)
     jacobian = step.inequality_jacobian()
     names = step.inequality_names()
-    worst = np.abs(jacobian - expected[2:]).max(axis=1)
-    assert worst.max() < 1e-5, names[int(worst.argmax())]
+    # Relative to each row's size: where a constraint is far from feasible (a ZMP 20 sole lengths out, a normal
+    # force near 0) its derivatives reach 1e4 and central differences are good to ~1e-7 of that only.
+    worst = np.abs(jacobian - expected[2:]).max(axis=1) / (1.0 + np.abs(expected[2:]).max(axis=1))
+    assert worst.max() < 1e-6, names[int(worst.argmax())]
+
+
+def test_momentum_tangents_match_differences_of_the_momentum_about_a_point():
+    q, v, a = random_state(6)
+    point = np.array([0.1, 0.0])
+    x = np.concatenate([q, v, a])
+
+    def values(y):
+        return np.array([dynamics.angular_momentum_about(ROBOT, point, y[:9], y[9:18]),
+                         dynamics.angular_momentum_rate_about(ROBOT, point, y[:9], y[9:18], y[18:]),
+                         dynamics.gravity_moment_about(ROBOT, point, y[:9])])
+
+    seed = np.eye(27)
+    tangents = derivatives.momentum_tangents(ROBOT, point, q, v, a, seed[:9], seed[9:18], seed[18:])
+    np.testing.assert_allclose(np.vstack(tangents), central(values, x), atol=1e-6)
+
+
+def assert_phase_jacobians(sample, x, motion):
+    """Every constraint, the effort, the duration and the final state of a phase against central differences."""
+    assert motion.jacobians is not None
+    for name, jacobian in motion.jacobians.constraints.items():
+        expected = central(lambda y, key=name: np.ravel(sample(y).constraints[key]), x)
+        np.testing.assert_allclose(jacobian.reshape(-1, len(x)), expected, atol=2e-6, err_msg=name)
+    effort = central(lambda y: np.array([sample(y).effort]), x)[0]
+    np.testing.assert_allclose(motion.jacobians.effort, effort, rtol=1e-6, atol=1e-6 * abs(motion.effort))
+    np.testing.assert_allclose(motion.jacobians.duration, central(lambda y: np.array([sample(y).duration]), x)[0],
+                               atol=1e-8)
+    final = central(lambda y: np.concatenate(sample(y).final_state()), x)
+    np.testing.assert_allclose(np.vstack([motion.jacobians.final_q, motion.jacobians.final_v]), final, atol=1e-5)
+
+
+def test_toe_rotation_jacobians_match_central_differences():
+    problem = GaitProblem(ROBOT, 4, 1.2)
+    x0 = problem.parameters(problem.initial_guess())
+    step = half_step(ROBOT, 4, x0, problem.options)
+    toe = step.phases[1]
+    p = problem.layout.unpack(x0)
+    selectors = charts.joint_selectors(ROBOT, "left")
+    x = np.concatenate([toe.q[0], toe.v[0], selectors @ toe.q[-1], p["touchdown_rates"], p["initial_rate"], [0.2]])
+    grid = np.linspace(0.0, 1.0, 7)
+
+    def sample(y, tangents=None):
+        return toe_rotation(ROBOT, "left", (y[:9], y[9:18]), (y[18:25], y[25:32]), y[32], grid, simpson_weights(7),
+                            y[33], 0.0, problem.options, tangents)[0]
+
+    seed = np.eye(len(x))
+    tangents = {"start_q": seed[:9], "start_v": seed[9:18], "end_path": seed[18:25], "end_slope": seed[25:32],
+                "initial_rate": seed[32], "t0": seed[33], "swing_start": np.zeros(len(x))}
+    assert_phase_jacobians(sample, x, sample(x, tangents))
+
+
+def test_double_support_jacobians_match_central_differences():
+    problem = GaitProblem(ROBOT, 3, 0.7)
+    x0 = problem.parameters(problem.initial_guess())
+    phase = half_step(ROBOT, 3, x0, problem.options).phases[1]
+    p = problem.layout.unpack(x0)
+    end_chart = np.concatenate([p["ds_final"][:1], [0.0], p["ds_final"][1:]])
+    end_rates = np.concatenate([p["ds_final_rates"][:1], [0.0], p["ds_final_rates"][1:]]) + 0.1
+    x = np.concatenate([phase.q[0], phase.v[0], end_chart, end_rates, p["ds_duration"], p["front_force"] + [5, -3, 8],
+                        p["step"]])
+    grid = np.linspace(0.0, 1.0, 7)
+
+    def sample(y, tangents=None):
+        f0, fm, f1 = y[29:32]
+        duration = y[28]
+        coefficients = np.array([f0, (-3 * f0 + 4 * fm - f1) / duration, (2 * f0 - 4 * fm + 2 * f1) / duration**2])
+        return double_support(ROBOT, "left", y[32], (y[:9], y[9:18]), (y[18:23], y[23:28]), duration, coefficients,
+                              grid, simpson_weights(7), 0.3, problem.options, tangents)
+
+    seed = np.eye(len(x))
+    tangents = {"start_q": seed[:9], "start_v": seed[9:18], "end_chart": seed[18:23], "end_rates": seed[23:28],
+                "duration": seed[28], "front_force": seed[29:32], "step": seed[32], "t0": np.zeros(len(x))}
+    assert_phase_jacobians(sample, x, sample(x, tangents))

@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import charts, constraints, contact, dynamics
+from .. import charts, constraints, contact, derivatives, dynamics
 from ..biped import Biped
 from ..options import GaitOptions
-from ..polynomials import cubic, quadratic_in_time
-from .motion import ContactForce, PhaseMotion
+from ..polynomials import cubic, quadratic_in_time, timed_tangents, times_duration_tangent
+from .motion import ContactForce, PhaseJacobians, PhaseMotion
 
 
 def double_support(
@@ -31,6 +31,7 @@ def double_support(
     weights: np.ndarray,
     t0: float,
     options: GaitOptions,
+    tangents: dict[str, np.ndarray] | None = None,
 ) -> PhaseMotion:
     """Sample a double support.
 
@@ -46,6 +47,10 @@ def double_support(
         weights: quadrature weights on ``tau``.
         t0: start time in the half step, s.
         options: constraint settings.
+        tangents: to differentiate (see ``derivatives``), the tangents of the inputs: ``start_q``, ``start_v``
+            (9, n), ``end_chart``, ``end_rates`` (5, n), ``duration``, ``step``, ``t0`` (n,) and
+            ``front_force`` (3, n), that of the front heel's force at τ = 0, 1/2, 1. The result then carries
+            ``jacobians``.
     """
     basis = cubic(tau)
     selectors = charts.coordinate_selectors(robot, back)
@@ -59,16 +64,47 @@ def double_support(
     q, v, a = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
     torque, back_force, heel_force, margin = np.zeros((n, 6)), np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n)
     held = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
+    if tangents is not None:
+        width, d_duration = len(tangents["duration"]), tangents["duration"]
+        d_data = np.stack([selectors @ tangents["start_q"],
+                           times_duration_tangent(selectors @ v0, selectors @ tangents["start_v"], duration,
+                                                  d_duration),
+                           tangents["end_chart"],
+                           times_duration_tangent(end[1], tangents["end_rates"], duration, d_duration)])
+        chart_tangents = timed_tangents(basis, data, d_data, duration, d_duration)
+        # The front heel is at x = step + const: it moves with the step length.
+        heel_moves = np.zeros((4, width))
+        heel_moves[2] = tangents["step"]
+        # fx(τ) = f0 (1 − 3τ + 2τ²) + f½ (4τ − 4τ²) + f1 (2τ² − τ) whatever the duration (eq. (30)).
+        lagrange = np.column_stack([1 - 3 * tau + 2 * tau**2, 4 * tau - 4 * tau**2, 2 * tau**2 - tau])
+        d_fx = lagrange @ tangents["front_force"]
+        dq, dv, da = (np.zeros((n, 9, width)) for _ in range(3))
+        dtorque, d_back, d_heel, d_margin = (np.zeros((n, 6, width)), np.zeros((n, 2, width)),
+                                             np.zeros((n, 2, width)), np.zeros((n, width)))
     for k in range(n):
         q[k], margin[k] = charts.double_contact_configuration(robot, back, step, coordinates[k])
         v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
         result = dynamics.double_support_dynamics(robot, back, q[k], v[k], a[k], fx_front[k])
         torque[k], back_force[k], heel_force[k] = result.tau, result.back_force, result.front_force
+        if tangents is not None:
+            state = q[k], v[k], a[k]
+            contacts, (dq[k], dv[k], da[k]) = derivatives.sample_tangents(
+                robot, held, selectors, state, tuple(t[k] for t in chart_tangents), held_position=heel_moves)
+            heel_x, heel_z = contacts.jacobian[2], contacts.jacobian[3]
+            unknowns = derivatives.unknowns_tangent(
+                robot, state, (dq[k], dv[k], da[k]),
+                np.column_stack([np.eye(9)[:, 3:], contacts.jacobian[:2].T, heel_z]),
+                [(held[0].frame, result.back_force), (held[1].frame, result.front_force)],
+                given=np.outer(heel_x, d_fx[k]))
+            dtorque[k], d_back[k] = unknowns[:6], unknowns[6:8]
+            d_heel[k] = d_fx[k], unknowns[8]
+            d_margin[k] = (charts.reach_margin_gradient(robot, back, step, coordinates[k])
+                           @ np.vstack([tangents["step"], chart_tangents[0][k]]))
     rear, fore = robot.legs[back], robot.legs[charts.other(back)]
     toe_point = np.tile([rear.toe_length, 0.0], (n, 1))
     heel_point = np.tile([step - fore.heel_length, 0.0], (n, 1))
     leg_scale = robot.leg_length**2
-    return PhaseMotion(
+    motion = PhaseMotion(
         kind="double_support", stance=back, t=t0 + tau * duration, q=q, v=v, a=a, tau=torque,
         contacts=[ContactForce(held[0].body, toe_point, back_force),
                   ContactForce(held[1].body, heel_point, heel_force)],
@@ -83,3 +119,15 @@ def double_support(
             "reach": -margin / leg_scale,
         },
     )
+    if tangents is not None:
+        coordinate_tangent = chart_tangents[0]
+        d_weights = np.outer(weights, d_duration)
+        motion.jacobians = PhaseJacobians.of(motion, dtorque, d_weights, d_duration, dq[-1], dv[-1], {
+            "actuators": constraints.actuator_limits_tangent(robot, dtorque, dv),
+            "joint_range": constraints.joint_limits_tangent(robot, dq),
+            "back_support": constraints.support_force_tangent(robot, d_back),
+            "front_support": constraints.support_force_tangent(robot, d_heel),
+            "feet_above_ground": np.stack([-coordinate_tangent[:, 0], coordinate_tangent[:, 1]], axis=1),
+            "reach": -d_margin / leg_scale,
+        })
+    return motion

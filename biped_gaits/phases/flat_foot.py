@@ -12,7 +12,7 @@ import numpy as np
 from .. import charts, constraints, contact, derivatives, dynamics
 from ..biped import Biped
 from ..options import GaitOptions
-from ..polynomials import Basis, quartic
+from ..polynomials import quartic, timed_tangents, times_duration_tangent
 from .motion import ContactForce, PhaseJacobians, PhaseMotion
 
 
@@ -62,10 +62,15 @@ def flat_foot(
     selectors = np.eye(9)[3:]
     if tangents is not None:
         width = len(tangents["duration"])
-        joint_tangents = _joint_tangents(basis, (rates, accelerations), duration, start, end, tangents)
+        d_duration = tangents["duration"]
+        d_data = np.stack([tangents["start_q"][3:],
+                           times_duration_tangent(v0[3:], tangents["start_v"][3:], duration, d_duration),
+                           tangents["middle"], tangents["end_q"],
+                           times_duration_tangent(end[1], tangents["end_v"], duration, d_duration)])
+        joint_tangents = timed_tangents(basis, data, d_data, duration, d_duration)
         dq, dv, da = (np.zeros((n, 9, width)) for _ in range(3))
-        dtorque, dforce, dcop, dheights = np.zeros((n, 6, width)), np.zeros((n, 2, width)), np.zeros((n, width)), \
-            np.zeros((n, 2, width))
+        dtorque, dforce, dcop, dheights = (np.zeros((n, 6, width)), np.zeros((n, 2, width)), np.zeros((n, width)),
+                                           np.zeros((n, 2, width)))
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, 0.0, joints[k], leg.toe_length)
         v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
@@ -73,12 +78,12 @@ def flat_foot(
         result = dynamics.flat_foot_dynamics(robot, stance, q[k], v[k], a[k])
         torque[k], force[k], cop[k] = result.tau, result.force, result.cop
         if tangents is not None:
-            derivatives.kinematics_derivatives(robot, q[k], v[k], a[k])
-            contacts = derivatives.HeldContacts.of(robot, held)
-            dq[k], dv[k], da[k] = derivatives.constrained_tangents(contacts, selectors, *(t[k] for t in joint_tangents))
-            rhs = derivatives.inverse_dynamics_tangent(robot, q[k], v[k], a[k], dq[k], dv[k], da[k])
-            basis_columns = np.hstack([selectors.T, contacts.jacobian.T])
-            unknowns = derivatives.reaction_tangent(robot, basis_columns, rhs, dq[k], [(held[0].frame, result.force)])
+            state = q[k], v[k], a[k]
+            contacts, (dq[k], dv[k], da[k]) = derivatives.sample_tangents(
+                robot, held, selectors, state, tuple(t[k] for t in joint_tangents))
+            unknowns = derivatives.unknowns_tangent(robot, state, (dq[k], dv[k], da[k]),
+                                                    np.hstack([selectors.T, contacts.jacobian.T]),
+                                                    [(held[0].frame, result.force)])
             dtorque[k], dforce[k] = unknowns[:6], unknowns[6:8]
             # cop = x_toe − m_y / f_z with the toe fixed.
             dcop[k] = -(unknowns[8] * result.force[1] - result.moment * unknowns[7]) / result.force[1] ** 2
@@ -108,23 +113,3 @@ def flat_foot(
                                                        options.clearance),
         })
     return motion
-
-
-def _joint_tangents(basis: Basis, derivatives_in_time: tuple[np.ndarray, np.ndarray], duration: float,
-                    start: tuple[np.ndarray, np.ndarray], end: tuple[np.ndarray, np.ndarray],
-                    tangents: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Tangents (N, 6, n) of the joint angles, rates and accelerations on the grid (chain rule through eq. (19))."""
-    rates, accelerations = derivatives_in_time
-    d_duration = tangents["duration"]
-    d_data = np.stack([
-        tangents["start_q"][3:],
-        tangents["start_v"][3:] * duration + np.outer(start[1][3:], d_duration),
-        tangents["middle"],
-        tangents["end_q"],
-        tangents["end_v"] * duration + np.outer(end[1], d_duration),
-    ])
-    joints = np.einsum("kr,rjn->kjn", basis.values, d_data)
-    joint_rates = np.einsum("kr,rjn->kjn", basis.first, d_data) / duration - rates[:, :, None] * d_duration / duration
-    joint_accelerations = (np.einsum("kr,rjn->kjn", basis.second, d_data) / duration**2
-                           - 2.0 * accelerations[:, :, None] * d_duration / duration)
-    return joints, joint_rates, joint_accelerations

@@ -19,12 +19,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import charts, constraints, contact, dynamics
+from .. import charts, constraints, contact, derivatives, dynamics
 from ..biped import Biped
 from ..options import GaitOptions
 from ..polynomials import cubic
 from ..quadrature import cumulative_weights
-from .motion import ContactForce, PhaseMotion
+from .motion import ContactForce, PhaseJacobians, PhaseMotion
 
 MIN_RATE_SQUARED = 1e-8
 """Floor of ``σ(s)²`` (kg² m⁴ s⁻²) and of ``I(s)`` (kg m²) used to keep ``ṡ`` finite where (24) fails; the
@@ -42,6 +42,7 @@ def toe_rotation(
     t0: float,
     swing_start: float,
     options: GaitOptions,
+    tangents: dict[str, np.ndarray] | None = None,
 ) -> tuple[PhaseMotion, float]:
     """Sample a toe rotation on an ``s`` grid.
 
@@ -57,6 +58,9 @@ def toe_rotation(
         t0: start time in the half step, s.
         swing_start: start time of the single support, s; it ends with this phase (clearance sinusoid).
         options: constraint settings.
+        tangents: to differentiate (see ``derivatives``), the tangents of the inputs: ``start_q``, ``start_v``
+            (9, n), ``end_path``, ``end_slope`` (7, n), ``initial_rate``, ``t0``, ``swing_start`` (n,). The phase
+            then carries ``jacobians``.
 
     Returns:
         The phase and its duration, s.
@@ -72,6 +76,15 @@ def toe_rotation(
     n = len(s)
     q, v1, a1 = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
     inertia, inertia_rate, gravity_moment, heights = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2))
+    if tangents is not None:
+        width, d_initial = len(tangents["initial_rate"]), tangents["initial_rate"]
+        d_data = np.stack([selectors @ tangents["start_q"],
+                           (selectors @ tangents["start_v"] - np.outer(selectors @ v0, d_initial) / initial_rate)
+                           / initial_rate, tangents["end_path"], tangents["end_slope"]])
+        path_tangents = tuple(np.einsum("kr,rjn->kjn", b, d_data) for b in (basis.values, basis.first, basis.second))
+        dq, dv1, da1 = (np.zeros((n, 9, width)) for _ in range(3))
+        d_inertia, d_inertia_rate, d_gravity = (np.zeros((n, width)) for _ in range(3))
+        d_heights = np.zeros((n, 2, width))
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, path[k, 0], path[k, 1:], leg.toe_length)
         v1[k], a1[k] = charts.constrained_motion(robot, held, selectors, q[k], slope[k], curvature[k])
@@ -79,6 +92,13 @@ def toe_rotation(
         inertia[k] = dynamics.angular_momentum_about(robot, toe, q[k], v1[k])
         inertia_rate[k] = dynamics.angular_momentum_rate_about(robot, toe, q[k], v1[k], a1[k])
         gravity_moment[k] = robot.mass * robot.gravity * (robot.data.com[0][0] - toe[0])
+        if tangents is not None:
+            path_state = q[k], v1[k], a1[k]
+            _, (dq[k], dv1[k], da1[k]) = derivatives.sample_tangents(robot, held, selectors, path_state,
+                                                                     tuple(t[k] for t in path_tangents))
+            d_heights[k] = [contact.frame_jacobian(robot, f)[1] @ dq[k] for f in (swing.toe_frame, swing.heel_frame)]
+            d_inertia[k], d_inertia_rate[k], d_gravity[k] = derivatives.momentum_tangents(
+                robot, toe, *path_state, dq[k], dv1[k], da1[k])
     integral = cumulative_weights(n) @ (gravity_moment * inertia)
     momentum_squared = (inertia[0] * initial_rate) ** 2 + 2.0 * integral
     rate = np.sqrt(np.maximum(momentum_squared, MIN_RATE_SQUARED)) / np.maximum(inertia, MIN_RATE_SQUARED)
@@ -87,11 +107,26 @@ def toe_rotation(
     duration = float(elapsed[-1])
     v = v1 * rate[:, None]
     a = a1 * rate[:, None] ** 2 + v1 * acceleration[:, None]
+    if tangents is not None:
+        time_law = _time_law_tangents(
+            (inertia, inertia_rate, gravity_moment, momentum_squared, rate, acceleration, initial_rate),
+            (d_inertia, d_inertia_rate, d_gravity, d_initial))
+        d_momentum_squared, d_rate, d_acceleration, d_elapsed = time_law
+        dv = dv1 * rate[:, None, None] + v1[:, :, None] * d_rate[:, None, :]
+        da = (da1 * rate[:, None, None] ** 2 + 2.0 * a1[:, :, None] * (rate[:, None] * d_rate)[:, None, :]
+              + dv1 * acceleration[:, None, None] + v1[:, :, None] * d_acceleration[:, None, :])
+        dtorque, dforce = np.zeros((n, 6, width)), np.zeros((n, 2, width))
     torque, force = np.zeros((n, 6)), np.zeros((n, 2))
     for k in range(n):
         contact.update_kinematics(robot, q[k])
         result = dynamics.toe_dynamics(robot, stance, q[k], v[k], a[k])
         torque[k], force[k] = result.tau, result.force
+        if tangents is not None:
+            toe_jacobian = contact.frame_jacobian(robot, held[0].frame)[:2]
+            unknowns = derivatives.unknowns_tangent(
+                robot, (q[k], v[k], a[k]), (dq[k], dv[k], da[k]), np.hstack([np.eye(9)[:, 3:], toe_jacobian.T]),
+                [(held[0].frame, result.force)], rows=ACTUATED_ROWS)
+            dtorque[k], dforce[k] = unknowns[:6], unknowns[6:]
     t = t0 + elapsed
     momentum_scale = robot.mass * robot.leg_length**2
     phase_constraints = {
@@ -109,4 +144,46 @@ def toe_rotation(
         contacts=[ContactForce(held[0].body, np.tile(toe, (n, 1)), force)],
         duration=duration, weights=weights / rate, constraints=phase_constraints,
     )
+    if tangents is not None:
+        times = tangents["t0"][None, :] + d_elapsed
+        window = np.vstack([tangents["swing_start"], times[-1]])
+        phase.jacobians = PhaseJacobians.of(phase, dtorque, -weights[:, None] * d_rate / rate[:, None] ** 2,
+                                            d_elapsed[-1], dq[-1], dv[-1], {
+            "clearance": constraints.clearance_tangent(d_heights, t, times, (swing_start, t[-1]), window,
+                                                       options.clearance),
+            "actuators": constraints.actuator_limits_tangent(robot, dtorque, dv),
+            "joint_range": constraints.joint_limits_tangent(robot, dq),
+            "support": constraints.support_force_tangent(robot, dforce),
+            "heel_above_ground": -path_tangents[0][:, 0],
+            "path_inertia": -d_inertia / momentum_scale,
+            "path_momentum": -d_momentum_squared / momentum_scale**2,
+        })
     return phase, duration
+
+
+ACTUATED_ROWS = np.array([0, 1, 3, 4, 5, 6, 7, 8])
+"""The equations that give the toe force and the torques; the base pitch row is the under-actuated one."""
+
+
+def _time_law_tangents(values: tuple, tangents: tuple) -> tuple[np.ndarray, ...]:
+    """Tangents (N, n) of ``σ²``, ``ṡ``, ``s̈`` and of the elapsed time, through eqs. (22), (23) and (28).
+
+    ``values``: ``I, I′, G, σ², ṡ, s̈`` on the grid and ``ṡ(0)``; ``tangents``: those of ``I, I′, G`` and of
+    ``ṡ(0)``. Where a floor of ``MIN_RATE_SQUARED`` holds the value, its tangent is 0.
+    """
+    inertia, inertia_rate, gravity_moment, momentum_squared, rate, acceleration, initial_rate = values
+    d_inertia, d_inertia_rate, d_gravity, d_initial = tangents
+    cumulative = cumulative_weights(len(inertia))
+    d_integral = cumulative @ (d_gravity * inertia[:, None] + gravity_moment[:, None] * d_inertia)
+    d_momentum_squared = (2.0 * inertia[0] * initial_rate * (d_inertia[0] * initial_rate + inertia[0] * d_initial)
+                          + 2.0 * d_integral)
+    held_root = momentum_squared > MIN_RATE_SQUARED
+    root = np.sqrt(np.maximum(momentum_squared, MIN_RATE_SQUARED))
+    d_root = np.where(held_root[:, None], d_momentum_squared / (2.0 * root[:, None]), 0.0)
+    floor = np.maximum(inertia, MIN_RATE_SQUARED)
+    d_floor = np.where((inertia > MIN_RATE_SQUARED)[:, None], d_inertia, 0.0)
+    d_rate = (d_root - rate[:, None] * d_floor) / floor[:, None]
+    d_acceleration = ((d_gravity - d_inertia_rate * rate[:, None] ** 2 - 2.0 * (inertia_rate * rate)[:, None] * d_rate)
+                      - acceleration[:, None] * d_floor) / floor[:, None]
+    d_elapsed = -cumulative @ (d_rate / rate[:, None] ** 2)
+    return d_momentum_squared, d_rate, d_acceleration, d_elapsed
