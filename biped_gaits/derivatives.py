@@ -15,11 +15,16 @@ Pinocchio's ``LOCAL_WORLD_ALIGNED`` derivatives with respect to ``q`` are not th
 a moving point), ``computeRNEADerivatives`` for ``M a + h``, ``computeGeneralizedGravityDerivatives``. The
 derivative of ``Jᵀ λ`` at constant world force is the planar kinematic Hessian of the point
 (``force_hessian``).
+
+The per-sample Pinocchio outputs are **recorded** (``record_frame``, ``record_dynamics``, ``record_momentum``)
+while a phase is sampled, stacked (``stack``), and turned into tangents by batched linear algebra over the
+samples: every function below takes arrays with any leading (sample) dimensions.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple, TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -33,7 +38,7 @@ LOCAL = pin.ReferenceFrame.LOCAL
 
 @dataclass(frozen=True)
 class PointMotion:
-    """Motion of a frame origin, rows (x, z, pitch) in world axes, and its partial derivatives (3, 9).
+    """Motion of a frame origin, rows (x, z, pitch) in world axes, and its partial derivatives (..., 3, 9).
 
     ``acceleration`` is the classical acceleration (the second time derivative of the position and pitch).
     """
@@ -46,6 +51,58 @@ class PointMotion:
     acceleration_v: np.ndarray
 
 
+class FrameRecord(NamedTuple):
+    """Pinocchio's outputs for a frame at one state.
+
+    Planar rows (x, z, pitch) in the frame's axes (``LOCAL``) of the velocity and acceleration derivatives, of
+    the velocity and of the spatial acceleration; the rotation (x, z); the origins (x, z) of the revolute joints
+    from the world to the frame, then of the frame (``force_hessian``).
+    """
+
+    velocity_q: np.ndarray
+    acceleration_q: np.ndarray
+    acceleration_v: np.ndarray
+    jacobian: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    rotation: np.ndarray
+    chain: np.ndarray
+
+
+class DynamicsRecord(NamedTuple):
+    """``computeRNEADerivatives`` at one state: ``∂(M a + h)/∂q``, ``∂/∂v`` and the symmetric ``M`` (9, 9)."""
+
+    by_q: np.ndarray
+    by_v: np.ndarray
+    mass: np.ndarray
+
+
+class MomentumRecord(NamedTuple):
+    """``computeCentroidalDynamicsDerivatives`` at one state, for ``momentum_tangents``.
+
+    With the momentum, its rate, the centroidal map, the centre of mass's (x, z) Jacobian and its offset from a
+    ground point.
+    """
+
+    momentum_q: np.ndarray
+    rate_q: np.ndarray
+    rate_v: np.ndarray
+    rate_a: np.ndarray
+    momentum: np.ndarray
+    rate: np.ndarray
+    centroidal_map: np.ndarray
+    com_jacobian: np.ndarray
+    lever: np.ndarray
+
+
+Record = TypeVar("Record", FrameRecord, DynamicsRecord, MomentumRecord)
+
+
+def stack(records: list[Record]) -> Record:
+    """One record of arrays stacked over the samples (a leading axis)."""
+    return type(records[0])(*(np.stack(field) for field in zip(*records, strict=True)))
+
+
 def kinematics_derivatives(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | None = None) -> None:
     """Pinocchio's forward-kinematics derivatives at ``(q, v, a)`` (``a = 0`` when omitted) and frame placements."""
     model, data = biped.model, biped.data
@@ -53,51 +110,69 @@ def kinematics_derivatives(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.nda
     pin.updateFramePlacements(model, data)
 
 
-def point_motion(biped: Biped, frame: int) -> PointMotion:
-    """Motion of a frame origin and its derivatives; needs ``kinematics_derivatives`` first."""
+def record_frame(biped: Biped, frame: int) -> FrameRecord:
+    """A frame's record; needs ``kinematics_derivatives`` first."""
     model, data = biped.model, biped.data
     v_dq, a_dq, a_dv, a_da = (d[PLANAR_ROWS] for d in pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL))
-    velocity = pin.getFrameVelocity(model, data, frame, LOCAL).vector[PLANAR_ROWS]
-    spatial = pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS]
-    rotation = data.oMf[frame].rotation[np.ix_([0, 2], [0, 2])]
-    linear, rate, pitch = velocity[:2], velocity[2], a_da[2]
+    joints, _ = biped.revolute_chain(frame)
+    chain = np.array([data.oMi[j].translation[[0, 2]] for j in joints] + [data.oMf[frame].translation[[0, 2]]])
+    return FrameRecord(v_dq, a_dq, a_dv, a_da, pin.getFrameVelocity(model, data, frame, LOCAL).vector[PLANAR_ROWS],
+                       pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS],
+                       data.oMf[frame].rotation[np.ix_([0, 2], [0, 2])], chain)
+
+
+def _outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Batched outer product of (..., i) and (..., j)."""
+    return a[..., :, None] * b[..., None, :]
+
+
+def _rows(top: np.ndarray, last: np.ndarray) -> np.ndarray:
+    """(..., 2, 9) linear rows and (..., 9) pitch row as (..., 3, 9)."""
+    return np.concatenate([top, last[..., None, :]], axis=-2)
+
+
+def point_motion(record: FrameRecord) -> PointMotion:
+    """Motion of a frame origin in world axes and its derivatives from its record (batched)."""
+    v_dq, a_dq, a_dv, a_da, velocity, spatial, rotation, _ = record
+    linear, rate, pitch = velocity[..., :2], velocity[..., 2], a_da[..., 2, :]
     # Classical acceleration in the frame's axes: spatial linear part + ω × v = a + ω Ω v.
-    turned = OMEGA @ linear
-    classical = spatial[:2] + rate * turned
-    classical_q = a_dq[:2] + np.outer(turned, v_dq[2]) + rate * OMEGA @ v_dq[:2]
-    classical_v = a_dv[:2] + np.outer(turned, pitch) + rate * OMEGA @ a_da[:2]
+    turned = linear @ OMEGA.T
+    classical = spatial[..., :2] + rate[..., None] * turned
+    classical_q = (a_dq[..., :2, :] + _outer(turned, v_dq[..., 2, :])
+                   + rate[..., None, None] * (OMEGA @ v_dq[..., :2, :]))
+    classical_v = a_dv[..., :2, :] + _outer(turned, pitch) + rate[..., None, None] * (OMEGA @ a_da[..., :2, :])
     # World axes: x_w = R x_l, ∂(R x_l)/∂q = R ∂x_l/∂q + Ω x_w ⊗ ∂θ/∂q (the pitch's Jacobian is J's last row).
-    world_velocity, world_acceleration = rotation @ linear, rotation @ classical
+    world_velocity = (rotation @ linear[..., None])[..., 0]
+    world_acceleration = (rotation @ classical[..., None])[..., 0]
     return PointMotion(
-        jacobian=np.vstack([rotation @ a_da[:2], pitch]),
-        velocity=np.append(world_velocity, rate),
-        velocity_q=np.vstack([rotation @ v_dq[:2] + np.outer(OMEGA @ world_velocity, pitch), v_dq[2]]),
-        acceleration=np.append(world_acceleration, spatial[2]),
-        acceleration_q=np.vstack([rotation @ classical_q + np.outer(OMEGA @ world_acceleration, pitch), a_dq[2]]),
-        acceleration_v=np.vstack([rotation @ classical_v, a_dv[2]]),
+        jacobian=_rows(rotation @ a_da[..., :2, :], pitch),
+        velocity=np.concatenate([world_velocity, rate[..., None]], axis=-1),
+        velocity_q=_rows(rotation @ v_dq[..., :2, :] + _outer(world_velocity @ OMEGA.T, pitch), v_dq[..., 2, :]),
+        acceleration=np.concatenate([world_acceleration, spatial[..., 2:]], axis=-1),
+        acceleration_q=_rows(rotation @ classical_q + _outer(world_acceleration @ OMEGA.T, pitch), a_dq[..., 2, :]),
+        acceleration_v=_rows(rotation @ classical_v, a_dv[..., 2, :]),
     )
 
 
-def force_hessian(biped: Biped, frame: int, force: np.ndarray) -> np.ndarray:
-    """``∂(Jᵀ f)/∂q`` (9, 9) for a constant world force ``f`` (fx, fz) at a frame origin ``p``: ``Σ f_k ∇² p_k``.
+def force_hessian(biped: Biped, frame: int, chain: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """``∂(Jᵀ f)/∂q`` (..., 9, 9) for a constant world force ``f`` (..., 2) at a frame origin ``p``: ``Σ f_k ∇² p_k``.
 
     In the plane, for revolute joints i, j (the base pitch included) between the world and the point,
     ``∂p/∂q_i = Ω (p − p_i)`` and ``∂²p/∂q_i ∂q_j = −(p − p_later)``, where ``p_later`` is the origin of the one
-    of i, j further from the root; prismatic base coordinates add nothing. Needs frame placements.
+    of i, j further from the root; prismatic base coordinates add nothing. ``chain`` (..., J + 1, 2): the
+    joints' origins, then the point (``FrameRecord.chain``).
     """
-    data = biped.data
-    joints, index = biped.revolute_chain(frame)
-    point = data.oMf[frame].translation
-    lever = np.array([force @ (point - data.oMi[j].translation)[[0, 2]] for j in joints])
-    order = np.arange(len(joints))
-    hessian = np.zeros((biped.model.nv, biped.model.nv))
-    hessian[np.ix_(index, index)] = -lever[np.maximum.outer(order, order)]
+    _, index = biped.revolute_chain(frame)
+    lever = np.einsum("...jc,...c->...j", chain[..., -1:, :] - chain[..., :-1, :], force)
+    order = np.arange(len(index))
+    hessian = np.zeros((*lever.shape[:-1], biped.model.nv, biped.model.nv))
+    hessian[..., index[:, None], index[None, :]] = -lever[..., np.maximum.outer(order, order)]
     return hessian
 
 
 @dataclass(frozen=True)
 class HeldContacts:
-    """The held contacts' stacked rows at one state (m, 9), from ``point_motion``.
+    """The held contacts' stacked rows (..., m, 9).
 
     The Jacobian and the partial derivatives of the velocity and of the classical acceleration.
     """
@@ -108,11 +183,23 @@ class HeldContacts:
     acceleration_v: np.ndarray
 
     @classmethod
-    def of(cls, biped: Biped, contacts: list[Contact]) -> HeldContacts:
-        """Stack the rows of ``contacts``; needs ``kinematics_derivatives`` first."""
-        motions = [(point_motion(biped, c.frame), c.rows) for c in contacts]
-        return cls(*(np.vstack([getattr(m, name)[:rows] for m, rows in motions])
+    def of(cls, records: list[FrameRecord], contacts: list[Contact]) -> HeldContacts:
+        """Stack the rows of ``contacts`` from their frames' records (one record per contact, same order)."""
+        motions = [(point_motion(r), c.rows) for r, c in zip(records, contacts, strict=True)]
+        return cls(*(np.concatenate([getattr(m, name)[..., :rows, :] for m, rows in motions], axis=-2)
                      for name in ("jacobian", "velocity_q", "acceleration_q", "acceleration_v")))
+
+    @classmethod
+    def at(cls, biped: Biped, contacts: list[Contact]) -> HeldContacts:
+        """At the state of the last ``kinematics_derivatives``."""
+        return cls.of([record_frame(biped, c.frame) for c in contacts], contacts)
+
+
+def _inverse(system: np.ndarray) -> np.ndarray:
+    try:
+        return np.linalg.inv(system)
+    except np.linalg.LinAlgError:  # a degenerate chart (``charts._solve``): keep the tangents finite
+        return np.linalg.pinv(system)
 
 
 def constrained_tangents(
@@ -120,35 +207,35 @@ def constrained_tangents(
     accelerations: np.ndarray | None = None, held_position: np.ndarray | None = None,
     configuration: np.ndarray | None = None,
 ) -> tuple[np.ndarray, ...]:
-    """Tangents of ``q``, ``v`` (and ``a``) (9, n) of a constrained state from those of its selected coordinates.
+    """Tangents of ``q``, ``v`` (and ``a``) (..., 9, n) of constrained states from those of their coordinates.
 
     Args:
-        held: the held contacts at the state.
+        held: the held contacts at the states.
         selectors: (k, 9) rows, ``k`` + the contact rows = 9.
-        coordinates: (k, n) tangent of ``S q``.
-        rates: (k, n) tangent of ``S v``.
-        accelerations: (k, n) tangent of ``S a``.
-        held_position: (m, n) tangent of where the held points are (zero when they do not move with the
+        coordinates: (..., k, n) tangent of ``S q``.
+        rates: (..., k, n) tangent of ``S v``.
+        accelerations: (..., k, n) tangent of ``S a``.
+        held_position: (..., m, n) tangent of where the held points are (zero when they do not move with the
             parameters).
-        configuration: the tangent of ``q`` (9, n) when it is known (then ``coordinates`` is not used).
+        configuration: the tangent of ``q`` (..., 9, n) when it is known (then ``coordinates`` is not used).
 
     Returns:
         ``(dq, dv)`` or, with ``accelerations``, ``(dq, dv, da)``.
     """
-    system = np.vstack([held.jacobian, selectors])
-    try:
-        inverse = np.linalg.inv(system)
-    except np.linalg.LinAlgError:  # a degenerate chart (``charts._solve``): keep the tangents finite
-        inverse = np.linalg.pinv(system)
+    lead = held.jacobian.shape[:-2]
+    inverse = _inverse(np.concatenate([held.jacobian, np.broadcast_to(selectors, (*lead, *selectors.shape))],
+                                      axis=-2))
     if configuration is None:
         assert coordinates is not None
-        position = np.zeros((held.jacobian.shape[0], coordinates.shape[1])) if held_position is None else held_position
-        configuration = inverse @ np.vstack([position, coordinates])
+        position = (np.zeros((*coordinates.shape[:-2], held.jacobian.shape[-2], coordinates.shape[-1]))
+                    if held_position is None else np.broadcast_to(held_position, (*coordinates.shape[:-2],
+                                                                                  *held_position.shape[-2:])))
+        configuration = inverse @ np.concatenate([position, coordinates], axis=-2)
     dq = configuration
-    dv = inverse @ np.vstack([-held.velocity_q @ dq, rates])
+    dv = inverse @ np.concatenate([-held.velocity_q @ dq, rates], axis=-2)
     if accelerations is None:
         return dq, dv
-    da = inverse @ np.vstack([-(held.acceleration_q @ dq + held.acceleration_v @ dv), accelerations])
+    da = inverse @ np.concatenate([-(held.acceleration_q @ dq + held.acceleration_v @ dv), accelerations], axis=-2)
     return dq, dv, da
 
 
@@ -157,11 +244,15 @@ def symmetric(upper: np.ndarray) -> np.ndarray:
     return np.triu(upper) + np.triu(upper, 1).T
 
 
-def inverse_dynamics_tangent(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray, dq: np.ndarray,
-                             dv: np.ndarray, da: np.ndarray) -> np.ndarray:
-    """Tangent (9, n) of ``M(q) a + h(q, v)`` (``computeRNEADerivatives``, armature included)."""
+def record_dynamics(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> DynamicsRecord:
+    """The partial derivatives of ``M(q) a + h(q, v)`` (armature included)."""
     by_q, by_v, mass = pin.computeRNEADerivatives(biped.model, biped.data, q, v, a)
-    return by_q @ dq + by_v @ dv + symmetric(mass) @ da
+    return DynamicsRecord(np.array(by_q), np.array(by_v), symmetric(mass))
+
+
+def inverse_dynamics_tangent(record: DynamicsRecord, dq: np.ndarray, dv: np.ndarray, da: np.ndarray) -> np.ndarray:
+    """Tangent (..., 9, n) of ``M(q) a + h(q, v)``."""
+    return record.by_q @ dq + record.by_v @ dv + record.mass @ da
 
 
 def mass_product_q(biped: Biped, q: np.ndarray, w: np.ndarray) -> np.ndarray:
@@ -171,61 +262,58 @@ def mass_product_q(biped: Biped, q: np.ndarray, w: np.ndarray) -> np.ndarray:
     return by_q - pin.computeGeneralizedGravityDerivatives(model, data, q)
 
 
-def sample_tangents(biped: Biped, contacts: list[Contact], selectors: np.ndarray,
-                    state: tuple[np.ndarray, np.ndarray, np.ndarray], coordinates: tuple[np.ndarray, ...],
-                    held_position: np.ndarray | None = None) -> tuple[HeldContacts, tuple[np.ndarray, ...]]:
-    """The held contacts at a sampled state ``(q, v, a)`` and the tangents ``(dq, dv, da)`` of the state.
-
-    ``coordinates``: the tangents of ``S q``, ``S v``, ``S a`` (``constrained_tangents``).
-    """
-    kinematics_derivatives(biped, *state)
-    held = HeldContacts.of(biped, contacts)
-    coordinate, rate, acceleration = coordinates
-    return held, constrained_tangents(held, selectors, coordinate, rate, acceleration, held_position=held_position)
-
-
-def unknowns_tangent(biped: Biped, state: tuple[np.ndarray, ...], tangents: tuple[np.ndarray, ...],
-                     columns: np.ndarray, forces: list[tuple[int, np.ndarray]], rows: np.ndarray | None = None,
+def unknowns_tangent(dynamics: DynamicsRecord, tangents: tuple[np.ndarray, ...], columns: np.ndarray,
+                     bending: np.ndarray, rows: np.ndarray | None = None,
                      given: np.ndarray | None = None) -> np.ndarray:
     """Tangent of the unknowns ``u`` (torques, then contact forces) of ``B(q) u = M a + h − (given forces)``.
 
     Args:
-        biped: the robot, its data at the state (frame placements).
-        state: ``(q, v, a)``.
-        tangents: their tangents ``(dq, dv, da)`` (9, n).
-        columns: ``B`` (9, k): the columns ``Sᵀ`` of the torques, then ``Jᵀ`` of each unknown force component.
-        forces: every contact force (frame, world force (fx, fz)) at its value; their ``∂(Jᵀ f)/∂q`` moves to
-            the right-hand side.
+        dynamics: the record at the states.
+        tangents: ``(dq, dv, da)`` (..., 9, n).
+        columns: ``B`` (..., 9, k): the columns ``Sᵀ`` of the torques, then ``Jᵀ`` of each unknown force.
+        bending: (..., 9, 9) ``∂(Σ Jᵀ f)/∂q`` of every contact force at its value (``force_hessian``).
         rows: the k equations that give the unknowns (all 9 by default; the others are left over, as the
             under-actuated row of a toe rotation).
-        given: (9, n) the tangent of the given forces' ``Jᵀ f`` at constant ``q``.
+        given: (..., 9, n) the tangent of the given forces' ``Jᵀ f`` at constant ``q``.
     """
-    rhs = inverse_dynamics_tangent(biped, *state, *tangents)
-    bending = sum((force_hessian(biped, frame, force) for frame, force in forces), np.zeros((9, 9)))
-    rhs = rhs - bending @ tangents[0] - (0.0 if given is None else given)
-    selected = slice(None) if rows is None else rows
-    return np.linalg.solve(columns[selected], rhs[selected])
+    dq, dv, da = tangents
+    rhs = inverse_dynamics_tangent(dynamics, dq, dv, da) - bending @ dq
+    if given is not None:
+        rhs = rhs - given
+    if rows is not None:
+        columns, rhs = columns[..., rows, :], rhs[..., rows, :]
+    return np.linalg.solve(columns, rhs)
 
 
-def momentum_tangents(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray,
-                      dq: np.ndarray, dv: np.ndarray, da: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Tangents (n,) of the angular momentum about a fixed ground point, of its rate and of gravity's moment.
+def record_momentum(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> MomentumRecord:
+    """The centroidal derivatives at one state for the momentum about a fixed ground ``point`` (x, z)."""
+    model, data = biped.model, biped.data
+    momentum_q, rate_q, rate_v, rate_a = (np.array(d) for d in pin.computeCentroidalDynamicsDerivatives(model, data,
+                                                                                                       q, v, a))
+    momentum, rate = data.hg.vector.copy(), data.dhg.vector.copy()
+    lever = data.com[0][[0, 2]] - point
+    centroidal_map = np.array(pin.computeCentroidalMap(model, data, q))
+    com = pin.jacobianCenterOfMass(model, data, q)[[0, 2]]
+    return MomentumRecord(momentum_q, rate_q, rate_v, rate_a, momentum, rate, centroidal_map, com, lever)
+
+
+def momentum_tangents(biped: Biped, record: MomentumRecord, dq: np.ndarray, dv: np.ndarray,
+                      da: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Tangents (..., n) of the angular momentum about a fixed ground point, of its rate and of gravity's moment.
 
     The quantities of ``dynamics.angular_momentum_about``, ``angular_momentum_rate_about`` and
     ``gravity_moment_about``: ``σ = L_G + ((c − p) × h)_y``, ``σ̇ = L̇_G + ((c − p) × ḣ)_y`` with ``h = m v_G``,
     and ``m g (x_G − x_p)``, from ``computeCentroidalDynamicsDerivatives``, the centroidal map and
     ``jacobianCenterOfMass``.
     """
-    model, data = biped.model, biped.data
-    h_q, rate_q, rate_v, rate_a = pin.computeCentroidalDynamicsDerivatives(model, data, q, v, a)
-    momentum, rate = data.hg.vector.copy(), data.dhg.vector.copy()
-    lever = data.com[0][[0, 2]] - point
-    centroidal_map = pin.computeCentroidalMap(model, data, q)
-    com = pin.jacobianCenterOfMass(model, data, q)[[0, 2]] @ dq
-    d_momentum = h_q @ dq + centroidal_map @ dv
-    d_rate = rate_q @ dq + rate_v @ dv + rate_a @ da
+    com = record.com_jacobian @ dq
+    d_momentum = record.momentum_q @ dq + record.centroidal_map @ dv
+    d_rate = record.rate_q @ dq + record.rate_v @ dv + record.rate_a @ da
+    lever = record.lever[..., :, None]
 
     def about_point(value: np.ndarray, tangent: np.ndarray) -> np.ndarray:
-        return (tangent[4] + com[1] * value[0] + lever[1] * tangent[0] - com[0] * value[2] - lever[0] * tangent[2])
+        return (tangent[..., 4, :] + com[..., 1, :] * value[..., 0, None] + lever[..., 1, :] * tangent[..., 0, :]
+                - com[..., 0, :] * value[..., 2, None] - lever[..., 0, :] * tangent[..., 2, :])
 
-    return about_point(momentum, d_momentum), about_point(rate, d_rate), biped.mass * biped.gravity * com[0]
+    return (about_point(record.momentum, d_momentum), about_point(record.rate, d_rate),
+            biped.mass * biped.gravity * com[..., 0, :])

@@ -328,15 +328,17 @@ def _flat_impact_tangent(robot: Biped, q: np.ndarray, v_minus: np.ndarray, recor
     landing = contact.flat_contact(robot, charts.other(STANCE))
     v_plus = record.v_plus
     derivatives.kinematics_derivatives(robot, q, v_minus)
-    approach = [derivatives.point_motion(robot, f) for f in (swing.toe_frame, swing.heel_frame)]
+    approach = [derivatives.point_motion(derivatives.record_frame(robot, f))
+                for f in (swing.toe_frame, swing.heel_frame)]
     derivatives.kinematics_derivatives(robot, q, v_plus)
-    leaving = [derivatives.point_motion(robot, f) for f in
+    leaving = [derivatives.point_motion(derivatives.record_frame(robot, f)) for f in
                ([stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame])]
-    held = derivatives.HeldContacts.of(robot, [landing])
+    held = derivatives.HeldContacts.at(robot, [landing])
     impulse = record.impulses[0][2]
     mass = dynamics.mass_matrix(robot, q)
     bending = (derivatives.mass_product_q(robot, q, v_plus - v_minus)
-               - derivatives.force_hessian(robot, landing.frame, impulse))
+               - derivatives.force_hessian(robot, landing.frame, derivatives.record_frame(robot, landing.frame).chain,
+                                           impulse))
     kkt = np.block([[mass, -held.jacobian.T], [held.jacobian, np.zeros((3, 3))]])
     solution = np.linalg.solve(kkt, np.vstack([mass @ dv_minus - bending @ dq, -held.velocity_q @ dq]))
     dv_plus, (dix, diz, dmoment) = solution[:9], solution[9:]
@@ -357,7 +359,7 @@ def _double_contact_tangent(robot: Biped, q: np.ndarray, step_tangent: np.ndarra
     The chart coordinates are given, the back toe fixed and the front heel at ``x = step + const``.
     """
     derivatives.kinematics_derivatives(robot, q, np.zeros(9))
-    held = derivatives.HeldContacts.of(robot, [contact.point_contact(robot, STANCE, "toe"),
+    held = derivatives.HeldContacts.at(robot, [contact.point_contact(robot, STANCE, "toe"),
                                                contact.point_contact(robot, charts.other(STANCE), "heel")])
     position = np.zeros((4, len(step_tangent)))
     position[2] = step_tangent
@@ -369,7 +371,7 @@ def _velocity_tangent(robot: Biped, q: np.ndarray, v: np.ndarray, contacts: list
                       selectors: np.ndarray, dq: np.ndarray, rates: np.ndarray) -> np.ndarray:
     """Tangent (9, n) of ``_held_velocity`` from those of ``q`` (9, n) and of the rates (k, n)."""
     derivatives.kinematics_derivatives(robot, q, v)
-    held = derivatives.HeldContacts.of(robot, contacts)
+    held = derivatives.HeldContacts.at(robot, contacts)
     return derivatives.constrained_tangents(held, selectors, None, rates, configuration=dq)[1]
 
 
@@ -431,7 +433,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         if seed is not None:
             derivatives.kinematics_derivatives(robot, heel_off_q, heel_off_v)
             dq_heel_off, dv_heel_off = derivatives.constrained_tangents(
-                derivatives.HeldContacts.of(robot, flat_stance), np.eye(9)[3:], seed["heel_off"],
+                derivatives.HeldContacts.at(robot, flat_stance), np.eye(9)[3:], seed["heel_off"],
                 seed["heel_off_rates"])
             toe_tangents = {"start_q": dq_heel_off, "start_v": dv_heel_off, "end_path": selectors @ dq_touch,
                             "end_slope": selectors @ dv_touch, "initial_rate": seed["initial_rate"][0],

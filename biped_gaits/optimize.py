@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 from scipy.optimize import minimize
+from threadpoolctl import threadpool_limits
 
 from .biped import Biped, load_robot
 from .errors import InvalidInput
@@ -26,6 +27,8 @@ DENSE_SAMPLES = 200
 SOLVERS = ("optim", "slsqp")
 PHASE_ONE_ITERATIONS = 1000
 """Iteration limit of the violation minimization after a failed solve."""
+PHASE_ONE_RESTARTS = 3
+"""Restarts of the violation minimization from where SLSQP broke down ("positive directional derivative")."""
 INFEASIBILITY_THRESHOLD = 1e-3
 """Smallest violation (scaled units) at a stationary point of the violation for the status ``infeasible``;
 between ``FEASIBILITY_TOLERANCE`` and this the result is ``failed``, not proven infeasible."""
@@ -67,24 +70,35 @@ def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_i
 
 def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
                        exact: bool = False) -> tuple[np.ndarray, float, bool]:
-    """Minimize the squared constraint violation over the bounds from ``y0`` (a phase-1 problem, L-BFGS-B).
+    """Minimize the largest constraint violation over the bounds from ``y0`` (a phase-1 problem).
 
-    ``½ Σ max(0, c_in)² + ½ Σ c_eq²``, with its exact gradient ``J_inᵀ max(0, c_in) + J_eqᵀ c_eq`` when
-    ``exact``. Returns the point, its largest violation and whether L-BFGS-B converged (a stationary point of
-    the violation: a local certificate that no nearby point is feasible).
+    ``min t  s.t.  c_in(y) ≤ t,  |c_eq(y)| ≤ t,  −1 ≤ y ≤ 1`` by SLSQP on ``(y, t)``, with the exact Jacobians
+    when ``exact``; SLSQP restarts from where it broke down, up to ``PHASE_ONE_RESTARTS`` times. Returns the point,
+    its largest violation and whether SLSQP converged: a KKT point of the min-max violation, a local certificate
+    that no nearby point is feasible when ``t > 0``.
     """
+    n = len(y0)
 
-    def squared_violation(y: np.ndarray) -> float:
-        excess = np.maximum(problem.inequalities(y), 0.0)
-        return 0.5 * float(excess @ excess + np.sum(problem.equalities(y) ** 2))
+    def violations(z: np.ndarray) -> np.ndarray:
+        equalities = problem.equalities(z[:n])
+        return np.concatenate([problem.inequalities(z[:n]), equalities, -equalities]) - z[n]
 
-    def gradient(y: np.ndarray) -> np.ndarray:
-        excess = np.maximum(problem.inequalities(y), 0.0)
-        return problem.inequality_jacobian(y).T @ excess + problem.equality_jacobian(y).T @ problem.equalities(y)
+    def jacobian(z: np.ndarray) -> np.ndarray:
+        equalities = problem.equality_jacobian(z[:n])
+        rows = np.vstack([problem.inequality_jacobian(z[:n]), equalities, -equalities])
+        return np.hstack([rows, -np.ones((rows.shape[0], 1))])
 
-    run = minimize(squared_violation, y0, jac=gradient if exact else None, method="L-BFGS-B",
-                   bounds=[(-1.0, 1.0)] * len(y0), options={"maxiter": max_iter, "ftol": 1e-12, "gtol": 1e-9})
-    y = np.asarray(run.x)
+    y = np.asarray(y0, dtype=float)
+    for _ in range(PHASE_ONE_RESTARTS + 1):
+        start = np.append(y, max(float(np.max(violations(np.append(y, 0.0)))), 0.0))
+        run = minimize(lambda z: z[n], start, jac=lambda z: np.eye(n + 1)[n], method="SLSQP",
+                       bounds=[(-1.0, 1.0)] * n + [(0.0, None)],
+                       constraints=[{"type": "ineq", "fun": lambda z: -violations(z),
+                                     **({"jac": lambda z: -jacobian(z)} if exact else {})}],
+                       options={"maxiter": max_iter, "ftol": 1e-12})
+        y = np.clip(np.asarray(run.x[:n]), -1.0, 1.0)
+        if run.success:
+            break
     violation = max(float(np.max(problem.inequalities(y))), float(np.max(np.abs(problem.equalities(y)))), 0.0)
     return y, violation, bool(run.success)
 
@@ -99,6 +113,7 @@ def _violations(problem: GaitProblem, y: np.ndarray, samples: int | None = None)
     return out, step.cost
 
 
+@threadpool_limits.wrap(limits=1, user_api="blas")
 def optimize(
     robot: Biped | str | Path,
     gait: int,
@@ -133,6 +148,9 @@ def optimize(
     Returns:
         The result, ``status == "optimal"`` only when the solver converged and every constraint holds on the
         optimization grid to ``FEASIBILITY_TOLERANCE``.
+
+    BLAS runs on one thread meanwhile: its threads only slow down the small matrices of a gait (measured: one
+    evaluation with derivatives 16 ms on one thread, 34 ms on two), and sweeps run one solve per core.
     """
     robot = robot if isinstance(robot, Biped) else load_robot(robot)
     gait = check_gait(gait)
@@ -165,22 +183,24 @@ def optimize(
     if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
         status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
     elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
-        # Is there a feasible point at all? Minimize the violation from where the solver stopped.
-        y_best, violation, converged = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
+        # Is there a feasible point at all? Minimize the violation from where the solver stopped and from the
+        # start: a solver that broke down early (SLSQP's "positive directional derivative") leaves a point from
+        # which the violation's nearest local minimum can be far from the feasible set.
+        attempts = [smallest_violation(problem, point, PHASE_ONE_ITERATIONS, exact) for point in (y, y0)]
+        y_best, violation, converged = min(attempts, key=lambda attempt: attempt[1])
         if violation <= FEASIBILITY_TOLERANCE and not retried:
             return optimize(robot, gait, speed, options=options, start=problem.parameters(y_best), samples=samples,
                             solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives, retried=True)
-        proven = converged or status == "infeasible"  # a stationary point of the violation, ours or the solver's
-        if proven and violation > INFEASIBILITY_THRESHOLD:
+        if converged and violation > INFEASIBILITY_THRESHOLD:
             status, y = "infeasible", y_best
             grid, grid_cost = _violations(problem, y)
             max_violation = max(grid.values())
-            message = (f"gait {gait} of {robot.name} cannot walk at {speed:g} m/s: the smallest constraint "
-                       f"violation found is {violation:.3g} ({message}; minimizing the violation "
-                       f"{'converged' if converged else 'did not do better'})")
+            message = (f"gait {gait} of {robot.name} cannot walk at {speed:g} m/s: minimizing the largest constraint "
+                       f"violation from the start and from where the solver stopped ({message}) converged, at "
+                       f"best to {violation:.3g} (a local minimum: another start may still find a gait)")
         else:
             status = "failed" if status == "infeasible" else status
-            message += (f"; minimizing the violation from there reached {violation:.3g}"
+            message += (f"; minimizing the violation from there and from the start reached {violation:.3g}"
                         f"{'' if converged else ' without converging'}")
         worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
         message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)

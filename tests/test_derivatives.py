@@ -44,7 +44,7 @@ def test_point_motion_matches_differences_of_pinocchio_frame_motion(seed, frame_
     q, v, a = random_state(seed)
     frame = getattr(ROBOT.legs["right"], frame_of)
     derivatives.kinematics_derivatives(ROBOT, q, v, a)
-    motion = derivatives.point_motion(ROBOT, frame)
+    motion = derivatives.point_motion(derivatives.record_frame(ROBOT, frame))
     velocity, acceleration = frame_motion(q, v, a, frame)
     np.testing.assert_allclose(motion.velocity, velocity, atol=1e-12)
     np.testing.assert_allclose(motion.acceleration, acceleration, atol=1e-11)
@@ -63,15 +63,17 @@ def test_force_hessian_is_the_derivative_of_the_generalized_force(seed):
         contact.update_kinematics(ROBOT, x)
         return contact.frame_jacobian(ROBOT, frame)[:2].T @ force
 
-    contact.update_kinematics(ROBOT, q)
-    np.testing.assert_allclose(derivatives.force_hessian(ROBOT, frame, force), central(generalized_force, q), atol=1e-6)
+    derivatives.kinematics_derivatives(ROBOT, q, np.zeros(9))
+    chain = derivatives.record_frame(ROBOT, frame).chain
+    np.testing.assert_allclose(derivatives.force_hessian(ROBOT, frame, chain, force), central(generalized_force, q),
+                               atol=1e-6)
 
 
 def test_rnea_derivatives_are_right_on_the_planar_base():
     """The base is three simple joints: Pinocchio's derivatives are wrong for a configuration-dependent composite."""
     q, v, a = random_state(4)
     dq = np.eye(9)
-    tangent = derivatives.inverse_dynamics_tangent(ROBOT, q, v, a, dq, 0 * dq, 0 * dq)
+    tangent = derivatives.inverse_dynamics_tangent(derivatives.record_dynamics(ROBOT, q, v, a), dq, 0 * dq, 0 * dq)
     np.testing.assert_allclose(tangent, central(lambda x: dynamics.inverse_dynamics(ROBOT, x, v, a), q), atol=1e-5)
     w = np.arange(9.0)
     np.testing.assert_allclose(derivatives.mass_product_q(ROBOT, q, w),
@@ -91,7 +93,7 @@ def test_constrained_tangents_match_differences_of_the_flat_stance_chart():
     x = np.concatenate([0.3 * rng.standard_normal(6) + [0.2, 0.4, -0.3, -0.3, 0.5, 0.1], rng.standard_normal(12)])
     q, v, a = stance_state(x[:6], x[6:12], x[12:])
     derivatives.kinematics_derivatives(ROBOT, q, v, a)
-    held = derivatives.HeldContacts.of(ROBOT, [contact.flat_contact(ROBOT, "left")])
+    held = derivatives.HeldContacts.at(ROBOT, [contact.flat_contact(ROBOT, "left")])
     seed = np.eye(18)
     dq, dv, da = derivatives.constrained_tangents(held, np.eye(9)[3:], seed[:6], seed[6:12], seed[12:])
     for tangent, index in ((dq, 0), (dv, 1), (da, 2)):
@@ -172,7 +174,8 @@ def test_momentum_tangents_match_differences_of_the_momentum_about_a_point():
                          dynamics.gravity_moment_about(ROBOT, point, y[:9])])
 
     seed = np.eye(27)
-    tangents = derivatives.momentum_tangents(ROBOT, point, q, v, a, seed[:9], seed[9:18], seed[18:])
+    record = derivatives.record_momentum(ROBOT, point, q, v, a)
+    tangents = derivatives.momentum_tangents(ROBOT, record, seed[:9], seed[9:18], seed[18:])
     np.testing.assert_allclose(np.vstack(tangents), central(values, x), atol=1e-6)
 
 

@@ -78,28 +78,34 @@ def double_support(
         # fx(τ) = f0 (1 − 3τ + 2τ²) + f½ (4τ − 4τ²) + f1 (2τ² − τ) whatever the duration (eq. (30)).
         lagrange = np.column_stack([1 - 3 * tau + 2 * tau**2, 4 * tau - 4 * tau**2, 2 * tau**2 - tau])
         d_fx = lagrange @ tangents["front_force"]
-        dq, dv, da = (np.zeros((n, 9, width)) for _ in range(3))
-        dtorque, d_back, d_heel, d_margin = (np.zeros((n, 6, width)), np.zeros((n, 2, width)),
-                                             np.zeros((n, 2, width)), np.zeros((n, width)))
+        records: list[list[derivatives.FrameRecord]] = [[], []]
+        dynamics_records: list[derivatives.DynamicsRecord] = []
+        d_margin = np.zeros((n, width))
     for k in range(n):
         q[k], margin[k] = charts.double_contact_configuration(robot, back, step, coordinates[k])
         v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
         result = dynamics.double_support_dynamics(robot, back, q[k], v[k], a[k], fx_front[k])
         torque[k], back_force[k], heel_force[k] = result.tau, result.back_force, result.front_force
         if tangents is not None:
-            state = q[k], v[k], a[k]
-            contacts, (dq[k], dv[k], da[k]) = derivatives.sample_tangents(
-                robot, held, selectors, state, tuple(t[k] for t in chart_tangents), held_position=heel_moves)
-            heel_x, heel_z = contacts.jacobian[2], contacts.jacobian[3]
-            unknowns = derivatives.unknowns_tangent(
-                robot, state, (dq[k], dv[k], da[k]),
-                np.column_stack([np.eye(9)[:, 3:], contacts.jacobian[:2].T, heel_z]),
-                [(held[0].frame, result.back_force), (held[1].frame, result.front_force)],
-                given=np.outer(heel_x, d_fx[k]))
-            dtorque[k], d_back[k] = unknowns[:6], unknowns[6:8]
-            d_heel[k] = d_fx[k], unknowns[8]
+            derivatives.kinematics_derivatives(robot, q[k], v[k], a[k])
+            for frames, c in zip(records, held, strict=True):
+                frames.append(derivatives.record_frame(robot, c.frame))
+            dynamics_records.append(derivatives.record_dynamics(robot, q[k], v[k], a[k]))
             d_margin[k] = (charts.reach_margin_gradient(robot, back, step, coordinates[k])
                            @ np.vstack([tangents["step"], chart_tangents[0][k]]))
+    if tangents is not None:
+        toe_record, heel_record = derivatives.stack(records[0]), derivatives.stack(records[1])
+        contacts = derivatives.HeldContacts.of([toe_record, heel_record], held)
+        dq, dv, da = derivatives.constrained_tangents(contacts, selectors, *chart_tangents, held_position=heel_moves)
+        jacobian_t = np.swapaxes(contacts.jacobian, -1, -2)
+        columns = np.concatenate([np.broadcast_to(np.eye(9)[:, 3:], (n, 9, 6)), jacobian_t[..., :2],
+                                  jacobian_t[..., 3:]], axis=-1)
+        bending = (derivatives.force_hessian(robot, held[0].frame, toe_record.chain, back_force)
+                   + derivatives.force_hessian(robot, held[1].frame, heel_record.chain, heel_force))
+        unknowns = derivatives.unknowns_tangent(derivatives.stack(dynamics_records), (dq, dv, da), columns, bending,
+                                                given=jacobian_t[..., 2:3] * d_fx[:, None, :])
+        dtorque, d_back = unknowns[:, :6], unknowns[:, 6:8]
+        d_heel = np.stack([d_fx, unknowns[:, 8]], axis=1)
     rear, fore = robot.legs[back], robot.legs[charts.other(back)]
     toe_point = np.tile([rear.toe_length, 0.0], (n, 1))
     heel_point = np.tile([step - fore.heel_length, 0.0], (n, 1))

@@ -61,16 +61,15 @@ def flat_foot(
     held = [contact.flat_contact(robot, stance)]
     selectors = np.eye(9)[3:]
     if tangents is not None:
-        width = len(tangents["duration"])
         d_duration = tangents["duration"]
         d_data = np.stack([tangents["start_q"][3:],
                            times_duration_tangent(v0[3:], tangents["start_v"][3:], duration, d_duration),
                            tangents["middle"], tangents["end_q"],
                            times_duration_tangent(end[1], tangents["end_v"], duration, d_duration)])
         joint_tangents = timed_tangents(basis, data, d_data, duration, d_duration)
-        dq, dv, da = (np.zeros((n, 9, width)) for _ in range(3))
-        dtorque, dforce, dcop, dheights = (np.zeros((n, 6, width)), np.zeros((n, 2, width)), np.zeros((n, width)),
-                                           np.zeros((n, 2, width)))
+        records: list[derivatives.FrameRecord] = []
+        dynamics_records: list[derivatives.DynamicsRecord] = []
+        swing_rows, moment = np.zeros((n, 2, 9)), np.zeros(n)
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, 0.0, joints[k], leg.toe_length)
         v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
@@ -78,16 +77,23 @@ def flat_foot(
         result = dynamics.flat_foot_dynamics(robot, stance, q[k], v[k], a[k])
         torque[k], force[k], cop[k] = result.tau, result.force, result.cop
         if tangents is not None:
-            state = q[k], v[k], a[k]
-            contacts, (dq[k], dv[k], da[k]) = derivatives.sample_tangents(
-                robot, held, selectors, state, tuple(t[k] for t in joint_tangents))
-            unknowns = derivatives.unknowns_tangent(robot, state, (dq[k], dv[k], da[k]),
-                                                    np.hstack([selectors.T, contacts.jacobian.T]),
-                                                    [(held[0].frame, result.force)])
-            dtorque[k], dforce[k] = unknowns[:6], unknowns[6:8]
-            # cop = x_toe − m_y / f_z with the toe fixed.
-            dcop[k] = -(unknowns[8] * result.force[1] - result.moment * unknowns[7]) / result.force[1] ** 2
-            dheights[k] = [contact.frame_jacobian(robot, f)[1] @ dq[k] for f in (swing.toe_frame, swing.heel_frame)]
+            moment[k] = result.moment
+            derivatives.kinematics_derivatives(robot, q[k], v[k], a[k])
+            records.append(derivatives.record_frame(robot, held[0].frame))
+            swing_rows[k] = [contact.frame_jacobian(robot, f)[1] for f in (swing.toe_frame, swing.heel_frame)]
+            dynamics_records.append(derivatives.record_dynamics(robot, q[k], v[k], a[k]))
+    if tangents is not None:
+        stance_record = derivatives.stack(records)
+        contacts = derivatives.HeldContacts.of([stance_record], held)
+        dq, dv, da = derivatives.constrained_tangents(contacts, selectors, *joint_tangents)
+        columns = np.concatenate([np.broadcast_to(selectors.T, (n, 9, 6)), np.swapaxes(contacts.jacobian, -1, -2)],
+                                 axis=-1)
+        bending = derivatives.force_hessian(robot, held[0].frame, stance_record.chain, force)
+        unknowns = derivatives.unknowns_tangent(derivatives.stack(dynamics_records), (dq, dv, da), columns, bending)
+        dtorque, dforce = unknowns[:, :6], unknowns[:, 6:8]
+        # cop = x_toe − m_y / f_z with the toe fixed.
+        dcop = -(unknowns[:, 8] * force[:, 1, None] - moment[:, None] * unknowns[:, 7]) / force[:, 1, None] ** 2
+        dheights = swing_rows @ dq
     t = t0 + tau * duration
     motion = PhaseMotion(
         kind="flat_foot", stance=stance, t=t, q=q, v=v, a=a, tau=torque,

@@ -77,14 +77,14 @@ def toe_rotation(
     q, v1, a1 = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
     inertia, inertia_rate, gravity_moment, heights = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2))
     if tangents is not None:
-        width, d_initial = len(tangents["initial_rate"]), tangents["initial_rate"]
+        d_initial = tangents["initial_rate"]
         d_data = np.stack([selectors @ tangents["start_q"],
                            (selectors @ tangents["start_v"] - np.outer(selectors @ v0, d_initial) / initial_rate)
                            / initial_rate, tangents["end_path"], tangents["end_slope"]])
         path_tangents = tuple(np.einsum("kr,rjn->kjn", b, d_data) for b in (basis.values, basis.first, basis.second))
-        dq, dv1, da1 = (np.zeros((n, 9, width)) for _ in range(3))
-        d_inertia, d_inertia_rate, d_gravity = (np.zeros((n, width)) for _ in range(3))
-        d_heights = np.zeros((n, 2, width))
+        toe_records: list[derivatives.FrameRecord] = []
+        momentum_records: list[derivatives.MomentumRecord] = []
+        swing_rows = np.zeros((n, 2, 9))
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, path[k, 0], path[k, 1:], leg.toe_length)
         v1[k], a1[k] = charts.constrained_motion(robot, held, selectors, q[k], slope[k], curvature[k])
@@ -93,12 +93,10 @@ def toe_rotation(
         inertia_rate[k] = dynamics.angular_momentum_rate_about(robot, toe, q[k], v1[k], a1[k])
         gravity_moment[k] = robot.mass * robot.gravity * (robot.data.com[0][0] - toe[0])
         if tangents is not None:
-            path_state = q[k], v1[k], a1[k]
-            _, (dq[k], dv1[k], da1[k]) = derivatives.sample_tangents(robot, held, selectors, path_state,
-                                                                     tuple(t[k] for t in path_tangents))
-            d_heights[k] = [contact.frame_jacobian(robot, f)[1] @ dq[k] for f in (swing.toe_frame, swing.heel_frame)]
-            d_inertia[k], d_inertia_rate[k], d_gravity[k] = derivatives.momentum_tangents(
-                robot, toe, *path_state, dq[k], dv1[k], da1[k])
+            derivatives.kinematics_derivatives(robot, q[k], v1[k], a1[k])
+            toe_records.append(derivatives.record_frame(robot, held[0].frame))
+            swing_rows[k] = [contact.frame_jacobian(robot, f)[1] for f in (swing.toe_frame, swing.heel_frame)]
+            momentum_records.append(derivatives.record_momentum(robot, toe, q[k], v1[k], a1[k]))
     integral = cumulative_weights(n) @ (gravity_moment * inertia)
     momentum_squared = (inertia[0] * initial_rate) ** 2 + 2.0 * integral
     rate = np.sqrt(np.maximum(momentum_squared, MIN_RATE_SQUARED)) / np.maximum(inertia, MIN_RATE_SQUARED)
@@ -108,6 +106,12 @@ def toe_rotation(
     v = v1 * rate[:, None]
     a = a1 * rate[:, None] ** 2 + v1 * acceleration[:, None]
     if tangents is not None:
+        toe_record = derivatives.stack(toe_records)
+        dq, dv1, da1 = derivatives.constrained_tangents(derivatives.HeldContacts.of([toe_record], held), selectors,
+                                                        *path_tangents)
+        d_heights = swing_rows @ dq
+        d_inertia, d_inertia_rate, d_gravity = derivatives.momentum_tangents(
+            robot, derivatives.stack(momentum_records), dq, dv1, da1)
         time_law = _time_law_tangents(
             (inertia, inertia_rate, gravity_moment, momentum_squared, rate, acceleration, initial_rate),
             (d_inertia, d_inertia_rate, d_gravity, d_initial))
@@ -115,18 +119,21 @@ def toe_rotation(
         dv = dv1 * rate[:, None, None] + v1[:, :, None] * d_rate[:, None, :]
         da = (da1 * rate[:, None, None] ** 2 + 2.0 * a1[:, :, None] * (rate[:, None] * d_rate)[:, None, :]
               + dv1 * acceleration[:, None, None] + v1[:, :, None] * d_acceleration[:, None, :])
-        dtorque, dforce = np.zeros((n, 6, width)), np.zeros((n, 2, width))
+        dynamics_records: list[derivatives.DynamicsRecord] = []
     torque, force = np.zeros((n, 6)), np.zeros((n, 2))
     for k in range(n):
         contact.update_kinematics(robot, q[k])
         result = dynamics.toe_dynamics(robot, stance, q[k], v[k], a[k])
         torque[k], force[k] = result.tau, result.force
         if tangents is not None:
-            toe_jacobian = contact.frame_jacobian(robot, held[0].frame)[:2]
-            unknowns = derivatives.unknowns_tangent(
-                robot, (q[k], v[k], a[k]), (dq[k], dv[k], da[k]), np.hstack([np.eye(9)[:, 3:], toe_jacobian.T]),
-                [(held[0].frame, result.force)], rows=ACTUATED_ROWS)
-            dtorque[k], dforce[k] = unknowns[:6], unknowns[6:]
+            dynamics_records.append(derivatives.record_dynamics(robot, q[k], v[k], a[k]))
+    if tangents is not None:
+        toe_jacobian_t = np.swapaxes(derivatives.point_motion(toe_record).jacobian[:, :2], -1, -2)
+        columns = np.concatenate([np.broadcast_to(np.eye(9)[:, 3:], (n, 9, 6)), toe_jacobian_t], axis=-1)
+        bending = derivatives.force_hessian(robot, held[0].frame, toe_record.chain, force)
+        unknowns = derivatives.unknowns_tangent(derivatives.stack(dynamics_records), (dq, dv, da), columns, bending,
+                                                rows=ACTUATED_ROWS)
+        dtorque, dforce = unknowns[:, :6], unknowns[:, 6:]
     t = t0 + elapsed
     momentum_scale = robot.mass * robot.leg_length**2
     phase_constraints = {
