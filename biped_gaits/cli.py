@@ -161,12 +161,12 @@ def _sweep(arguments: argparse.Namespace) -> int:
             bar.refresh()
 
         results = sweep(arguments.robot, gaits, speeds, store.directory, workers=arguments.workers,
-                        progress=advance, samples=arguments.samples, solvers=(arguments.solver,),
-                        options=grid_options(arguments.grid))
+                        progress=advance, scheduler=arguments.scheduler, resolution=arguments.resolution or None,
+                        samples=arguments.samples, solvers=(arguments.solver,), options=grid_options(arguments.grid))
     for gait in gaits:
         reached = [r.speed for r in results if r.gait == gait and r.optimal]
         top = f"up to {max(reached):g} m/s" if reached else "no optimal speed"
-        print(f"gait {gait}: {len(reached)} of {len(speeds)} speeds optimal, {top}")
+        print(f"gait {gait}: {len(set(reached) & set(speeds))} of {len(speeds)} speeds optimal, {top}")
     print(f"results and index.json in {store.directory}")
     return 0
 
@@ -241,6 +241,12 @@ def parser() -> argparse.ArgumentParser:
     sweep.add_argument("--out", default="sweep", help="directory of the results")
     sweep.add_argument("--workers", type=int, default=2, help="worker processes (one gait each)")
     sweep.add_argument("--resume", action="store_true", help="keep the results already in --out")
+    sweep.add_argument("--resolution", type=float, default=0.025,
+                       help="refine each gait's largest speed by bisection past the fastest optimal one to this (m/s); "
+                            "0: no refinement")
+    sweep.add_argument("--scheduler", metavar="ADDRESS",
+                       help="run on an existing Dask cluster, e.g. tcp://host:8786 (its workers must see --out; "
+                            "pip install 'biped-gaits[dask]')")
     sweep.set_defaults(run=_sweep)
     return top
 

@@ -40,27 +40,27 @@ def centre_of_pressure(cop: np.ndarray, heel_x: float, toe_x: float) -> np.ndarr
     return np.column_stack([(cop - toe_x) / length, (heel_x - cop) / length])
 
 
-def clearance(heights: np.ndarray, t: np.ndarray, window: tuple[float, float], height: float) -> np.ndarray:
+def clearance(heights: np.ndarray, t: np.ndarray, window: tuple[float, float], height: float,
+              ends: tuple[bool, bool]) -> np.ndarray:
     """Swing-foot points above ``height · sin(π (t − t0) / (t1 − t0))`` over the single support: (N', k).
 
-    Only the samples strictly inside the window: at its ends the sinusoid is 0 and the points are on the ground
-    by construction (rows ``0 − z`` that are 0 to rounding whatever the parameters: kept, their linearization
-    ``±1e-17 + 0 · d <= 0`` would be inconsistent).
+    ``ends``: whether the first and the last sample are at the window's start and end. Those samples are left
+    out: there the sinusoid is 0 and the points are on the ground by construction (rows ``0 − z`` that are 0
+    to rounding whatever the parameters, whose linearization ``±1e-17 + 0 · d <= 0`` would be inconsistent).
+    Which samples are left out depends on the phase's place in the half step only, not on the parameters.
     """
-    phase, inside = _window_phase(t, window)
-    floor = height * np.sin(np.pi * phase[inside])
+    phase, inside = _window_phase(t, window, ends)
+    floor = height * np.sin(np.pi * np.clip(phase[inside], 0.0, 1.0))
     return (floor[:, None] - heights[inside]) / height
 
 
-def _window_phase(t: np.ndarray, window: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
-    """``(t − t0) / (t1 − t0)`` and the samples strictly inside the window (beyond rounding of its ends)."""
+def _window_phase(t: np.ndarray, window: tuple[float, float], ends: tuple[bool, bool]) -> tuple[np.ndarray, np.ndarray]:
+    """``(t − t0) / (t1 − t0)`` and the samples kept (all but the ends that are on the window's ends)."""
     start, end = window
-    phase = (t - start) / (end - start)
-    return phase, (phase > WINDOW_END_TOLERANCE) & (phase < 1.0 - WINDOW_END_TOLERANCE)
-
-
-WINDOW_END_TOLERANCE = 1e-9
-"""Samples within this fraction of the clearance window's ends are at its ends."""
+    inside = np.ones(len(t), dtype=bool)
+    inside[0] &= not ends[0]
+    inside[-1] &= not ends[1]
+    return (t - start) / (end - start), inside
 
 
 # Tangents (derivatives with respect to the n gait parameters, a trailing axis of length n) of the above.
@@ -92,10 +92,11 @@ def centre_of_pressure_tangent(cop: np.ndarray, heel_x: float, toe_x: float) -> 
 
 
 def clearance_tangent(heights: np.ndarray, t: np.ndarray, times: np.ndarray, window: tuple[float, float],
-                      window_tangent: np.ndarray, height: float) -> np.ndarray:
+                      window_tangent: np.ndarray, height: float, ends: tuple[bool, bool]) -> np.ndarray:
     """Tangent (N', k, n) of ``clearance`` from those of the heights (N, k, n), times (N, n), window (2, n)."""
     start, end = window
-    phase, inside = _window_phase(t, window)
+    phase, inside = _window_phase(t, window, ends)
     moved = (times - window_tangent[0] - phase[:, None] * (window_tangent[1] - window_tangent[0])) / (end - start)
-    floor = height * np.pi * np.cos(np.pi * phase)[:, None] * moved
+    within = ((phase > 0.0) & (phase < 1.0))[:, None]
+    floor = height * np.pi * np.cos(np.pi * np.clip(phase, 0.0, 1.0))[:, None] * np.where(within, moved, 0.0)
     return ((floor[:, None, :] - heights) / height)[inside]

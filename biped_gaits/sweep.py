@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,6 +22,7 @@ from typing import Any
 import numpy as np
 
 from .biped import Biped, load_robot
+from .errors import InvalidInput
 from .optimize import optimize
 from .result import GaitResult
 
@@ -111,12 +113,15 @@ def sweep_gait(
     speeds: Iterable[float],
     store: Store | None = None,
     on_result: Callable[[GaitResult], None] | None = None,
+    resolution: float | None = None,
     **options: Any,
 ) -> list[GaitResult]:
     """Solve one gait over speeds by continuation in both directions; stored results are reused (resume).
 
     Upward first, each speed started from its slower solved neighbour; then downward, where a speed that did
-    not end optimal is tried again from its faster solved neighbour (the better result is kept).
+    not end optimal is tried again from its faster solved neighbour (the better result is kept). With
+    ``resolution``, the largest reachable speed is then refined by bisection between the fastest optimal speed
+    and the next one (``max_speed``); those results are stored and returned too.
 
     Args:
         robot: the biped or its name / URDF path.
@@ -124,6 +129,7 @@ def sweep_gait(
         speeds: m/s, solved in increasing order.
         store: where results are written and read back; None keeps them in memory only.
         on_result: called after each speed (e.g. to advance a progress bar).
+        resolution: m/s, the bisection's resolution (None: no refinement).
         options: passed to ``solve_with_continuation`` (``solvers``) and ``optimize`` (samples, ...).
     """
     robot = robot if isinstance(robot, Biped) else load_robot(robot)
@@ -142,7 +148,12 @@ def sweep_gait(
             retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
             results[speed] = _keep(store, _better(results[speed], retry))
         neighbour = results[speed] if results[speed].optimal else neighbour
-    return [results[speed] for speed in ordered]
+    reached = [speed for speed in ordered if results[speed].optimal]
+    beyond = [speed for speed in ordered if reached and speed > reached[-1]]
+    if resolution and beyond:
+        _, _, tried = _bisect(robot, gait, results[reached[-1]], beyond[0], resolution, store, **options)
+        results.update(tried)
+    return [results[speed] for speed in sorted(results)]
 
 
 def _keep(store: Store | None, result: GaitResult) -> GaitResult:
@@ -172,23 +183,39 @@ def max_speed(
     if not start.optimal:
         raise ValueError("max_speed needs an optimal starting result")
     robot = robot if isinstance(robot, Biped) else load_robot(robot)
-    best, low, high = start, start.speed, None
-    while high is None and low + increment <= limit:
-        result = solve_with_continuation(robot, gait, round(low + increment, SPEED_DIGITS), best, **options)
+    best, high = start, None
+    while high is None and best.speed + increment <= limit:
+        result = solve_with_continuation(robot, gait, round(best.speed + increment, SPEED_DIGITS), best, **options)
         if result.optimal:
-            best, low = result, result.speed
+            best = result
         else:
             high = result.speed
     if high is None:
-        return low, best
-    while high - low > resolution:
+        return best.speed, best
+    speed, best, _ = _bisect(robot, gait, best, high, resolution, None, **options)
+    return speed, best
+
+
+def _bisect(robot: Biped, gait: int, best: GaitResult, high: float, resolution: float, store: Store | None,
+            **options: Any) -> tuple[float, GaitResult, dict[float, GaitResult]]:
+    """Bisect between an optimal result's speed and an unreachable speed ``high`` down to ``resolution``.
+
+    Each midpoint starts from the fastest optimal result so far; stored midpoints are reused (resume).
+    Returns the largest reachable speed, its result, and every midpoint's result by speed.
+    """
+    low, tried = best.speed, {}
+    while high - low > resolution + 1e-12:
         middle = round(0.5 * (low + high), SPEED_DIGITS)
-        result = solve_with_continuation(robot, gait, middle, best, **options)
+        if middle in (low, high):
+            break
+        stored = store.load(gait, middle) if store else None
+        result = stored or _keep(store, solve_with_continuation(robot, gait, middle, best, **options))
+        tried[middle] = result
         if result.optimal:
             best, low = result, middle
         else:
             high = middle
-    return low, best
+    return low, best, tried
 
 
 def parse_speeds(text: str) -> list[float]:
@@ -218,40 +245,74 @@ def sweep(
     directory: str | Path,
     workers: int = 1,
     progress: Callable[[int, int], None] | None = None,
+    scheduler: str | None = None,
     **options: Any,
 ) -> list[GaitResult]:
-    """Sweep gaits over speeds into a store, one gait per worker process; resumes what the store holds.
+    """Sweep gaits over speeds into a store, one gait per worker; resumes what the store holds.
 
     Args:
         robot: shipped robot name or URDF path (each worker loads it).
         gaits: gait numbers.
         speeds: m/s.
-        directory: the store.
-        workers: processes (1 runs in this process).
-        progress: called as ``progress(done, total)`` while the sweep runs.
-        options: passed to ``optimize``.
+        directory: the store. With a Dask cluster its workers write there: they must see it (a LocalCluster,
+            or a shared filesystem).
+        workers: local processes (1 runs in this process); not used with ``scheduler``.
+        progress: called as ``progress(done, total)`` while the sweep runs (``total``: the grid's results;
+            ``done`` counts the refinement's results too).
+        scheduler: address of a running Dask distributed scheduler (``tcp://host:8786``) to run the gaits on
+            its workers instead of local processes (needs ``pip install biped-gaits[dask]``).
+        options: passed to ``sweep_gait`` (``resolution``) and ``optimize``.
     """
-    from concurrent.futures import ProcessPoolExecutor, wait
+    from concurrent.futures import Future, ProcessPoolExecutor, wait
 
     store = Store(Path(directory))
     store.directory.mkdir(parents=True, exist_ok=True)
     speeds, gaits = list(speeds), list(gaits)
     total = len(speeds) * len(gaits)
-    tasks = [(robot, gait, speeds, str(store.directory), options) for gait in gaits]
-    if workers <= 1:
-        done = 0
+    tasks = [(robot, gait, speeds, str(store.directory.resolve()), options) for gait in gaits]
+
+    def report() -> None:
+        if progress:
+            progress(len(list(store.directory.glob("gait*_*.json"))), total)
+
+    if scheduler is not None:
+        _sweep_on_dask(scheduler, tasks, report)
+    elif workers <= 1:
         for task in tasks:
-            done += _sweep_worker(task)
-            if progress:
-                progress(done, total)
+            _sweep_worker(task)
+            report()
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            pending = {pool.submit(_sweep_worker, task) for task in tasks}
+            pending: set[Future[int]] = {pool.submit(_sweep_worker, task) for task in tasks}
             while pending:
                 finished, pending = wait(pending, timeout=1.0)
                 for future in finished:
                     future.result()
-                if progress:
-                    progress(len(list(store.directory.glob("gait*_*.json"))), total)
+                report()
     store.write_index()
     return store.results()
+
+
+def _sweep_on_dask(scheduler: str, tasks: list[tuple[str, int, list[float], str, dict[str, Any]]],
+                   report: Callable[[], None]) -> None:
+    """Run the sweep tasks on the workers of a Dask distributed scheduler."""
+    try:
+        from distributed import Client
+    except ImportError as error:
+        raise InvalidInput("a Dask scheduler needs the distributed package: pip install 'biped-gaits[dask]'") from error
+    try:
+        client = Client(scheduler, timeout=DASK_CONNECT_TIMEOUT)
+    except OSError as error:
+        raise InvalidInput(f"no Dask scheduler answers at '{scheduler}' ({error}): start one (dask scheduler) "
+                           "or give its address, e.g. tcp://host:8786") from error
+    with client:
+        futures = [client.submit(_sweep_worker, task, pure=False) for task in tasks]
+        while not all(future.done() for future in futures):
+            time.sleep(1.0)
+            report()
+        client.gather(futures)  # raises a worker's error here
+        report()
+
+
+DASK_CONNECT_TIMEOUT = "10s"
+"""How long to wait for a Dask scheduler to answer."""

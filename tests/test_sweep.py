@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from biped_gaits.options import GaitOptions
-from biped_gaits.sweep import Store, parse_speeds, sweep
+from biped_gaits.sweep import Store, parse_speeds, sweep, sweep_gait
 
 SPEEDS = [0.5, 0.55]
 GRID = 8
@@ -73,3 +73,34 @@ def test_report_and_figures_of_a_store(tmp_path):
     run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "plot", str(tmp_path), "--out", str(tmp_path / "p")],
                          capture_output=True, text=True, check=True)
     assert "table3_cost_speed.svg" in run.stdout
+
+
+def test_sweep_on_a_dask_cluster_matches_the_local_processes(tmp_path):
+    from distributed import LocalCluster
+
+    local = sweep("table3", [1, 2], [0.5], tmp_path / "local", workers=2, **OPTIONS)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        remote = sweep("table3", [1, 2], [0.5], tmp_path / "dask", scheduler=cluster.scheduler_address, **OPTIONS)
+    assert [(r.gait, r.speed, r.status) for r in remote] == [(r.gait, r.speed, r.status) for r in local]
+    for ours, theirs in zip(remote, local, strict=True):
+        assert ours.cost == pytest.approx(theirs.cost, rel=1e-9)
+    assert (tmp_path / "dask" / "index.json").is_file()
+
+
+def test_an_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
+    from biped_gaits.errors import InvalidInput
+
+    with pytest.raises(InvalidInput, match="no Dask scheduler answers at 'tcp://127.0.0.1:9'"):
+        sweep("table3", [1], [0.5], tmp_path, scheduler="tcp://127.0.0.1:9", **OPTIONS)
+
+
+def test_sweep_refines_the_largest_speed_past_the_fastest_optimal_one(tmp_path):
+    store = Store(tmp_path)
+    results = sweep_gait("table3", 1, [1.1, 1.4], store, resolution=0.1, **OPTIONS)
+    speeds = [r.speed for r in results]
+    assert speeds[0] == 1.1 and speeds[-1] == 1.4 and len(speeds) > 2, speeds  # midpoints were solved and kept
+    assert results[0].optimal and not results[-1].optimal
+    reached = max(r.speed for r in results if r.optimal)
+    failed_above = min(r.speed for r in results if not r.optimal and r.speed > reached)
+    assert failed_above - reached <= 0.1 + 1e-9
+    assert sorted(r.speed for r in store.results()) == speeds

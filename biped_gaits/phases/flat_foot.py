@@ -95,6 +95,9 @@ def flat_foot(
         dcop = -(unknowns[:, 8] * force[:, 1, None] - moment[:, None] * unknowns[:, 7]) / force[:, 1, None] ** 2
         dheights = swing_rows @ dq
     t = t0 + tau * duration
+    # The single support starts with this phase, and ends with it unless a toe rotation follows (then the
+    # window's end is later: the same float t0 + duration only when it ends here).
+    ends = (True, swing_window[1] == t0 + duration)
     motion = PhaseMotion(
         kind="flat_foot", stance=stance, t=t, q=q, v=v, a=a, tau=torque,
         contacts=[ContactForce(held[0].body, np.column_stack([cop, np.zeros(n)]), force)],
@@ -104,7 +107,7 @@ def flat_foot(
             "joint_range": constraints.joint_limits(robot, q),
             "support": constraints.support_force(robot, force, options.min_normal_force),
             "zmp": constraints.centre_of_pressure(cop, -leg.heel_length, leg.toe_length),
-            "clearance": constraints.clearance(heights, t, swing_window, options.clearance),
+            "clearance": constraints.clearance(heights, t, swing_window, options.clearance, ends),
         },
     )
     if tangents is not None:
@@ -116,6 +119,6 @@ def flat_foot(
             "support": constraints.support_force_tangent(robot, dforce),
             "zmp": constraints.centre_of_pressure_tangent(dcop, -leg.heel_length, leg.toe_length),
             "clearance": constraints.clearance_tangent(dheights, t, times, swing_window, tangents["window"],
-                                                       options.clearance),
+                                                       options.clearance, ends),
         })
     return motion

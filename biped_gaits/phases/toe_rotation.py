@@ -137,7 +137,7 @@ def toe_rotation(
     t = t0 + elapsed
     momentum_scale = robot.mass * robot.leg_length**2
     phase_constraints = {
-        "clearance": constraints.clearance(heights, t, (swing_start, t[-1]), options.clearance),
+        "clearance": constraints.clearance(heights, t, (swing_start, t[-1]), options.clearance, SWING_ENDS),
         "actuators": constraints.actuator_limits(robot, torque, v),
         "joint_range": constraints.joint_limits(robot, q),
         "support": constraints.support_force(robot, force, options.min_normal_force),
@@ -157,7 +157,7 @@ def toe_rotation(
         phase.jacobians = PhaseJacobians.of(phase, dtorque, -weights[:, None] * d_rate / rate[:, None] ** 2,
                                             d_elapsed[-1], dq[-1], dv[-1], {
             "clearance": constraints.clearance_tangent(d_heights, t, times, (swing_start, t[-1]), window,
-                                                       options.clearance),
+                                                       options.clearance, SWING_ENDS),
             "actuators": constraints.actuator_limits_tangent(robot, dtorque, dv),
             "joint_range": constraints.joint_limits_tangent(robot, dq),
             "support": constraints.support_force_tangent(robot, dforce),
@@ -168,6 +168,8 @@ def toe_rotation(
     return phase, duration
 
 
+SWING_ENDS = (False, True)
+"""The single support ends with the toe rotation, which does not start it (``constraints.clearance``)."""
 ACTUATED_ROWS = np.array([0, 1, 3, 4, 5, 6, 7, 8])
 """The equations that give the toe force and the torques; the base pitch row is the under-actuated one."""
 
