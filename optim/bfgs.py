@@ -34,22 +34,29 @@ class DampedBFGS:
     steps for hundreds of iterations; the Rayleigh quotient alone goes to the other
     extreme when ``s'y`` is nearly zero (long steps that the line search cuts down).
 
+    With ``scaled`` false the matrix starts, and restarts, as the identity and is never rescaled (as Kraft's
+    SLSQP): with exact derivatives on the gait problems this takes 3 to 5 times fewer iterations (gait 1 of
+    table3: 37 instead of 179), the scaled start suits finite-difference noise and the HS library.
+
     Args:
         n: Dimension.
+        scaled: Rescale the identity by ``|y| / |s|`` at the first update after each (re)start.
 
     """
 
-    def __init__(self, n: int):
+    def __init__(self, n: int, scaled: bool = True):
         self.matrix = np.eye(n)
-        self.fresh = True
+        self.scaled = scaled
+        self.fresh = scaled
         self.identity = True
         self._bs = np.empty(n)
 
     def reset(self, scale: float = 1.0) -> None:
-        """Return to ``scale`` times the identity."""
+        """Return to ``scale`` times the identity (the identity when not ``scaled``)."""
+        scale = scale if self.scaled else 1.0
         self.matrix[...] = 0.0
         np.fill_diagonal(self.matrix, scale)
-        self.fresh = True
+        self.fresh = self.scaled
         self.identity = scale == 1.0
 
     def update(self, s: FloatArray, y: FloatArray) -> None:

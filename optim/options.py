@@ -31,6 +31,7 @@ class Options:
     armijo: float = 1e-4
     elastic_weight: float = 100.0
     max_penalty: float = 1e12
+    hessian_scaling: bool = True
 
     @classmethod
     def build(cls, tol: float, max_iter: int, extra: dict[str, Any]) -> Options:

@@ -122,7 +122,9 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
             ``finite_difference`` ("forward" or "central"), ``fd_step`` (relative
             step), ``second_order_correction`` (True), ``max_backtracks`` (30),
             ``armijo`` (1e-4), ``elastic_weight`` (100, initial elastic slack weight),
-            ``max_penalty`` (1e12, cap of the merit and elastic weights).
+            ``max_penalty`` (1e12, cap of the merit and elastic weights),
+            ``hessian_scaling`` (True: rescale the BFGS identity by ``|y|/|s|`` at each
+            (re)start, :class:`~optim.bfgs.DampedBFGS`).
 
     Returns:
         The result.
@@ -154,7 +156,7 @@ class _SQP:
         self.opts = opts
         self.callback = callback
         self.start = start
-        self.bfgs = DampedBFGS(ev.n)
+        self.bfgs = DampedBFGS(ev.n, scaled=opts.hessian_scaling)
         self.penalties = Penalties(ev.m_eq, ev.m_in, opts.max_penalty)
         self.weight = opts.elastic_weight
         self.history: list[IterationRecord] = []
