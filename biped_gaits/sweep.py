@@ -28,6 +28,8 @@ from .result import GaitResult
 
 SPEED_DIGITS = 3
 """Speeds are rounded to mm/s in file names and comparisons."""
+GIVE_UP = 2
+"""Failed speeds in a row, past an optimal one, after which a sweep stops going faster with a gait."""
 
 
 def result_name(gait: int, speed: float) -> str:
@@ -114,12 +116,15 @@ def sweep_gait(
     store: Store | None = None,
     on_result: Callable[[GaitResult], None] | None = None,
     resolution: float | None = None,
+    give_up: int | None = GIVE_UP,
     **options: Any,
 ) -> list[GaitResult]:
     """Solve one gait over speeds by continuation in both directions; stored results are reused (resume).
 
-    Upward first, each speed started from its slower solved neighbour; then downward, where a speed that did
-    not end optimal is tried again from its faster solved neighbour (the better result is kept). With
+    Upward first, each speed started from its slower solved neighbour, until ``give_up`` speeds in a row past
+    an optimal one fail (the faster speeds are not tried: past its largest speed a gait's every start fails,
+    slowly); then downward, where a speed that did not end optimal is tried again from its faster solved
+    neighbour (the better result is kept). With
     ``resolution``, the largest reachable speed is then refined by bisection between the fastest optimal speed
     and the next one (``max_speed``); those results are stored and returned too.
 
@@ -130,19 +135,25 @@ def sweep_gait(
         store: where results are written and read back; None keeps them in memory only.
         on_result: called after each speed (e.g. to advance a progress bar).
         resolution: m/s, the bisection's resolution (None: no refinement).
+        give_up: consecutive failures past an optimal speed that end the upward pass (None: try every speed).
         options: passed to ``solve_with_continuation`` (``solvers``) and ``optimize`` (samples, ...).
     """
     robot = robot if isinstance(robot, Biped) else load_robot(robot)
     ordered = sorted(round(float(s), SPEED_DIGITS) for s in speeds)
     results: dict[float, GaitResult] = {}
     neighbour: GaitResult | None = None
+    failures = 0
     for speed in ordered:  # upward, each speed from its slower solved neighbour
+        if give_up and neighbour is not None and failures >= give_up:
+            break
         stored = store.load(gait, speed) if store else None
         results[speed] = stored or _keep(store, solve_with_continuation(robot, gait, speed, neighbour, **options))
         neighbour = results[speed] if results[speed].optimal else neighbour
+        failures = 0 if results[speed].optimal else failures + 1
         if on_result:
             on_result(results[speed])
     neighbour = None
+    ordered = sorted(results)
     for speed in reversed(ordered):  # downward over the failures, from the faster solved neighbour
         if not results[speed].optimal and neighbour is not None:
             retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)

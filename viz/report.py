@@ -10,8 +10,11 @@ from pathlib import Path
 
 from biped_gaits.result import GaitResult
 
+from .figures import result_figures
 from .sweep_figures import GAIT_LABELS, best_gait_per_speed, optimal_by_gait, sweep_figures
 
+DETAIL_SPEED = 1.0
+"""m/s: the report shows the stick diagram and time histories of the cheapest gait nearest this speed."""
 TOE_PAIRS = ((1, 4), (2, 5), (3, 6))
 """(without, with) the toe rotation, the other sub-phases equal."""
 
@@ -75,6 +78,14 @@ def write_report(results: list[GaitResult], directory: str | Path) -> Path:
               "(m/s) |", "|---|---|---|---|---|"]
     for row in toe_rotation_gains(results):
         lines.append(f"| {row['pair']} | {row['speeds']} | {row['ratio']} | {row['fastest']} | {row['extra_speed']} |")
+    if best:
+        speed = min(best, key=lambda s: abs(s - DETAIL_SPEED))
+        detail = best[speed]
+        phases = " + ".join(f"{p['kind'].replace('_', ' ')} {p['duration']:.3f} s" for p in detail.phases)
+        lines += ["", f"## The cheapest gait at {speed:g} m/s: {GAIT_LABELS[detail.gait]}", "",
+                  f"Cost {detail.cost:.4g} N² m s, step {detail.step_length:.3f} m, half step {detail.duration:.3f} s "
+                  f"({phases}).", ""]
+        lines += [f"![{p.stem}]({p.name})" for p in result_figures(detail, directory) if p.suffix == ".png"]
     path = directory / "REPORT.md"
     path.write_text("\n".join(lines) + "\n")
     return path
