@@ -39,19 +39,18 @@ followed by a toe rotation is ``heel_off``; its "final configuration" of the toe
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from . import charts, contact, derivatives, dynamics
+from . import charts, contact, derivatives, transitions
 from .biped import Biped
 from .errors import UnknownGait
 from .options import GaitOptions
 from .phases import PhaseMotion, double_support, flat_foot, toe_rotation
 from .quadrature import simpson_weights
+from .transitions import Transition
 
-IMPULSE_SPEED_SCALE = 1.0
-"""Impulses are scaled by the robot's momentum at this speed, m/s."""
 STANCE = "left"
 """The stance leg at the start of every half step."""
 PATH_SLOPE_BOUND = 3.0
@@ -133,17 +132,6 @@ class Layout:
     def names(self) -> list[str]:
         """One label per parameter, e.g. ``middle[3]``."""
         return [f"{b.name}[{i}]" for b in self.blocks for i in range(b.size)]
-
-
-@dataclass
-class Transition:
-    """The end of a phase: impact or impactless, velocities before and after, impulses (body, point, value)."""
-
-    after_phase: int
-    kind: str
-    v_minus: np.ndarray
-    v_plus: np.ndarray
-    impulses: list[tuple[str, np.ndarray, np.ndarray]] = field(default_factory=list)
 
 
 @dataclass
@@ -276,103 +264,11 @@ def _touchdown_contacts(robot: Biped, spec: GaitSpec) -> tuple[list[contact.Cont
     return [back, front], charts.coordinate_selectors(robot, STANCE)[np.array(_free_coordinates(spec))]
 
 
-def _held_velocity(robot: Biped, q: np.ndarray, contacts: list[contact.Contact], selectors: np.ndarray,
-                   rates: np.ndarray) -> np.ndarray:
-    """Velocity (9,) at ``q`` with ``contacts`` held and ``selectors @ v = rates``."""
-    contact.update_kinematics(robot, q)
-    return charts.constrained_velocity(robot, contacts, selectors, rates)
-
-
 def _expand(free: list[bool], values: np.ndarray) -> np.ndarray:
     """Chart coordinates (5,) (or their tangents (5, n)) from the free ones, the others 0."""
     out = np.zeros((len(free), *values.shape[1:]))
     out[np.array(free)] = values
     return out
-
-
-def _flat_impact(robot: Biped, q: np.ndarray, v_minus: np.ndarray, after_phase: int, back_on_toe: bool):
-    """Flat-foot landing with take-off of the stance foot (section 2.3.8): v⁺, the record, its constraints.
-
-    Constraints: the impulse upward and in the friction cone, its centre of pressure in the landing sole, the
-    old stance foot's points in contact (toe, and heel when flat) leaving upward, the landing sole's points
-    coming down.
-    """
-    swing, stance = robot.legs[charts.other(STANCE)], robot.legs[STANCE]
-    landing = contact.flat_contact(robot, charts.other(STANCE))
-    contact.update_kinematics(robot, q)
-    result = dynamics.impact(robot, landing, q, v_minus)
-    momentum = robot.mass * IMPULSE_SPEED_SCALE
-    ix, iz = result.impulse
-    mu = robot.friction
-    length = swing.toe_length + swing.heel_length
-    leaving = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
-    take_off = [-(contact.point_jacobian(robot, f)[1] @ result.v_plus) for f in leaving]
-    approach = [contact.point_jacobian(robot, f)[1] @ v_minus for f in (swing.toe_frame, swing.heel_frame)]
-    values = np.array([
-        -iz / momentum, (ix - mu * iz) / momentum, (-ix - mu * iz) / momentum,
-        # The impulsive centre of pressure inside the sole, x_toe − M/Iz ∈ [x_heel, x_toe]: 0 ≤ M ≤ L Iz.
-        -result.moment / (momentum * length), (result.moment - length * iz) / (momentum * length),
-        *take_off, *approach,
-    ])
-    record = Transition(after_phase, "impact", v_minus, result.v_plus, [(landing.body, result.point, result.impulse)])
-    return result.v_plus, record, values
-
-
-def _flat_impact_tangent(robot: Biped, q: np.ndarray, v_minus: np.ndarray, record: Transition, dq: np.ndarray,
-                         dv_minus: np.ndarray, back_on_toe: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Tangents of ``_flat_impact``'s ``v⁺`` (9, n) and constraint values (k, n).
-
-    By differentiating ``M (v⁺ − v⁻) = Jᵀ Λ``, ``J v⁺ = 0``.
-    """
-    swing, stance = robot.legs[charts.other(STANCE)], robot.legs[STANCE]
-    landing = contact.flat_contact(robot, charts.other(STANCE))
-    v_plus = record.v_plus
-    derivatives.kinematics_derivatives(robot, q, v_minus)
-    approach = [derivatives.point_motion(derivatives.record_frame(robot, f))
-                for f in (swing.toe_frame, swing.heel_frame)]
-    derivatives.kinematics_derivatives(robot, q, v_plus)
-    leaving = [derivatives.point_motion(derivatives.record_frame(robot, f)) for f in
-               ([stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame])]
-    held = derivatives.HeldContacts.at(robot, [landing])
-    impulse = record.impulses[0][2]
-    mass = dynamics.mass_matrix(robot, q)
-    bending = (derivatives.mass_product_q(robot, q, v_plus - v_minus)
-               - derivatives.force_hessian(robot, landing.frame, derivatives.record_frame(robot, landing.frame).chain,
-                                           impulse))
-    kkt = np.block([[mass, -held.jacobian.T], [held.jacobian, np.zeros((3, 3))]])
-    solution = np.linalg.solve(kkt, np.vstack([mass @ dv_minus - bending @ dq, -held.velocity_q @ dq]))
-    dv_plus, (dix, diz, dmoment) = solution[:9], solution[9:]
-    momentum, mu, length = robot.mass * IMPULSE_SPEED_SCALE, robot.friction, swing.toe_length + swing.heel_length
-    rows = [
-        -diz / momentum, (dix - mu * diz) / momentum, (-dix - mu * diz) / momentum,
-        -dmoment / (momentum * length), (dmoment - length * diz) / (momentum * length),
-        *[-(m.velocity_q[1] @ dq + m.jacobian[1] @ dv_plus) for m in leaving],
-        *[m.velocity_q[1] @ dq + m.jacobian[1] @ dv_minus for m in approach],
-    ]
-    return dv_plus, np.array(rows)
-
-
-def _double_contact_tangent(robot: Biped, q: np.ndarray, step_tangent: np.ndarray,
-                            chart_tangent: np.ndarray) -> np.ndarray:
-    """Tangent (9, n) of ``charts.double_contact_configuration``.
-
-    The chart coordinates are given, the back toe fixed and the front heel at ``x = step + const``.
-    """
-    derivatives.kinematics_derivatives(robot, q, np.zeros(9))
-    held = derivatives.HeldContacts.at(robot, [contact.point_contact(robot, STANCE, "toe"),
-                                               contact.point_contact(robot, charts.other(STANCE), "heel")])
-    position = np.zeros((4, len(step_tangent)))
-    position[2] = step_tangent
-    return derivatives.constrained_tangents(held, charts.coordinate_selectors(robot, STANCE), chart_tangent,
-                                            np.zeros_like(chart_tangent), held_position=position)[0]
-
-
-def _velocity_tangent(robot: Biped, q: np.ndarray, v: np.ndarray, contacts: list[contact.Contact],
-                      selectors: np.ndarray, dq: np.ndarray, rates: np.ndarray) -> np.ndarray:
-    """Tangent (9, n) of ``_held_velocity`` from those of ``q`` (9, n) and of the rates (k, n)."""
-    derivatives.kinematics_derivatives(robot, q, v)
-    held = derivatives.HeldContacts.at(robot, contacts)
-    return derivatives.constrained_tangents(held, selectors, None, rates, configuration=dq)[1]
 
 
 def _middle_zero(values: np.ndarray) -> np.ndarray:
@@ -414,20 +310,20 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
     q_touch, margin = charts.double_contact_configuration(robot, STANCE, step, touchdown)
     reach.append(margin)
     touch_contacts, touch_selectors = _touchdown_contacts(robot, spec)
-    v_touch = _held_velocity(robot, q_touch, touch_contacts, touch_selectors, p["touchdown_rates"])
+    v_touch = transitions.held_velocity(robot, q_touch, touch_contacts, touch_selectors, p["touchdown_rates"])
     if seed is not None:
         d_touchdown = _expand(free, seed["touchdown"])
-        dq_touch = _double_contact_tangent(robot, q_touch, d_step, d_touchdown)
+        dq_touch = transitions.double_contact_tangent(robot, STANCE, q_touch, d_step, d_touchdown)
         d_reach.append(charts.reach_margin_gradient(robot, STANCE, step, touchdown) @ np.vstack([d_step, d_touchdown]))
-        dv_touch = _velocity_tangent(robot, q_touch, v_touch, touch_contacts, touch_selectors, dq_touch,
+        dv_touch = transitions.velocity_tangent(robot, q_touch, v_touch, touch_contacts, touch_selectors, dq_touch,
                                      seed["touchdown_rates"])
 
     phases: list[PhaseMotion] = []
-    transitions: list[Transition] = []
+    records: list[Transition] = []
     flat_stance = [contact.flat_contact(robot, STANCE)]
     if spec.toe_rotation:
         heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, p["heel_off"], robot.legs[STANCE].toe_length)
-        heel_off_v = _held_velocity(robot, heel_off_q, flat_stance, np.eye(9)[3:], p["heel_off_rates"])
+        heel_off_v = transitions.held_velocity(robot, heel_off_q, flat_stance, np.eye(9)[3:], p["heel_off_rates"])
         selectors = charts.joint_selectors(robot, STANCE)
         toe_tangents = None
         if seed is not None:
@@ -463,22 +359,23 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         ds_contacts = [contact.point_contact(robot, STANCE, "toe"),
                        contact.point_contact(robot, charts.other(STANCE), "heel")]
         chart_selectors = charts.coordinate_selectors(robot, STANCE)
-        v_end = _held_velocity(robot, q_end, ds_contacts, chart_selectors, ds_rates)
+        v_end = transitions.held_velocity(robot, q_end, ds_contacts, chart_selectors, ds_rates)
         v_closing = v_end
         if seed is not None:
             d_ds_chart, d_ds_rates = _middle_zero(seed["ds_final"]), _middle_zero(seed["ds_final_rates"])
-            dq_end = _double_contact_tangent(robot, q_end, d_step, d_ds_chart)
+            dq_end = transitions.double_contact_tangent(robot, STANCE, q_end, d_step, d_ds_chart)
             d_reach.append(charts.reach_margin_gradient(robot, STANCE, step, ds_chart)
                            @ np.vstack([d_step, d_ds_chart]))
-            dv_closing = _velocity_tangent(robot, q_end, v_end, ds_contacts, chart_selectors, dq_end, d_ds_rates)
+            dv_closing = transitions.velocity_tangent(robot, q_end, v_end, ds_contacts, chart_selectors, dq_end,
+                                                      d_ds_rates)
     elif spec.impact:
         q_end, v_end = q_touch, v_touch
-        v_closing, record, boundary["impact"] = _flat_impact(robot, q_touch, v_touch, int(spec.toe_rotation),
-                                                             spec.toe_rotation)
+        v_closing, record, boundary["impact"] = transitions.flat_impact(robot, STANCE, q_touch, v_touch,
+                                                                        int(spec.toe_rotation), spec.toe_rotation)
         if seed is not None:
             dq_end = dq_touch
-            dv_closing, boundary_jacobians["impact"] = _flat_impact_tangent(robot, q_touch, v_touch, record, dq_touch,
-                                                                            dv_touch, spec.toe_rotation)
+            dv_closing, boundary_jacobians["impact"] = transitions.flat_impact_tangent(
+                robot, STANCE, q_touch, v_touch, record, dq_touch, dv_touch, spec.toe_rotation)
     else:
         q_end, v_end = q_touch, v_touch
         v_closing = v_touch
@@ -496,12 +393,12 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
     phases.append(flat_foot(robot, STANCE, start, p["middle"], flat_end, flat_duration, grid, weights, 0.0,
                             (0.0, single_end), options, flat_tangents))
     if spec.toe_rotation:
-        transitions.append(Transition(0, "impactless", heel_off_v, heel_off_v))
+        records.append(Transition(0, "impactless", heel_off_v, heel_off_v))
         phases.append(toe)
     if spec.impact:
-        transitions.append(record)
+        records.append(record)
     else:
-        transitions.append(Transition(len(phases) - 1, "impactless", v_touch, v_touch))
+        records.append(Transition(len(phases) - 1, "impactless", v_touch, v_touch))
     if spec.double_support:
         ds_duration = float(p["ds_duration"][0])
         # The front heel's force is the quadratic through its values at τ = 0, 1/2, 1 (eq. (30)).
@@ -515,9 +412,9 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
                            "t0": d_single_end}
         phases.append(double_support(robot, STANCE, step, (q_touch, v_touch), (ds_chart, ds_rates), ds_duration,
                                      coefficients, grid, weights, single_end, options, ds_tangents))
-        transitions.append(Transition(len(phases) - 1, "impactless", v_end, v_end))
+        records.append(Transition(len(phases) - 1, "impactless", v_end, v_end))
     boundary["reach"] = -np.array(reach) / robot.leg_length**2
     if seed is None:
-        return HalfStep(int(gait), step, phases, transitions, boundary)
+        return HalfStep(int(gait), step, phases, records, boundary)
     boundary_jacobians["reach"] = -np.array(d_reach) / robot.leg_length**2
-    return HalfStep(int(gait), step, phases, transitions, boundary, d_step, boundary_jacobians)
+    return HalfStep(int(gait), step, phases, records, boundary, d_step, boundary_jacobians)
