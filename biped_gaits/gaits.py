@@ -180,6 +180,16 @@ class HalfStep:
         parts += [c.reshape(-1, width) for c in self.boundary_jacobians.values()]
         return np.vstack(parts)
 
+    @property
+    def regular(self) -> bool:
+        """Whether every toe rotation's time law exists (eq. (24)).
+
+        Where it does not, ``ṡ`` is held at a floor, the values that depend on it are flat in the parameters,
+        and a stationary point of the violation there is no evidence of infeasibility.
+        """
+        return all(float(np.max(p.constraints[name])) <= 0.0 for p in self.phases if p.kind == "toe_rotation"
+                   for name in ("path_inertia", "path_momentum"))
+
     def inequality_names(self) -> list[str]:
         """One label per inequality, in the order of ``inequalities``."""
         names = []

@@ -194,7 +194,8 @@ def optimize(
         if violation <= FEASIBILITY_TOLERANCE and not retried:
             return optimize(robot, gait, speed, options=options, start=problem.parameters(y_best), samples=samples,
                             solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives, retried=True)
-        if converged and violation > INFEASIBILITY_THRESHOLD:
+        regular = problem.evaluate(y_best).regular
+        if converged and regular and violation > INFEASIBILITY_THRESHOLD:
             status, y = "infeasible", y_best
             grid, grid_cost = _violations(problem, y)
             max_violation = max(grid.values())
@@ -204,7 +205,8 @@ def optimize(
         else:
             status = "failed" if status == "infeasible" else status
             message += (f"; minimizing the violation from there and from the start reached {violation:.3g}"
-                        f"{'' if converged else ' without converging'}")
+                        f"{'' if converged else ' without converging'}"
+                        f"{'' if regular else ' where the toe rotation has no time law (no evidence either way)'}")
         worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
         message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)
     dense, cost = _violations(problem, y, DENSE_SAMPLES)

@@ -75,3 +75,13 @@ def test_unreachable_speed_ends_infeasible_with_a_message_and_a_non_zero_exit(tm
     result = GaitResult.load(out)
     assert result.status == "infeasible" and "cannot walk at 4 m/s" in result.message
     assert result.max_violation > 1e-3
+
+
+def test_a_toe_rotation_without_time_law_is_not_regular(table3):
+    """Near gait 4's kinematic start the toe rotation asks for more than the momentum allows (σ² < 0): ṡ is held
+    at a floor there, and a stationary point of the violation is then no proof of infeasibility."""
+    problem = GaitProblem(table3, 4, 1.2)
+    step = problem.evaluate(problem.initial_guess() * 0.9 + 0.01)
+    assert not step.regular and step.phases[1].duration > 100.0
+    reference = GaitResult.load(DATA / "table3_gait4_1.2.json")
+    assert problem.evaluate(problem.scaled(np.array(reference.parameters))).regular
