@@ -32,10 +32,18 @@ def optimal_by_gait(results: list[GaitResult]) -> dict[int, list[GaitResult]]:
 
 
 def best_gait_per_speed(results: list[GaitResult]) -> dict[float, GaitResult]:
-    """The cheapest optimal result at each speed."""
+    """The cheapest optimal result at each speed that more than one gait was solved at.
+
+    A speed only one gait was tried at (a bisection towards its largest speed) says nothing about the others.
+    """
+    attempts: dict[float, set[int]] = {}
+    for result in results:
+        attempts.setdefault(result.speed, set()).add(result.gait)
+    compared = len({r.gait for r in results}) <= 1
     best: dict[float, GaitResult] = {}
     for result in results:
-        if result.optimal and (result.speed not in best or result.cost < best[result.speed].cost):
+        shared = compared or len(attempts[result.speed]) > 1
+        if result.optimal and shared and (result.speed not in best or result.cost < best[result.speed].cost):
             best[result.speed] = result
     return dict(sorted(best.items()))
 
