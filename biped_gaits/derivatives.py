@@ -29,6 +29,7 @@ from typing import NamedTuple, TypeVar
 import numpy as np
 import pinocchio as pin
 
+from . import dynamics
 from .biped import Biped
 from .charts import OMEGA
 from .contact import PLANAR_ROWS, Contact
@@ -239,15 +240,10 @@ def constrained_tangents(
     return dq, dv, da
 
 
-def symmetric(upper: np.ndarray) -> np.ndarray:
-    """The symmetric matrix whose upper triangle is given (Pinocchio fills only the upper triangle of ``M``)."""
-    return np.triu(upper) + np.triu(upper, 1).T
-
-
 def record_dynamics(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> DynamicsRecord:
     """The partial derivatives of ``M(q) a + h(q, v)`` (armature included)."""
     by_q, by_v, mass = pin.computeRNEADerivatives(biped.model, biped.data, q, v, a)
-    return DynamicsRecord(np.array(by_q), np.array(by_v), symmetric(mass))
+    return DynamicsRecord(np.array(by_q), np.array(by_v), dynamics.symmetric(mass))
 
 
 def inverse_dynamics_tangent(record: DynamicsRecord, dq: np.ndarray, dv: np.ndarray, da: np.ndarray) -> np.ndarray:

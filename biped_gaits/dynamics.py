@@ -128,7 +128,11 @@ def double_support_dynamics(
 
 def mass_matrix(biped: Biped, q: np.ndarray) -> np.ndarray:
     """The symmetric (9, 9) inertia matrix, armature included."""
-    upper = pin.crba(biped.model, biped.data, q)
+    return symmetric(pin.crba(biped.model, biped.data, q))
+
+
+def symmetric(upper: np.ndarray) -> np.ndarray:
+    """The symmetric matrix whose upper triangle is given (Pinocchio fills only the upper triangle of ``M``)."""
     return np.triu(upper) + np.triu(upper, 1).T
 
 

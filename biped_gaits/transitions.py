@@ -80,12 +80,12 @@ def flat_impact_tangent(robot: Biped, stance_side: str, q: np.ndarray, v_minus: 
     derivatives.kinematics_derivatives(robot, q, v_plus)
     leaving = [derivatives.point_motion(derivatives.record_frame(robot, f)) for f in
                ([stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame])]
-    held = derivatives.HeldContacts.at(robot, [landing])
+    landing_record = derivatives.record_frame(robot, landing.frame)
+    held = derivatives.HeldContacts.of([landing_record], [landing])
     impulse = record.impulses[0][2]
     mass = dynamics.mass_matrix(robot, q)
     bending = (derivatives.mass_product_q(robot, q, v_plus - v_minus)
-               - derivatives.force_hessian(robot, landing.frame, derivatives.record_frame(robot, landing.frame).chain,
-                                           impulse))
+               - derivatives.force_hessian(robot, landing.frame, landing_record.chain, impulse))
     kkt = np.block([[mass, -held.jacobian.T], [held.jacobian, np.zeros((3, 3))]])
     solution = np.linalg.solve(kkt, np.vstack([mass @ dv_minus - bending @ dq, -held.velocity_q @ dq]))
     dv_plus, (dix, diz, dmoment) = solution[:9], solution[9:]
