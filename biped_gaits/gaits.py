@@ -168,6 +168,29 @@ class HalfStep:
         assert self.step_tangent is not None and len(efforts) == len(self.phases), "built without tangents"
         return np.sum(efforts, axis=0) / self.step - self.cost * self.step_tangent / self.step
 
+    def cost_gauss_newton(self) -> np.ndarray:
+        """Gauss–Newton matrix (n, n) of ``cost`` (needs a half step built with ``tangents``).
+
+        The criterion (32) on the grid is a sum of squares ``Σ_i |r_i|²`` with ``r_i = sqrt(w_i / d) τ_i`` (the
+        quadrature weights ``w_i`` of the phases, s); with ``R`` the Jacobian of the stacked residuals,
+        ``2 RᵀR`` is the positive semidefinite part of the criterion's Hessian (``2 Rᵀr`` is
+        ``cost_gradient``). N² m s per unit parameter squared.
+        """
+        assert self.step_tangent is not None, "built without tangents"
+        n = len(self.step_tangent)
+        out = np.zeros((n, n))
+        for phase in self.phases:
+            jacobians = phase.jacobians
+            assert jacobians is not None
+            scale = np.sqrt(np.maximum(phase.weights, 0.0) / self.step)
+            # d sqrt(w/d) = (dw / d - w dd / d²) / (2 sqrt(w/d)), zero where a weight vanishes
+            d_ratio = jacobians.weights / self.step - np.outer(phase.weights, self.step_tangent) / self.step ** 2
+            d_scale = d_ratio / (2.0 * np.where(scale > 0.0, scale, np.inf))[:, None]
+            residuals = scale[:, None, None] * jacobians.torque + phase.tau[:, :, None] * d_scale[:, None, :]
+            flat = residuals.reshape(-1, n)
+            out += 2.0 * flat.T @ flat
+        return out
+
     def duration_gradient(self) -> np.ndarray:
         """Gradient (n,) of ``duration``."""
         return np.sum([p.jacobians.duration for p in self.phases if p.jacobians is not None], axis=0)

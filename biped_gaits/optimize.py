@@ -55,7 +55,8 @@ def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_i
         import optim  # this project's SQP; SciPy's SLSQP below needs no import of it
 
         result = optim.solve(optim.Problem(objective=objective, gradient=gradient, eq=eq, eq_jacobian=eq_jacobian,
-                                           ineq=ineq, ineq_jacobian=ineq_jacobian, lb=lower, ub=upper), x0,
+                                           ineq=ineq, ineq_jacobian=ineq_jacobian, lb=lower, ub=upper,
+                                           hessian=problem.objective_gauss_newton if exact else None), x0,
                              tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2,
                              hessian_scaling=not exact)
         return {"x": result.x, "status": result.status, "message": result.message, "iterations": result.nit,
@@ -92,6 +93,7 @@ def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
         return np.hstack([rows, -np.ones((rows.shape[0], 1))])
 
     y = np.asarray(y0, dtype=float)
+    run = None
     for _ in range(PHASE_ONE_RESTARTS + 1):
         start = np.append(y, max(float(np.max(violations(np.append(y, 0.0)))), 0.0))
         run = minimize(lambda z: z[n], start, jac=lambda z: np.eye(n + 1)[n], method="SLSQP",
@@ -102,8 +104,12 @@ def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
         y = np.clip(np.asarray(run.x[:n]), -1.0, 1.0)
         if run.success:
             break
-    violation = max(float(np.max(problem.inequalities(y))), float(np.max(np.abs(problem.equalities(y)))), 0.0)
-    return y, violation, bool(run.success)
+    return y, _largest_violation(problem, y), bool(run is not None and run.success)
+
+
+def _largest_violation(problem: GaitProblem, y: np.ndarray) -> float:
+    """Largest violation (scaled units) of the inequalities and of the speed equality at ``y``, 0 if none."""
+    return max(float(np.max(problem.inequalities(y))), float(np.max(np.abs(problem.equalities(y)))), 0.0)
 
 
 def _violations(problem: GaitProblem, y: np.ndarray, samples: int | None = None) -> tuple[dict[str, float], float]:
@@ -177,6 +183,13 @@ def optimize(
             raise InvalidInput(f"start must be {problem.layout.size} finite parameters for gait {gait}")
         y0 = np.clip(problem.scaled(start), -1.0, 1.0)
     began = time.perf_counter()
+    # A start that violates the constraints is first moved to the feasible set (phase 1): the SQP's elastic
+    # iterations from far outside it crawl (gait 6 of table3 from the kinematic guess: 300 iterations).
+    first = None
+    if _largest_violation(problem, y0) > FEASIBILITY_TOLERANCE:
+        first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, exact)
+        if first[1] <= FEASIBILITY_TOLERANCE:
+            y0 = first[0]
     run = _solve(solver, problem, exact, y0, max_iter, tol)
     elapsed = time.perf_counter() - began
     y = np.asarray(run["x"], dtype=float)
@@ -186,14 +199,15 @@ def optimize(
     if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
         status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
     elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
-        # Is there a feasible point at all? Minimize the violation from where the solver stopped and from the
-        # start: a solver that broke down early (SLSQP's "positive directional derivative") leaves a point from
-        # which the violation's nearest local minimum can be far from the feasible set.
-        attempts = [smallest_violation(problem, point, PHASE_ONE_ITERATIONS, exact) for point in (y, y0)]
-        y_best, violation, converged = min(attempts, key=lambda attempt: attempt[1])
-        if violation <= FEASIBILITY_TOLERANCE and not retried:
-            return optimize(robot, gait, speed, options=options, start=problem.parameters(y_best), samples=samples,
-                            solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives, retried=True)
+        # Is there a feasible point at all? Minimize the violation from where the solver stopped; the start's own
+        # minimization ran before the solve (a start the solver left infeasible when it was feasible says
+        # nothing about the feasible set).
+        from_end = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
+        if from_end[1] <= FEASIBILITY_TOLERANCE and not retried:
+            return optimize(robot, gait, speed, options=options, start=problem.parameters(from_end[0]),
+                            samples=samples, solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives,
+                            retried=True)
+        y_best, violation, converged = min([from_end, first or (y0, 0.0, True)], key=lambda attempt: attempt[1])
         regular = problem.evaluate(y_best).regular
         if converged and regular and violation > INFEASIBILITY_THRESHOLD:
             status, y = "infeasible", y_best

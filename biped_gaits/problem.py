@@ -70,6 +70,10 @@ class GaitProblem:
         """Gradient (n,) of ``objective``."""
         return self.differentiate(y).cost_gradient() / self.cost_scale
 
+    def objective_gauss_newton(self, y: np.ndarray) -> np.ndarray:
+        """Gauss–Newton matrix (n, n) of ``objective`` (``HalfStep.cost_gauss_newton``)."""
+        return self.differentiate(y).cost_gauss_newton() / self.cost_scale
+
     def equality_jacobian(self, y: np.ndarray) -> np.ndarray:
         """Jacobian (1, n) of ``equalities``."""
         step = self.differentiate(y)

@@ -31,6 +31,8 @@ class Point:
     g: FloatArray | None = None
     je: FloatArray | None = None
     ji: FloatArray | None = None
+    hess: FloatArray | None = None
+    """The user's objective Hessian approximation, symmetrized (``Problem.hessian``)."""
 
 
 def _bounds(value: ArrayLike | None, n: int, fill: float, name: str) -> FloatArray:
@@ -127,8 +129,8 @@ class Evaluator:
         p = self.values(self.x0.copy())
         self.derivatives(p)
         for name, arr in (("objective", p.f), ("eq", p.c), ("ineq", p.h), ("gradient", p.g),
-                          ("eq_jacobian", p.je), ("ineq_jacobian", p.ji)):
-            if not np.all(np.isfinite(np.asarray(arr))):
+                          ("eq_jacobian", p.je), ("ineq_jacobian", p.ji), ("hessian", p.hess)):
+            if arr is not None and not np.all(np.isfinite(np.asarray(arr))):
                 raise NonFiniteError(f"{name} is NaN or inf at x0 (after clipping x0 into the bounds); "
                                      "start from a point where the functions are defined.")
         return p
@@ -143,7 +145,7 @@ class Evaluator:
         return jac
 
     def derivatives(self, p: Point) -> None:
-        """Fill ``p.g``, ``p.je`` and ``p.ji``; analytic where given, else finite differences."""
+        """Fill ``p.g``, ``p.je`` and ``p.ji`` (analytic where given, else finite differences), and ``p.hess``."""
         pr = self.problem
         x = p.x
         if pr.gradient is not None:
@@ -161,6 +163,9 @@ class Evaluator:
             p.ji = self._matrix(pr.ineq_jacobian, x, self.m_in, "ineq_jacobian")
         if p.g is None or p.je is None or p.ji is None:
             self._finite_differences(p)
+        if pr.hessian is not None:
+            hess = self._matrix(pr.hessian, x, self.n, "hessian")
+            p.hess = 0.5 * (hess + hess.T)
 
     @property
     def forward_differences(self) -> bool:

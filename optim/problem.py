@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 FloatArray = NDArray[np.float64]
 ScalarFunction = Callable[[FloatArray], float]
 VectorFunction = Callable[[FloatArray], ArrayLike]
+MatrixFunction = Callable[[FloatArray], ArrayLike]
 
 
 @dataclass(frozen=True)
@@ -30,6 +31,10 @@ class Problem:
         ineq_jacobian: ``(m_in, n)`` dense Jacobian of ``ineq`` or ``None``.
         lb: Lower bounds, shape ``(n,)`` (``-inf`` for none) or ``None``.
         ub: Upper bounds, shape ``(n,)`` (``+inf`` for none) or ``None``.
+        hessian: ``H(x) -> (n, n)``, a symmetric positive semidefinite approximation of the objective's
+            Hessian (the Gauss–Newton matrix ``2 J'J`` of a least-squares objective ``|r(x)|²``), or ``None``.
+            The SQP's matrix is then ``H(x)`` plus a damped BFGS matrix that learns the rest of the
+            Lagrangian's curvature (a structured quasi-Newton method, Dennis & Schnabel ch. 11).
 
     """
 
@@ -41,3 +46,4 @@ class Problem:
     ineq_jacobian: VectorFunction | None = None
     lb: ArrayLike | None = None
     ub: ArrayLike | None = None
+    hessian: MatrixFunction | None = None

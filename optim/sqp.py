@@ -65,6 +65,7 @@ class _Scaled:
     je: FloatArray
     ji: FloatArray
     violation: float
+    hess: FloatArray | None = None
 
 
 @dataclass
@@ -93,7 +94,8 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
     """Minimize ``problem`` from ``x0`` by SQP with damped BFGS and least-distance (NNLS) QPs.
 
     Each iteration solves a QP for the scaled problem (elastic l1 version when the
-    linearization is inconsistent), updates the per-constraint l1 penalties from the
+    linearization is inconsistent; its Hessian is ``problem.hessian`` plus the BFGS matrix when the
+    problem gives an objective Hessian approximation), updates the per-constraint l1 penalties from the
     multipliers (Powell),
     and runs a backtracking line search on the l1 merit function with second-order
     corrections of a rejected full step that increased the violation (Maratos effect).
@@ -172,7 +174,12 @@ class _SQP:
         h = self.sc.ineq * p.h
         return _Scaled(f=self.sc.objective * p.f, g=self.sc.objective * p.g, c=c, h=h,
                        je=self.sc.eq[:, None] * p.je, ji=self.sc.ineq[:, None] * p.ji,
-                       violation=l1_violation(c, h))
+                       violation=l1_violation(c, h),
+                       hess=None if p.hess is None else self.sc.objective * p.hess)
+
+    def matrix(self, s: _Scaled) -> FloatArray:
+        """The QP's Hessian: the BFGS matrix, plus the user's objective Hessian approximation when given."""
+        return self.bfgs.matrix if s.hess is None else s.hess + self.bfgs.matrix
 
     def merit_at(self, p: Point) -> float:
         if not (np.isfinite(p.f) and np.all(np.isfinite(p.c)) and np.all(np.isfinite(p.h))):
@@ -199,7 +206,7 @@ class _SQP:
     # --------------------------------------------------------------- step
     def compute_step(self, s: _Scaled, x: FloatArray) -> _Step | None:
         """Normal QP step, or the relaxed (elastic) step when the linearization is inconsistent."""
-        b = self.bfgs.matrix
+        b = self.matrix(s)
         gmat, u = self.rows(s, x, s.h)
         sol = solve_qp(b, s.g, s.je, -s.c, gmat, u)
         if sol is not None:
@@ -263,7 +270,7 @@ class _SQP:
         gd = float(s.g @ d)
         weighted = self.penalties.weighted_violation(s.c, s.h)
         slope = gd + self.penalties.weighted_violation(s.c + s.je @ d, s.h + s.ji @ d) - weighted
-        dbd = float(d @ self.bfgs.matrix @ d)
+        dbd = float(d @ self.matrix(s) @ d)
         phi0 = s.f + weighted
         slack = ROUNDOFF * max(1.0, abs(phi0))
         descent = min(slope, 0.0)
@@ -331,7 +338,7 @@ class _SQP:
         c_t = self.sc.eq * trial.c
         h_t = self.sc.ineq * trial.h
         gmat, u = self.rows(s, p.x, h_t - s.ji @ d)
-        sol = solve_qp(self.bfgs.matrix, s.g, s.je, s.je @ d - c_t, gmat, u)
+        sol = solve_qp(self.matrix(s), s.g, s.je, s.je @ d - c_t, gmat, u)
         if sol is None:
             return None
         return self.ev.values(np.clip(p.x + sol.d, self.ev.lb, self.ev.ub))
@@ -435,6 +442,9 @@ class _SQP:
             dx = new.x - p.x
             last_norm = float(np.max(np.abs(dx)))
             flat = flat + 1 if abs(s_new.f - s.f) <= opts.tol * max(1.0, abs(s.f)) else 0
+            if s_new.hess is not None:
+                # Structured secant: the BFGS part learns only what the given Hessian misses.
+                grad_diff = grad_diff - s_new.hess @ dx
             self.bfgs.update(dx, grad_diff)
             p, s = new, s_new
             nit += 1

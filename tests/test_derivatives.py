@@ -163,6 +163,24 @@ def test_half_step_jacobians_match_central_differences(gait):
     assert worst.max() < 1e-6, names[int(worst.argmax())]
 
 
+@pytest.mark.parametrize("gait", [1, 4, 6])
+def test_gauss_newton_matrix_is_built_from_the_derivatives_of_the_torque_residuals(gait):
+    """``cost_gauss_newton`` = 2 RᵀR with R the central-difference Jacobian of ``r_i = sqrt(w_i / d) τ_i``."""
+    problem = GaitProblem(ROBOT, gait, REFERENCES[gait])
+    reference = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCES[gait]:g}.json")
+    x = problem.parameters(np.clip(problem.scaled(np.array(reference.parameters)) + 0.01, -1.0, 1.0))
+    step = half_step(ROBOT, gait, x, problem.options, samples=7, tangents=np.eye(len(x)))
+
+    def residuals(y):
+        other = half_step(ROBOT, gait, y, problem.options, samples=7)
+        return np.concatenate([(np.sqrt(p.weights / other.step)[:, None] * p.tau).ravel() for p in other.phases])
+
+    assert np.isclose(residuals(x) @ residuals(x), step.cost, rtol=1e-12)
+    jacobian = central(residuals, x)
+    expected = 2.0 * jacobian.T @ jacobian
+    np.testing.assert_allclose(step.cost_gauss_newton(), expected, rtol=1e-5, atol=1e-6 * np.abs(expected).max())
+
+
 def test_momentum_tangents_match_differences_of_the_momentum_about_a_point():
     q, v, a = random_state(6)
     point = np.array([0.1, 0.0])

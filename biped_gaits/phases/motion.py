@@ -25,6 +25,8 @@ class PhaseJacobians:
         effort: (n,) gradient of ``PhaseMotion.effort``.
         duration: (n,) gradient of the duration.
         final_q, final_v: (9, n) tangents of ``final_state()``.
+        torque: (N, 6, n) tangents of ``PhaseMotion.tau``.
+        weights: (N, n) tangents of ``PhaseMotion.weights``.
     """
 
     constraints: dict[str, np.ndarray]
@@ -32,6 +34,8 @@ class PhaseJacobians:
     duration: np.ndarray
     final_q: np.ndarray
     final_v: np.ndarray
+    torque: np.ndarray
+    weights: np.ndarray
 
     @classmethod
     def of(cls, motion: PhaseMotion, torque: np.ndarray, weights: np.ndarray, duration: np.ndarray,
@@ -39,7 +43,7 @@ class PhaseJacobians:
         """From the tangents of the torques (N, 6, n) and of the quadrature weights (N, n) of ``motion``."""
         squares = np.einsum("ij,ij->i", motion.tau, motion.tau)
         effort = squares @ weights + 2.0 * np.einsum("i,ij,ijn->n", motion.weights, motion.tau, torque)
-        return cls(constraints, effort, duration, final_q, final_v)
+        return cls(constraints, effort, duration, final_q, final_v, torque, weights)
 
 
 @dataclass

@@ -116,3 +116,9 @@ def test_errors_share_root() -> None:
     for exc in (ShapeError, NonFiniteError, BoundsError, OptionError):
         assert issubclass(exc, OptimError)
         assert issubclass(exc, ValueError)
+
+
+def test_wrong_hessian_shape() -> None:
+    problem = Problem(objective=lambda x: float(x @ x), gradient=lambda x: 2 * x, hessian=lambda x: np.eye(3))
+    with pytest.raises(ShapeError, match="hessian"):
+        solve(problem, np.zeros(2))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from optim import solve
+from optim import Problem, solve
 from optim.bfgs import DampedBFGS
 from tests.optim.hs_problems import LIBRARY
 
@@ -30,3 +30,42 @@ def test_no_second_order_correction_with_linear_constraints() -> None:
     assert not any(record.second_order_correction for record in result.history)
     # One evaluation at x0 and one per iteration, plus the backtracks of the first step.
     assert result.nfev <= result.nit + 3
+
+
+def test_constraint_generation_solves_the_whole_qp() -> None:
+    """A QP with many more rows than variables: the working-set solution is the solution on all rows."""
+    from optim.qp import _solve_all, solve_qp
+
+    rng = np.random.default_rng(7)
+    n, m = 6, 400
+    a = rng.standard_normal((n, n))
+    bmat = a @ a.T + np.eye(n)
+    g = 10.0 * rng.standard_normal(n)
+    gmat = rng.standard_normal((m, n))
+    u = rng.uniform(0.1, 1.0, m)  # d = 0 is feasible; far from every row is the unconstrained minimizer
+    screened, whole = solve_qp(bmat, g, np.zeros((0, n)), np.zeros(0), gmat, u), _solve_all(
+        bmat, g, np.zeros((0, n)), np.zeros(0), gmat, u)
+    assert screened is not None and whole is not None
+    assert np.abs(gmat @ whole.d - u).min() < 1e-9  # some row is active: the constraints matter
+    assert np.allclose(screened.d, whole.d, atol=1e-10)
+    assert np.allclose(bmat @ screened.d + g + gmat.T @ screened.z, 0.0, atol=1e-8)
+    assert np.all(screened.z >= 0.0) and np.all(gmat @ screened.d - u <= 1e-9)
+
+
+def test_gauss_newton_hessian_speeds_up_a_least_squares_problem() -> None:
+    """Rosenbrock as ``|r|²`` in a disk: the Gauss–Newton matrix plus BFGS needs fewer iterations."""
+    def residual(x: np.ndarray) -> np.ndarray:
+        return np.array([10.0 * (x[1] - x[0] ** 2), 1.0 - x[0]])
+
+    def jacobian(x: np.ndarray) -> np.ndarray:
+        return np.array([[-20.0 * x[0], 10.0], [-1.0, 0.0]])
+
+    common = {"objective": lambda x: float(residual(x) @ residual(x)),
+              "gradient": lambda x: 2.0 * jacobian(x).T @ residual(x),
+              "ineq": lambda x: np.array([x @ x - 1.5]), "ineq_jacobian": lambda x: 2.0 * x[None, :]}
+    x0 = np.array([-1.2, 1.0])
+    plain = solve(Problem(**common), x0)
+    structured = solve(Problem(**common, hessian=lambda x: 2.0 * jacobian(x).T @ jacobian(x)), x0)
+    assert plain.status == structured.status == "optimal"
+    assert np.allclose(structured.x, plain.x, atol=1e-6)
+    assert structured.nit < plain.nit
