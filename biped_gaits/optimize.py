@@ -29,6 +29,8 @@ PHASE_ONE_ITERATIONS = 1000
 """Iteration limit of the violation minimization after a failed solve."""
 PHASE_ONE_RESTARTS = 3
 """Restarts of the violation minimization from where SLSQP broke down ("positive directional derivative")."""
+FEASIBILITY_MARGIN = 1e-2
+"""Violation, in multiples of ``FEASIBILITY_TOLERANCE``, at which phase 1 has found a feasible start."""
 INFEASIBILITY_THRESHOLD = 1e-3
 """Smallest violation (scaled units) at a stationary point of the violation for the status ``infeasible``;
 between ``FEASIBILITY_TOLERANCE`` and this the result is ``failed``, not proven infeasible."""
@@ -79,7 +81,9 @@ def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
     ``min t  s.t.  c_in(y) ≤ t,  |c_eq(y)| ≤ t,  −1 ≤ y ≤ 1`` by SLSQP on ``(y, t)``, with the exact Jacobians
     when ``exact``; SLSQP restarts from where it broke down, up to ``PHASE_ONE_RESTARTS`` times. Returns the point,
     its largest violation and whether SLSQP converged: a KKT point of the min-max violation, a local certificate
-    that no nearby point is feasible when ``t > 0``.
+    that no nearby point is feasible when ``t > 0``. It stops at the first iterate within ``FEASIBILITY_MARGIN``
+    times ``FEASIBILITY_TOLERANCE`` of the feasible set (reported as converged): phase 1 needs a feasible point,
+    not the most feasible one.
     """
     n = len(y0)
 
@@ -92,19 +96,23 @@ def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
         rows = np.vstack([problem.inequality_jacobian(z[:n]), equalities, -equalities])
         return np.hstack([rows, -np.ones((rows.shape[0], 1))])
 
+    def stop_when_feasible(z: np.ndarray) -> None:
+        if _largest_violation(problem, np.clip(z[:n], -1.0, 1.0)) <= FEASIBILITY_MARGIN * FEASIBILITY_TOLERANCE:
+            raise StopIteration
+
     y = np.asarray(y0, dtype=float)
-    run = None
     for _ in range(PHASE_ONE_RESTARTS + 1):
         start = np.append(y, max(float(np.max(violations(np.append(y, 0.0)))), 0.0))
         run = minimize(lambda z: z[n], start, jac=lambda z: np.eye(n + 1)[n], method="SLSQP",
                        bounds=[(-1.0, 1.0)] * n + [(0.0, None)],
                        constraints=[{"type": "ineq", "fun": lambda z: -violations(z),
                                      **({"jac": lambda z: -jacobian(z)} if exact else {})}],
-                       options={"maxiter": max_iter, "ftol": 1e-12})
+                       options={"maxiter": max_iter, "ftol": 1e-12}, callback=stop_when_feasible)
         y = np.clip(np.asarray(run.x[:n]), -1.0, 1.0)
-        if run.success:
-            break
-    return y, _largest_violation(problem, y), bool(run is not None and run.success)
+        violation = _largest_violation(problem, y)
+        if run.success or violation <= FEASIBILITY_MARGIN * FEASIBILITY_TOLERANCE:
+            return y, violation, True
+    return y, violation, False
 
 
 def _largest_violation(problem: GaitProblem, y: np.ndarray) -> float:

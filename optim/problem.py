@@ -33,8 +33,8 @@ class Problem:
         ub: Upper bounds, shape ``(n,)`` (``+inf`` for none) or ``None``.
         hessian: ``H(x) -> (n, n)``, a symmetric positive semidefinite approximation of the objective's
             Hessian (the Gauss–Newton matrix ``2 J'J`` of a least-squares objective ``|r(x)|²``), or ``None``.
-            The SQP's matrix is then ``H(x)`` plus a damped BFGS matrix that learns the rest of the
-            Lagrangian's curvature (a structured quasi-Newton method, Dennis & Schnabel ch. 11).
+            The SQP's matrix is then ``H(x)`` plus a symmetric rank-one estimate of the rest of the
+            Lagrangian's curvature (a structured quasi-Newton method, :class:`~optim.structured.StructuredSR1`).
 
     """
 

@@ -20,6 +20,7 @@ from optim.problem import Problem
 from optim.qp import solve_qp
 from optim.result import IterationRecord, Multipliers, Result
 from optim.scaling import Scaling, compute_scaling
+from optim.structured import StructuredSR1
 
 FloatArray = NDArray[np.float64]
 Callback = Callable[[IterationRecord], bool | None]
@@ -94,8 +95,9 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
     """Minimize ``problem`` from ``x0`` by SQP with damped BFGS and least-distance (NNLS) QPs.
 
     Each iteration solves a QP for the scaled problem (elastic l1 version when the
-    linearization is inconsistent; its Hessian is ``problem.hessian`` plus the BFGS matrix when the
-    problem gives an objective Hessian approximation), updates the per-constraint l1 penalties from the
+    linearization is inconsistent; its Hessian is damped BFGS, or, when the problem gives an objective
+    Hessian approximation, that plus an SR1 estimate of the rest, :class:`~optim.structured.StructuredSR1`),
+    updates the per-constraint l1 penalties from the
     multipliers (Powell),
     and runs a backtracking line search on the l1 merit function with second-order
     corrections of a rejected full step that increased the violation (Maratos effect).
@@ -158,7 +160,8 @@ class _SQP:
         self.opts = opts
         self.callback = callback
         self.start = start
-        self.bfgs = DampedBFGS(ev.n, scaled=opts.hessian_scaling)
+        self.quasi_newton: DampedBFGS | StructuredSR1 = (DampedBFGS(ev.n, scaled=opts.hessian_scaling)
+                                                 if ev.problem.hessian is None else StructuredSR1(ev.n))
         self.penalties = Penalties(ev.m_eq, ev.m_in, opts.max_penalty)
         self.weight = opts.elastic_weight
         self.history: list[IterationRecord] = []
@@ -178,8 +181,11 @@ class _SQP:
                        hess=None if p.hess is None else self.sc.objective * p.hess)
 
     def matrix(self, s: _Scaled) -> FloatArray:
-        """The QP's Hessian: the BFGS matrix, plus the user's objective Hessian approximation when given."""
-        return self.bfgs.matrix if s.hess is None else s.hess + self.bfgs.matrix
+        """The QP's Hessian at the linearization ``s``."""
+        if isinstance(self.quasi_newton, StructuredSR1):
+            assert s.hess is not None
+            return self.quasi_newton.combined(s.hess)
+        return self.quasi_newton.matrix
 
     def merit_at(self, p: Point) -> float:
         if not (np.isfinite(p.f) and np.all(np.isfinite(p.c)) and np.all(np.isfinite(p.h))):
@@ -361,8 +367,8 @@ class _SQP:
         for k in range(opts.max_iter + 1):
             step = self.compute_step(s, p.x)
             if step is None:
-                if not self.bfgs.identity:
-                    self.bfgs.reset()
+                if not self.quasi_newton.identity:
+                    self.quasi_newton.reset()
                     continue
                 tiny = last_norm <= LS_FAILURE_INFEASIBLE * (1.0 + float(np.max(np.abs(p.x))))
                 if was_elastic and self.violation(p) > opts.feasibility_tol and tiny:
@@ -418,8 +424,8 @@ class _SQP:
                 break
             found = self.line_search(p, s, step)
             if found is None:
-                if not self.bfgs.identity:
-                    self.bfgs.reset()
+                if not self.quasi_newton.identity:
+                    self.quasi_newton.reset()
                     continue
                 stalled = step.feasibility_reduction <= LS_FAILURE_INFEASIBLE * max(1.0, s.violation)
                 if step.elastic and viol > opts.feasibility_tol and stalled and k >= INFEASIBLE_STALL:
@@ -442,10 +448,11 @@ class _SQP:
             dx = new.x - p.x
             last_norm = float(np.max(np.abs(dx)))
             flat = flat + 1 if abs(s_new.f - s.f) <= opts.tol * max(1.0, abs(s.f)) else 0
-            if s_new.hess is not None:
-                # Structured secant: the BFGS part learns only what the given Hessian misses.
-                grad_diff = grad_diff - s_new.hess @ dx
-            self.bfgs.update(dx, grad_diff)
+            if isinstance(self.quasi_newton, StructuredSR1):
+                assert s_new.hess is not None
+                self.quasi_newton.update(dx, grad_diff, s_new.hess)
+            else:
+                self.quasi_newton.update(dx, grad_diff)
             p, s = new, s_new
             nit += 1
             v = self.violation(p)
