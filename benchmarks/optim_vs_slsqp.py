@@ -4,12 +4,18 @@ Run from the repository root: ``python benchmarks/optim_vs_slsqp.py``.
 Both solvers get the same starting points and analytic derivatives; nfev counts
 objective evaluations.  A problem counts as solved when the objective is within
 1e-6 (relative) of the published optimum and the violation is <= 1e-8.
+
+The two stopping tests differ (optim: KKT error <= tol; SLSQP: objective change <= ftol), so each
+solver runs at the loosest of ``TOLERANCES`` at which it still solves as many problems as at any of
+them (a looser test saves evaluations but, past a point, stops short of the required accuracy); the
+scan is printed first, then the table at the chosen tolerances.
 """
 
 from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +28,7 @@ from tests.optim.hs_problems import LIBRARY, HSProblem
 
 OBJECTIVE_RTOL = 1e-6
 FEASIBILITY_TOL = 1e-8
-SLSQP_FTOL = 1e-10
+TOLERANCES = (1e-6, 1e-7, 1e-8, 1e-10, 1e-12)
 
 
 def _violation(hs: HSProblem, x: np.ndarray) -> float:
@@ -38,7 +44,7 @@ def _violation(hs: HSProblem, x: np.ndarray) -> float:
     return v
 
 
-def _slsqp(hs: HSProblem) -> tuple[int, int, float, float, float]:
+def _slsqp(hs: HSProblem, ftol: float) -> tuple[int, int, float, float, float]:
     count = [0]
 
     def f(x: np.ndarray) -> float:
@@ -59,7 +65,7 @@ def _slsqp(hs: HSProblem) -> tuple[int, int, float, float, float]:
                         np.array(hs.ub) if hs.ub else np.full(n, np.inf))
     t = time.perf_counter()
     r = minimize(f, np.array(hs.x0), jac=hs.gradient, method="SLSQP", bounds=bounds, constraints=cons,
-                 options={"ftol": SLSQP_FTOL, "maxiter": 500})
+                 options={"ftol": ftol, "maxiter": 500})
     return int(r.nit), count[0], time.perf_counter() - t, float(r.fun), _violation(hs, r.x)
 
 
@@ -67,20 +73,38 @@ def _solved(hs: HSProblem, fun: float, viol: float) -> bool:
     return abs(fun - hs.f_opt) <= OBJECTIVE_RTOL * max(1.0, abs(hs.f_opt)) and viol <= FEASIBILITY_TOL
 
 
+def _optim(hs: HSProblem, tol: float) -> tuple[int, int, float, float, float, bool]:
+    r = solve(hs.problem(), np.array(hs.x0), tol=tol)
+    return r.nit, r.nfev, r.time_s, r.fun, r.max_violation, r.success
+
+
+def _loosest(name: str, run: Callable[[HSProblem, float], tuple]) -> float:
+    """The loosest tolerance at which ``run`` solves the most problems; prints the scan."""
+    solved = {}
+    for tol in TOLERANCES:
+        results = [(hs, run(hs, tol)) for hs in LIBRARY]
+        solved[tol] = sum(_solved(hs, r[3], r[4]) and (len(r) < 6 or r[5]) for hs, r in results)
+        print(f"{name} tol {tol:g}: solved {solved[tol]}/{len(LIBRARY)}, "
+              f"median nfev {np.median([r[1] for _, r in results]):g}")
+    best = max(solved.values())
+    return next(tol for tol in TOLERANCES if solved[tol] == best)
+
+
 def main() -> None:
-    """Run both solvers and print the comparison table."""
+    """Scan the tolerances, then run both solvers at theirs and print the comparison table."""
+    tol, ftol = _loosest("optim", _optim), _loosest("SLSQP", _slsqp)
     head = f"{'problem':8s} | {'optim it':>8s} {'nfev':>5s} {'ms':>7s} {'f':>14s} {'viol':>8s} {'ok':>3s} | " \
            f"{'slsqp it':>8s} {'nfev':>5s} {'ms':>7s} {'f':>14s} {'viol':>8s} {'ok':>3s}"
     print(head)
     print("-" * len(head))
     rows = []
     for hs in LIBRARY:
-        r = solve(hs.problem(), np.array(hs.x0))
-        ok_o = r.success and _solved(hs, r.fun, r.max_violation)
-        s = _slsqp(hs)
+        r = _optim(hs, tol)
+        ok_o = r[5] and _solved(hs, r[3], r[4])
+        s = _slsqp(hs, ftol)
         ok_s = _solved(hs, s[3], s[4])
-        rows.append((r.nit, r.nfev, r.time_s, ok_o, s[0], s[1], s[2], ok_s))
-        print(f"{hs.name:8s} | {r.nit:8d} {r.nfev:5d} {r.time_s * 1e3:7.2f} {r.fun:14.8g} {r.max_violation:8.1e} "
+        rows.append((r[0], r[1], r[2], ok_o, s[0], s[1], s[2], ok_s))
+        print(f"{hs.name:8s} | {r[0]:8d} {r[1]:5d} {r[2] * 1e3:7.2f} {r[3]:14.8g} {r[4]:8.1e} "
               f"{'y' if ok_o else 'N':>3s} | {s[0]:8d} {s[1]:5d} {s[2] * 1e3:7.2f} {s[3]:14.8g} {s[4]:8.1e} "
               f"{'y' if ok_s else 'N':>3s}")
     a = np.array(rows, dtype=float)
@@ -90,7 +114,7 @@ def main() -> None:
           f"{a[:, 6].sum() * 1e3:7.2f} {'':14s} {'':8s} {int(a[:, 7].sum()):3d}")
     print(f"median nfev: optim {np.median(a[:, 1]):.1f}, SLSQP {np.median(a[:, 5]):.1f}; "
           f"solved: optim {int(a[:, 3].sum())}/{len(rows)}, SLSQP {int(a[:, 7].sum())}/{len(rows)} "
-          f"(SLSQP ftol={SLSQP_FTOL:g})")
+          f"(optim tol={tol:g}, SLSQP ftol={ftol:g})")
 
 
 if __name__ == "__main__":

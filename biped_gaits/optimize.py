@@ -61,8 +61,9 @@ def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_i
                                            hessian=problem.objective_gauss_newton if exact else None), x0,
                              tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2,
                              hessian_scaling=not exact)
+        # JSON has no inf: a solve that never solved a QP has no KKT error (null).
         return {"x": result.x, "status": result.status, "message": result.message, "iterations": result.nit,
-                "evaluations": result.nfev, "kkt_error": result.kkt_error}
+                "evaluations": result.nfev, "kkt_error": result.kkt_error if math.isfinite(result.kkt_error) else None}
     scipy_result = minimize(
         objective, x0, method="SLSQP", jac=gradient, bounds=list(zip(lower, upper, strict=True)),
         constraints=[{"type": "eq", "fun": eq, **({"jac": eq_jacobian} if exact else {})},

@@ -9,6 +9,8 @@ from numpy.typing import ArrayLike
 
 from optim.errors import OptionError
 
+QP_SOLVERS = ("nnls", "proxsuite")
+
 
 @dataclass(frozen=True)
 class Options:
@@ -32,6 +34,7 @@ class Options:
     elastic_weight: float = 100.0
     max_penalty: float = 1e12
     hessian_scaling: bool = True
+    qp_solver: str = "nnls"
 
     @classmethod
     def build(cls, tol: float, max_iter: int, extra: dict[str, Any]) -> Options:
@@ -62,5 +65,7 @@ class Options:
             raise OptionError(f"finite_difference must be 'forward' or 'central'; got {self.finite_difference!r}.")
         if self.fd_step is not None and not self.fd_step > 0:
             raise OptionError(f"fd_step must be > 0 or None; got {self.fd_step!r}.")
+        if self.qp_solver not in QP_SOLVERS:
+            raise OptionError(f"qp_solver must be one of {QP_SOLVERS}; got {self.qp_solver!r}.")
         if self.max_backtracks < 1 or not 0 < self.armijo < 0.5:
             raise OptionError("max_backtracks must be >= 1 and armijo in (0, 0.5).")

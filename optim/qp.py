@@ -101,7 +101,7 @@ def _violated(gmat: FloatArray, u: FloatArray, d: FloatArray) -> NDArray[np.bool
 
 
 def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
-             u: FloatArray) -> QPSolution | None:
+             u: FloatArray, backend: str = "nnls") -> QPSolution | None:
     """Solve the QP by constraint generation; None when it is inconsistent (or ``Z'BZ`` is not positive definite).
 
     Sampled trajectory constraints give QPs with far more rows than variables (gait 4: 1809 rows, 32
@@ -119,32 +119,40 @@ def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat
         b: Equality right-hand side ``(m_e,)``.
         gmat: Inequality matrix ``(m, n)``.
         u: Inequality right-hand side ``(m,)``.
+        backend: ``"nnls"`` (the least-distance solver below) or ``"proxsuite"`` (``optim.proxqp``, warm-started
+            on each enlarged working set from the previous solution).
 
     Returns:
         The solution, or None.
 
     """
     m, width = u.size, WORKING_ROWS * g.size
+    if backend == "proxsuite":
+        from optim.proxqp import solve_proxqp as solver
+    else:
+        solver = _least_distance_qp
     if m <= 2 * width:
-        return _solve_all(bmat, g, a, b, gmat, u)
+        return solver(bmat, g, a, b, gmat, u)
     distance = u / np.maximum(np.linalg.norm(gmat, axis=1), np.finfo(float).tiny)
     working = u <= 0.0
     working[np.argpartition(distance, width)[:width]] = True
+    warm = None
     while True:
         rows = np.flatnonzero(working)
-        sol = _solve_all(bmat, g, a, b, gmat[rows], u[rows])
+        sol = solver(bmat, g, a, b, gmat[rows], u[rows], warm)
         if sol is None:
             return None
+        z = np.zeros(m)
+        z[rows] = sol.z
         violated = _violated(gmat, u, sol.d) & ~working
         if not violated.any():
-            z = np.zeros(m)
-            z[rows] = sol.z
             return QPSolution(d=sol.d, y=sol.y, z=z)
         working |= violated
+        warm = QPSolution(d=sol.d, y=sol.y, z=z[working])
 
 
-def _solve_all(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
-               u: FloatArray) -> QPSolution | None:
+def _least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+                       u: FloatArray, warm: QPSolution | None = None) -> QPSolution | None:
     """Solve the QP on all its rows; None when they are inconsistent (or ``Z'BZ`` is not positive definite).
 
     Args:
@@ -154,6 +162,7 @@ def _solve_all(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gm
         b: Equality right-hand side ``(m_e,)``.
         gmat: Inequality matrix ``(m, n)``.
         u: Inequality right-hand side ``(m,)``.
+        warm: Not used: the least-distance solution is direct (the backends share one signature).
 
     Returns:
         The solution, or None.

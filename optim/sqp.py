@@ -128,7 +128,8 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
             ``armijo`` (1e-4), ``elastic_weight`` (100, initial elastic slack weight),
             ``max_penalty`` (1e12, cap of the merit and elastic weights),
             ``hessian_scaling`` (True: rescale the BFGS identity by ``|y|/|s|`` at each
-            (re)start, :class:`~optim.bfgs.DampedBFGS`).
+            (re)start, :class:`~optim.bfgs.DampedBFGS`), ``qp_solver`` ("nnls": the
+            least-distance QP of :mod:`optim.qp`; "proxsuite": ProxQP, :mod:`optim.proxqp`).
 
     Returns:
         The result.
@@ -214,7 +215,7 @@ class _SQP:
         """Normal QP step, or the relaxed (elastic) step when the linearization is inconsistent."""
         b = self.matrix(s)
         gmat, u = self.rows(s, x, s.h)
-        sol = solve_qp(b, s.g, s.je, -s.c, gmat, u)
+        sol = solve_qp(b, s.g, s.je, -s.c, gmat, u, self.opts.qp_solver)
         if sol is not None:
             z, zbox = self.split(sol.z)
             return _Step(d=sol.d, y=sol.y, z=z, zbox=zbox, elastic=False, feasibility_reduction=s.violation)
@@ -226,7 +227,7 @@ class _SQP:
         for _ in range(MAX_STEERING + 1):
             w_eq = np.maximum(self.penalties.eq, self.weight)
             w_soft = np.maximum(self.penalties.ineq[soft], self.weight)
-            trial = solve_elastic(b, s.g, s.je, s.c, gmat, u, soft, w_eq, w_soft)
+            trial = solve_elastic(b, s.g, s.je, s.c, gmat, u, soft, w_eq, w_soft, self.opts.qp_solver)
             if trial is None:
                 # Larger weights only make the least-distance problem worse conditioned.
                 break
@@ -257,7 +258,7 @@ class _SQP:
         weight = FEASIBILITY_WEIGHT
         while True:
             feas = solve_elastic(b, np.zeros_like(s.g), s.je, s.c, gmat, u, soft, np.full(s.c.size, weight),
-                                 np.full(soft.size, weight))
+                                 np.full(soft.size, weight), self.opts.qp_solver)
             if feas is not None:
                 return max(s.violation - _linear_violation(s, feas.d), 0.0)
             if weight <= self.opts.elastic_weight:
@@ -344,7 +345,7 @@ class _SQP:
         c_t = self.sc.eq * trial.c
         h_t = self.sc.ineq * trial.h
         gmat, u = self.rows(s, p.x, h_t - s.ji @ d)
-        sol = solve_qp(self.matrix(s), s.g, s.je, s.je @ d - c_t, gmat, u)
+        sol = solve_qp(self.matrix(s), s.g, s.je, s.je @ d - c_t, gmat, u, self.opts.qp_solver)
         if sol is None:
             return None
         return self.ev.values(np.clip(p.x + sol.d, self.ev.lb, self.ev.ub))

@@ -85,3 +85,12 @@ def test_a_toe_rotation_without_time_law_is_not_regular(table3):
     assert not step.regular and step.phases[1].duration > 100.0
     reference = GaitResult.load(DATA / "table3_gait4_1.2.json")
     assert problem.evaluate(problem.scaled(np.array(reference.parameters))).regular
+
+
+def test_a_start_without_time_law_fails_honestly_and_still_saves(tmp_path):
+    """Gait 4 at 0.3 m/s from the kinematic guess: the toe rotation has no time law there (torques ~1e24 N m), no
+    QP can be solved; the result says so, is not called infeasible, and is a valid JSON file (no KKT error)."""
+    result = optimize("table3", 4, 0.3, samples=5)
+    assert result.status == "failed" and "no time law" in result.message
+    assert result.solver["kkt_error"] is None
+    assert GaitResult.load(result.save(tmp_path / "r.json")).status == "failed"

@@ -28,6 +28,12 @@ def test_analytic_derivatives(hs: HSProblem) -> None:
     _check(hs, True, OBJECTIVE_RTOL)
 
 
+@pytest.mark.parametrize("hs", LIBRARY, ids=[p.name for p in LIBRARY])
+def test_proxsuite_qp_subproblems(hs: HSProblem) -> None:
+    """The ProxQP backend; its iterative QP solutions bound the KKT accuracy (HS065 stalls at ~4e-7)."""
+    _check(hs, True, OBJECTIVE_RTOL, qp_solver="proxsuite", tol=1e-6)
+
+
 @pytest.mark.parametrize("name", FD_PROBLEMS)
 def test_forward_finite_differences(name: str) -> None:
     hs = next(p for p in LIBRARY if p.name == name)

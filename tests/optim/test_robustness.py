@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from optim import BoundsError, NonFiniteError, OptimError, OptionError, Problem, ShapeError, solve
+from optim.options import QP_SOLVERS
 
 FEASIBILITY_TOL = 1e-8
 OBJECTIVE_TOL = 1e-6
@@ -21,15 +22,17 @@ def _disk_and_halfplane() -> Problem:
         ineq_jacobian=lambda x: np.array([2 * x, [-1.0, -1.0]]))
 
 
-def test_infeasible_problem_reports_violation() -> None:
-    result = solve(_disk_and_halfplane(), np.array([2.0, -1.0]))
+@pytest.mark.parametrize("qp_solver", QP_SOLVERS)
+def test_infeasible_problem_reports_violation(qp_solver: str) -> None:
+    result = solve(_disk_and_halfplane(), np.array([2.0, -1.0]), qp_solver=qp_solver)
     assert result.status == "infeasible"
     assert not result.success
     assert result.max_violation > 0.1
     assert result.max_violation == min(r.max_violation for r in result.history)
 
 
-def test_inconsistent_first_linearization_is_solved() -> None:
+@pytest.mark.parametrize("qp_solver", QP_SOLVERS)
+def test_inconsistent_first_linearization_is_solved(qp_solver: str) -> None:
     """At x0 = (0.5, 0) the linearized rows read 2(d1 + d2) = 3 and d1 + d2 <= -0.5.
 
     The problem itself is feasible (x1 + x2 = 2, x2^2 >= 2); optimum 8 - 4 sqrt(2).
@@ -41,7 +44,7 @@ def test_inconsistent_first_linearization_is_solved() -> None:
         eq_jacobian=lambda x: np.array([[2.0, 2.0]]),
         ineq=lambda x: np.array([x[0] + x[1] - x[1] ** 2]),
         ineq_jacobian=lambda x: np.array([[1.0, 1.0 - 2.0 * x[1]]]))
-    result = solve(problem, np.array([0.5, 0.0]))
+    result = solve(problem, np.array([0.5, 0.0]), qp_solver=qp_solver)
     assert result.history[0].elastic
     assert result.status == "optimal", result.message
     assert abs(result.fun - (8.0 - 4.0 * np.sqrt(2.0))) <= OBJECTIVE_TOL
@@ -122,3 +125,8 @@ def test_wrong_hessian_shape() -> None:
     problem = Problem(objective=lambda x: float(x @ x), gradient=lambda x: 2 * x, hessian=lambda x: np.eye(3))
     with pytest.raises(ShapeError, match="hessian"):
         solve(problem, np.zeros(2))
+
+
+def test_unknown_qp_solver() -> None:
+    with pytest.raises(OptionError, match="qp_solver"):
+        solve(_simple(), np.zeros(2), qp_solver="quadprog")
