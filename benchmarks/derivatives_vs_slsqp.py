@@ -8,7 +8,7 @@ time to that of optim with exact derivatives. With ``--sweep``, the time of a sw
 (0.1 m/s steps up to ``--top``) with two workers.
 
 usage: python benchmarks/derivatives_vs_slsqp.py [--gaits 1,2] [--methods optim-exact,slsqp-exact,optim-fd,slsqp-fd]
-                                                 [--sweep DIR --top 1.2]
+                                                 [--sweep [--top 2.0] [--store DIR]]
 """
 
 import argparse
@@ -27,11 +27,13 @@ METHODS = {"optim-exact": ("optim", "exact"), "slsqp-exact": ("slsqp", "exact"),
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--gaits", default="1,2,3,4,5,6")
-parser.add_argument("--methods", default=",".join(METHODS))
+parser.add_argument("--methods", default=",".join(METHODS), help="comma-separated; empty for none")
 parser.add_argument("--sweep", action="store_true", help="also time a sweep of --gaits with two workers")
-parser.add_argument("--top", type=float, default=1.2, help="largest speed of the sweep, m/s")
+parser.add_argument("--top", type=float, default=2.0, help="largest speed of the sweep, m/s")
+parser.add_argument("--store", type=Path, help="keep the sweep's results in this new directory (a temporary one "
+                                               "by default)")
 arguments = parser.parse_args()
-methods = arguments.methods.split(",")
+methods = [m for m in arguments.methods.split(",") if m]
 print(f"{'gait':>4} {'v':>4} {'method':>12} {'status':>15} {'time s':>7} {'iter':>5} {'nfev':>5} {'cost N²ms':>10} "
       f"{'viol':>8} {'time / optim-exact':>18}", flush=True)
 for gait in (int(g) for g in arguments.gaits.split(",")):
@@ -50,9 +52,11 @@ for gait in (int(g) for g in arguments.gaits.split(",")):
 if arguments.sweep:
     gaits = [int(g) for g in arguments.gaits.split(",")]
     speeds = [round(v, 10) for v in np.arange(0.1, arguments.top + 1e-9, 0.1)]
-    with tempfile.TemporaryDirectory() as directory:
+    if arguments.store is not None and arguments.store.exists() and any(arguments.store.iterdir()):
+        parser.error(f"--store {arguments.store} is not empty: a sweep would resume from it")
+    with tempfile.TemporaryDirectory() as scratch:
         began = time.perf_counter()
-        results = sweep("table3", gaits, speeds, Path(directory), workers=2)
+        results = sweep("table3", gaits, speeds, arguments.store or Path(scratch), workers=2)
         elapsed = time.perf_counter() - began
     optimal = sum(r.optimal for r in results)
     print(f"sweep of gaits {gaits} over {len(speeds)} speeds (0.1..{arguments.top:g} m/s), two workers: "
