@@ -15,7 +15,7 @@ import os
 import tempfile
 import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -75,9 +75,15 @@ def solve_with_continuation(
 
 @dataclass
 class Store:
-    """A sweep directory: result files and their index."""
+    """A sweep directory: result files and their index.
+
+    ``index.json`` is rewritten from the files after every save (so that a sweep killed at any point leaves an
+    index of what is on disk); each file is parsed once per change (by its modification time and size): a sweep
+    of 90 results spent 18 s re-reading them otherwise.
+    """
 
     directory: Path
+    _rows: dict[str, tuple[tuple[int, int], dict[str, Any]]] = field(default_factory=dict, repr=False)
 
     def path(self, gait: int, speed: float) -> Path:
         """Where the result of (gait, speed) lives."""
@@ -101,8 +107,18 @@ class Store:
 
     def write_index(self) -> None:
         """``index.json``: gait, speed, status, cost and file of every stored result (written atomically)."""
-        rows = [{"gait": r.gait, "speed": r.speed, "status": r.status, "cost": r.cost,
-                 "file": result_name(r.gait, r.speed)} for r in self.results()]
+        rows = []
+        for path in sorted(self.directory.glob("gait*_*.json")):
+            stat = path.stat()
+            stamp = (stat.st_mtime_ns, stat.st_size)
+            cached = self._rows.get(path.name)
+            if cached is None or cached[0] != stamp:
+                r = GaitResult.load(path)
+                cached = stamp, {"gait": r.gait, "speed": r.speed, "status": r.status, "cost": r.cost,
+                                 "file": result_name(r.gait, r.speed)}
+                self._rows[path.name] = cached
+            rows.append(cached[1])
+        rows.sort(key=lambda row: (row["gait"], row["speed"]))
         handle, temporary = tempfile.mkstemp(dir=self.directory, prefix=".index.", suffix=".tmp")
         with os.fdopen(handle, "w") as stream:
             json.dump({"results": rows}, stream, indent=1)
@@ -280,7 +296,10 @@ def sweep(
     store.directory.mkdir(parents=True, exist_ok=True)
     speeds, gaits = list(speeds), list(gaits)
     total = len(speeds) * len(gaits)
-    tasks = [(robot, gait, speeds, str(store.directory.resolve()), options) for gait in gaits]
+    # The toe-rotation gaits first: their sweeps take the longest (table3: gait 6 105 s, 5 71 s, 4 46 s, 3 30 s,
+    # 1 and 2 5 s on one core), and the pool then fills the workers' remaining time with the short ones.
+    order = sorted(gaits, key=lambda gait: -gait)
+    tasks = [(robot, gait, speeds, str(store.directory.resolve()), options) for gait in order]
 
     def report() -> None:
         if progress:
