@@ -189,10 +189,12 @@ def _least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatA
         lq = solve_triangular(chol, q, lower=True)
         e = -solve_triangular(chol, gz.T, lower=True).T
         f = e @ lq - slack
-        # Rows constant on the null space are dropped (they must hold at d_p); the others
+        # Rows constant on the null space (negligible next to the largest row: a row of roundoff is as constant
+        # as a zero one, and would get a multiplier of 1e15) are dropped (they must hold at d_p); the others
         # are equilibrated (does not change the feasible set; multipliers rescale back).
         norms = np.linalg.norm(e, axis=1)
-        live = np.linalg.norm(gz, axis=1) > RANK_TOL * np.linalg.norm(gmat, axis=1)
+        largest = float(np.max(np.linalg.norm(gmat, axis=1), initial=0.0))
+        live = np.linalg.norm(gz, axis=1) > RANK_TOL * max(1.0, largest)
         if np.any(slack[~live] < -RANK_TOL * (1.0 + np.abs(u[~live]))):
             return None
         scale = 1.0 / norms[live]

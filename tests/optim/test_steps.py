@@ -69,3 +69,19 @@ def test_gauss_newton_hessian_speeds_up_a_least_squares_problem() -> None:
     assert plain.status == structured.status == "optimal"
     assert np.allclose(structured.x, plain.x, atol=1e-6)
     assert structured.nit < plain.nit
+
+
+def test_a_row_of_roundoff_is_a_constant_row() -> None:
+    """An active row whose gradient is roundoff (1e-17) gets no multiplier: it cannot balance the gradient.
+
+    (The first sample of a quantity fixed at a phase start, such as gait 3's back-foot pitch, gives such rows;
+    with a 1e15 multiplier they drove every merit penalty to its cap.)
+    """
+    from optim.qp import solve_qp
+
+    bmat, g = np.eye(2), np.array([-2.0, 1.0])
+    gmat, u = np.array([[1e-17, -1e-17], [0.0, 1.0]]), np.array([0.0, 1.0])
+    sol = solve_qp(bmat, g, np.zeros((0, 2)), np.zeros(0), gmat, u)
+    assert sol is not None
+    # d = -g pushes 1e-17 (d1 - d2) up to 3e-17, a violation of roundoff size, not a constraint.
+    assert np.allclose(sol.d, [2.0, -1.0]) and np.all(sol.z == 0.0)
