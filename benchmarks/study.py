@@ -6,7 +6,7 @@ processes, into OUT/ROBOT (resumable: rerun to continue); then ``viz.report.writ
 DOCS/ROBOT (REPORT.md, PNG and SVG figures). Prints each robot's time and the total.
 
 usage: python benchmarks/study.py [--robots table3,phema,rabbit] [--out study] [--docs docs/study]
-                                  [--speeds 0.1:2.5:0.1] [--workers 2] [--resolution 0.025] [--solvers slsqp,optim]
+                                  [--speeds 0.1:2.5:0.1] [--workers 2] [--resolution 0.025] [--solvers optim,slsqp]
 """
 
 import argparse
@@ -23,8 +23,8 @@ parser.add_argument("--docs", type=Path, default=Path("docs/study"), help="the r
 parser.add_argument("--speeds", default="0.1:2.5:0.1")
 parser.add_argument("--workers", type=int, default=2)
 parser.add_argument("--resolution", type=float, default=0.025)
-parser.add_argument("--solvers", default="slsqp,optim",
-                    help="tried in turn at each speed until one ends optimal (SLSQP: faster with exact derivatives)")
+parser.add_argument("--solvers", default="optim,slsqp",
+                    help="tried in turn at each speed and start until one ends optimal")
 arguments = parser.parse_args()
 total = 0.0
 for robot in arguments.robots.split(","):
