@@ -116,16 +116,6 @@ def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
     return y, violation, False
 
 
-def _proves_infeasible(problem: GaitProblem, attempt: tuple[np.ndarray, float, bool]) -> bool:
-    """Whether a violation minimization ``(y, violation, converged)`` is evidence that the gait is infeasible.
-
-    It must have converged (a stationary point of the largest violation) above ``INFEASIBILITY_THRESHOLD``, at a
-    point where every toe rotation has its time law (elsewhere the violation is flat in the parameters).
-    """
-    y, violation, converged = attempt
-    return converged and violation > INFEASIBILITY_THRESHOLD and problem.evaluate(y).regular
-
-
 def _largest_violation(problem: GaitProblem, y: np.ndarray) -> float:
     """Largest violation (scaled units) of the inequalities and of the speed equality at ``y``, 0 if none."""
     return max(float(np.max(problem.inequalities(y))), float(np.max(np.abs(problem.equalities(y)))), 0.0)
@@ -209,36 +199,26 @@ def optimize(
         first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, exact)
         if first[1] <= FEASIBILITY_TOLERANCE:
             y0 = first[0]
-    if first is not None and _proves_infeasible(problem, first):
-        # The violation's minimization from the start converged outside the feasible set: the SQP would only
-        # spend its iteration limit there (gait 4 of table3 at 1.9 m/s: 300 iterations, 25 s).
-        run: dict[str, Any] = {"x": first[0], "status": "infeasible", "iterations": 0, "evaluations": 0,
-                               "message": "no solve: the start's violation minimization converged outside the "
-                                          "feasible set"}
-    else:
-        run = _solve(solver, problem, exact, y0, max_iter, tol)
+    run = _solve(solver, problem, exact, y0, max_iter, tol)
     elapsed = time.perf_counter() - began
     y = np.asarray(run["x"], dtype=float)
     grid, grid_cost = _violations(problem, y)
     max_violation = max(grid.values())
-    status, message = str(run["status"]), str(run["message"])
+    status, message = run["status"], run["message"]
     if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
         status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
     elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
-        if first is not None and run["iterations"] == 0 and status == "infeasible":
-            attempt = first
-        else:
-            # Is there a feasible point at all? Minimize the violation from where the solver stopped; the
-            # start's own minimization ran before the solve (a start the solver left infeasible when it was
-            # feasible says nothing about the feasible set).
-            from_end = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
-            if from_end[1] <= FEASIBILITY_TOLERANCE and not retried:
-                return optimize(robot, gait, speed, options=options, start=problem.parameters(from_end[0]),
-                                samples=samples, solver=solver, max_iter=max_iter, tol=tol,
-                                derivatives=derivatives, retried=True)
-            attempt = min([from_end, first or (y0, 0.0, True)], key=lambda candidate: candidate[1])
-        y_best, violation, converged = attempt
-        if _proves_infeasible(problem, attempt):
+        # Is there a feasible point at all? Minimize the violation from where the solver stopped; the start's own
+        # minimization ran before the solve (a start the solver left infeasible when it was feasible says
+        # nothing about the feasible set).
+        from_end = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
+        if from_end[1] <= FEASIBILITY_TOLERANCE and not retried:
+            return optimize(robot, gait, speed, options=options, start=problem.parameters(from_end[0]),
+                            samples=samples, solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives,
+                            retried=True)
+        y_best, violation, converged = min([from_end, first or (y0, 0.0, True)], key=lambda attempt: attempt[1])
+        regular = problem.evaluate(y_best).regular
+        if converged and regular and violation > INFEASIBILITY_THRESHOLD:
             status, y = "infeasible", y_best
             grid, grid_cost = _violations(problem, y)
             max_violation = max(grid.values())
@@ -247,10 +227,9 @@ def optimize(
                        f"best to {violation:.3g} (a local minimum: another start may still find a gait)")
         else:
             status = "failed" if status == "infeasible" else status
-            lawless = not problem.evaluate(y_best).regular
             message += (f"; minimizing the violation from there and from the start reached {violation:.3g}"
                         f"{'' if converged else ' without converging'}"
-                        f"{' where the toe rotation has no time law (no evidence either way)' if lawless else ''}")
+                        f"{'' if regular else ' where the toe rotation has no time law (no evidence either way)'}")
         worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
         message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)
     dense, cost = _violations(problem, y, DENSE_SAMPLES)
