@@ -1,4 +1,4 @@
-"""General-purpose SQP solver with Lawson–Hanson (NNLS) QP subproblems.
+"""General-purpose SQP solver: QP subproblems by Lawson–Hanson least distance (NNLS) or ProxQP (proxsuite).
 
 Example:
     >>> from optim import Problem, solve

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import solve_triangular
-from scipy.optimize import nnls
+from scipy.optimize import lsq_linear, nnls
 
 FloatArray = NDArray[np.float64]
 
@@ -32,6 +32,8 @@ FEASIBILITY_TOL = 1e-8
 computed solution counts as infeasible."""
 NNLS_ITER_FACTOR = 10
 """NNLS iteration limit, in multiples of the number of constraint rows."""
+LSQ_TOL = 1e-14
+"""Tolerance of the bounded-variable least squares that replaces a wrong NNLS solution."""
 WORKING_ROWS = 2
 """Rows of the first working set, in multiples of the number of variables (see ``solve_qp``)."""
 
@@ -73,7 +75,11 @@ def _least_distance(e: FloatArray, f: FloatArray) -> tuple[FloatArray, FloatArra
     """``min ||w||  s.t.  E w >= f`` by NNLS: ``(w, multipliers)``, or None if inconsistent.
 
     ``f`` is normalized first: the NNLS residual ``1 - f'y = 1 / (1 + ||w||^2)`` would
-    otherwise look like an inconsistency for long steps.
+    otherwise look like an inconsistency for long steps. SciPy's ``nnls`` can stop at a point that is not
+    optimal when its passive columns become numerically dependent (condition 1e16; gait 1 at 1.1 m/s from the
+    kinematic start, an elastic QP of 100 variables and 983 rows: 549 rows violated by up to 1e4); its
+    solution is checked against the rows and, when wrong, recomputed by the bounded-variable least squares of
+    ``scipy.optimize.lsq_linear``.
     """
     k = e.shape[1]
     size = max(1.0, float(np.max(np.abs(f))))
@@ -84,11 +90,22 @@ def _least_distance(e: FloatArray, f: FloatArray) -> tuple[FloatArray, FloatArra
     try:
         y, _ = nnls(mat, rhs, maxiter=NNLS_ITER_FACTOR * max(mat.shape))
     except RuntimeError:
-        return None
+        y = None
+    if y is None or not _solves_least_distance(e, f, y):
+        y = lsq_linear(mat, rhs, bounds=(0.0, np.inf), method="bvls", tol=LSQ_TOL).x
     denom = 1.0 - float(f @ y)
     if denom <= INCONSISTENT_TOL:
         return None
     return e.T @ y * (size / denom), y * (size / denom)
+
+
+def _solves_least_distance(e: FloatArray, f: FloatArray, y: FloatArray) -> bool:
+    """Whether the NNLS solution ``y`` gives ``w`` with ``E w >= f`` (to ``FEASIBILITY_TOL``) or says inconsistent."""
+    denom = 1.0 - float(f @ y)
+    if denom <= INCONSISTENT_TOL:
+        return True
+    w = e.T @ y / denom
+    return bool(np.all(e @ w >= f - FEASIBILITY_TOL * (1.0 + np.abs(f) + np.abs(e) @ np.abs(w))))
 
 
 def _violated(gmat: FloatArray, u: FloatArray, d: FloatArray) -> NDArray[np.bool_]:

@@ -94,3 +94,9 @@ def test_a_start_without_time_law_fails_honestly_and_still_saves(tmp_path):
     assert result.status == "failed" and "no time law" in result.message
     assert result.solver["kkt_error"] is None
     assert GaitResult.load(result.save(tmp_path / "r.json")).status == "failed"
+
+
+def test_gait_1_at_1_1_m_s_from_the_kinematic_start():
+    """An elastic QP there made SciPy's NNLS stop at a non-optimal point (the QP "failed" at the first iteration)."""
+    result = optimize("table3", 1, 1.1, samples=5)
+    assert result.status == "optimal" and result.max_violation <= 1e-6

@@ -85,3 +85,13 @@ def test_a_row_of_roundoff_is_a_constant_row() -> None:
     assert sol is not None
     # d = -g pushes 1e-17 (d1 - d2) up to 3e-17, a violation of roundoff size, not a constraint.
     assert np.allclose(sol.d, [2.0, -1.0]) and np.all(sol.z == 0.0)
+
+
+def test_a_wrong_nnls_solution_is_recomputed() -> None:
+    """The least-distance solution is checked against its rows; a non-optimal NNLS point is replaced."""
+    from optim import qp
+
+    e, f = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]), np.array([1.0, 1.0, 3.0])
+    assert not qp._solves_least_distance(e, f / 3.0, np.array([0.1, 0.0, 0.0]))
+    w, z = qp._least_distance(e, f)  # type: ignore[misc]
+    assert np.allclose(w, [1.5, 1.5]) and np.all(e @ w >= f - 1e-12) and np.all(z >= 0.0)
