@@ -29,6 +29,8 @@ PHASE_ONE_ITERATIONS = 1000
 """Iteration limit of the violation minimization after a failed solve."""
 PHASE_ONE_RESTARTS = 3
 """Restarts of the violation minimization from where SLSQP broke down ("positive directional derivative")."""
+DOUBTFUL_START_ITERATIONS = 100
+"""Iteration limit of the solve from a start whose violation minimization converged outside the feasible set."""
 FEASIBILITY_MARGIN = 1e-2
 """Violation, in multiples of ``FEASIBILITY_TOLERANCE``, at which phase 1 has found a feasible start."""
 INFEASIBILITY_THRESHOLD = 1e-3
@@ -199,7 +201,14 @@ def optimize(
         first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, exact)
         if first[1] <= FEASIBILITY_TOLERANCE:
             y0 = first[0]
-    run = _solve(solver, problem, exact, y0, max_iter, tol)
+    # Where the start's violation minimization converged outside the feasible set, the SQP gets a shorter
+    # budget: that is a hint (not a proof: gait 1 at 1.1 m/s from the kinematic start stalls at 0.008, and the
+    # SQP from there ends optimal in 24 iterations), and at speeds a gait cannot reach the SQP otherwise runs
+    # its whole limit (300 iterations, 20 to 30 s) before the violation is minimized again from where it
+    # stopped.
+    doubtful = (first is not None and first[2] and first[1] > INFEASIBILITY_THRESHOLD
+                and problem.evaluate(first[0]).regular)
+    run = _solve(solver, problem, exact, y0, min(max_iter, DOUBTFUL_START_ITERATIONS) if doubtful else max_iter, tol)
     elapsed = time.perf_counter() - began
     y = np.asarray(run["x"], dtype=float)
     grid, grid_cost = _violations(problem, y)
