@@ -40,16 +40,31 @@ class StructuredSR1:
         self.identity = True
 
     def combined(self, hessian: FloatArray) -> FloatArray:
-        """``H + A`` with its eigenvalues floored at ``EIGENVALUE_FLOOR``."""
-        values, vectors = np.linalg.eigh(hessian + self.remainder)
-        floored: FloatArray = (vectors * np.maximum(values, EIGENVALUE_FLOOR)) @ vectors.T
-        return floored
+        """``H + A`` with its eigenvalues floored at ``EIGENVALUE_FLOOR``.
+
+        Where the sum is not finite or its eigenvalues do not converge (``H`` overflows at a point far outside
+        the feasible set), the estimate is forgotten, and then ``H`` too: the floor times the identity.
+        """
+        for matrix in (hessian + self.remainder, hessian):
+            if np.all(np.isfinite(matrix)):
+                try:
+                    values, vectors = np.linalg.eigh(matrix)
+                except np.linalg.LinAlgError:
+                    pass
+                else:
+                    floored: FloatArray = (vectors * np.maximum(values, EIGENVALUE_FLOOR)) @ vectors.T
+                    return floored
+            self.reset()
+        return EIGENVALUE_FLOOR * np.eye(len(hessian))
 
     def update(self, s: FloatArray, y: FloatArray, hessian: FloatArray) -> None:
-        """SR1 update of ``A`` for the step ``s``, Lagrangian gradient change ``y`` and ``H`` at the new point."""
+        """SR1 update of ``A`` for the step ``s``, Lagrangian gradient change ``y`` and ``H`` at the new point.
+
+        Skipped when ``r = y - (H + A) s`` is not finite or (nearly) orthogonal to ``s``, ``r = 0`` included.
+        """
         r = y - hessian @ s - self.remainder @ s
         rs = float(r @ s)
-        if not np.all(np.isfinite(r)) or abs(rs) < SR1_SKIP * float(np.linalg.norm(r) * np.linalg.norm(s)):
+        if not np.all(np.isfinite(r)) or abs(rs) <= SR1_SKIP * float(np.linalg.norm(r) * np.linalg.norm(s)):
             return
         self.remainder += np.outer(r, r / rs)
         self.identity = False

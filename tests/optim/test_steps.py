@@ -95,3 +95,15 @@ def test_a_wrong_nnls_solution_is_recomputed() -> None:
     assert not qp._solves_least_distance(e, f / 3.0, np.array([0.1, 0.0, 0.0]))
     w, z = qp._least_distance(e, f)  # type: ignore[misc]
     assert np.allclose(w, [1.5, 1.5]) and np.all(e @ w >= f - 1e-12) and np.all(z >= 0.0)
+
+
+def test_structured_sr1_survives_overflow_and_exact_secants() -> None:
+    """A non-finite ``H`` falls back to the floor; ``r = 0`` (the secant already holds) skips the update."""
+    from optim.structured import EIGENVALUE_FLOOR, StructuredSR1
+
+    quasi_newton = StructuredSR1(2)
+    hessian = np.diag([2.0, 3.0])
+    quasi_newton.update(np.array([1.0, 0.0]), hessian @ np.array([1.0, 0.0]), hessian)
+    assert quasi_newton.identity and np.all(quasi_newton.remainder == 0.0)
+    assert np.allclose(quasi_newton.combined(np.full((2, 2), np.inf)), EIGENVALUE_FLOOR * np.eye(2))
+    assert np.allclose(quasi_newton.combined(np.diag([-1.0, 5.0])), np.diag([EIGENVALUE_FLOOR, 5.0]))
