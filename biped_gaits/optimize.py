@@ -45,9 +45,10 @@ def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_i
            tol: float) -> dict[str, Any]:
     """Minimize the criterion s.t. the speed equality, the inequalities and ``-1 <= y <= 1`` with ``solver``.
 
-    With ``exact``, the derivatives are Pinocchio's (``GaitProblem.differentiate``), else finite differences.
-    optim's BFGS then starts from the identity without rescaling (``optim.bfgs.DampedBFGS``): 37 iterations
-    instead of 179 on gait 1 of table3, 102 instead of 284 on gait 4.
+    With ``exact``, the derivatives are Pinocchio's (``GaitProblem.differentiate``) and optim gets the
+    criterion's Gauss–Newton matrix as the known part of its Hessian (``optim.structured.StructuredSR1``:
+    gait 4 of table3 from its phase-1 start in 31 iterations, 57 with a damped-BFGS remainder); else the
+    solvers' finite differences, and optim's damped BFGS rescales its identity at each (re)start.
     """
     n = problem.layout.size
     lower, upper = -np.ones(n), np.ones(n)

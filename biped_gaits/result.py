@@ -7,7 +7,6 @@ target, so a killed run never leaves a partial file) and ``load`` reads it back.
 from __future__ import annotations
 
 import json
-import math
 import os
 import tempfile
 from dataclasses import asdict, dataclass, field, replace
@@ -59,10 +58,6 @@ def transition_records(step: HalfStep) -> list[dict[str, Any]]:
         }
         for t in step.transitions
     ]
-
-
-def _finite(value: float) -> float | None:
-    return float(value) if math.isfinite(value) else None
 
 
 @dataclass
