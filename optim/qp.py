@@ -104,8 +104,7 @@ def _solves_least_distance(e: FloatArray, f: FloatArray, y: FloatArray) -> bool:
     denom = 1.0 - float(f @ y)
     if denom <= INCONSISTENT_TOL:
         return True
-    w = e.T @ y / denom
-    return bool(np.all(e @ w >= f - FEASIBILITY_TOL * (1.0 + np.abs(f) + np.abs(e) @ np.abs(w))))
+    return not np.any(_violated(-e, -f, e.T @ y / denom))
 
 
 def _violated(gmat: FloatArray, u: FloatArray, d: FloatArray) -> NDArray[np.bool_]:

@@ -33,11 +33,14 @@ class StructuredSR1:
         self.remainder = np.zeros((n, n))
         self.identity = True
         """True while ``A`` is zero (fresh or just reset), as ``DampedBFGS.identity``."""
+        self._combined: tuple[FloatArray, FloatArray] | None = None
+        """The last ``(H, combined(H))``: the step, its line search and its corrections share one eigensolve."""
 
     def reset(self) -> None:
         """Forget the estimate: ``A = 0``."""
         self.remainder[...] = 0.0
         self.identity = True
+        self._combined = None
 
     def combined(self, hessian: FloatArray) -> FloatArray:
         """``H + A`` with its eigenvalues floored at ``EIGENVALUE_FLOOR``.
@@ -45,6 +48,13 @@ class StructuredSR1:
         Where the sum is not finite or its eigenvalues do not converge (``H`` overflows at a point far outside
         the feasible set), the estimate is forgotten, and then ``H`` too: the floor times the identity.
         """
+        if self._combined is not None and self._combined[0] is hessian:
+            return self._combined[1]
+        result = self._floored(hessian)
+        self._combined = hessian, result
+        return result
+
+    def _floored(self, hessian: FloatArray) -> FloatArray:
         for matrix in (hessian + self.remainder, hessian):
             if np.all(np.isfinite(matrix)):
                 try:
@@ -68,3 +78,4 @@ class StructuredSR1:
             return
         self.remainder += np.outer(r, r / rs)
         self.identity = False
+        self._combined = None

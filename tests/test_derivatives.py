@@ -140,13 +140,18 @@ REFERENCES = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
 """The reference cases of tests/data (table3)."""
 
 
-@pytest.mark.parametrize("gait", sorted(REFERENCES))
-def test_half_step_jacobians_match_central_differences(gait):
-    """At a point near the reference optimum (every existence condition of the toe rotation holds)."""
+def near_reference(gait):
+    """The problem, a point 0.01 (scaled) off the reference optimum, and the 7-sample half step there with tangents."""
     problem = GaitProblem(ROBOT, gait, REFERENCES[gait])
     reference = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCES[gait]:g}.json")
     x = problem.parameters(np.clip(problem.scaled(np.array(reference.parameters)) + 0.01, -1.0, 1.0))
-    step = half_step(ROBOT, gait, x, problem.options, samples=7, tangents=np.eye(len(x)))
+    return problem, x, half_step(ROBOT, gait, x, problem.options, samples=7, tangents=np.eye(len(x)))
+
+
+@pytest.mark.parametrize("gait", sorted(REFERENCES))
+def test_half_step_jacobians_match_central_differences(gait):
+    """At a point near the reference optimum (every existence condition of the toe rotation holds)."""
+    problem, x, step = near_reference(gait)
 
     def values(y):
         other = half_step(ROBOT, gait, y, problem.options, samples=7)
@@ -166,10 +171,7 @@ def test_half_step_jacobians_match_central_differences(gait):
 @pytest.mark.parametrize("gait", [1, 4, 6])
 def test_gauss_newton_matrix_is_built_from_the_derivatives_of_the_torque_residuals(gait):
     """``cost_gauss_newton`` = 2 RᵀR with R the central-difference Jacobian of ``r_i = sqrt(w_i / d) τ_i``."""
-    problem = GaitProblem(ROBOT, gait, REFERENCES[gait])
-    reference = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCES[gait]:g}.json")
-    x = problem.parameters(np.clip(problem.scaled(np.array(reference.parameters)) + 0.01, -1.0, 1.0))
-    step = half_step(ROBOT, gait, x, problem.options, samples=7, tangents=np.eye(len(x)))
+    problem, x, step = near_reference(gait)
 
     def residuals(y):
         other = half_step(ROBOT, gait, y, problem.options, samples=7)
