@@ -19,7 +19,7 @@ parser.add_argument("--save", type=Path)
 parser.add_argument("--gaits", default="1,2,3,4,5,6", help="comma-separated gaits to run")
 arguments = parser.parse_args()
 print(f"{'gait':>4} {'speed':>6} {'status':>15} {'cost N²ms':>11} {'T s':>7} {'d m':>7} {'iter':>5} {'nfev':>6} "
-      f"{'time s':>7} {'viol grid':>9} {'viol between':>12}")
+      f"{'time s':>7} {'viol grid':>9} {'viol between':>12}  sub-phases s")
 for gait, speed in CASES:
     if str(gait) not in arguments.gaits.split(","):
         continue
@@ -27,6 +27,7 @@ for gait, speed in CASES:
     s = result.solver
     print(f"{gait:>4} {speed:>6} {result.status:>15} {result.cost:>11.2f} {result.duration:>7.4f} "
           f"{result.step_length:>7.4f} {s['iterations']:>5} {s['evaluations']:>6} {s['time_s']:>7.1f} "
-          f"{result.max_violation:>9.2g} {result.violations['between_grid_points']:>12.2g}", flush=True)
+          f"{result.max_violation:>9.2g} {result.violations['between_grid_points']:>12.2g}  "
+          + " + ".join(f"{p['kind']} {p['duration']:.4f}" for p in result.phases), flush=True)
     if arguments.save:
         result.save(arguments.save / f"table3_gait{gait}_{speed:g}.json")

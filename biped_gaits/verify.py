@@ -18,6 +18,14 @@ from .biped import Biped, load_robot
 from .options import GaitOptions
 from .result import GaitResult
 
+PHYSICS_TOLERANCES = {
+    "equations_of_motion": 1e-8, "contact_velocity": 1e-10, "periodicity_q": 1e-8, "periodicity_v": 1e-8,
+    "under_actuation": 1e-8, "toe_centre_of_pressure": 1e-10, "cost_relative_error": 1e-2,
+}
+"""Largest error of each physical figure of a consistent result, in the units of ``Check``. The first six are
+roundoff (observed 1e-13 or less); the cost is the file's quadrature of its own samples against the reported
+200-sample criterion (observed 3e-3 with 50 samples per phase, 2e-8 with 210)."""
+
 
 @dataclass
 class Check:
@@ -38,6 +46,11 @@ class Check:
     violations: dict[str, float] = field(default_factory=dict)
     """Largest violation per constraint on the samples, in the units of ``constraints``."""
 
+    def failures(self) -> dict[str, float]:
+        """The physical figures above their ``PHYSICS_TOLERANCES``, with their values."""
+        return {name: getattr(self, name) for name, tolerance in PHYSICS_TOLERANCES.items()
+                if not getattr(self, name) <= tolerance}
+
 
 def _frame_of_body(robot: Biped, body: str) -> int:
     leg = next(leg for leg in robot.legs.values() if robot.model.frames[leg.foot_frame].name == body)
@@ -47,7 +60,7 @@ def _frame_of_body(robot: Biped, body: str) -> int:
 def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOptions | None = None) -> Check:
     """Re-check ``result``; ``robot`` defaults to the one the file names."""
     robot = robot or load_robot(result.robot["urdf"] or result.robot["name"])
-    options = options or GaitOptions()
+    options = options or result.gait_options()
     check = Check()
     scale = float(robot.torque_limit.max())
     effort = 0.0

@@ -1,0 +1,48 @@
+"""The ``biped-gaits`` command line (DESIGN.md section 5): one module per command, each with ``add`` and ``run``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from ..errors import BipedGaitsError
+from . import check, optimize, play, plot, report, robots, sweep
+from .common import EXIT_BAD_INPUT
+
+COMMANDS = (robots, optimize, sweep, plot, report, play, check)
+"""The subcommands, in the order ``--help`` lists them."""
+
+EPILOG = """examples:
+  biped-gaits robots                                   the shipped robots and their parameters
+  biped-gaits optimize --gait 1 --speed 0.5 --out g1.json --plots plots/
+  biped-gaits optimize --robot my_biped.urdf --gait 4 --speed 1.0
+  biped-gaits check g1.json                            re-check its physics from the URDF and the file alone
+  biped-gaits play g1.json                             watch it in the browser (meshcat, Ctrl-C to stop)
+  biped-gaits play g1.json --html g1.html              the same as one self-contained HTML page
+  biped-gaits sweep --gaits 1,4 --speeds 0.2:1.2:0.2 --out sweep/table3 && biped-gaits report sweep/table3
+
+Gaits (Table 1 of the paper): 1 flat foot + impact, 2 flat foot impactless, 3 flat foot + finite double
+support, 4 toe rotation + impact, 5 toe rotation impactless, 6 toe rotation + finite double support.
+Exit code 0 when the result is optimal (check: consistent), 1 when it is not, 2 on bad input."""
+
+
+def parser() -> argparse.ArgumentParser:
+    """The argument parser of every subcommand."""
+    top = argparse.ArgumentParser(
+        prog="biped-gaits", description="Optimal cyclic walking gaits of planar bipeds with feet.",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for command in COMMANDS:
+        command.add(commands)
+    return top
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code."""
+    arguments = parser().parse_args(argv)
+    try:
+        return int(arguments.run(arguments))
+    except BipedGaitsError as error:
+        print(f"biped-gaits: error: {error}", file=sys.stderr)
+        return EXIT_BAD_INPUT

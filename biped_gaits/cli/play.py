@@ -1,0 +1,40 @@
+"""``biped-gaits play``: a result in the browser, live or as one HTML page."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .common import Commands
+
+
+def add(commands: Commands) -> None:
+    """Register the command and its options."""
+    command = commands.add_parser(
+        "play", help="watch a result in the browser: live meshcat, or a self-contained HTML page",
+        description="Show several steps of the gait of RESULT in meshcat (served on 127.0.0.1 until Ctrl-C), "
+                    "or write them as one HTML page that needs no server (--html).")
+    command.add_argument("result", metavar="RESULT.json", help="a result file (biped-gaits optimize --out)")
+    command.add_argument("--html", metavar="FILE", help="write the page to FILE and exit instead of serving")
+    command.set_defaults(run=run)
+
+
+def run(arguments: argparse.Namespace) -> int:
+    """Write the page, or serve until Ctrl-C."""
+    import viz
+
+    from ..result import GaitResult
+
+    result = GaitResult.load(arguments.result)
+    if arguments.html:
+        print(f"page {viz.export_html(result, arguments.html)}")
+        return 0
+    playback = viz.play(result)
+    print("biped-gaits: serving on 127.0.0.1; press Ctrl-C to stop", file=sys.stderr)
+    try:
+        playback.server.wait()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        playback.close()
+    return 0

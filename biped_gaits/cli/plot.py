@@ -1,0 +1,40 @@
+"""``biped-gaits plot``: the figures of a result or of a sweep directory."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from ..errors import InvalidInput
+from .common import Commands
+
+
+def add(commands: Commands) -> None:
+    """Register the command and its options."""
+    command = commands.add_parser(
+        "plot", help="figures of a result (stick diagram, torques, forces, ZMP) or of a sweep (cost-speed curves)",
+        description="Draw the figures of RESULT.json, or of every result in SWEEP_DIR, as PNG and SVG.")
+    command.add_argument("source", metavar="RESULT.json|SWEEP_DIR", help="a result file or a sweep directory")
+    command.add_argument("--out", metavar="DIR", help="where to write the figures (default: beside the source)")
+    command.set_defaults(run=run)
+
+
+def run(arguments: argparse.Namespace) -> int:
+    """Draw and list the figures."""
+    from viz.figures import result_figures
+    from viz.sweep_figures import sweep_figures
+
+    from ..result import GaitResult
+    from ..sweep import Store
+
+    source = Path(arguments.source)
+    if source.is_dir():
+        results = Store(source).results()
+        if not results:
+            raise InvalidInput(f"'{source}' holds no result files: give a sweep directory (biped-gaits sweep --out)")
+        written = sweep_figures(results, arguments.out or source)
+    else:
+        written = result_figures(GaitResult.load(source), arguments.out or source.parent)
+    for path in written:
+        print(f"figure {path}")
+    return 0
