@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+from . import linear
 from .biped import Biped, Leg
 from .contact import Contact, constraint_drift, constraint_jacobian, update_drifts, update_kinematics
 
@@ -137,7 +138,7 @@ def double_contact_configuration(
     rear, fore = biped.legs[back], biped.legs[other(back)]
     back_ankle, front_ankle, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)
     between = c2 - c1
-    distance = float(np.linalg.norm(between))
+    distance = math.hypot(*between)
     unit = between / distance
     along = (distance**2 + r1**2 - r2**2) / (2.0 * distance)
     margin = r1**2 - along**2
@@ -178,7 +179,7 @@ def reach_margin_gradient(biped: Biped, back: str, step: float, chart: np.ndarra
     d_c2[:, 5] = -OMEGA @ rotate(torso_pitch, fore.hip_point)
     d_r1[3], d_r2[4] = _reach_slope(rear, back_knee, r1), _reach_slope(fore, front_knee, r2)
     between = c2 - c1
-    distance = float(np.linalg.norm(between))
+    distance = math.hypot(*between)
     d_distance = between @ (d_c2 - d_c1) / distance
     along = (distance**2 + r1**2 - r2**2) / (2.0 * distance)
     d_along = (distance * d_distance + r1 * d_r1 - r2 * d_r2) / distance - along * d_distance / distance
@@ -227,7 +228,7 @@ def constrained_motion(
     update_kinematics(biped, q)
     system = np.vstack([constraint_jacobian(biped, contacts), selectors])
     try:
-        inverse = np.linalg.inv(system)
+        inverse = linear.inverse(system)
     except np.linalg.LinAlgError:
         inverse = np.linalg.pinv(system)
     held = system.shape[0] - len(rates)
@@ -244,6 +245,6 @@ def _solve(system: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     solution keeps the evaluation finite while the ``reach`` constraint reports the problem.
     """
     try:
-        return np.linalg.solve(system, rhs)
+        return linear.solve(system, rhs)
     except np.linalg.LinAlgError:
         return np.linalg.lstsq(system, rhs, rcond=None)[0]

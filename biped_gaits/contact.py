@@ -18,6 +18,8 @@ from .biped import Biped
 
 PLANAR_ROWS = np.array([0, 2, 4])
 """Rows ``vx, vz, ωy`` of a 6-D spatial quantity."""
+PLANAR_SLICE = slice(0, 5, 2)
+"""The same rows as a slice: a view, for arrays Pinocchio returns as its own (Jacobians, derivatives)."""
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
@@ -80,7 +82,7 @@ def frame_pitch(biped: Biped, frame: int) -> float:
 
 def frame_jacobian(biped: Biped, frame: int) -> np.ndarray:
     """(3, 9) Jacobian of ``vx, vz, ωy`` of a frame's origin."""
-    return pin.getFrameJacobian(biped.model, biped.data, frame, LWA)[PLANAR_ROWS]
+    return pin.getFrameJacobian(biped.model, biped.data, frame, LWA)[PLANAR_SLICE]
 
 
 def point_jacobian(biped: Biped, frame: int, offset: np.ndarray | None = None) -> np.ndarray:

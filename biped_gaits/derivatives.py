@@ -32,7 +32,7 @@ import pinocchio as pin
 from . import dynamics
 from .biped import Biped
 from .charts import OMEGA
-from .contact import PLANAR_ROWS, Contact
+from .contact import PLANAR_ROWS, PLANAR_SLICE, Contact
 
 LOCAL = pin.ReferenceFrame.LOCAL
 
@@ -114,12 +114,14 @@ def kinematics_derivatives(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.nda
 def record_frame(biped: Biped, frame: int) -> FrameRecord:
     """A frame's record; needs ``kinematics_derivatives`` first."""
     model, data = biped.model, biped.data
-    v_dq, a_dq, a_dv, a_da = (d[PLANAR_ROWS] for d in pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL))
+    # Pinocchio returns the derivatives as arrays of their own (views of them are safe); placements, velocities
+    # and accelerations refer to its memory (copied).
+    v_dq, a_dq, a_dv, a_da = (d[PLANAR_SLICE] for d in pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL))
     joints, _ = biped.revolute_chain(frame)
-    chain = np.array([data.oMi[j].translation[[0, 2]] for j in joints] + [data.oMf[frame].translation[[0, 2]]])
+    chain = np.array([data.oMi[j].translation for j in joints] + [data.oMf[frame].translation])[:, ::2]
     return FrameRecord(v_dq, a_dq, a_dv, a_da, pin.getFrameVelocity(model, data, frame, LOCAL).vector[PLANAR_ROWS],
                        pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS],
-                       data.oMf[frame].rotation[np.ix_([0, 2], [0, 2])], chain)
+                       data.oMf[frame].rotation[::2, ::2].copy(), chain)
 
 
 def _outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:

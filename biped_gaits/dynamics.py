@@ -20,10 +20,12 @@ Forces are from the ground on the robot, in world axes, N; moments about +y, N m
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 import pinocchio as pin
 
+from . import linear
 from .biped import Biped
 from .contact import Contact, constraint_jacobian, frame_jacobian, frame_position, point_contact
 
@@ -84,7 +86,7 @@ def flat_foot_dynamics(biped: Biped, side: str, q: np.ndarray, v: np.ndarray, a:
     contact_frame = biped.legs[side].toe_frame
     rhs = inverse_dynamics(biped, q, v, a)
     jacobian = frame_jacobian(biped, contact_frame)
-    wrench = np.linalg.solve(jacobian[:, :3].T, rhs[:3])
+    wrench = linear.solve(jacobian[:, :3].T, rhs[:3])
     tau = rhs[3:] - jacobian[:, 3:].T @ wrench
     toe = frame_position(biped, contact_frame)
     # The moment about the toe of a force fz at x_cop on the ground is -(x_cop - x_toe) fz.
@@ -120,7 +122,7 @@ def double_support_dynamics(
     jacobian = constraint_jacobian(biped, contacts)
     # Unknowns (R1x, R1z, R2z); R2x moves to the right-hand side.
     base = jacobian[:, :3].T
-    unknown = np.linalg.solve(base[:, [0, 1, 3]], rhs[:3] - base[:, 2] * front_fx)
+    unknown = linear.solve(base[:, [0, 1, 3]], rhs[:3] - base[:, 2] * front_fx)
     forces = np.array([unknown[0], unknown[1], front_fx, unknown[2]])
     tau = rhs[3:] - jacobian[:, 3:].T @ forces
     return DoubleSupportDynamics(tau=tau, back_force=forces[:2], front_force=forces[2:])
@@ -133,7 +135,13 @@ def mass_matrix(biped: Biped, q: np.ndarray) -> np.ndarray:
 
 def symmetric(upper: np.ndarray) -> np.ndarray:
     """The symmetric matrix whose upper triangle is given (Pinocchio fills only the upper triangle of ``M``)."""
-    return np.triu(upper) + np.triu(upper, 1).T
+    return np.where(_upper_triangle(len(upper)), upper, upper.T)
+
+
+@cache
+def _upper_triangle(size: int) -> np.ndarray:
+    """Boolean mask (size, size) of the upper triangle, diagonal included."""
+    return np.triu(np.ones((size, size), dtype=bool))
 
 
 def impact(biped: Biped, landing: Contact, q: np.ndarray, v_minus: np.ndarray) -> Impact:
