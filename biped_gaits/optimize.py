@@ -220,8 +220,12 @@ def optimize(
     elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
         # Is there a feasible point at all? Minimize the violation from where the solver stopped; the start's own
         # minimization ran before the solve (a start the solver left infeasible when it was feasible says
-        # nothing about the feasible set).
-        from_end = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
+        # nothing about the feasible set). A solver that stopped where it started (a first QP it could not
+        # solve) would repeat that minimization: its result is reused.
+        if first is not None and np.array_equal(y, y0):
+            from_end = first
+        else:
+            from_end = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
         if from_end[1] <= FEASIBILITY_TOLERANCE and not retried:
             return optimize(robot, gait, speed, options=options, start=problem.parameters(from_end[0]),
                             samples=samples, solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives,
