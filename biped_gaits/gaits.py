@@ -61,6 +61,11 @@ TORSO_RATE_BOUND = 5.0
 """Bound on torso pitch rates, rad/s."""
 TORSO_BOUND = 0.6
 """Bound on the torso pitch at touchdown when it is not the start of the half step, rad."""
+INITIAL_RATE_BOUNDS = (0.5, 400.0)
+"""Bounds on ``ṡ(0)``, the toe rotation's initial path rate, 1/s. At the upper one the toe rotation lasts about
+2 ms: where the rotation does not pay (table3's gait 4 below 0.7 m/s) the optimum shrinks it onto this bound,
+the flat-foot gait with a vanishing toe rotation. (With 40 1/s, 15 ms, that bound held gait 4 at 0.3 m/s at
+304 N² m s, twice gait 1's 162: an artefact; with 400 it is 155.)"""
 
 
 @dataclass(frozen=True)
@@ -269,7 +274,7 @@ def layout(robot: Biped, gait: int, options: GaitOptions) -> Layout:
         blocks += [_block("heel_off", joint_range), _block("heel_off_rates", joint_rates)]
     blocks += [_block("duration", [(0.05, options.max_phase_duration)]), _block("middle", joint_range)]
     if spec.toe_rotation:
-        blocks.append(_block("initial_rate", [(0.5, 40.0)]))
+        blocks.append(_block("initial_rate", [INITIAL_RATE_BOUNDS]))
     if spec.double_support:
         force = robot.friction * robot.mass * robot.gravity
         blocks += [_block("ds_final", [coordinate_bounds[0], knee_range, knee_range, closing_torso]),

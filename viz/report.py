@@ -17,6 +17,8 @@ DETAIL_SPEED = 1.0
 """m/s: the report shows the stick diagram and time histories of the cheapest gait nearest this speed."""
 TOE_PAIRS = ((1, 4), (2, 5), (3, 6))
 """(without, with) the toe rotation, the other sub-phases equal."""
+VANISHING_TOE_ROTATION = 0.005
+"""s: a toe rotation this short is the optimizer shrinking it away (``gaits.INITIAL_RATE_BOUNDS``)."""
 
 
 def speed_bands(results: list[GaitResult]) -> list[tuple[float, float, int]]:
@@ -31,7 +33,11 @@ def speed_bands(results: list[GaitResult]) -> list[tuple[float, float, int]]:
 
 
 def toe_rotation_gains(results: list[GaitResult]) -> list[dict[str, str]]:
-    """Per pair of gaits: the cost ratio at their common speeds and the extra maximum speed."""
+    """Per pair of gaits: cost ratios, extra maximum speed, and where the toe rotation vanishes.
+
+    The cost ratio is taken at the speeds both gaits solved; the toe rotation vanishes where it lasts less than
+    ``VANISHING_TOE_ROTATION``.
+    """
     table = optimal_by_gait(results)
     rows = []
     for without, with_toe in TOE_PAIRS:
@@ -47,8 +53,15 @@ def toe_rotation_gains(results: list[GaitResult]) -> list[dict[str, str]]:
             "ratio": f"{min(ratios):.2f} to {max(ratios):.2f}" if ratios else "–",
             "fastest": f"{common[-1]:g}: {ratios[-1]:.2f}" if ratios else "–",
             "extra_speed": f"{table[with_toe][-1].speed - table[without][-1].speed:+.2f}",
+            "vanishing": ", ".join(f"{r.speed:g}" for r in table[with_toe] if _toe_duration(r) < VANISHING_TOE_ROTATION)
+            or "none",
         })
     return rows
+
+
+def _toe_duration(result: GaitResult) -> float:
+    """Duration of the toe rotation of a result, s."""
+    return sum(p["duration"] for p in result.phases if p["kind"] == "toe_rotation")
 
 
 def write_report(results: list[GaitResult], directory: str | Path) -> Path:
@@ -75,9 +88,11 @@ def write_report(results: list[GaitResult], directory: str | Path) -> Path:
         lines.append(f"| {GAIT_LABELS[gait]} | {fastest.speed:g} | {fastest.cost:.4g} |")
     lines += ["", "## What the toe rotation buys", "",
               "| gaits | common speeds (m/s) | cost ratio with/without | at the fastest common speed | extra max speed "
-              "(m/s) |", "|---|---|---|---|---|"]
+              f"(m/s) | speeds where the toe rotation vanishes (< {VANISHING_TOE_ROTATION * 1e3:g} ms) |",
+              "|---|---|---|---|---|---|"]
     for row in toe_rotation_gains(results):
-        lines.append(f"| {row['pair']} | {row['speeds']} | {row['ratio']} | {row['fastest']} | {row['extra_speed']} |")
+        lines.append(f"| {row['pair']} | {row['speeds']} | {row['ratio']} | {row['fastest']} | {row['extra_speed']} "
+                     f"| {row['vanishing']} |")
     if best:
         speed = min(best, key=lambda s: abs(s - DETAIL_SPEED))
         detail = best[speed]
