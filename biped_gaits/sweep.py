@@ -1,7 +1,8 @@
 """Gaits over walking speeds: continuation, the largest reachable speed, and a resumable store on disk.
 
-Continuation (DESIGN.md section 3): each speed starts from the parameters of its solved neighbour; when that
-start does not end optimal, the kinematic guess is tried too and the better result is kept. A speed counts
+Continuation (DESIGN.md section 3): each speed starts from the parameters of its solved neighbour, and from
+the kinematic guess too (always on the upward pass, or only when the neighbour's start does not end optimal);
+the cheaper optimal result is kept. A speed counts
 as reachable by a gait when its optimization ends ``optimal`` (every constraint holds on the grid).
 
 The store is a directory with one result file per (gait, speed), ``gait{G}_{speed:.3f}.json``, each written
@@ -51,25 +52,32 @@ def solve_with_continuation(
     neighbour: GaitResult | None,
     solvers: tuple[str, ...] = ("optim",),
     kinematic: bool = True,
+    compare: bool = False,
     **options: Any,
 ) -> GaitResult:
-    """Optimize until a run ends optimal; otherwise return the best result found.
+    """Optimize from the neighbour's parameters, then from the kinematic guess; return the best result.
 
-    Runs from the neighbour's parameters, then (``kinematic``) from the kinematic guess, each with every solver
-    in turn.
+    Each start runs every solver in turn until one ends optimal. The kinematic guess (when ``kinematic``) is
+    tried when the neighbour's start did not end optimal, or always with ``compare``: then the cheaper optimal
+    result is kept.
 
     Raises:
         ValueError: when there is no start to try (no optimal neighbour and ``kinematic`` false).
     """
-    starts = [np.asarray(neighbour.parameters)] if neighbour is not None and neighbour.optimal else []
-    runs = [(start, solver) for start in [*starts, *([None] if kinematic else [])] for solver in solvers]
-    if not runs:
+    starts: list[np.ndarray | None] = [np.asarray(neighbour.parameters)] if neighbour and neighbour.optimal else []
+    starts += [None] if kinematic else []
+    if not starts:
         raise ValueError("no start to try: give an optimal neighbour or allow the kinematic guess")
-    best = optimize(robot, gait, speed, start=runs[0][0], solver=runs[0][1], **options)
-    for start, solver in runs[1:]:
-        if best.optimal:
+    best: GaitResult | None = None
+    for start in starts:
+        for solver in solvers:
+            result = optimize(robot, gait, speed, start=start, solver=solver, **options)
+            best = _better(best, result)
+            if result.optimal:
+                break
+        if best is not None and best.optimal and not compare:
             break
-        best = _better(best, optimize(robot, gait, speed, start=start, solver=solver, **options))
+    assert best is not None
     return best
 
 
@@ -133,6 +141,7 @@ def sweep_gait(
     on_result: Callable[[GaitResult], None] | None = None,
     resolution: float | None = None,
     give_up: int | None = GIVE_UP,
+    compare_starts: bool = True,
     **options: Any,
 ) -> list[GaitResult]:
     """Solve one gait over speeds by continuation in both directions; stored results are reused (resume).
@@ -152,6 +161,9 @@ def sweep_gait(
         on_result: called after each speed (e.g. to advance a progress bar).
         resolution: m/s, the bisection's resolution (None: no refinement).
         give_up: consecutive failures past an optimal speed that end the upward pass (None: try every speed).
+        compare_starts: on the upward pass, also solve each speed from the kinematic guess when its neighbour's
+            start ended optimal, and keep the cheaper: continuation stays in the basin it started in (table3's
+            gait 4 at 1.2 m/s: 3625 N² m s from its neighbour, 1783 from the kinematic guess).
         options: passed to ``solve_with_continuation`` (``solvers``) and ``optimize`` (samples, ...).
     """
     robot = robot if isinstance(robot, Biped) else load_robot(robot)
@@ -163,7 +175,8 @@ def sweep_gait(
         if give_up and neighbour is not None and failures >= give_up:
             break
         stored = store.load(gait, speed) if store else None
-        results[speed] = stored or _keep(store, solve_with_continuation(robot, gait, speed, neighbour, **options))
+        results[speed] = stored or _keep(store, solve_with_continuation(robot, gait, speed, neighbour,
+                                                                        compare=compare_starts, **options))
         neighbour = results[speed] if results[speed].optimal else neighbour
         failures = 0 if results[speed].optimal else failures + 1
         if on_result:

@@ -104,3 +104,22 @@ def test_sweep_refines_the_largest_speed_past_the_fastest_optimal_one(tmp_path):
     failed_above = min(r.speed for r in results if not r.optimal and r.speed > reached)
     assert failed_above - reached <= 0.1 + 1e-9
     assert sorted(r.speed for r in store.results()) == speeds
+
+
+def test_the_kinematic_guess_is_compared_and_the_cheaper_optimum_kept(monkeypatch):
+    import importlib
+    from types import SimpleNamespace
+
+    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
+    calls = []
+
+    def fake_optimize(robot, gait, speed, start=None, solver="optim", **options):
+        calls.append("kinematic" if start is None else "neighbour")
+        return SimpleNamespace(optimal=True, cost=1.0 if start is None else 2.0, parameters=[0.0])
+
+    monkeypatch.setattr(module, "optimize", fake_optimize)
+    neighbour = SimpleNamespace(optimal=True, parameters=[0.0])
+    kept = module.solve_with_continuation(None, 4, 1.2, neighbour, compare=True)
+    assert calls == ["neighbour", "kinematic"] and kept.cost == 1.0
+    calls.clear()
+    assert module.solve_with_continuation(None, 4, 1.2, neighbour).cost == 2.0 and calls == ["neighbour"]

@@ -29,6 +29,9 @@ def add(commands: Commands) -> None:
     command.add_argument("--resolution", type=float, default=0.025,
                          help="refine each gait's largest speed by bisection past the fastest optimal one to this "
                               "(m/s); 0: no refinement")
+    command.add_argument("--neighbour-only", action="store_true",
+                         help="solve each speed from its solved neighbour alone, the kinematic guess only when that "
+                              "fails (faster; by default both, the cheaper kept)")
     command.add_argument("--scheduler", metavar="ADDRESS",
                          help="run on an existing Dask cluster, e.g. tcp://host:8786 (its workers must see --out; "
                               "pip install 'biped-gaits[dask]')")
@@ -59,7 +62,8 @@ def run(arguments: argparse.Namespace) -> int:
 
         results = sweep(arguments.robot, gaits, speeds, store.directory, workers=arguments.workers,
                         progress=advance, scheduler=arguments.scheduler, resolution=arguments.resolution or None,
-                        samples=arguments.samples, solvers=(arguments.solver,), options=grid_options(arguments.grid))
+                        samples=arguments.samples, solvers=(arguments.solver,), options=grid_options(arguments.grid),
+                        compare_starts=not arguments.neighbour_only)
     for gait in gaits:
         reached = [r.speed for r in results if r.gait == gait and r.optimal]
         top = f"up to {max(reached):g} m/s" if reached else "no optimal speed"
