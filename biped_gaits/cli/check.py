@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 
+from ..errors import InvalidInput
+from ..optimize import FEASIBILITY_TOLERANCE
+from ..result import GaitResult
+from ..verify import PHYSICS_TOLERANCES, check_result
 from .common import EXIT_NOT_OPTIMAL, Commands
-
-GRID_TOLERANCE = 1e-6
-"""Violation (scaled units) above which a constraint is reported violated on the checked samples."""
 
 
 def add(commands: Commands) -> None:
@@ -29,10 +30,6 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Print the figures against their tolerances; 0 when the physics is consistent."""
-    from ..errors import InvalidInput
-    from ..result import GaitResult
-    from ..verify import PHYSICS_TOLERANCES, check_result
-
     result = GaitResult.load(arguments.result)
     if arguments.samples is not None:
         if arguments.samples < 3:
@@ -53,11 +50,11 @@ def run(arguments: argparse.Namespace) -> int:
         print(f"{name:24} {getattr(check, name):13.2e} {tolerance:10.0e}  {verdict}")
     print(f"{'constraint':24} {'largest value':>13}  (scaled, holds where <= 0)")
     for name, value in check.violations.items():
-        print(f"{name:24} {value:13.3g}  {'violated on these samples' if value > GRID_TOLERANCE else 'holds'}")
+        print(f"{name:24} {value:13.3g}  {'violated on these samples' if value > FEASIBILITY_TOLERANCE else 'holds'}")
     if failures:
         print("inconsistent: " + ", ".join(f"{k} {v:.3g} > {PHYSICS_TOLERANCES[k]:g}" for k, v in failures.items()))
         return EXIT_NOT_OPTIMAL
     print("consistent: the physics holds to roundoff" + ("; a constraint violated here is violated between the "
           "grid points the optimizer saw (its status covers that grid; optimize --grid N refines it)"
-          if max(check.violations.values(), default=0.0) > GRID_TOLERANCE else ""))
+          if max(check.violations.values(), default=0.0) > FEASIBILITY_TOLERANCE else ""))
     return 0
