@@ -54,12 +54,16 @@ def clearance(heights: np.ndarray, t: np.ndarray, window: tuple[float, float], h
     return (floor[:, None] - heights[inside]) / height
 
 
+def clearance_samples(count: int, ends: tuple[bool, bool]) -> np.ndarray:
+    """The samples (indices) of the rows of ``clearance`` out of ``count``: all but the ends on the window's ends."""
+    return np.arange(int(ends[0]), count - int(ends[1]))
+
+
 def _window_phase(t: np.ndarray, window: tuple[float, float], ends: tuple[bool, bool]) -> tuple[np.ndarray, np.ndarray]:
-    """``(t − t0) / (t1 − t0)`` and the samples kept (all but the ends that are on the window's ends)."""
+    """``(t − t0) / (t1 − t0)`` and the samples kept (``clearance_samples``)."""
     start, end = window
-    inside = np.ones(len(t), dtype=bool)
-    inside[0] &= not ends[0]
-    inside[-1] &= not ends[1]
+    inside = np.zeros(len(t), dtype=bool)
+    inside[clearance_samples(len(t), ends)] = True
     return (t - start) / (end - start), inside
 
 

@@ -39,6 +39,7 @@ followed by a toe rotation is ``heel_off``; its "final configuration" of the toe
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,7 +49,7 @@ from .biped import Biped
 from .errors import UnknownGait
 from .options import GaitOptions
 from .phases import PhaseMotion, double_support, flat_foot, toe_rotation
-from .quadrature import simpson_weights
+from .quadrature import PhaseGrid
 from .transitions import Transition
 
 STANCE = "left"
@@ -236,6 +237,13 @@ def check_gait(gait: object) -> int:
     return int(gait)
 
 
+def phase_kinds(gait: int) -> tuple[str, ...]:
+    """The kinds of the phases of ``gait``'s half step, in time order."""
+    spec = GAITS[check_gait(gait)]
+    return ("flat_foot", *(("toe_rotation",) if spec.toe_rotation else ()),
+            *(("double_support",) if spec.double_support else ()))
+
+
 def _block(name: str, pairs: list[tuple[float, float]]) -> Block:
     return Block(name, np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs]))
 
@@ -315,7 +323,7 @@ def _middle_zero(values: np.ndarray) -> np.ndarray:
 
 
 def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samples: int | None = None,
-              tangents: np.ndarray | None = None) -> HalfStep:
+              tangents: np.ndarray | None = None, grids: Sequence[PhaseGrid] | None = None) -> HalfStep:
     """Build the half step of ``gait`` from its parameter vector ``x``.
 
     Args:
@@ -323,17 +331,19 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         gait: 1..6.
         x: parameters (see the module's table).
         options: constraint settings.
-        samples: grid points per phase (default ``options.samples``); the output of a result uses more.
+        samples: evenly spaced grid points per phase (default ``options.samples``), when ``grids`` is not given.
         tangents: to differentiate, the tangent of ``x`` (len(x), n), e.g. the identity; the half step then
             carries the Jacobians of its criterion, duration and inequalities (``derivatives``). Each
             quantity ``name`` below has its tangent ``d_name`` (9, n) or (n,).
+        grids: one grid per phase in time order (``phase_kinds``): where the phases are evaluated, the nodes of
+            the toe rotation's time law and the criterion's quadrature (``PhaseGrid``).
     """
     spec = GAITS[check_gait(gait)]
     plan = layout(robot, gait, options)
     p = plan.unpack(np.asarray(x, dtype=float))
     seed = plan.unpack(tangents) if tangents is not None else None
-    n = samples or options.samples
-    grid, weights = np.linspace(0.0, 1.0, n), simpson_weights(n)
+    kinds = phase_kinds(gait)
+    grid = dict(zip(kinds, grids or [PhaseGrid.even(samples or options.samples)] * len(kinds), strict=True))
     step, flat_duration = float(p["step"][0]), float(p["duration"][0])
     free = _free_coordinates(spec)
     boundary: dict[str, np.ndarray] = {}
@@ -374,7 +384,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
                             "t0": d_flat_duration, "swing_start": zero}
         toe, toe_duration = toe_rotation(
             robot, STANCE, (heel_off_q, heel_off_v), (selectors @ q_touch, selectors @ v_touch),
-            float(p["initial_rate"][0]), grid, weights, flat_duration, 0.0, options, toe_tangents)
+            float(p["initial_rate"][0]), grid["toe_rotation"], flat_duration, 0.0, options, toe_tangents)
         single_end = flat_duration + toe_duration
         flat_end = (p["heel_off"], p["heel_off_rates"])
         v_touch = toe.v[-1]  # the path slope times ṡ(1)
@@ -428,8 +438,9 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
                          "end_q": d_flat_end[0], "end_v": d_flat_end[1], "duration": d_flat_duration, "t0": zero,
                          "window": np.vstack([zero, d_single_end])}
 
-    phases.append(flat_foot(robot, STANCE, start, p["middle"], flat_end, flat_duration, grid, weights, 0.0,
-                            (0.0, single_end), options, flat_tangents))
+    flat_grid = grid["flat_foot"]
+    phases.append(flat_foot(robot, STANCE, start, p["middle"], flat_end, flat_duration, flat_grid.points,
+                            flat_grid.weights, 0.0, (0.0, single_end), options, flat_tangents))
     if spec.toe_rotation:
         records.append(Transition(0, "impactless", heel_off_v, heel_off_v))
         phases.append(toe)
@@ -449,10 +460,24 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
                            "duration": seed["ds_duration"][0], "front_force": seed["front_force"], "step": d_step,
                            "t0": d_single_end}
         phases.append(double_support(robot, STANCE, step, (q_touch, v_touch), (ds_chart, ds_rates), ds_duration,
-                                     coefficients, grid, weights, single_end, options, ds_tangents))
+                                     coefficients, grid["double_support"].points, grid["double_support"].weights,
+                                     single_end, options, ds_tangents))
         records.append(Transition(len(phases) - 1, "impactless", v_end, v_end))
     boundary["reach"] = -np.array(reach) / robot.leg_length**2
     if seed is None:
         return HalfStep(int(gait), step, phases, records, boundary)
     boundary_jacobians["reach"] = -np.array(d_reach) / robot.leg_length**2
     return HalfStep(int(gait), step, phases, records, boundary, d_step, boundary_jacobians)
+
+
+def sampled_half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samples: int) -> HalfStep:
+    """The half step of the optimizer's grid at ``samples`` evenly spaced instants per phase (a result's samples).
+
+    The motion is the one the optimizer saw whatever ``samples``: the toe rotation keeps the time law of the
+    grid's ``options.samples`` nodes (``PhaseGrid``) instead of integrating it on the samples. The criterion is
+    Simpson's rule on the samples; the phases carry no constraints (``PhaseMotion.at``).
+    """
+    grid = PhaseGrid.build(options.samples, quadrature=samples)
+    step = half_step(robot, gait, x, options, grids=[grid] * len(phase_kinds(gait)))
+    step.phases = [phase.at(grid.quadrature) for phase in step.phases]
+    return step

@@ -15,15 +15,14 @@ from threadpoolctl import threadpool_limits
 
 from .biped import Biped, load_robot
 from .errors import InvalidInput
-from .gaits import check_gait, half_step
+from .gaits import HalfStep, check_gait, sampled_half_step
 from .options import GaitOptions
 from .problem import GaitProblem
+from .refinement import dense_check, refine
 from .result import GaitResult, phase_records, robot_record, transition_records
 
 FEASIBILITY_TOLERANCE = 1e-6
 """Largest violation (scaled units, see ``constraints``) of a result reported ``optimal``."""
-DENSE_SAMPLES = 200
-"""Samples per phase of the check between the optimization grid points."""
 SOLVERS = ("optim", "slsqp")
 PHASE_ONE_ITERATIONS = 1000
 """Iteration limit of the violation minimization after a failed solve."""
@@ -124,9 +123,8 @@ def _largest_violation(problem: GaitProblem, y: np.ndarray) -> float:
     return max(float(np.max(problem.inequalities(y))), float(np.max(np.abs(problem.equalities(y)))), 0.0)
 
 
-def _violations(problem: GaitProblem, y: np.ndarray, samples: int | None = None) -> tuple[dict[str, float], float]:
-    """Largest violation per constraint group (``speed`` for the equality) at ``y``, and the criterion there."""
-    step = half_step(problem.robot, problem.gait, problem.parameters(y), problem.options, samples)
+def _violations(problem: GaitProblem, step: HalfStep) -> tuple[dict[str, float], float]:
+    """Largest violation per constraint group (``speed`` for the equality) of ``step``, and its criterion."""
     out: dict[str, float] = {}
     for name, value in zip(step.inequality_names(), step.inequalities(), strict=True):
         out[name] = max(out.get(name, 0.0), float(value) if math.isfinite(value) else math.inf)
@@ -167,8 +165,8 @@ def optimize(
         retried: set on the one retry from a feasible point found after a failed solve.
 
     Returns:
-        The result, ``status == "optimal"`` only when the solver converged and every constraint holds on the
-        optimization grid to ``FEASIBILITY_TOLERANCE``.
+        The result, ``status == "optimal"`` only when the solver converged and every constraint holds to
+        ``FEASIBILITY_TOLERANCE`` on the optimization grid and on the dense check grid (``refinement``).
 
     BLAS runs on one thread meanwhile: its threads only slow down the small matrices of a gait (measured: one
     evaluation with derivatives 16 ms on one thread, 34 ms on two), and sweeps run one solve per core.
@@ -210,9 +208,11 @@ def optimize(
     doubtful = (first is not None and first[2] and first[1] > INFEASIBILITY_THRESHOLD
                 and problem.evaluate(first[0]).regular)
     run = _solve(solver, problem, exact, y0, min(max_iter, DOUBTFUL_START_ITERATIONS) if doubtful else max_iter, tol)
+    run, refinement = refine(problem, run, lambda refined, y: _solve(solver, refined, exact, y, max_iter, tol),
+                             FEASIBILITY_TOLERANCE)
     elapsed = time.perf_counter() - began
     y = np.asarray(run["x"], dtype=float)
-    grid, grid_cost = _violations(problem, y)
+    grid, grid_cost = _violations(problem, problem.evaluate(y))
     max_violation = max(grid.values())
     status, message = run["status"], run["message"]
     if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
@@ -234,7 +234,7 @@ def optimize(
         regular = problem.evaluate(y_best).regular
         if converged and regular and violation > INFEASIBILITY_THRESHOLD:
             status, y = "infeasible", y_best
-            grid, grid_cost = _violations(problem, y)
+            grid, grid_cost = _violations(problem, problem.evaluate(y))
             max_violation = max(grid.values())
             message = (f"gait {gait} of {robot.name} cannot walk at {speed:g} m/s: minimizing the largest constraint "
                        f"violation from the start and from where the solver stopped ({message}) converged, at "
@@ -246,11 +246,11 @@ def optimize(
                         f"{'' if regular else ' where the toe rotation has no time law (no evidence either way)'}")
         worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
         message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)
-    dense, cost = _violations(problem, y, DENSE_SAMPLES)
-    output = half_step(robot, gait, problem.parameters(y), problem.options, samples)
+    dense, cost = _violations(problem, dense_check(problem, y))
+    output = sampled_half_step(robot, gait, problem.parameters(y), problem.options, samples)
     details = {k: v for k, v in run.items() if k not in ("x", "status", "message")}
     solver_record = {"name": solver, "time_s": elapsed, "grid_cost": grid_cost,
-                     "derivatives": "exact" if exact else "finite_differences", **details}
+                     "derivatives": "exact" if exact else "finite_differences", **details, "refinement": refinement}
     return GaitResult(
         robot=robot_record(robot), gait=gait, speed=float(speed), status=status, message=message,
         cost=cost, step_length=output.step, duration=output.duration, max_violation=max_violation,

@@ -18,6 +18,8 @@ class GaitOptions:
             forward).
         min_double_support: shortest finite double support, s.
         max_phase_duration: longest phase, s (a bound that keeps the search away from standing still).
+        refinement_rounds: how many times at most the constraints are added where the dense check finds them
+            violated between the grid points, and the gait solved again (``refinement``); 0 checks only.
     """
 
     samples: int = 20
@@ -26,3 +28,4 @@ class GaitOptions:
     torso_pitch_range: tuple[float, float] = (math.radians(-6.0), math.radians(20.0))
     min_double_support: float = 0.05
     max_phase_duration: float = 2.0
+    refinement_rounds: int = 4

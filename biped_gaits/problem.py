@@ -14,15 +14,17 @@ import numpy as np
 from . import charts
 from .biped import Biped
 from .errors import InvalidInput
-from .gaits import GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout
+from .gaits import GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout, phase_kinds
 from .options import GaitOptions
+from .quadrature import PhaseGrid
 
 
 class GaitProblem:
     """The half step of one gait at one speed, as functions of the scaled variables ``y``.
 
     Evaluations are cached on the last ``y``: the objective and the constraints share one half-step evaluation
-    per point, their derivatives one evaluation with tangents (``differentiate``).
+    per point, their derivatives one evaluation with tangents (``differentiate``). The phases are evaluated on
+    ``grids``: the ``options.samples`` evenly spaced nodes, and the instants a refinement adds (``use_grids``).
     """
 
     def __init__(self, robot: Biped, gait: int, speed: float, options: GaitOptions | None = None):
@@ -34,11 +36,17 @@ class GaitProblem:
         # (m g l)² · 0.01 s/m: the weight's moment at one leg length, squared, held 10 ms per metre (N² m s);
         # it brings the paper robots' criterion to order 1.
         self.cost_scale = (robot.mass * robot.gravity * robot.leg_length) ** 2 * 0.01
+        self.grids: tuple[PhaseGrid, ...] = (PhaseGrid.even(self.options.samples),) * len(phase_kinds(gait))
         self._cache: tuple[bytes, HalfStep] | None = None
         self._derivative_cache: tuple[bytes, HalfStep] | None = None
         self.differentiate_every_evaluation = False
         """Build every evaluation with tangents: cheaper than a second build when a solver asks for the
         derivatives at nearly every point it evaluates (an SQP whose first trial step is accepted)."""
+
+    def use_grids(self, grids: tuple[PhaseGrid, ...]) -> None:
+        """Evaluate the phases on ``grids`` (one per phase, ``phase_kinds`` order) from now on."""
+        self.grids = grids
+        self._cache = self._derivative_cache = None
 
     def parameters(self, y: np.ndarray) -> np.ndarray:
         """Parameters (SI) from scaled variables."""
@@ -54,7 +62,7 @@ class GaitProblem:
             return self.differentiate(y)
         key = np.asarray(y, dtype=float).tobytes()
         if self._cache is None or self._cache[0] != key:
-            self._cache = (key, half_step(self.robot, self.gait, self.parameters(y), self.options))
+            self._cache = (key, half_step(self.robot, self.gait, self.parameters(y), self.options, grids=self.grids))
         return self._cache[1]
 
     def differentiate(self, y: np.ndarray) -> HalfStep:
@@ -62,7 +70,7 @@ class GaitProblem:
         key = np.asarray(y, dtype=float).tobytes()
         if self._derivative_cache is None or self._derivative_cache[0] != key:
             step = half_step(self.robot, self.gait, self.parameters(y), self.options,
-                             tangents=np.diag(self.half_width))
+                             tangents=np.diag(self.half_width), grids=self.grids)
             self._derivative_cache = self._cache = (key, step)
         return self._derivative_cache[1]
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from .biped import Biped, load_robot
 from .errors import ResultFileError
-from .gaits import STANCE, HalfStep, half_step
+from .gaits import STANCE, HalfStep, sampled_half_step
 from .options import GaitOptions
 
 SCHEMA = "biped-gaits.result/1"
@@ -84,7 +84,7 @@ class GaitResult:
 
     @property
     def optimal(self) -> bool:
-        """True when the solver converged and every constraint holds on the optimization grid."""
+        """True when the solver converged and every constraint holds on the optimization grid and the dense check."""
         return self.status == "optimal"
 
     def to_dict(self) -> dict[str, Any]:
@@ -126,9 +126,10 @@ class GaitResult:
         return GaitOptions(**values)
 
     def resampled(self, samples: int, robot: Biped | None = None) -> GaitResult:
-        """The same gait with ``samples`` samples per phase, recomputed from its parameters."""
+        """The same gait with ``samples`` samples per phase, recomputed from its parameters (the motion of the
+        optimizer's grid: ``gaits.sampled_half_step``)."""
         robot = robot or load_robot(self.robot["urdf"] or self.robot["name"])
-        step = half_step(robot, self.gait, np.asarray(self.parameters), self.gait_options(), samples)
+        step = sampled_half_step(robot, self.gait, np.asarray(self.parameters), self.gait_options(), samples)
         return replace(self, phases=phase_records(step), transitions=transition_records(step))
 
     def phase_arrays(self, index: int) -> dict[str, np.ndarray]:

@@ -11,7 +11,7 @@ from biped_gaits.biped import load_robot
 from biped_gaits.gaits import half_step
 from biped_gaits.phases import double_support, flat_foot, toe_rotation
 from biped_gaits.problem import GaitProblem
-from biped_gaits.quadrature import simpson_weights
+from biped_gaits.quadrature import PhaseGrid, simpson_weights
 from biped_gaits.result import GaitResult
 
 ROBOT = load_robot("table3")
@@ -168,6 +168,24 @@ def test_half_step_jacobians_match_central_differences(gait):
     assert worst.max() < 1e-6, names[int(worst.argmax())]
 
 
+def test_half_step_jacobians_cover_the_rows_a_refinement_adds():
+    """Gait 6 (all three kinds of phase) with instants between the 7 nodes of each phase (``refinement``)."""
+    problem, x, _ = near_reference(6)
+    grids = [PhaseGrid.build(7, np.array(instants)) for instants in ([0.03, 0.41], [0.5, 0.97], [0.2])]
+    step = half_step(ROBOT, 6, x, problem.options, tangents=np.eye(len(x)), grids=grids)
+    base = half_step(ROBOT, 6, x, problem.options, samples=7)
+    assert len(step.inequalities()) > len(base.inequalities()) and np.isclose(step.cost, base.cost, rtol=1e-14)
+
+    def values(y):
+        other = half_step(ROBOT, 6, y, problem.options, grids=grids)
+        return np.concatenate([[other.cost, other.duration], other.inequalities()])
+
+    expected = central(values, x)
+    np.testing.assert_allclose(step.cost_gradient(), expected[0], rtol=1e-6, atol=1e-6 * abs(step.cost))
+    worst = np.abs(step.inequality_jacobian() - expected[2:]).max(axis=1) / (1.0 + np.abs(expected[2:]).max(axis=1))
+    assert worst.max() < 1e-6, step.inequality_names()[int(worst.argmax())]
+
+
 @pytest.mark.parametrize("gait", [1, 4, 6])
 def test_gauss_newton_matrix_is_built_from_the_derivatives_of_the_torque_residuals(gait):
     """``cost_gauss_newton`` = 2 RᵀR with R the central-difference Jacobian of ``r_i = sqrt(w_i / d) τ_i``."""
@@ -213,7 +231,10 @@ def assert_phase_jacobians(sample, x, motion):
     np.testing.assert_allclose(np.vstack([motion.jacobians.final_q, motion.jacobians.final_v]), final, atol=1e-5)
 
 
-def test_toe_rotation_jacobians_match_central_differences():
+@pytest.mark.parametrize("grid", [PhaseGrid.even(7), PhaseGrid.build(7, np.array([0.08, 0.5, 0.93]))],
+                         ids=["nodes", "nodes and instants between them"])
+def test_toe_rotation_jacobians_match_central_differences(grid):
+    """On the nodes, and with instants between them where the time law is read from the nodes' splines."""
     problem = GaitProblem(ROBOT, 4, 1.2)
     x0 = problem.parameters(problem.initial_guess())
     step = half_step(ROBOT, 4, x0, problem.options)
@@ -221,11 +242,10 @@ def test_toe_rotation_jacobians_match_central_differences():
     p = problem.layout.unpack(x0)
     selectors = charts.joint_selectors(ROBOT, "left")
     x = np.concatenate([toe.q[0], toe.v[0], selectors @ toe.q[-1], p["touchdown_rates"], p["initial_rate"], [0.2]])
-    grid = np.linspace(0.0, 1.0, 7)
 
     def sample(y, tangents=None):
-        return toe_rotation(ROBOT, "left", (y[:9], y[9:18]), (y[18:25], y[25:32]), y[32], grid, simpson_weights(7),
-                            y[33], 0.0, problem.options, tangents)[0]
+        return toe_rotation(ROBOT, "left", (y[:9], y[9:18]), (y[18:25], y[25:32]), y[32], grid, y[33], 0.0,
+                            problem.options, tangents)[0]
 
     seed = np.eye(len(x))
     tangents = {"start_q": seed[:9], "start_v": seed[9:18], "end_path": seed[18:25], "end_slope": seed[25:32],

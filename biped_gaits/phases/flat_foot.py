@@ -109,6 +109,7 @@ def flat_foot(
             "zmp": constraints.centre_of_pressure(cop, -leg.heel_length, leg.toe_length),
             "clearance": constraints.clearance(heights, t, swing_window, options.clearance, ends),
         },
+        rows={"clearance": constraints.clearance_samples(n, ends)},
     )
     if tangents is not None:
         times = tangents["t0"][None, :] + np.outer(tau, tangents["duration"])

@@ -61,6 +61,7 @@ class PhaseMotion:
         weights: (N,) quadrature weights for ``∫ f dt`` over the phase, s.
         constraints: named (N,) or (N, k) arrays of inequality values, feasible where ``<= 0``, each in its
             own scaled unit (see ``constraints.py``).
+        rows: for a constraint not imposed at every sample (the clearance), the sample (index) of each row.
         jacobians: their derivatives, when the phase was sampled with tangents.
     """
 
@@ -75,6 +76,7 @@ class PhaseMotion:
     duration: float
     weights: np.ndarray
     constraints: dict[str, np.ndarray] = field(default_factory=dict)
+    rows: dict[str, np.ndarray] = field(default_factory=dict)
     jacobians: PhaseJacobians | None = None
 
     @property
@@ -85,3 +87,14 @@ class PhaseMotion:
     def final_state(self) -> tuple[np.ndarray, np.ndarray]:
         """``(q, v)`` at the end of the phase."""
         return self.q[-1].copy(), self.v[-1].copy()
+
+    def constraint_samples(self, name: str) -> np.ndarray:
+        """The sample (index) of each row of ``constraints[name]``."""
+        return self.rows.get(name, np.arange(len(self.t)))
+
+    def at(self, samples: np.ndarray) -> PhaseMotion:
+        """The motion at some of its samples (indices): times, states, torques, forces, weights; no constraints."""
+        return PhaseMotion(self.kind, self.stance, self.t[samples], self.q[samples], self.v[samples],
+                           self.a[samples], self.tau[samples],
+                           [ContactForce(c.body, c.point[samples], c.force[samples]) for c in self.contacts],
+                           self.duration, self.weights[samples])

@@ -23,7 +23,7 @@ from .. import charts, constraints, contact, derivatives, dynamics
 from ..biped import Biped
 from ..options import GaitOptions
 from ..polynomials import cubic
-from ..quadrature import cumulative_weights
+from ..quadrature import PhaseGrid
 from .motion import ContactForce, PhaseJacobians, PhaseMotion
 
 MIN_RATE_SQUARED = 1e-8
@@ -37,14 +37,18 @@ def toe_rotation(
     start: tuple[np.ndarray, np.ndarray],
     end: tuple[np.ndarray, np.ndarray],
     initial_rate: float,
-    s: np.ndarray,
-    weights: np.ndarray,
+    grid: PhaseGrid,
     t0: float,
     swing_start: float,
     options: GaitOptions,
     tangents: dict[str, np.ndarray] | None = None,
 ) -> tuple[PhaseMotion, float]:
-    """Sample a toe rotation on an ``s`` grid.
+    """Sample a toe rotation on a grid of ``s``.
+
+    The time law is integrated on the grid's nodes (eqs. (22), (23)); at its other instants ``σ²`` and the elapsed
+    time are the integrals of the cubic splines through the nodes' ``G I`` and ``1 / ṡ`` (``PhaseGrid.law``), and
+    ``ṡ = σ / I``, ``s̈`` from eq. (28) with the instant's own ``I``, ``I′``, ``G``: the same motion at more
+    instants, each of which satisfies the under-actuated row of the dynamics exactly.
 
     Args:
         robot: the biped.
@@ -53,8 +57,7 @@ def toe_rotation(
         end: the final path coordinates ``q_r(1)`` (7,) and slope ``dq_r/ds(1)`` (7,): stance foot pitch, then
             the joints.
         initial_rate: ``ṡ(0)``, 1/s.
-        s: path-parameter samples in [0, 1].
-        weights: quadrature weights on ``s`` for ``∫₀¹ ds``.
+        grid: the instants in ``s``, its nodes and the criterion's quadrature weights for ``∫₀¹ ds``.
         t0: start time in the half step, s.
         swing_start: start time of the single support, s; it ends with this phase (clearance sinusoid).
         options: constraint settings.
@@ -71,9 +74,9 @@ def toe_rotation(
     toe = np.array([leg.toe_length, 0.0])
     q0, v0 = start
     data = np.vstack([selectors @ q0, selectors @ v0 / initial_rate, end[0], end[1]])
-    basis = cubic(s)
+    basis = cubic(grid.points)
     path, slope, curvature = basis.values @ data, basis.first @ data, basis.second @ data
-    n = len(s)
+    n, law, nodes = len(grid.points), grid.law, grid.nodes
     q, v1, a1 = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
     inertia, inertia_rate, gravity_moment, heights = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2))
     if tangents is not None:
@@ -97,11 +100,11 @@ def toe_rotation(
             toe_records.append(derivatives.record_frame(robot, held[0].frame))
             swing_rows[k] = [contact.frame_jacobian(robot, f)[1] for f in (swing.toe_frame, swing.heel_frame)]
             momentum_records.append(derivatives.record_momentum(robot, toe, q[k], v1[k], a1[k]))
-    integral = cumulative_weights(n) @ (gravity_moment * inertia)
+    integral = law @ (gravity_moment * inertia)[nodes]
     momentum_squared = (inertia[0] * initial_rate) ** 2 + 2.0 * integral
     rate = np.sqrt(np.maximum(momentum_squared, MIN_RATE_SQUARED)) / np.maximum(inertia, MIN_RATE_SQUARED)
     acceleration = (gravity_moment - inertia_rate * rate**2) / np.maximum(inertia, MIN_RATE_SQUARED)
-    elapsed = cumulative_weights(n) @ (1.0 / rate)
+    elapsed = law @ (1.0 / rate)[nodes]
     duration = float(elapsed[-1])
     v = v1 * rate[:, None]
     a = a1 * rate[:, None] ** 2 + v1 * acceleration[:, None]
@@ -114,7 +117,7 @@ def toe_rotation(
             robot, derivatives.stack(momentum_records), dq, dv1, da1)
         time_law = _time_law_tangents(
             (inertia, inertia_rate, gravity_moment, momentum_squared, rate, acceleration, initial_rate),
-            (d_inertia, d_inertia_rate, d_gravity, d_initial))
+            (d_inertia, d_inertia_rate, d_gravity, d_initial), grid)
         d_momentum_squared, d_rate, d_acceleration, d_elapsed = time_law
         dv = dv1 * rate[:, None, None] + v1[:, :, None] * d_rate[:, None, :]
         da = (da1 * rate[:, None, None] ** 2 + 2.0 * a1[:, :, None] * (rate[:, None] * d_rate)[:, None, :]
@@ -149,12 +152,13 @@ def toe_rotation(
     phase = PhaseMotion(
         kind="toe_rotation", stance=stance, t=t, q=q, v=v, a=a, tau=torque,
         contacts=[ContactForce(held[0].body, np.tile(toe, (n, 1)), force)],
-        duration=duration, weights=weights / rate, constraints=phase_constraints,
+        duration=duration, weights=grid.weights / rate, constraints=phase_constraints,
+        rows={"clearance": constraints.clearance_samples(n, SWING_ENDS)},
     )
     if tangents is not None:
         times = tangents["t0"][None, :] + d_elapsed
         window = np.vstack([tangents["swing_start"], times[-1]])
-        phase.jacobians = PhaseJacobians.of(phase, dtorque, -weights[:, None] * d_rate / rate[:, None] ** 2,
+        phase.jacobians = PhaseJacobians.of(phase, dtorque, -grid.weights[:, None] * d_rate / rate[:, None] ** 2,
                                             d_elapsed[-1], dq[-1], dv[-1], {
             "clearance": constraints.clearance_tangent(d_heights, t, times, (swing_start, t[-1]), window,
                                                        options.clearance, SWING_ENDS),
@@ -174,7 +178,7 @@ ACTUATED_ROWS = np.array([0, 1, 3, 4, 5, 6, 7, 8])
 """The equations that give the toe force and the torques; the base pitch row is the under-actuated one."""
 
 
-def _time_law_tangents(values: tuple, tangents: tuple) -> tuple[np.ndarray, ...]:
+def _time_law_tangents(values: tuple, tangents: tuple, grid: PhaseGrid) -> tuple[np.ndarray, ...]:
     """Tangents (N, n) of ``σ²``, ``ṡ``, ``s̈`` and of the elapsed time, through eqs. (22), (23) and (28).
 
     ``values``: ``I, I′, G, σ², ṡ, s̈`` on the grid and ``ṡ(0)``; ``tangents``: those of ``I, I′, G`` and of
@@ -182,8 +186,8 @@ def _time_law_tangents(values: tuple, tangents: tuple) -> tuple[np.ndarray, ...]
     """
     inertia, inertia_rate, gravity_moment, momentum_squared, rate, acceleration, initial_rate = values
     d_inertia, d_inertia_rate, d_gravity, d_initial = tangents
-    cumulative = cumulative_weights(len(inertia))
-    d_integral = cumulative @ (d_gravity * inertia[:, None] + gravity_moment[:, None] * d_inertia)
+    cumulative, nodes = grid.law, grid.nodes
+    d_integral = cumulative @ (d_gravity * inertia[:, None] + gravity_moment[:, None] * d_inertia)[nodes]
     d_momentum_squared = (2.0 * inertia[0] * initial_rate * (d_inertia[0] * initial_rate + inertia[0] * d_initial)
                           + 2.0 * d_integral)
     held_root = momentum_squared > MIN_RATE_SQUARED
@@ -194,5 +198,5 @@ def _time_law_tangents(values: tuple, tangents: tuple) -> tuple[np.ndarray, ...]
     d_rate = (d_root - rate[:, None] * d_floor) / floor[:, None]
     d_acceleration = ((d_gravity - d_inertia_rate * rate[:, None] ** 2 - 2.0 * (inertia_rate * rate)[:, None] * d_rate)
                       - acceleration[:, None] * d_floor) / floor[:, None]
-    d_elapsed = -cumulative @ (d_rate / rate[:, None] ** 2)
+    d_elapsed = -cumulative @ (d_rate / rate[:, None] ** 2)[nodes]
     return d_momentum_squared, d_rate, d_acceleration, d_elapsed
