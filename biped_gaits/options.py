@@ -28,4 +28,4 @@ class GaitOptions:
     torso_pitch_range: tuple[float, float] = (math.radians(-6.0), math.radians(20.0))
     min_double_support: float = 0.05
     max_phase_duration: float = 2.0
-    refinement_rounds: int = 4
+    refinement_rounds: int = 6

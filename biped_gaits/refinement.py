@@ -53,16 +53,22 @@ def dense_check(problem: GaitProblem, y: np.ndarray) -> HalfStep:
 
 def violated_instants(step: HalfStep, grid: PhaseGrid, tolerance: float) -> list[np.ndarray]:
     """Per phase, the instants of ``grid`` (the phase's parameter) where a constraint has a local maximum along
-    the phase above ``tolerance`` (scaled units, ``constraints``); ``step`` is evaluated on ``grid``."""
+    the phase above ``tolerance`` (scaled units, ``constraints``), with the instants either side of each
+    (``step`` is evaluated on ``grid``).
+
+    The neighbours bound the constraint between them once it holds at all three: a peak alone moves to its
+    neighbour at the next solve (table3's gait 4 at 1.2 m/s: 4 rounds and 5.7e-5 left with peaks alone).
+    """
     found = []
     for phase in step.phases:
         samples: list[np.ndarray] = []
         for name, values in phase.constraints.items():
             rows = values.reshape(len(values), -1)
-            before = np.vstack([np.full((1, rows.shape[1]), -np.inf), rows[:-1]])
-            after = np.vstack([rows[1:], np.full((1, rows.shape[1]), -np.inf)])
-            peaks = np.any((rows > tolerance) & (rows >= before) & (rows >= after), axis=1)
-            samples.append(phase.constraint_samples(name)[peaks])
+            lowest = np.full((1, rows.shape[1]), -np.inf)
+            before, after = np.vstack([lowest, rows[:-1]]), np.vstack([rows[1:], lowest])
+            peaks = np.flatnonzero(np.any((rows > tolerance) & (rows >= before) & (rows >= after), axis=1))
+            around = np.unique(np.clip(np.concatenate([peaks - 1, peaks, peaks + 1]), 0, len(rows) - 1))
+            samples.append(phase.constraint_samples(name)[around])
         found.append(grid.points[np.unique(np.concatenate(samples))])
     return found
 
