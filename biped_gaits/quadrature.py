@@ -25,8 +25,11 @@ def simpson_weights(points: int) -> np.ndarray:
 
 
 def spline_integrals(points: int, at: np.ndarray) -> np.ndarray:
-    """Matrix ``C`` (len(at), points) with ``∫₀^{at_j} f dτ ≈ (C @ f(τ))[j]``, ``f`` on ``points`` evenly spaced
-    nodes of [0, 1]: the integral of the not-a-knot cubic spline through the samples (error O(h⁴))."""
+    """Matrix ``C`` (len(at), points) with ``∫₀^{at_j} f dτ ≈ (C @ f(τ))[j]``.
+
+    ``f`` is sampled on ``points`` evenly spaced nodes of [0, 1]; the integral is that of the not-a-knot cubic
+    spline through the samples (error O(h⁴)).
+    """
     nodes = np.linspace(0.0, 1.0, points)
     return CubicSpline(nodes, np.eye(points), axis=0).antiderivative()(np.asarray(at, dtype=float))
 
@@ -41,8 +44,9 @@ def cumulative_weights(points: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class PhaseGrid:
-    """Where a phase is evaluated: the optimizer's evenly spaced nodes and other instants, in the phase's own
-    parameter (``τ = t/T``, or the path parameter ``s`` of a toe rotation), with its two quadratures.
+    """Where a phase is evaluated, in its own parameter (``τ = t/T``, or a toe rotation's path parameter ``s``).
+
+    The optimizer's evenly spaced nodes, and other instants, with two quadratures.
 
     The nodes carry the discretized dynamics: a toe rotation integrates its time law ``ṡ(s)`` on them (eqs.
     (22), (23)) and reads it at the other instants from the integral of the cubic spline through the nodes
@@ -69,12 +73,15 @@ class PhaseGrid:
         return _even(nodes)
 
     @classmethod
-    def build(cls, nodes: int, instants: np.ndarray = np.empty(0), quadrature: int | None = None) -> PhaseGrid:
-        """``nodes`` evenly spaced nodes and the ``instants`` (each in (0, 1)), and the criterion by Simpson's rule
-        on ``quadrature`` evenly spaced instants (added too; on the nodes by default)."""
+    def build(cls, nodes: int, instants: np.ndarray | None = None, quadrature: int | None = None) -> PhaseGrid:
+        """``nodes`` evenly spaced nodes and the ``instants`` (each in (0, 1)).
+
+        The criterion is Simpson's rule on ``quadrature`` evenly spaced instants (added too), on the nodes by
+        default.
+        """
         base = np.linspace(0.0, 1.0, nodes)
         even = np.linspace(0.0, 1.0, quadrature) if quadrature is not None else base
-        points = np.concatenate([base, even, np.asarray(instants, dtype=float)])
+        points = np.concatenate([base, even, np.empty(0) if instants is None else np.asarray(instants, dtype=float)])
         order = np.argsort(points, kind="stable")
         # An instant within COINCIDENT of an earlier one (a node first) is that one.
         first = np.ones(len(points), dtype=bool)

@@ -126,8 +126,10 @@ class GaitResult:
         return GaitOptions(**values)
 
     def resampled(self, samples: int, robot: Biped | None = None) -> GaitResult:
-        """The same gait with ``samples`` samples per phase, recomputed from its parameters (the motion of the
-        optimizer's grid: ``gaits.sampled_half_step``)."""
+        """The same gait with ``samples`` samples per phase, recomputed from its parameters.
+
+        The motion is the optimizer's (``gaits.sampled_half_step``): the toe rotation keeps its grid's time law.
+        """
         robot = robot or load_robot(self.robot["urdf"] or self.robot["name"])
         step = sampled_half_step(robot, self.gait, np.asarray(self.parameters), self.gait_options(), samples)
         return replace(self, phases=phase_records(step), transitions=transition_records(step))

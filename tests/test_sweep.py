@@ -96,9 +96,11 @@ def test_an_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
 
 def test_sweep_refines_the_largest_speed_past_the_fastest_optimal_one(tmp_path):
     store = Store(tmp_path)
-    results = sweep_gait("table3", 1, [1.1, 1.4], store, resolution=0.1, **OPTIONS)
+    # 1.0 m/s, not 1.1: on this 8-point grid gait 1 at 1.1 m/s breaks its ZMP limit by 14 % between the grid
+    # points, and no point near it holds on the dense check (the violation minimization stops at 2 %).
+    results = sweep_gait("table3", 1, [1.0, 1.4], store, resolution=0.1, **OPTIONS)
     speeds = [r.speed for r in results]
-    assert speeds[0] == 1.1 and speeds[-1] == 1.4 and len(speeds) > 2, speeds  # midpoints were solved and kept
+    assert speeds[0] == 1.0 and speeds[-1] == 1.4 and len(speeds) > 2, speeds  # midpoints were solved and kept
     assert results[0].optimal and not results[-1].optimal
     reached = max(r.speed for r in results if r.optimal)
     failed_above = min(r.speed for r in results if not r.optimal and r.speed > reached)

@@ -23,8 +23,9 @@ def add(commands: Commands) -> None:
                     "roundoff, 1 when it does not.")
     command.add_argument("result", metavar="RESULT.json", help="a result file (biped-gaits optimize --out)")
     command.add_argument("--samples", type=int, metavar="N",
-                         help="first recompute the motion from the file's parameters with N samples per phase, "
-                              "to see the constraints between the optimizer's grid points (e.g. 200)")
+                         help="first recompute the motion from the file's parameters with N samples per phase "
+                              "(the motion the optimizer saw), to see the constraints between its grid points "
+                              "(e.g. 200, its dense check)")
     command.set_defaults(run=run)
 
 
@@ -55,6 +56,7 @@ def run(arguments: argparse.Namespace) -> int:
         print("inconsistent: " + ", ".join(f"{k} {v:.3g} > {PHYSICS_TOLERANCES[k]:g}" for k, v in failures.items()))
         return EXIT_NOT_OPTIMAL
     print("consistent: the physics holds to roundoff" + ("; a constraint violated here is violated between the "
-          "grid points the optimizer saw (its status covers that grid; optimize --grid N refines it)"
-          if max(check.violations.values(), default=0.0) > FEASIBILITY_TOLERANCE else ""))
+          "grid points the optimizer saw (an optimal result holds on its dense check, 200 samples per phase: "
+          "solver.refinement in the file)" if max(check.violations.values(), default=0.0) > FEASIBILITY_TOLERANCE
+          else ""))
     return 0
