@@ -55,8 +55,8 @@ def run(arguments: argparse.Namespace) -> int:
     if failures:
         print("inconsistent: " + ", ".join(f"{k} {v:.3g} > {PHYSICS_TOLERANCES[k]:g}" for k, v in failures.items()))
         return EXIT_NOT_OPTIMAL
+    violated = max(check.violations.values(), default=0.0) > FEASIBILITY_TOLERANCE
     print("consistent: the physics holds to roundoff" + ("; a constraint violated here is violated between the "
           "grid points the optimizer saw (an optimal result holds on its dense check, 200 samples per phase, all "
-          "but the constraints in solver.refinement.grid_only)" if max(check.violations.values(), default=0.0) > FEASIBILITY_TOLERANCE
-          else ""))
+          "but the constraints in solver.refinement.grid_only)" if violated else ""))
     return 0
