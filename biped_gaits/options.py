@@ -19,7 +19,7 @@ class GaitOptions:
         min_double_support: shortest finite double support, s.
         max_phase_duration: longest phase, s (a bound that keeps the search away from standing still).
         refinement_rounds: how many times at most the constraints are added where the dense check finds them
-            violated between the grid points, and the gait solved again (``refinement``); 0 checks only.
+            violated between the grid points, and the gait solved again (``refinement``); 0 (or less) checks only.
     """
 
     samples: int = 20

@@ -46,7 +46,11 @@ Solve = Callable[[GaitProblem, np.ndarray], dict[str, Any]]
 
 
 def grid_only(options: GaitOptions) -> frozenset[str]:
-    """The constraints held on the optimizer's grid only: the clearance sinusoid in time (module docstring)."""
+    """The constraints held on the optimizer's grid only: the clearance sinusoid in time (module docstring).
+
+    Time is the only clearance profile here; with the profile along the ground (issue 15) this is for
+    ``options.clearance_profile == "time"`` only.
+    """
     return frozenset({"clearance"})
 
 
@@ -131,7 +135,7 @@ def refine(problem: GaitProblem, run: dict[str, Any], solve: Solve,
         found = violated_instants(dense, grid, tolerance, skip)
         if not any(len(instants) for instants in found):
             return {**run, **totals}, record
-        if record["rounds"] == problem.options.refinement_rounds:
+        if record["rounds"] >= problem.options.refinement_rounds:
             return {**run, **totals, "status": "failed", "message": (
                 f"{run['message']}; a constraint is violated by {record['violations'][-1]:.3g} between the grid "
                 f"points after {record['rounds']} refinement rounds")}, record
