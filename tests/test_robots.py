@@ -117,6 +117,27 @@ def test_cli_robots_table():
     out = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "robots"], capture_output=True, text=True,
                          check=True).stdout
     assert re.search(r"table3\s.*56\.0", out) and re.search(r"rabbit\s.*39\.0", out)
+    header, rule, *lines = out.splitlines()
+    rows = lines[:len(shipped_robots())]
+    assert [row.split()[0] for row in rows] == shipped_robots()
+
+    def cells(line: str) -> list[tuple[int, int]]:  # (start, end) of the cells, apart by two spaces or more
+        return [match.span() for match in re.finditer(r"\S+(?: \S+)*", line)]
+
+    # Every row's cells end where the header's do (the first column starts where the header's does).
+    for row in rows:
+        assert len(cells(row)) == len(cells(header))
+        assert cells(row)[0][0] == 0 and [end for _, end in cells(row)[1:]] == [end for _, end in cells(header)[1:]]
+    assert len(rule) == len(header) and set(rule) == {"-"}
+    legend = "\n".join(lines[len(rows):])
+    for symbol, meaning in (("h_p", "ankle's height"), ("l_d", "ankle-to-toe"), ("l_g", "heel-to-ankle")):
+        assert re.search(f"{symbol}[^,]*{meaning}", legend), symbol
+
+
+def test_cli_robots_help_describes_the_command():
+    out = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "robots", "--help"], capture_output=True,
+                         text=True, check=True).stdout
+    assert "List the shipped robots" in out and "h_p/l_d/l_g" in out
 
 
 def test_cli_bad_robot_is_one_line_and_non_zero(tmp_path):
