@@ -22,8 +22,8 @@ import numpy as np
 import pinocchio as pin
 import yourdfpy
 
-from .errors import FrameNotFound, RobotDescriptionError, UnknownRobot
-from .urdf_checks import check_urdf, leg_chains, warn_missing_meshes
+from .errors import FrameNotFound, RobotDescriptionError, RobotDescriptionWarning, UnknownRobot
+from .urdf_checks import check_urdf, leg_chains, mesh_path, warn_missing_meshes
 
 SIDES = ("left", "right")
 JOINT_ROLES = ("hip", "knee", "ankle")
@@ -124,6 +124,8 @@ class Biped:
         lower, upper: (6,) joint position limits, rad.
         armature: (6,) rotor inertias at the joints, kg m².
         friction: Coulomb coefficient μ.
+        description: the URDF text the model was built from (``planar_description``: limits filled in,
+            meshes at absolute paths); the visuals are read from it.
         mass: total mass, kg.
 
     """
@@ -138,6 +140,7 @@ class Biped:
     lower: np.ndarray
     upper: np.ndarray
     friction: float
+    description: str = field(default="", repr=False)
     data: pin.Data = field(init=False, repr=False)
     mass: float = field(init=False)
     exchange_index: np.ndarray = field(init=False, repr=False)
@@ -267,15 +270,40 @@ def _missing_limits(limit: ET.Element) -> list[str]:
     return missing + (["lower", "upper"] if value["lower"] >= value["upper"] else [])
 
 
-def urdf_with_limits(path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -> str:
-    """The URDF text with every leg joint revolute and limited; warn for each default filled in.
+LIMIT_UNITS = {"effort": "N m", "velocity": "rad/s", "lower": "rad", "upper": "rad"}
 
-    A ``continuous`` leg joint becomes ``revolute``; absent or zero ``effort``, ``velocity`` and range get
-    ``default_limits``.
+
+def planar_description(path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -> str:
+    """The URDF text the model is built from: the leg joints limited (``fill_limits``), the meshes resolved.
+
+    A mesh found by ``mesh_path`` gets its absolute path (so the text can be read from anywhere); the visual or
+    collision shape of a mesh that cannot be found is dropped (``warn_missing_meshes`` has said so).
     """
     tree = ET.parse(path)
+    fill_limits(tree, path, urdf, mapping)
+    for link in tree.getroot().iter("link"):
+        for shape in [*link.iter("visual"), *link.iter("collision")]:
+            mesh = shape.find("geometry/mesh")
+            if mesh is None:
+                continue
+            found = mesh_path(mesh.get("filename", ""), path)
+            if found is None:
+                link.remove(shape)
+            else:
+                mesh.set("filename", str(found.resolve()))
+    return ET.tostring(tree.getroot(), encoding="unicode")
+
+
+def fill_limits(tree: ET.ElementTree, path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -> None:
+    """Make every leg joint of ``tree`` revolute and limited; one warning naming every default filled in.
+
+    A ``continuous`` leg joint becomes ``revolute``; absent or zero ``effort``, ``velocity`` and range get
+    ``default_limits``. The warning (a ``RobotDescriptionWarning``) groups the joints by role, e.g. "knee
+    (l_knee, r_knee) no effort/velocity limit, using effort 168 N m, velocity 5 rad/s".
+    """
     mass = sum(link.inertial.mass for link in urdf.robot.links if link.inertial is not None)
     role_of = {mapping[f"{side}_{role}"]: role for side in SIDES for role in JOINT_ROLES}
+    defaulted: dict[tuple[str, tuple[str, ...]], list[str]] = {}  # (role, missing keys) -> joint names
     for joint in tree.getroot().iter("joint"):
         role = role_of.get(joint.get("name", ""))
         if role is None or joint.get("type") == "fixed":
@@ -284,21 +312,27 @@ def urdf_with_limits(path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -
         limit = joint.find("limit")
         limit = ET.SubElement(joint, "limit") if limit is None else limit
         missing = _missing_limits(limit)
-        if not missing:
-            continue
-        defaults = default_limits(mass, role)
         for key in missing:
-            limit.set(key, repr(defaults[key]))
-        units = {"effort": "N m", "velocity": "rad/s", "lower": "rad", "upper": "rad"}
-        given = ", ".join(f"{key} {defaults[key]:.4g} {units[key]}" for key in missing)
-        why = {"effort": f"{DEFAULT_EFFORT_PER_KG:g} N m per kg of the robot's {mass:.4g} kg",
-               "lower": f"the shipped robots' {role} range"}
-        reasons = "; ".join(why[key] for key in why if key in missing)
-        warnings.warn(
-            f"{path.name}: joint '{joint.get('name')}' has no {'/'.join(missing)} limit; using the default {given}"
-            f"{f' ({reasons})' if reasons else ''}. Write <limit lower upper effort velocity> in the URDF to set them",
-            stacklevel=3)
-    return ET.tostring(tree.getroot(), encoding="unicode")
+            limit.set(key, repr(default_limits(mass, role)[key]))
+        if missing:
+            defaulted.setdefault((role, tuple(missing)), []).append(str(joint.get("name")))
+    if defaulted:
+        warnings.warn(_defaults_message(path, mass, defaulted), RobotDescriptionWarning, stacklevel=4)
+
+
+def _defaults_message(path: Path, mass: float, defaulted: dict[tuple[str, tuple[str, ...]], list[str]]) -> str:
+    """One line naming each group of joints given default limits, the values and where they come from."""
+    groups = []
+    for (role, missing), joints in defaulted.items():
+        defaults = default_limits(mass, role)
+        values = ", ".join(f"{key} {defaults[key]:.4g} {LIMIT_UNITS[key]}" for key in missing)
+        groups.append(f"{role} ({', '.join(joints)}) no {'/'.join(missing)} limit, using {values}")
+    keys = {key for _, missing in defaulted for key in missing}
+    sources = [f"effort: {DEFAULT_EFFORT_PER_KG:g} N m per kg of the robot's {mass:.4g} kg"] if "effort" in keys else []
+    sources += ["range: the shipped robots' for the role"] if "lower" in keys else []
+    origin = f" ({'; '.join(sources)})" if sources else ""
+    return (f"{path.name}: default limits for leg joints: {'; '.join(groups)}{origin}. "
+            "Write <limit lower upper effort velocity> in the URDF to set them")
 
 
 def box_corners(origin: np.ndarray | None, size: Sequence[float]) -> np.ndarray:
@@ -444,7 +478,7 @@ def _check_symmetry(name: str, model: pin.Model, legs: dict[str, Leg]) -> None:
               for key in left if np.abs(left[key] - right[key]).max() > SYMMETRY_TOLERANCE]
     if differ:
         warnings.warn(f"{name}: the legs differ in " + "; ".join(differ) + ". The periodic gait exchanges the legs "
-                      "and assumes they are identical: make them mirror images", stacklevel=3)
+                      "and assumes they are identical: make them mirror images", RobotDescriptionWarning, stacklevel=3)
 
 
 def _build_model(path: Path, xml: str) -> pin.Model:
@@ -498,7 +532,8 @@ def load_robot(name_or_path: str | Path = "table3", names: dict[str, str] | None
     urdf = check_urdf(path, mapping["torso"])
     _check_roles(urdf, mapping)
     warn_missing_meshes(urdf, path)
-    model = _build_model(path, urdf_with_limits(path, urdf, mapping))
+    description = planar_description(path, urdf, mapping)
+    model = _build_model(path, description)
     _add_sole_frames(model, urdf, mapping, explicit)
     data = model.createData()
     legs = {side: _leg(model, data, side, mapping) for side in SIDES}
@@ -512,5 +547,5 @@ def load_robot(name_or_path: str | Path = "table3", names: dict[str, str] | None
         velocity_limit=np.array(model.velocityLimit[3:], dtype=float),
         lower=np.array(model.lowerPositionLimit[3:], dtype=float),
         upper=np.array(model.upperPositionLimit[3:], dtype=float),
-        friction=float(sidecar.get("friction", DEFAULT_FRICTION)),
+        friction=float(sidecar.get("friction", DEFAULT_FRICTION)), description=description,
     )

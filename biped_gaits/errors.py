@@ -81,5 +81,13 @@ class InvalidInput(GaitError):
     """A numeric input that is NaN, infinite or out of its range."""
 
 
+class BipedGaitsWarning(UserWarning):
+    """Root of every warning of biped_gaits: something done with a default or in spite of a doubt."""
+
+
+class RobotDescriptionWarning(BipedGaitsWarning):
+    """The robot description loads, with a default filled in or something ignored (limits, meshes, legs)."""
+
+
 class ResultFileError(BipedGaitsError):
     """A result file that cannot be read or has the wrong schema."""

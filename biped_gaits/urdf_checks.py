@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import yourdfpy
 
-from .errors import InvalidInertia, NonPlanarJoint, NotABiped, RobotDescriptionError
+from .errors import InvalidInertia, NonPlanarJoint, NotABiped, RobotDescriptionError, RobotDescriptionWarning
 
 PLANAR_TOLERANCE = 1e-9
 """Largest deviation accepted between a joint's axis (and its origin's y axis) and +y."""
@@ -113,7 +113,8 @@ def warn_missing_meshes(urdf: yourdfpy.URDF, path: Path) -> list[str]:
             warnings.warn(
                 f"{path.name}: the {kind} mesh '{filename}' of link '{link}' cannot be found (looked beside the URDF, "
                 "in its ancestor directories for package://, and on ROS_PACKAGE_PATH); loading without it: the "
-                "dynamics and the gaits do not use meshes. Fix the path to show it", stacklevel=3)
+                "dynamics and the gaits do not use meshes. Fix the path to show it", RobotDescriptionWarning,
+                stacklevel=3)
     return missing
 
 

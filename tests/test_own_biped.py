@@ -2,6 +2,8 @@
 
 import math
 import re
+import subprocess
+import sys
 import warnings
 from importlib import resources
 from pathlib import Path
@@ -9,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from biped_gaits import FrameNotFound, InvalidInertia, NonPlanarJoint, RobotDescriptionError, load_robot
-from biped_gaits.errors import NotABiped
+from biped_gaits.errors import NotABiped, RobotDescriptionWarning
 from biped_gaits.optimize import FEASIBILITY_TOLERANCE, optimize
 from biped_gaits.options import GaitOptions
 from biped_gaits.planar_urdf import sidecar_text, urdf_text
@@ -228,13 +230,14 @@ def warned(record: pytest.WarningsRecorder, pattern: str) -> bool:
     return any(re.search(pattern, str(w.message)) for w in record)
 
 
-def test_absent_limits_are_defaulted_with_a_warning_naming_joint_and_default(tmp_path):
+def test_absent_limits_are_defaulted_with_one_warning_naming_joints_and_defaults(tmp_path):
     text = biped().replace(KNEE_LIMIT, "").replace('_knee_pitch" type="revolute"', '_knee_pitch" type="continuous"')
-    with pytest.warns(UserWarning) as record:
+    with pytest.warns(RobotDescriptionWarning) as record:
         robot = load_robot(write(tmp_path, text))
+    assert len(record) == 1
+    assert warned(record, r"knee \(l_knee_pitch, r_knee_pitch\) no effort/velocity/lower/upper limit, using effort "
+                          r"139.2 N m, velocity 5 rad/s, lower 0 rad, upper 2.443 rad")
     for knee in ("l_knee_pitch", "r_knee_pitch"):
-        assert warned(record, rf"joint '{knee}' has no effort/velocity/lower/upper limit; using the default effort "
-                              r"139.2 N m, velocity 5 rad/s, lower 0 rad, upper 2.443 rad")
         index = robot.joint_names.index(knee)
         assert (robot.torque_limit[index], robot.velocity_limit[index]) == pytest.approx((3.0 * robot.mass, 5.0))
         assert (robot.lower[index], robot.upper[index]) == pytest.approx((0.0, math.radians(140.0)))
@@ -244,9 +247,37 @@ def test_zero_effort_is_defaulted_with_a_warning(tmp_path):
     text = biped().replace(KNEE_LIMIT, KNEE_LIMIT.replace('effort="200"', 'effort="0"'))
     with pytest.warns(UserWarning) as record:
         robot = load_robot(write(tmp_path, text))
-    assert warned(record, r"'l_knee_pitch' has no effort limit; using the default effort 139.2 N m \(3 N m per kg")
-    assert warned(record, r"'r_knee_pitch' has no effort limit")
+    assert warned(record, r"knee \(l_knee_pitch, r_knee_pitch\) no effort limit, using effort 139.2 N m \(effort: "
+                          r"3 N m per kg")
     assert robot.torque_limit[[1, 4]] == pytest.approx([139.2, 139.2])
+
+
+def test_cli_says_defaulted_limits_once_in_one_line(tmp_path):
+    """check, plot and play load the robot more than once: the warning shows once, one line, no source line."""
+    text = biped()
+    for limit in (LIMIT, KNEE_LIMIT):
+        text = text.replace(limit, "")
+    with pytest.warns(RobotDescriptionWarning):
+        robot = load_robot(write(tmp_path, text))
+    saved = optimize(robot, 1, 0.5, options=GaitOptions(samples=5)).save(tmp_path / "gait.json")
+    for command in (["check", str(saved)], ["plot", str(saved), "--out", str(tmp_path / "plots")],
+                    ["play", str(saved), "--html", str(tmp_path / "gait.html")]):
+        run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", *command], capture_output=True, text=True,
+                             cwd=tmp_path)
+        assert run.returncode in (0, 1), run.stderr
+        lines = [line for line in run.stderr.splitlines() if "limit" in line or "Warning" in line]
+        assert len(lines) == 1 and lines[0].startswith("biped-gaits: warning: strider.urdf: default limits"), \
+            (command, run.stderr)
+        assert "hip (l_hip_pitch, r_hip_pitch)" in lines[0] and "UserWarning" not in run.stderr
+
+
+def test_a_found_mesh_is_read_from_anywhere(tmp_path):
+    """The model's URDF text names a relative mesh by its absolute path (figures and playback read that text)."""
+    (tmp_path / "meshes").mkdir()
+    (tmp_path / "meshes" / "shin.stl").write_text("solid empty\nendsolid empty\n")
+    visual = '<visual><geometry><mesh filename="meshes/shin.stl"/></geometry></visual>'
+    robot = load_quietly(write(tmp_path, biped().replace('<link name="l_shin">', '<link name="l_shin">' + visual)))
+    assert f'filename="{(tmp_path / "meshes" / "shin.stl").resolve()}"' in robot.description
 
 
 # --- your own biped walks ---------------------------------------------------------------------------------------

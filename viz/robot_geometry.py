@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-from importlib import resources
-from pathlib import Path
-
 import coal
 import numpy as np
 import pinocchio as pin
@@ -21,16 +18,12 @@ COLORS = {"torso": (0.20, 0.45, 0.80, 1.0), "left": (0.85, 0.35, 0.15, 1.0), "ri
 """RGBA of the stick figure: the shipped URDFs' torso blue, left-leg orange and right-leg yellow."""
 
 
-def urdf_path(robot: Biped) -> Path:
-    """The URDF file of a robot: the path it was loaded from, or the shipped file of that name."""
-    if robot.urdf is not None:
-        return Path(robot.urdf)
-    return Path(str(resources.files("biped_gaits.urdf") / f"{robot.name}.urdf"))
-
-
 def visual_model(robot: Biped) -> pin.GeometryModel:
-    """The robot's visual geometry from its URDF, or ``stick_figure(robot)`` when the URDF has no visuals."""
-    geometry = pin.buildGeomFromUrdf(robot.model, str(urdf_path(robot)), pin.GeometryType.VISUAL)
+    """The robot's visual geometry from its URDF, or ``stick_figure(robot)`` when the URDF has no visuals.
+
+    Read from ``robot.description``, the text its model was built from (limits filled in, meshes resolved).
+    """
+    geometry = pin.buildGeomFromUrdfString(robot.model, robot.description, pin.GeometryType.VISUAL)
     return geometry if geometry.ngeoms > 0 else stick_figure(robot)
 
 

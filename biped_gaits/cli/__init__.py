@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
 
-from ..errors import BipedGaitsError
+from ..errors import BipedGaitsError, BipedGaitsWarning
 from . import check, optimize, play, plot, report, robots, sweep
 from .common import EXIT_BAD_INPUT
 
@@ -38,11 +41,35 @@ def parser() -> argparse.ArgumentParser:
     return top
 
 
+@contextmanager
+def one_line_warnings() -> Iterator[None]:
+    """Show each ``BipedGaitsWarning`` once, as one line ``biped-gaits: warning: ...`` on stderr.
+
+    A command may load its robot several times (re-checking, figures, playback): the same text is shown once.
+    Other warnings keep Python's own display.
+    """
+    shown: set[str] = set()
+    default = warnings.showwarning
+
+    def show(message: Warning | str, category: type[Warning], *where: Any, **options: Any) -> None:
+        if not issubclass(category, BipedGaitsWarning):
+            default(message, category, *where, **options)
+        elif str(message) not in shown:
+            shown.add(str(message))
+            print(f"biped-gaits: warning: {message}", file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", BipedGaitsWarning)
+        warnings.showwarning = show
+        yield
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
     arguments = parser().parse_args(argv)
     try:
-        return int(arguments.run(arguments))
+        with one_line_warnings():
+            return int(arguments.run(arguments))
     except BipedGaitsError as error:
         print(f"biped-gaits: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
