@@ -279,9 +279,9 @@ def planar_description(path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str])
     A mesh found by ``mesh_path`` gets its absolute path (so the text can be read from anywhere); the visual or
     collision shape of a mesh that cannot be found is dropped (``warn_missing_meshes`` has said so).
     """
-    tree = ET.parse(path)
-    fill_limits(tree, path, urdf, mapping)
-    for link in tree.getroot().iter("link"):
+    root = ET.parse(path).getroot()
+    fill_limits(root, path, urdf, mapping)
+    for link in root.iter("link"):
         for shape in [*link.iter("visual"), *link.iter("collision")]:
             mesh = shape.find("geometry/mesh")
             if mesh is None:
@@ -291,11 +291,11 @@ def planar_description(path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str])
                 link.remove(shape)
             else:
                 mesh.set("filename", str(found.resolve()))
-    return ET.tostring(tree.getroot(), encoding="unicode")
+    return ET.tostring(root, encoding="unicode")
 
 
-def fill_limits(tree: ET.ElementTree, path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -> None:
-    """Make every leg joint of ``tree`` revolute and limited; one warning naming every default filled in.
+def fill_limits(root: ET.Element, path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -> None:
+    """Make every leg joint under ``root`` (a <robot> element) revolute and limited; warn once of the defaults.
 
     A ``continuous`` leg joint becomes ``revolute``; absent or zero ``effort``, ``velocity`` and range get
     ``default_limits``. The warning (a ``RobotDescriptionWarning``) groups the joints by role, e.g. "knee
@@ -304,7 +304,7 @@ def fill_limits(tree: ET.ElementTree, path: Path, urdf: yourdfpy.URDF, mapping: 
     mass = sum(link.inertial.mass for link in urdf.robot.links if link.inertial is not None)
     role_of = {mapping[f"{side}_{role}"]: role for side in SIDES for role in JOINT_ROLES}
     defaulted: dict[tuple[str, tuple[str, ...]], list[str]] = {}  # (role, missing keys) -> joint names
-    for joint in tree.getroot().iter("joint"):
+    for joint in root.iter("joint"):
         role = role_of.get(joint.get("name", ""))
         if role is None or joint.get("type") == "fixed":
             continue

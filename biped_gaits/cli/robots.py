@@ -37,7 +37,7 @@ def aligned(rows: list[tuple[str, ...]]) -> list[str]:
 
 def robots_table() -> str:
     """A text table of the shipped robots: mass, leg length, foot, limits, armature; then what the columns mean."""
-    rows = [HEADERS]
+    rows: list[tuple[str, ...]] = [HEADERS]
     for name in shipped_robots():
         robot = load_robot(name)
         leg = robot.legs["left"]
