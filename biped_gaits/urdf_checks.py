@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import warnings
+import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -25,12 +26,29 @@ PLANAR_TOLERANCE = 1e-9
 
 
 def parse_urdf(path: Path) -> yourdfpy.URDF:
-    """Parse a URDF file without loading meshes; raise ``RobotDescriptionError`` on malformed XML."""
+    """Parse a URDF file without loading meshes.
+
+    The XML is read first by the standard library, so a malformed file gets one message naming its line (and
+    yourdfpy, whose parser would print its own recovery lines, never sees it).
+
+    Raises:
+        RobotDescriptionError: not well-formed XML, no ``<robot>`` root element, or not readable by yourdfpy.
+
+    """
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as error:
+        line, column = error.position
+        reason = str(error).split(": line")[0]
+        raise RobotDescriptionError(f"{path}: not well-formed XML at line {line}, column {column + 1} ({reason}); "
+                                    "fix the file (is it complete?)") from error
+    if root.tag != "robot":
+        raise RobotDescriptionError(f"{path}: the root element is <{root.tag}>, not <robot>: this is not a URDF")
     try:
         return yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
     except Exception as error:
-        raise RobotDescriptionError(f"{path}: not a readable URDF ({error}); check that it is well-formed XML "
-                                    "with a <robot> element") from error
+        raise RobotDescriptionError(f"{path}: not a readable URDF ({error}); check its elements against the URDF "
+                                    "specification") from error
 
 
 def _moving_below(robot: yourdfpy.Robot, link: str) -> list[yourdfpy.Joint]:
@@ -43,39 +61,50 @@ def _moving_below(robot: yourdfpy.Robot, link: str) -> list[yourdfpy.Joint]:
     return found
 
 
+def _chain(robot: yourdfpy.Robot, start: yourdfpy.Joint) -> tuple[list[yourdfpy.Joint], list[yourdfpy.Joint]]:
+    """The moving joints from ``start`` down while the chain does not branch, and the joints where it branches."""
+    chain = [start]
+    while len(below := _moving_below(robot, chain[-1].child)) == 1:
+        chain.append(below[0])
+    return chain, below
+
+
+def _describe(chain: list[yourdfpy.Joint], branches: list[yourdfpy.Joint]) -> str:
+    """``hip → knee → ankle``, with ``(branches into a, b)`` where the chain branches."""
+    text = " → ".join(joint.name for joint in chain)
+    return text + (f" (branches into {', '.join(j.name for j in branches)})" if branches else "")
+
+
 def leg_chains(robot: yourdfpy.Robot, root: str) -> list[list[str]]:
-    """The two legs as chains of moving joint names, from the torso down.
+    """The two legs as chains of moving joint names, from the torso ``root`` down.
 
     Raises:
         NotABiped: the torso does not carry exactly two chains, a chain branches, or a leg has not exactly three
-            moving joints.
+            moving joints; the message starts "this URDF is not a planar biped" and lists the chains found.
 
     """
-    starts = _moving_below(robot, root)
-    if len(starts) != 2:
+    chains = [_chain(robot, start) for start in _moving_below(robot, root)]
+    if len(chains) != 2:
         raise NotABiped(
-            f"the torso '{root}' carries {len(starts)} moving chains ({', '.join(j.name for j in starts) or 'none'}); "
-            "a planar biped has exactly two legs: make every other joint (arms, head, waist) fixed"
+            f"this URDF is not a planar biped: found {len(chains)} moving chain{'s' * (len(chains) != 1)} from "
+            f"link '{root}' ({'; '.join(_describe(*c) for c in chains) or 'no moving joint'}); a planar biped is a "
+            "torso carrying exactly two legs of three joints (hip, knee, ankle): make every other joint (arms, "
+            "head, waist) fixed"
         )
-    chains = []
-    for start in starts:
-        chain = [start]
-        while below := _moving_below(robot, chain[-1].child):
-            if len(below) > 1:
-                raise NotABiped(
-                    f"the leg from joint '{start.name}' branches at link '{chain[-1].child}' into joints "
-                    f"{', '.join(j.name for j in below)}; a leg is one chain hip, knee, ankle: make the extra "
-                    "joints fixed"
-                )
-            chain.append(below[0])
+    for chain, branches in chains:
+        if branches:
+            raise NotABiped(
+                f"this URDF is not a planar biped: the leg from joint '{chain[0].name}' branches at link "
+                f"'{chain[-1].child}' into joints {', '.join(j.name for j in branches)}; a leg is one chain hip, "
+                "knee, ankle: make the extra joints fixed"
+            )
         if len(chain) != 3:
             raise NotABiped(
-                f"the leg from joint '{start.name}' has {len(chain)} moving joints "
-                f"({', '.join(j.name for j in chain)}); a leg has exactly three (hip, knee, ankle): add the missing "
-                "one or make the extra ones fixed"
+                f"this URDF is not a planar biped: the leg from joint '{chain[0].name}' has {len(chain)} moving "
+                f"joints ({', '.join(j.name for j in chain)}); a leg has exactly three (hip, knee, ankle): add the "
+                "missing one or make the extra ones fixed"
             )
-        chains.append([joint.name for joint in chain])
-    return chains
+    return [[joint.name for joint in chain] for chain, _ in chains]
 
 
 def mesh_path(filename: str, urdf_path: Path) -> Path | None:
@@ -122,7 +151,8 @@ def check_urdf(path: Path, root: str = "torso") -> yourdfpy.URDF:
     """Check that a URDF describes a planar biped: root link, two legs of three joints, axes, masses, inertias.
 
     Raises:
-        RobotDescriptionError: unreadable file, or the root link is not ``root``.
+        RobotDescriptionError: unreadable file, not one root link, or the root link is not ``root`` (checked
+            after the tree's shape, so that a robot that is no biped is told so first).
         NotABiped: not a torso with two legs of three moving joints (see ``leg_chains``).
         NonPlanarJoint: a moving joint not about +y, or a joint origin with roll or yaw.
         InvalidInertia: a link with a non-positive mass or a non-positive-definite inertia.
@@ -132,12 +162,16 @@ def check_urdf(path: Path, root: str = "torso") -> yourdfpy.URDF:
     robot = urdf.robot
     children = {joint.child for joint in robot.joints}
     roots = [link.name for link in robot.links if link.name not in children]
-    if roots != [root]:
+    if len(roots) != 1:
         raise RobotDescriptionError(
-            f"{path}: the root link is {roots}, expected '{root}': the torso must be the one link that is no "
+            f"{path}: {len(roots)} root links {roots}: a URDF is one tree, whose root link is the torso"
+        )
+    leg_chains(robot, roots[0])
+    if roots[0] != root:
+        raise RobotDescriptionError(
+            f"{path}: the root link is '{roots[0]}', expected '{root}': the torso must be the one link that is no "
             "joint's child (or map the role 'torso' to your root link's name)"
         )
-    leg_chains(robot, root)
     for joint in robot.joints:
         rotation = np.eye(3) if joint.origin is None else np.asarray(joint.origin)[:3, :3]
         if abs(rotation[1, 1] - 1.0) > PLANAR_TOLERANCE:

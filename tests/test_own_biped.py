@@ -136,7 +136,7 @@ def test_branch_in_a_leg(tmp_path):
 
 def test_an_arm_is_a_third_chain(tmp_path):
     arm = link("arm", 2.0, 0.02) + joint("shoulder", "pelvis", "arm", 0.5)
-    with pytest.raises(NotABiped, match="carries 3 moving chains.*shoulder"):
+    with pytest.raises(NotABiped, match="not a planar biped: found 3 moving chains from link 'pelvis'.*shoulder"):
         load_robot(write(tmp_path, biped(extra=arm)))
 
 

@@ -1,5 +1,6 @@
 """The shipped robots, the URDF generator and the validation of a URDF."""
 
+import importlib.metadata
 import re
 import subprocess
 import sys
@@ -12,6 +13,7 @@ from biped_gaits import (
     FrameNotFound,
     InvalidInertia,
     NonPlanarJoint,
+    NotABiped,
     RobotDescriptionError,
     UnknownRobot,
     load_robot,
@@ -71,9 +73,41 @@ def test_missing_file(tmp_path):
         load_robot(tmp_path / "nothing.urdf")
 
 
-def test_malformed_urdf(tmp_path):
-    with pytest.raises(RobotDescriptionError, match="well-formed XML"):
-        load_robot(write(tmp_path, shipped_text("table3.urdf")[:500]))
+@pytest.mark.parametrize("length", [500, 3000])
+def test_a_truncated_urdf_is_one_message_naming_the_line(tmp_path, capfd, length):
+    text = shipped_text("table3.urdf")[:length]
+    with pytest.raises(RobotDescriptionError, match=r"not well-formed XML at line (\d+), column \d+") as error:
+        load_robot(write(tmp_path, text))
+    line = int(re.search(r"at line (\d+)", str(error.value)).group(1))
+    assert 1 < line <= text.count("\n") + 1
+    assert capfd.readouterr() == ("", "")  # no parser's lines of its own
+
+
+def test_an_xml_file_that_is_no_urdf(tmp_path):
+    with pytest.raises(RobotDescriptionError, match="the root element is <sdf>, not <robot>"):
+        load_robot(write(tmp_path, '<?xml version="1.0"?>\n<sdf version="1.6"/>\n'))
+
+
+def example_robot(suffix: str) -> Path:
+    """A URDF of the installed example-robot-data, by the end of its path."""
+    distribution = importlib.metadata.distribution("example-robot-data")
+    return next(Path(str(distribution.locate_file(f))) for f in distribution.files or [] if str(f).endswith(suffix))
+
+
+@pytest.mark.parametrize(("suffix", "chains"), [("ur_description/urdf/ur5_robot.urdf", "1 moving chain "),
+                                                ("solo_description/robots/solo.urdf", "4 moving chains"),
+                                                ("anymal_b_simple_description/robots/anymal.urdf", "4 moving chains")])
+def test_a_robot_that_is_no_biped_is_told_so_first(suffix, chains):
+    """Before its root link's name (and whatever the torso is mapped to): the shape of its tree."""
+    for names in (None, {"torso": "base_link"}):
+        with pytest.raises(NotABiped, match=f"^this URDF is not a planar biped: found {chains}"):
+            load_robot(example_robot(suffix), names=names)
+
+
+def test_a_biped_with_another_root_name_is_told_to_map_it(tmp_path):
+    text = shipped_text("table3.urdf").replace('"torso"', '"pelvis"')
+    with pytest.raises(RobotDescriptionError, match="the root link is 'pelvis', expected 'torso'.*map the role"):
+        load_robot(write(tmp_path, text))
 
 
 def test_non_planar_axis(tmp_path):
