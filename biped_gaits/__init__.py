@@ -3,11 +3,23 @@
 The five calls of a session: ``load_robot``, ``optimize`` (one gait at one speed, a ``GaitResult``),
 ``sweep`` (gaits over speeds into a resumable directory), ``check_result`` (re-check a result from its URDF),
 and ``GaitProblem`` (the nonlinear program itself, for another solver).
+
+The names are imported when first used (Pinocchio, SciPy's optimizers and the URDF parser take most of a
+second), so ``import biped_gaits`` and the command line's ``--help`` start at once. ``biped_gaits.optimize``
+and ``biped_gaits.sweep`` are the functions; their modules are ``import biped_gaits.optimize`` /
+``from biped_gaits.sweep import Store`` as usual.
 """
 
-from .biped import Biped, load_robot, shipped_robots
+from __future__ import annotations
+
+import importlib
+import sys
+import types
+from typing import TYPE_CHECKING, Any
+
 from .errors import (
     BipedGaitsError,
+    BipedGaitsWarning,
     FrameNotFound,
     GaitError,
     InvalidInertia,
@@ -16,18 +28,27 @@ from .errors import (
     NotABiped,
     ResultFileError,
     RobotDescriptionError,
+    RobotDescriptionWarning,
     UnknownGait,
     UnknownRobot,
 )
-from .optimize import optimize
-from .problem import GaitProblem
-from .result import GaitResult
-from .sweep import sweep
-from .verify import check_result
+
+if TYPE_CHECKING:
+    from .biped import Biped, load_robot, shipped_robots
+    from .optimize import optimize
+    from .problem import GaitProblem
+    from .result import GaitResult
+    from .sweep import sweep
+    from .verify import check_result
+
+LAZY = {"Biped": "biped", "load_robot": "biped", "shipped_robots": "biped", "optimize": "optimize",
+        "GaitProblem": "problem", "GaitResult": "result", "sweep": "sweep", "check_result": "verify"}
+"""The root API imported on first use: name to the module that defines it."""
 
 __all__ = [
     "Biped",
     "BipedGaitsError",
+    "BipedGaitsWarning",
     "FrameNotFound",
     "GaitError",
     "GaitProblem",
@@ -38,6 +59,7 @@ __all__ = [
     "NotABiped",
     "ResultFileError",
     "RobotDescriptionError",
+    "RobotDescriptionWarning",
     "UnknownGait",
     "UnknownRobot",
     "check_result",
@@ -46,3 +68,32 @@ __all__ = [
     "shipped_robots",
     "sweep",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    """Import a name of ``LAZY`` from its module on first use."""
+    if name not in LAZY:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{LAZY[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
+
+class _Package(types.ModuleType):
+    """The package, whose functions ``optimize`` and ``sweep`` stay themselves when their modules are imported.
+
+    Importing a submodule sets the package's attribute of that name to the module (``import biped_gaits.sweep``
+    would make ``biped_gaits.sweep`` the module); here it is set to the module's function of the same name.
+    """
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if isinstance(value, types.ModuleType) and LAZY.get(name) == name:
+            value = getattr(value, name)
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

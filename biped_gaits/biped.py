@@ -17,13 +17,16 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
 from .errors import FrameNotFound, RobotDescriptionError, RobotDescriptionWarning, UnknownRobot
 from .urdf_checks import check_urdf, leg_chains, mesh_path, warn_missing_meshes
+
+if TYPE_CHECKING:
+    import yourdfpy  # imported by parse_urdf only, where a URDF is read: it takes 0.5 s (trimesh)
 
 SIDES = ("left", "right")
 JOINT_ROLES = ("hip", "knee", "ankle")

@@ -15,11 +15,14 @@ import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import yourdfpy
 
 from .errors import InvalidInertia, NonPlanarJoint, NotABiped, RobotDescriptionError, RobotDescriptionWarning
+
+if TYPE_CHECKING:
+    import yourdfpy  # imported where a URDF is parsed: it takes 0.5 s (trimesh)
 
 PLANAR_TOLERANCE = 1e-9
 """Largest deviation accepted between a joint's axis (and its origin's y axis) and +y."""
@@ -44,6 +47,8 @@ def parse_urdf(path: Path) -> yourdfpy.URDF:
                                     "fix the file (is it complete?)") from error
     if root.tag != "robot":
         raise RobotDescriptionError(f"{path}: the root element is <{root.tag}>, not <robot>: this is not a URDF")
+    import yourdfpy
+
     try:
         return yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
     except Exception as error:

@@ -5,9 +5,6 @@ from __future__ import annotations
 import argparse
 
 from ..errors import InvalidInput
-from ..optimize import FEASIBILITY_TOLERANCE
-from ..result import GaitResult
-from ..verify import PHYSICS_TOLERANCES, check_result
 from .common import EXIT_NOT_OPTIMAL, Commands
 
 
@@ -30,6 +27,10 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Print the figures against their tolerances; 0 when the physics is consistent."""
+    from ..optimize import FEASIBILITY_TOLERANCE
+    from ..result import GaitResult
+    from ..verify import PHYSICS_TOLERANCES, check_result
+
     result = GaitResult.load(arguments.result)
     if arguments.samples is not None:
         if arguments.samples < 3:

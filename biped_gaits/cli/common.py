@@ -7,8 +7,6 @@ import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-from tqdm import tqdm
-
 from ..errors import InvalidInput
 from ..options import GaitOptions
 
@@ -40,6 +38,8 @@ def grid_options(points: int) -> GaitOptions:
 @contextmanager
 def progress(what: str) -> Iterator[None]:
     """Show a spinner with the elapsed time on stderr while a solve runs."""
+    from tqdm import tqdm
+
     with tqdm(desc=f"optimizing {what}", bar_format="{desc}: {elapsed}", file=sys.stderr, leave=False) as bar:
         yield
         bar.update()

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..optimize import optimize
 from .common import EXIT_NOT_OPTIMAL, Commands, add_problem_options, grid_options, progress
 
 
@@ -28,6 +27,8 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Optimize, save, print the summary; 0 when optimal."""
+    from ..optimize import optimize
+
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {arguments.robot}"):
         result = optimize(arguments.robot, arguments.gait, arguments.speed, samples=arguments.samples,
                           solver=arguments.solver, options=grid_options(arguments.grid),

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..result import GaitResult
 from .common import Commands
 
 
@@ -23,6 +22,8 @@ def add(commands: Commands) -> None:
 def run(arguments: argparse.Namespace) -> int:
     """Write the page, or serve until Ctrl-C."""
     import viz
+
+    from ..result import GaitResult
 
     result = GaitResult.load(arguments.result)
     if arguments.html:

@@ -6,8 +6,6 @@ import argparse
 from pathlib import Path
 
 from ..errors import InvalidInput
-from ..result import GaitResult
-from ..sweep import Store
 from .common import Commands
 
 
@@ -25,6 +23,9 @@ def run(arguments: argparse.Namespace) -> int:
     """Draw and list the figures."""
     from viz.figures import result_figures
     from viz.sweep_figures import sweep_figures
+
+    from ..result import GaitResult
+    from ..sweep import Store
 
     source = Path(arguments.source)
     if source.is_dir():

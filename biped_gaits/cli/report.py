@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 
 from ..errors import InvalidInput
-from ..sweep import Store
 from .common import Commands
 
 
@@ -24,6 +23,8 @@ def add(commands: Commands) -> None:
 def run(arguments: argparse.Namespace) -> int:
     """Write the report."""
     from viz.report import write_report
+
+    from ..sweep import Store
 
     source = Path(arguments.source or f"sweep/{arguments.robot}")
     results = Store(source).results() if source.is_dir() else []

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 
-from ..biped import load_robot, shipped_robots
 from .common import Commands
 
 HEADERS = ("robot", "mass kg", "leg m", "foot h_p/l_d/l_g m", "torque hip/knee/ankle N m",
@@ -37,6 +36,8 @@ def aligned(rows: list[tuple[str, ...]]) -> list[str]:
 
 def robots_table() -> str:
     """A text table of the shipped robots: mass, leg length, foot, limits, armature; then what the columns mean."""
+    from ..biped import load_robot, shipped_robots
+
     rows: list[tuple[str, ...]] = [HEADERS]
     for name in shipped_robots():
         robot = load_robot(name)

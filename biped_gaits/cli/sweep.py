@@ -6,11 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from tqdm import tqdm
-
 from ..errors import InvalidInput
-from ..gaits import check_gait
-from ..sweep import Store, parse_speeds, sweep
 from .common import Commands, add_problem_options, grid_options
 
 
@@ -41,6 +37,11 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Run the sweep with a progress bar; print each gait's optimal speeds."""
+    from tqdm import tqdm
+
+    from ..gaits import check_gait
+    from ..sweep import Store, parse_speeds, sweep
+
     try:
         speeds = parse_speeds(arguments.speeds)
         gaits = [int(g) for g in arguments.gaits.split(",")]
