@@ -7,8 +7,6 @@ target, so a killed run never leaves a partial file) and ``load`` reads it back.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -17,6 +15,7 @@ import numpy as np
 
 from .biped import Biped, load_robot
 from .errors import ResultFileError
+from .files import write_atomically
 from .gaits import STANCE, HalfStep, half_step
 from .options import GaitOptions
 
@@ -93,18 +92,7 @@ class GaitResult:
 
     def save(self, path: str | Path) -> Path:
         """Write the result file atomically; return its path."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        text = json.dumps(self.to_dict(), allow_nan=False)
-        handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(handle, "w") as stream:
-                stream.write(text)
-            os.replace(temporary, path)
-        except BaseException:
-            Path(temporary).unlink(missing_ok=True)
-            raise
-        return path
+        return write_atomically(path, json.dumps(self.to_dict(), allow_nan=False))
 
     @classmethod
     def load(cls, path: str | Path) -> GaitResult:

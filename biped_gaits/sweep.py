@@ -5,15 +5,14 @@ the kinematic guess too (always on the upward pass, or only when the neighbour's
 the cheaper optimal result is kept. A speed counts
 as reachable by a gait when its optimization ends ``optimal`` (every constraint holds on the grid).
 
-The store is a directory with one result file per (gait, speed), ``gait{G}_{speed:.3f}.json``, each written
+The store is a directory with one result file per (gait, speed), ``gait{G}_{SPEED}.json`` (``files.speed_label``:
+1.0, 1.2, 0.775), each written
 atomically, and ``index.json`` listing them; a run killed at any point and resumed skips the files that exist.
 """
 
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -24,18 +23,17 @@ import numpy as np
 
 from .biped import Biped, load_robot
 from .errors import InvalidInput
+from .files import SPEED_DIGITS, speed_label, write_atomically
 from .optimize import optimize
 from .result import GaitResult
 
-SPEED_DIGITS = 3
-"""Speeds are rounded to mm/s in file names and comparisons."""
 GIVE_UP = 2
 """Failed speeds in a row, past an optimal one, after which a sweep stops going faster with a gait."""
 
 
 def result_name(gait: int, speed: float) -> str:
     """File name of one (gait, speed) in a store."""
-    return f"gait{gait}_{speed:.{SPEED_DIGITS}f}.json"
+    return f"gait{gait}_{speed_label(speed)}.json"
 
 
 def _better(first: GaitResult | None, second: GaitResult) -> GaitResult:
@@ -127,10 +125,7 @@ class Store:
                 self._rows[path.name] = cached
             rows.append(cached[1])
         rows.sort(key=lambda row: (row["gait"], row["speed"]))
-        handle, temporary = tempfile.mkstemp(dir=self.directory, prefix=".index.", suffix=".tmp")
-        with os.fdopen(handle, "w") as stream:
-            json.dump({"results": rows}, stream, indent=1)
-        os.replace(temporary, self.directory / "index.json")
+        write_atomically(self.directory / "index.json", json.dumps({"results": rows}, indent=1))
 
 
 def sweep_gait(

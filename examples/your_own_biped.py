@@ -1,6 +1,6 @@
 """From your own planar biped URDF to a gait in the browser (see docs/your_own_biped.md).
 
-usage: python examples/your_own_biped.py [OUT_DIR]      (default: out/your_own_biped; about 20 s)
+usage: python examples/your_own_biped.py [OUT_DIR]      (default: out/your_own_biped; a few seconds)
 """
 
 import sys

@@ -327,3 +327,20 @@ def test_talos_gait_rechecked_from_its_file(gait):
     assert GaitResult.load(path).robot["name"] == "talos_sagittal"
     # d/T on the 210-sample grid is within 1.1e-6 of the speed for the toe-rotation gait (quadrature of ds/ṡ).
     assert_rechecked(path, TALOS_SPEED, speed_tolerance=1e-5)
+
+
+# --- the page docs/your_own_biped.md and its example -------------------------------------------------------------
+
+def test_the_example_prints_what_the_doc_quotes(tmp_path):
+    """examples/your_own_biped.py (a few seconds) prints the mass, status, cost, step and half step the doc quotes."""
+    quoted = re.search(r"`python examples/your_own_biped.py` prints, for its ([\d.]+) kg robot: gait 1 at 0.5 m/s "
+                       r"(\w+), cost\s+([\d.]+) N² m s, step ([\d.]+) m, half step ([\d.]+) s",
+                       (DOCS / "your_own_biped.md").read_text())
+    assert quoted, "docs/your_own_biped.md no longer quotes the example's figures in the expected words"
+    example = Path(__file__).parents[1] / "examples" / "your_own_biped.py"
+    run = subprocess.run([sys.executable, str(example), str(tmp_path)], capture_output=True, text=True, check=True)
+    printed = (re.search(r"loaded strider: ([\d.]+) kg", run.stdout).groups()
+               + re.search(r"gait 1 at 0.5 m/s: (\w+), cost ([\d.]+) N² m s, step ([\d.]+) m, half step ([\d.]+) s",
+                           run.stdout).groups())
+    assert printed == quoted.groups()
+    assert (tmp_path / "strider_gait1_0.5.json").stat().st_mode & 0o777 == 0o644

@@ -49,7 +49,7 @@ def test_killed_sweep_resumes_to_the_uninterrupted_results(tmp_path):
 
 
 def test_cli_sweep_refuses_to_overwrite_without_resume(tmp_path):
-    (tmp_path / "gait1_0.500.json").write_text("{}")
+    (tmp_path / "gait1_0.5.json").write_text("{}")
     run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "sweep", "--out", str(tmp_path)],
                          capture_output=True, text=True)
     assert run.returncode == 2 and "--resume" in run.stderr

@@ -13,6 +13,7 @@ import pinocchio as pin
 from matplotlib.figure import Figure
 
 from biped_gaits import load_robot
+from biped_gaits.files import result_stem
 from biped_gaits.result import GaitResult
 
 FORMATS = ("png", "svg")
@@ -96,5 +97,5 @@ def save_figure(figure: Figure, path: Path) -> list[Path]:
 def result_figures(result: GaitResult, directory: str | Path) -> list[Path]:
     """Every figure of one result into ``directory`` (PNG and SVG); return the files written."""
     directory = Path(directory)
-    stem = f"{result.robot['name']}_gait{result.gait}_{result.speed:g}"
+    stem = result_stem(result.robot["name"], result.gait, result.speed)
     return stick_diagram(result, directory / f"{stem}_stick") + time_histories(result, directory / f"{stem}_time")

@@ -6,9 +6,7 @@ ZMP as a marker, with meshcat's animation controls ("Open Controls", then "Anima
 
 from __future__ import annotations
 
-import os
 import subprocess
-import tempfile
 import webbrowser
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,6 +14,7 @@ from pathlib import Path
 import meshcat
 
 from biped_gaits import load_robot
+from biped_gaits.files import write_atomically
 from biped_gaits.result import GaitResult
 
 from . import meshcat_server
@@ -89,15 +88,4 @@ def export_html(result: GaitResult, path: str | Path, half_steps: int = DEFAULT_
     viewer = recorder()
     draw(viewer, robot, walk(result, robot, half_steps), repetitions=LOOPS)
     title = f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s"
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(page_html(viewer, title))
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return path
+    return write_atomically(path, page_html(viewer, title))

@@ -27,13 +27,14 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Optimize, save, print the summary; 0 when optimal."""
+    from ..files import result_stem
     from ..optimize import optimize
 
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {arguments.robot}"):
         result = optimize(arguments.robot, arguments.gait, arguments.speed, samples=arguments.samples,
                           solver=arguments.solver, options=grid_options(arguments.grid),
                           derivatives=arguments.derivatives)
-    out = arguments.out or f"{result.robot['name']}_gait{result.gait}_{result.speed:g}.json"
+    out = arguments.out or f"{result_stem(result.robot['name'], result.gait, result.speed)}.json"
     result.save(out)
     print(f"{result.status}: cost {result.cost:.6g} N² m s, step {result.step_length:.4f} m, half step "
           f"{result.duration:.4f} s, max violation {result.max_violation:.2g}, {result.solver['iterations']} "
