@@ -16,6 +16,7 @@ from biped_gaits import load_robot
 from biped_gaits.cli import main
 from biped_gaits.result import GaitResult
 from viz.animation import walk
+from viz.meshcat_scene import MARK_SPACING
 from viz.robot_geometry import stick_figure, visual_model
 
 DATA = Path(__file__).parent / "data"
@@ -27,8 +28,10 @@ HUES = {"torso": (200.0, 230.0), "left leg": (5.0, 25.0), "right leg": (30.0, 50
 MIN_SATURATION = 0.4
 MIN_PIXELS = 200
 """Fewest pixels of each robot colour in a 960 x 540 screenshot."""
-MIN_SHIFT = 50
-"""Fewest pixels the robot's centroid moves between t = 0.2 s and t = 2.5 s (about 1.1 m of walking)."""
+CENTRE_BAND = 0.15
+"""Largest distance of the robot's centroid from the middle of the screenshot, as a fraction of its width."""
+GROUND_ROW = -10
+"""Row of the screenshot where the ground's lines are measured (near the bottom: the ground is in front)."""
 
 
 @pytest.fixture(scope="module")
@@ -100,17 +103,34 @@ def test_exported_page_shows_the_robot_walking(gait1, tmp_path):
     assert set(re.findall(r"https?://[^\s\"'<>)]+", text)) <= {"http://www.w3.org/1999/xhtml"}
     assert not re.search(r"<(script|link|img)[^>]+(src|href)=", text)
 
-    early = _robot_pixels(_screenshot(page, 0.2, tmp_path / "early.png", tmp_path / "profile"))
-    late = _robot_pixels(_screenshot(page, 2.5, tmp_path / "late.png", tmp_path / "profile"))
-    centroids = []
-    for masks in (early, late):
+    times = (0.2, 3.0)  # the second, 1.4 m further at 0.5 m/s, the last half step of six
+    shots = [_screenshot(page, t, tmp_path / f"at_{t}.png", tmp_path / "profile") for t in times]
+    for t, image in zip(times, shots, strict=True):
+        masks = _robot_pixels(image)
         for part, mask in masks.items():
-            assert 4 * mask.sum() > MIN_PIXELS, f"no {part} drawn"
+            assert 4 * mask.sum() > MIN_PIXELS, f"no {part} drawn at t = {t} s"
         _, columns = np.nonzero(masks["left leg"] | masks["right leg"] | masks["torso"])
-        centroids.append(2 * columns.mean())
+        # The camera follows: the robot stays in the middle of the view, however far it has walked.
+        assert abs(2 * columns.mean() / WINDOW[0] - 0.5) < CENTRE_BAND, f"the robot is off centre at t = {t} s"
         # The legs stand under the torso: their pixels are below the torso's in the image.
         assert np.nonzero(masks["left leg"])[0].mean() > np.nonzero(masks["torso"])[0].mean()
-    assert centroids[1] - centroids[0] > MIN_SHIFT, f"the robot did not walk forward: {centroids}"
+    # It walks: the ground's lines (every MARK_SPACING) slide back by the distance walked, modulo their spacing.
+    early, late = (_line_columns(image[GROUND_ROW]) for image in shots)
+    spacing = float(np.median(np.diff(early)))
+    walked = gait1.step_length / gait1.duration * (times[1] - times[0]) / MARK_SPACING * spacing  # pixels
+    measured = (late[0] - early[0]) % spacing
+    expected = -walked % spacing
+    assert min(abs(measured - expected), spacing - abs(measured - expected)) < 0.1 * spacing, (measured, expected)
+
+
+def _line_columns(row: np.ndarray) -> np.ndarray:
+    """Middle columns of the dark grey runs of one image row (the ground's lines)."""
+    dark = (row.max(axis=1) < 0.45) & (np.ptp(row, axis=1) < 0.08)
+    edges = np.diff(dark.astype(int))
+    starts, ends = np.nonzero(edges == 1)[0] + 1, np.nonzero(edges == -1)[0] + 1
+    if dark[0]:
+        ends = ends[1:]
+    return np.array([0.5 * (a + b) for a, b in zip(starts, ends, strict=False)])
 
 
 def test_live_server_listens_on_localhost_only(gait1):

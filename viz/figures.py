@@ -10,16 +10,18 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import pinocchio as pin
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.transforms import blended_transform_factory
 
-from biped_gaits import load_robot
+from biped_gaits import Biped, load_robot
 from biped_gaits.files import result_stem
 from biped_gaits.result import GaitResult
 
 FORMATS = ("png", "svg")
 
 
-def _robot_for(result: GaitResult):
+def _robot_for(result: GaitResult) -> Biped:
     return load_robot(result.robot["urdf"] or result.robot["name"])
 
 
@@ -59,27 +61,133 @@ def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8) -> 
 
 
 def time_histories(result: GaitResult, path: Path) -> list[Path]:
-    """Torques, ground reaction forces and the centre of pressure against time."""
-    figure, (torque_axes, force_axes, cop_axes) = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    """Draw ``time_history_figure`` into ``path`` (PNG and SVG); return the files."""
+    return save_figure(time_history_figure(result), path)
+
+
+def time_history_figure(result: GaitResult) -> Figure:
+    """Joint torques and speeds with their limits, ground forces and centres of pressure, against time.
+
+    The phases are shaded and named above the first panel. Each foot has its colour (``FOOT_COLORS``) in the
+    force and centre-of-pressure panels, so the two feet of a double support are told apart; a flat foot's sole,
+    heel to toe, is the band its centre of pressure must stay in (paper (8)). Positions x are measured from the
+    stance ankle at the start of the half step (the world origin of the result file).
+    """
+    robot = _robot_for(result)
+    figure, (torque_axes, speed_axes, force_axes, cop_axes) = plt.subplots(4, 1, figsize=(9, 12), sharex=True)
     names = result.robot["joint_names"]
+    legend = _FirstLabel()
     for phase in result.phases:
-        t, tau = np.asarray(phase["t"]), np.asarray(phase["tau"])
-        for j, line in enumerate(torque_axes.plot(t, tau)):
-            line.set_color(plt.cm.tab10(j))
+        t = np.asarray(phase["t"])
+        tau, v = np.asarray(phase["tau"]), np.asarray(phase["v"])[:, 3:]
+        for j, name in enumerate(names):
+            style = {"color": plt.cm.tab10(j), "ls": "-" if j < 3 else "--", "label": legend(name)}
+            torque_axes.plot(t, tau[:, j], **style)
+            speed_axes.plot(t, v[:, j], **style)
         for contact in phase["contacts"]:
+            side = _side_of_body(robot, contact["body"])
             force, point = np.asarray(contact["force"]), np.asarray(contact["point"])
-            force_axes.plot(t, force[:, 0], color="tab:blue")
-            force_axes.plot(t, force[:, 1], color="tab:red")
-            cop_axes.plot(t, point[:, 0], color="tab:green")
-        torque_axes.axvline(t[-1], color="0.7", lw=0.6)
-    torque_axes.legend(names, fontsize=7, ncol=3)
-    torque_axes.set_ylabel("torque (N m)")
-    force_axes.legend(["horizontal", "vertical"], fontsize=7)
-    force_axes.set_ylabel("ground force (N)")
-    cop_axes.set_ylabel("centre of pressure x (m)")
+            color = FOOT_COLORS[side]
+            force_axes.plot(t, force[:, 1], color=color, label=legend(f"{side} foot, vertical"))
+            force_axes.plot(t, force[:, 0], color=color, ls="--", label=legend(f"{side} foot, horizontal"))
+            cop_axes.plot(t, point[:, 0], color=color, label=legend(f"{side} foot"))
+            heel, toe, flat = _sole(robot, side, np.asarray(phase["q"]))
+            if flat.any():
+                cop_axes.fill_between(t, heel, toe, where=flat, color=color, alpha=0.15, lw=0,
+                                      label=legend(f"{side} sole, heel to toe, while flat"))
+    roles = _joint_roles(robot)
+    _limit_lines(torque_axes, result.robot["torque_limits"], roles, "N m")
+    _limit_lines(speed_axes, result.robot["velocity_limits"], roles, "rad/s")
+    minimum = result.options.get("min_normal_force")
+    if minimum is not None:
+        force_axes.axhline(minimum, color="0.4", ls=":", lw=1.0, label=f"smallest vertical force {minimum:g} N")
+    _phase_spans([torque_axes, speed_axes, force_axes, cop_axes], result.phases)
+    torque_axes.set_ylabel("joint torque (N m)")
+    speed_axes.set_ylabel("joint speed (rad/s)")
+    force_axes.set_ylabel("ground force on the foot (N)")
+    cop_axes.set_ylabel("centre of pressure x (m)\nfrom the stance ankle at t = 0")
     cop_axes.set_xlabel("time (s)")
-    figure.suptitle(f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s, cost {result.cost:.4g} N² m s")
-    return save_figure(figure, path)
+    for axes, columns in ((torque_axes, 3), (speed_axes, 3), (force_axes, 2), (cop_axes, 2)):
+        axes.legend(fontsize=7, ncol=columns, loc="best", framealpha=0.85)
+        axes.grid(True, alpha=0.25)
+    figure.suptitle(f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s, cost {result.cost:.4g} N² m s "
+                    f"(left leg solid, right dashed; limits grey)", y=0.995)
+    figure.tight_layout()
+    return figure
+
+
+FOOT_COLORS = {"left": "tab:blue", "right": "tab:red"}
+"""Colour of each foot's force and centre of pressure."""
+PHASE_NAMES = {"flat_foot": "flat foot", "toe_rotation": "toe rotation", "double_support": "double support"}
+PHASE_SHADES = ("white", "0.92")
+"""Background of the phases, alternating."""
+FLAT_TOLERANCE = 1e-9
+"""Largest height of the heel and toe, m, at which a foot counts as flat on the ground."""
+
+
+class _FirstLabel:
+    """Legend labels given once: the same key again gets matplotlib's hidden label."""
+
+    def __init__(self) -> None:
+        self.seen: set[str] = set()
+
+    def __call__(self, key: str) -> str:
+        if key in self.seen:
+            return "_" + key
+        self.seen.add(key)
+        return key
+
+
+def _side_of_body(robot: Biped, body: str) -> str:
+    """The leg whose foot link is ``body`` (a contact's body), ``left`` or ``right``."""
+    return next(side for side, leg in robot.legs.items() if robot.model.frames[leg.foot_frame].name == body)
+
+
+def _joint_roles(robot: Biped) -> dict[str, str]:
+    """Joint name to role (hip, knee, ankle)."""
+    return {robot.joint_names[index - 3]: role for leg in robot.legs.values()
+            for role, index in zip(("hip", "knee", "ankle"), leg.joints, strict=True)}
+
+
+def _sole(robot: Biped, side: str, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The heel's and the toe's x (m) of one foot at every sample of ``q``, and whether the foot is flat."""
+    model, data, leg = robot.model, robot.data, robot.legs[side]
+    points = []
+    for configuration in q:
+        pin.framesForwardKinematics(model, data, configuration)
+        points.append([data.oMf[leg.heel_frame].translation[[0, 2]], data.oMf[leg.toe_frame].translation[[0, 2]]])
+    heel, toe = np.asarray(points).transpose(1, 0, 2)
+    flat = (np.abs(heel[:, 1]) < FLAT_TOLERANCE) & (np.abs(toe[:, 1]) < FLAT_TOLERANCE)
+    return heel[:, 0], toe[:, 0], flat
+
+
+def _limit_lines(axes: Axes, limits: dict[str, float], roles: dict[str, str], unit: str) -> None:
+    """Grey dashed lines at ± each joint limit, labelled at the right edge with the roles it bounds."""
+    by_value: dict[float, list[str]] = {}
+    for name, value in limits.items():
+        role = roles.get(name, name)
+        if role not in by_value.setdefault(value, []):
+            by_value[value].append(role)
+    edge = blended_transform_factory(axes.transAxes, axes.transData)
+    for value, bounded in by_value.items():
+        for sign in (1.0, -1.0):
+            axes.axhline(sign * value, color="0.55", ls=(0, (4, 3)), lw=0.9)
+        axes.text(1.005, value, f"{'/'.join(bounded)} ±{value:g} {unit}", transform=edge, fontsize=7, va="center",
+                  color="0.35")
+
+
+def _phase_spans(panels: list[Axes], phases: list[dict]) -> None:
+    """Shade the phases alternately in every panel, a line at each boundary, the names above the first panel."""
+    top = panels[0]
+    above = blended_transform_factory(top.transData, top.transAxes)
+    for index, phase in enumerate(phases):
+        start, end = float(phase["t"][0]), float(phase["t"][-1])
+        for axes in panels:
+            axes.axvspan(start, end, color=PHASE_SHADES[index % 2], zorder=0, lw=0)
+            if index:
+                axes.axvline(start, color="0.45", lw=0.8)
+        top.text(0.5 * (start + end), 1.01, f"{index + 1}. {PHASE_NAMES.get(phase['kind'], phase['kind'])}",
+                 transform=above, ha="center", va="bottom", fontsize=8)
 
 
 def save_figure(figure: Figure, path: Path) -> list[Path]:

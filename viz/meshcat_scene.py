@@ -1,4 +1,4 @@
-"""Draw a walk in meshcat: the robot, the ground, the ground forces as arrows, the ZMP, a side camera.
+"""Draw a walk in meshcat: the robot, the ground, the ground forces as arrows, the ZMP, a camera that follows.
 
 Works on any ``meshcat.Visualizer``: one talking to a live server, or one recording the scene for a
 self-contained page (``viz.static_page``). The motion is a ``meshcat.animation.Animation`` at the walk's frame
@@ -31,6 +31,11 @@ BACKGROUND = [0.96, 0.96, 0.96]
 ARROW_COLOR = 0x2CA02C
 ZMP_COLOR = 0x9467BD
 GROUND_COLOR = 0x9A9A9A
+MARK_COLOR = 0x5A5A5A
+MARK_SPACING = 0.5
+"""Distance between the dark lines across the ground, m: they show the walk while the camera follows the robot."""
+MARK_WIDTH = 0.02
+"""Width of a ground line along x, m."""
 HIDDEN = 1e-6
 """Scale of an arrow whose foot is off the ground (meshcat animates transforms, not visibility)."""
 ROBOT_NODE = "robot"
@@ -38,6 +43,10 @@ CAMERA_ASPECT = 16 / 9
 """Width over height of the view the camera distance is chosen for."""
 CAMERA_HALF_ANGLE = np.radians(37.5)
 """Half the vertical field of view of meshcat's default camera (75 degrees)."""
+VIEW_STEPS = 3.0
+"""Step lengths the view spans along x (besides the robot's height): the robot and a step on either side."""
+VIEW_MARGIN = 1.5
+"""The view's height over the robot's (or its width over VIEW_STEPS steps, whichever is wider)."""
 
 
 def draw(viewer: meshcat.Visualizer, robot: Biped, motion: Walk, repetitions: int = 1) -> None:
@@ -59,12 +68,13 @@ def draw(viewer: meshcat.Visualizer, robot: Biped, motion: Walk, repetitions: in
     display.loadViewerModel(rootNodeName=ROBOT_NODE)
     display.display(motion.q[0])
     low, high = _extent(robot, motion)
-    _ground(viewer, low - 0.5, high + 0.5)
+    _ground(viewer, low - 1.0, high + 1.0)
     for side in SIDES:
         _arrow(viewer[f"forces/{side}"])
     viewer["zmp"].set_object(mg.Sphere(0.025), mg.MeshLambertMaterial(color=ZMP_COLOR))
-    _camera(viewer, motion, low, high)
-    viewer.set_animation(_animation(viewer, display, motion), play=True, repetitions=repetitions)
+    offsets = view_offsets(motion)
+    _camera(viewer, robot, motion, offsets[0])
+    viewer.set_animation(_animation(viewer, display, motion, offsets), play=True, repetitions=repetitions)
 
 
 def _extent(robot: Biped, motion: Walk) -> tuple[float, float]:
@@ -75,9 +85,14 @@ def _extent(robot: Biped, motion: Walk) -> tuple[float, float]:
 
 
 def _ground(viewer: meshcat.Visualizer, low: float, high: float) -> None:
+    """The ground slab from x = low to high (m), its top at z = 0, with a dark line across it every MARK_SPACING."""
     viewer["ground"].set_object(mg.Box([high - low, 1.0, GROUND_THICKNESS]),
                                 mg.MeshLambertMaterial(color=GROUND_COLOR))
     viewer["ground"].set_transform(_translation([0.5 * (low + high), 0.0, -0.5 * GROUND_THICKNESS]))
+    mark = mg.Box([MARK_WIDTH, 1.0, 0.002])
+    for index in range(int(np.ceil(low / MARK_SPACING)), int(np.floor(high / MARK_SPACING)) + 1):
+        viewer[f"ground_marks/{index}"].set_object(mark, mg.MeshLambertMaterial(color=MARK_COLOR))
+        viewer[f"ground_marks/{index}"].set_transform(_translation([index * MARK_SPACING, 0.0, 0.0]))
 
 
 def _arrow(node: meshcat.Visualizer) -> None:
@@ -90,25 +105,41 @@ def _arrow(node: meshcat.Visualizer) -> None:
     node.set_property("scale", [HIDDEN] * 3)
 
 
-def _camera(viewer: meshcat.Visualizer, motion: Walk, low: float, high: float) -> None:
-    """Look at the walk from the side (from −y), far enough to see all of it and the robot's height.
+def view_offsets(motion: Walk) -> np.ndarray:
+    """(M, 3) shift of the scene at each frame, m: the point the camera follows brought to the world origin.
 
-    meshcat's camera always looks at the world origin, so the scene is shifted to put the middle of the walk
-    there; the camera lives in a frame turned +90 degrees about x, where (0, 0, d) is the world (0, −d, 0).
+    meshcat's camera always looks at the world origin, so following the robot is shifting the scene under it.
+    The point followed advances at the walk's mean speed (step length per half step) from the base's start, at
+    half the robot's height: the view glides with the robot instead of jerking with its base.
     """
     height = 2.0 * float(motion.q[:, 1].max())  # about the robot's height: twice the hip height
-    distance = 1.3 * max(height, (high - low) / CAMERA_ASPECT) / (2.0 * np.tan(CAMERA_HALF_ANGLE))
-    viewer.set_transform(_translation([-0.5 * (low + high), 0.0, -0.5 * height]))
+    followed = motion.q[0, 0] + motion.step_length / motion.duration * motion.t
+    return np.column_stack([-followed, np.zeros_like(followed), np.full_like(followed, -0.5 * height)])
+
+
+def _camera(viewer: meshcat.Visualizer, robot: Biped, motion: Walk, offset: np.ndarray) -> None:
+    """Look at the robot from the side (from −y), far enough to see its height and ``VIEW_STEPS`` steps.
+
+    The camera lives in a frame turned +90 degrees about x, where (0, 0, d) is the world (0, −d, 0); the scene
+    starts shifted by ``offset`` (``view_offsets``, animated with the walk).
+    """
+    height = -2.0 * float(offset[2])
+    foot = robot.legs["left"].toe_length + robot.legs["left"].heel_length
+    span = VIEW_STEPS * motion.step_length + foot
+    distance = VIEW_MARGIN * max(height, span / CAMERA_ASPECT) / (2.0 * np.tan(CAMERA_HALF_ANGLE))
+    viewer.set_transform(_translation(list(offset)))
     viewer["/Cameras/default/rotated/<object>"].set_property("position", [0.0, 0.0, float(distance)])
 
 
-def _animation(viewer: meshcat.Visualizer, display: MeshcatVisualizer, motion: Walk) -> Animation:
-    """Keyframes of every robot body, arrow and the ZMP marker, one a frame of ``motion``."""
+def _animation(viewer: meshcat.Visualizer, display: MeshcatVisualizer, motion: Walk, offsets: np.ndarray
+               ) -> Animation:
+    """Keyframes of the scene's shift (``offsets``), every robot body, arrow and the ZMP marker, one a frame."""
     animation = Animation(default_framerate=motion.fps)
     model, data = display.model, display.data
     geometry, geometry_data = display.visual_model, display.visual_data
     for frame, q in enumerate(motion.q):
         keys = animation.at_frame(viewer, frame)
+        keys.set_transform(_translation(list(offsets[frame])))
         pin.forwardKinematics(model, data, q)
         pin.updateGeometryPlacements(model, data, geometry, geometry_data)
         for index, body in enumerate(geometry.geometryObjects):

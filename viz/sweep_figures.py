@@ -11,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.figure import Figure
 
 from biped_gaits.result import GaitResult
 
@@ -19,7 +20,10 @@ from .figures import save_figure
 GAIT_LABELS = {1: "1 flat, impact", 2: "2 flat, impactless", 3: "3 flat, double support",
                4: "4 toe, impact", 5: "5 toe, impactless", 6: "6 toe, double support"}
 GAIT_STYLES = {1: ("tab:blue", "-"), 2: ("tab:orange", "-"), 3: ("tab:green", "-"),
-               4: ("tab:blue", "--"), 5: ("tab:orange", "--"), 6: ("tab:green", "--")}
+               4: ("tab:purple", "--"), 5: ("tab:brown", "--"), 6: ("tab:cyan", "--")}
+"""Colour and line style of each gait: six colours; the toe-rotation gaits dashed."""
+GAIT_MARKERS = {1: "o", 2: "s", 3: "^", 4: "D", 5: "v", 6: "P"}
+"""Marker of each gait: a gait is told by its colour and its marker, not by the line style alone."""
 
 
 def optimal_by_gait(results: list[GaitResult]) -> dict[int, list[GaitResult]]:
@@ -49,26 +53,33 @@ def best_gait_per_speed(results: list[GaitResult]) -> dict[float, GaitResult]:
 
 
 def cost_against_speed(results: list[GaitResult], path: Path) -> list[Path]:
-    """The criterion (32) of every optimal gait against the walking speed, one line a gait."""
+    """Draw ``cost_speed_figure`` into ``path`` (PNG and SVG); return the files."""
+    return save_figure(cost_speed_figure(results), path)
+
+
+def cost_speed_figure(results: list[GaitResult]) -> Figure:
+    """The criterion (32) of every optimal gait against the walking speed, one line a gait (colour and marker)."""
     figure, axes = plt.subplots(figsize=(8, 5))
     for gait, rows in optimal_by_gait(results).items():
         color, style = GAIT_STYLES[gait]
-        axes.plot([r.speed for r in rows], [r.cost for r in rows], style, marker="o", ms=3, color=color,
-                  label=GAIT_LABELS[gait])
+        axes.plot([r.speed for r in rows], [r.cost for r in rows], style, marker=GAIT_MARKERS[gait], ms=5,
+                  color=color, label=GAIT_LABELS[gait])
     axes.set_xlabel("walking speed (m/s)")
     axes.set_ylabel("criterion (32), N² m s")
     axes.set_yscale("log")
     axes.grid(True, which="both", alpha=0.3)
     axes.legend(fontsize=8)
     axes.set_title(f"{_robot_name(results)}: cost of the optimal gaits")
-    return save_figure(figure, path)
+    return figure
 
 
 def best_gait(results: list[GaitResult], path: Path) -> list[Path]:
     """Which gait is cheapest at each speed."""
     best = best_gait_per_speed(results)
     figure, axes = plt.subplots(figsize=(8, 2.8))
-    axes.scatter(list(best), [r.gait for r in best.values()], c=[GAIT_STYLES[r.gait][0] for r in best.values()])
+    for gait in sorted({r.gait for r in best.values()}):
+        speeds = [speed for speed, r in best.items() if r.gait == gait]
+        axes.scatter(speeds, [gait] * len(speeds), color=GAIT_STYLES[gait][0], marker=GAIT_MARKERS[gait])
     axes.set_yticks(range(1, 7), [GAIT_LABELS[g] for g in range(1, 7)], fontsize=8)
     axes.set_xlabel("walking speed (m/s)")
     axes.set_title(f"{_robot_name(results)}: the cheapest gait at each speed")
