@@ -76,12 +76,13 @@ def time_history_figure(result: GaitResult) -> Figure:
     robot = _robot_for(result)
     figure, (torque_axes, speed_axes, force_axes, cop_axes) = plt.subplots(4, 1, figsize=(9, 12), sharex=True)
     names = result.robot["joint_names"]
+    joints = _joint_roles(robot)
     legend = _FirstLabel()
     for phase in result.phases:
         t = np.asarray(phase["t"])
         tau, v = np.asarray(phase["tau"]), np.asarray(phase["v"])[:, 3:]
         for j, name in enumerate(names):
-            style = {"color": plt.cm.tab10(j), "ls": "-" if j < 3 else "--", "label": legend(name)}
+            style = {"color": plt.cm.tab10(j), "ls": "-" if joints[name][0] == "left" else "--", "label": legend(name)}
             torque_axes.plot(t, tau[:, j], **style)
             speed_axes.plot(t, v[:, j], **style)
         for contact in phase["contacts"]:
@@ -95,7 +96,7 @@ def time_history_figure(result: GaitResult) -> Figure:
             if flat.any():
                 cop_axes.fill_between(t, heel, toe, where=flat, color=color, alpha=0.15, lw=0,
                                       label=legend(f"{side} sole, heel to toe, while flat"))
-    roles = _joint_roles(robot)
+    roles = {name: role for name, (_, role) in joints.items()}
     _limit_lines(torque_axes, result.robot["torque_limits"], roles, "N m")
     _limit_lines(speed_axes, result.robot["velocity_limits"], roles, "rad/s")
     minimum = result.options.get("min_normal_force")
@@ -143,9 +144,9 @@ def _side_of_body(robot: Biped, body: str) -> str:
     return next(side for side, leg in robot.legs.items() if robot.model.frames[leg.foot_frame].name == body)
 
 
-def _joint_roles(robot: Biped) -> dict[str, str]:
-    """Joint name to role (hip, knee, ankle)."""
-    return {robot.joint_names[index - 3]: role for leg in robot.legs.values()
+def _joint_roles(robot: Biped) -> dict[str, tuple[str, str]]:
+    """Joint name to its leg and role, e.g. ``("left", "knee")``."""
+    return {robot.joint_names[index - 3]: (side, role) for side, leg in robot.legs.items()
             for role, index in zip(("hip", "knee", "ankle"), leg.joints, strict=True)}
 
 
