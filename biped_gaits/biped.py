@@ -143,7 +143,7 @@ class Biped:
     lower: np.ndarray
     upper: np.ndarray
     friction: float
-    description: str = field(default="", repr=False)
+    description: str = field(repr=False)
     data: pin.Data = field(init=False, repr=False)
     mass: float = field(init=False)
     exchange_index: np.ndarray = field(init=False, repr=False)
