@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from biped_gaits import FrameNotFound, InvalidInertia, NonPlanarJoint, RobotDescriptionError, load_robot
+from biped_gaits.cli import main
 from biped_gaits.errors import NotABiped, RobotDescriptionWarning
 from biped_gaits.optimize import FEASIBILITY_TOLERANCE, optimize
 from biped_gaits.options import GaitOptions
@@ -252,7 +253,7 @@ def test_zero_effort_is_defaulted_with_a_warning(tmp_path):
     assert robot.torque_limit[[1, 4]] == pytest.approx([139.2, 139.2])
 
 
-def test_cli_says_defaulted_limits_once_in_one_line(tmp_path):
+def test_cli_says_defaulted_limits_once_in_one_line(tmp_path, capsys):
     """check, plot and play load the robot more than once: the warning shows once, one line, no source line."""
     text = biped()
     for limit in (LIMIT, KNEE_LIMIT):
@@ -262,13 +263,12 @@ def test_cli_says_defaulted_limits_once_in_one_line(tmp_path):
     saved = optimize(robot, 1, 0.5, options=GaitOptions(samples=5)).save(tmp_path / "gait.json")
     for command in (["check", str(saved)], ["plot", str(saved), "--out", str(tmp_path / "plots")],
                     ["play", str(saved), "--html", str(tmp_path / "gait.html")]):
-        run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", *command], capture_output=True, text=True,
-                             cwd=tmp_path)
-        assert run.returncode in (0, 1), run.stderr
-        lines = [line for line in run.stderr.splitlines() if "limit" in line or "Warning" in line]
+        assert main(command) in (0, 1)
+        error = capsys.readouterr().err
+        lines = [line for line in error.splitlines() if "limit" in line or "Warning" in line]
         assert len(lines) == 1 and lines[0].startswith("biped-gaits: warning: strider.urdf: default limits"), \
-            (command, run.stderr)
-        assert "hip (l_hip_pitch, r_hip_pitch)" in lines[0] and "UserWarning" not in run.stderr
+            (command, error)
+        assert "hip (l_hip_pitch, r_hip_pitch)" in lines[0] and "UserWarning" not in error
 
 
 def test_a_found_mesh_is_read_from_anywhere(tmp_path):
