@@ -30,7 +30,7 @@ def one_gait(job):
     if not start.optimal:
         return gait, None, None, time.perf_counter() - began
     speed, result = max_speed(robot, gait, start, increment=arguments.increment, resolution=arguments.resolution,
-                              solvers=tuple(arguments.solvers.split(",")), samples=5)
+                              solvers=tuple(arguments.solvers.split(",")), output_samples=5)
     return gait, speed, result, time.perf_counter() - began
 
 

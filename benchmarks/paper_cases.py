@@ -23,7 +23,7 @@ print(f"{'gait':>4} {'speed':>6} {'status':>15} {'cost N²ms':>11} {'T s':>7} {'
 for gait, speed in CASES:
     if str(gait) not in arguments.gaits.split(","):
         continue
-    result = optimize("table3", gait, speed, solver=arguments.solver, samples=CHECK_SAMPLES)
+    result = optimize("table3", gait, speed, solver=arguments.solver, output_samples=CHECK_SAMPLES)
     s = result.solver
     print(f"{gait:>4} {speed:>6} {result.status:>15} {result.cost:>11.2f} {result.duration:>7.4f} "
           f"{result.step_length:>7.4f} {s['iterations']:>5} {s['evaluations']:>6} {s['time_s']:>7.1f} "

@@ -142,12 +142,12 @@ def optimize(
     *,
     options: GaitOptions | None = None,
     start: np.ndarray | None = None,
-    samples: int = 50,
+    output_samples: int = 50,
     solver: str = "optim",
     max_iter: int = 300,
     tol: float = 1e-6,
     derivatives: str = "exact",
-    retried: bool = False,
+    _retried: bool = False,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
 
@@ -158,13 +158,14 @@ def optimize(
         options: constraint settings (paper section 4.1 by default).
         start: parameter vector to start from (for instance a solved neighbour's ``parameters``); the kinematic
             guess by default.
-        samples: evenly spaced output samples per phase written to the result.
+        output_samples: evenly spaced samples per phase written to the result (the constraint grid is
+            ``options.samples``).
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).
         max_iter: iteration limit of the solver.
         tol: the solver's optimality tolerance.
         derivatives: ``"exact"`` (from Pinocchio's analytic derivatives, ``GaitProblem.differentiate``) or
             ``"finite_differences"`` (the solver's).
-        retried: set on the one retry from a feasible point found after a failed solve.
+        _retried: internal, set on the one retry from a feasible point found after a failed solve.
 
     Returns:
         The result, ``status == "optimal"`` only when the solver converged and every constraint holds on the
@@ -177,8 +178,8 @@ def optimize(
     gait = check_gait(gait)
     if not isinstance(speed, int | float) or not math.isfinite(speed) or speed <= 0:
         raise InvalidInput(f"speed {speed!r} m/s: give a finite positive walking speed, e.g. 0.5")
-    if samples < 2:
-        raise InvalidInput(f"samples {samples}: give at least 2 output samples per phase")
+    if output_samples < 2:
+        raise InvalidInput(f"output_samples {output_samples}: give at least 2 output samples per phase")
     if solver not in SOLVERS:
         raise InvalidInput(f"unknown solver '{solver}': give one of {', '.join(SOLVERS)}")
     if derivatives not in DERIVATIVES:
@@ -226,10 +227,10 @@ def optimize(
             from_end = first
         else:
             from_end = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
-        if from_end[1] <= FEASIBILITY_TOLERANCE and not retried:
+        if from_end[1] <= FEASIBILITY_TOLERANCE and not _retried:
             return optimize(robot, gait, speed, options=options, start=problem.parameters(from_end[0]),
-                            samples=samples, solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives,
-                            retried=True)
+                            output_samples=output_samples, solver=solver, max_iter=max_iter, tol=tol,
+                            derivatives=derivatives, _retried=True)
         y_best, violation, converged = min([from_end, first or (y0, 0.0, True)], key=lambda attempt: attempt[1])
         regular = problem.evaluate(y_best).regular
         if converged and regular and violation > INFEASIBILITY_THRESHOLD:
@@ -247,7 +248,7 @@ def optimize(
         worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
         message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)
     dense, cost = _violations(problem, y, DENSE_SAMPLES)
-    output = half_step(robot, gait, problem.parameters(y), problem.options, samples)
+    output = half_step(robot, gait, problem.parameters(y), problem.options, output_samples)
     details = {k: v for k, v in run.items() if k not in ("x", "status", "message")}
     solver_record = {"name": solver, "time_s": elapsed, "grid_cost": grid_cost,
                      "derivatives": "exact" if exact else "finite_differences", **details}

@@ -59,7 +59,7 @@ print(f"loaded {robot.name}: {robot.mass:.1f} kg, leg length {robot.leg_length:.
       f"ahead of and heel {leg.heel_length:.3f} m behind the ankle, {leg.ankle_height:.3f} m above the sole")
 
 # 4. Optimize gait 1 (flat-foot single support, instantaneous double support) at 0.5 m/s with SciPy's SLSQP.
-result = optimize(robot, 1, 0.5, solver="slsqp", samples=50)
+result = optimize(robot, 1, 0.5, solver="slsqp", output_samples=50)
 print(f"gait 1 at 0.5 m/s: {result.status}, cost {result.cost:.1f} N² m s, step {result.step_length:.3f} m, "
       f"half step {result.duration:.3f} s, solved in {result.solver['time_s']:.1f} s")
 

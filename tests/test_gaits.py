@@ -1,5 +1,6 @@
 """Gaits 1-6: parametrization counts, and the reference results re-checked from their files alone."""
 
+import inspect
 import subprocess
 import sys
 from pathlib import Path
@@ -90,7 +91,7 @@ def test_a_toe_rotation_without_time_law_is_not_regular(table3):
 def test_a_start_without_time_law_fails_honestly_and_still_saves(tmp_path):
     """Gait 4 at 0.3 m/s from the kinematic guess: the toe rotation has no time law there (torques ~1e24 N m), no
     QP can be solved; the result says so, is not called infeasible, and is a valid JSON file (no KKT error)."""
-    result = optimize("table3", 4, 0.3, samples=5)
+    result = optimize("table3", 4, 0.3, output_samples=5)
     assert result.status == "failed" and "no time law" in result.message
     assert result.solver["kkt_error"] is None
     assert GaitResult.load(result.save(tmp_path / "r.json")).status == "failed"
@@ -98,5 +99,13 @@ def test_a_start_without_time_law_fails_honestly_and_still_saves(tmp_path):
 
 def test_gait_1_at_1_1_m_s_from_the_kinematic_start():
     """An elastic QP there made SciPy's NNLS stop at a non-optimal point (the QP "failed" at the first iteration)."""
-    result = optimize("table3", 1, 1.1, samples=5)
+    result = optimize("table3", 1, 1.1, output_samples=5)
     assert result.status == "optimal" and result.max_violation <= 1e-6
+
+
+def test_output_samples_and_the_grid_are_named_apart():
+    """``optimize(output_samples=)`` writes the result's samples; the constraint grid is ``GaitOptions.samples``
+    (``--grid``); the retry flag is internal."""
+    parameters = inspect.signature(optimize).parameters
+    assert "output_samples" in parameters and "samples" not in parameters
+    assert [name for name in parameters if "retr" in name] == ["_retried"]

@@ -13,7 +13,7 @@ from biped_gaits.sweep import Store, parse_speeds, sweep, sweep_gait
 
 SPEEDS = [0.5, 0.55]
 GRID = 8
-OPTIONS = {"solvers": ("slsqp",), "samples": 5, "options": GaitOptions(samples=GRID)}
+OPTIONS = {"solvers": ("slsqp",), "output_samples": 5, "options": GaitOptions(samples=GRID)}
 
 
 def test_parse_speeds():

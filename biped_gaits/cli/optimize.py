@@ -29,7 +29,7 @@ def add(commands: Commands) -> None:
 def run(arguments: argparse.Namespace) -> int:
     """Optimize, save, print the summary; 0 when optimal."""
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {arguments.robot}"):
-        result = optimize(arguments.robot, arguments.gait, arguments.speed, samples=arguments.samples,
+        result = optimize(arguments.robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
                           solver=arguments.solver, options=grid_options(arguments.grid),
                           derivatives=arguments.derivatives)
     out = arguments.out or f"{result.robot['name']}_gait{result.gait}_{result.speed:g}.json"

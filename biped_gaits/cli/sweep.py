@@ -61,8 +61,8 @@ def run(arguments: argparse.Namespace) -> int:
 
         results = sweep(arguments.robot, gaits, speeds, store.directory, workers=arguments.workers,
                         progress=advance, scheduler=arguments.scheduler, resolution=arguments.resolution or None,
-                        samples=arguments.samples, solvers=(arguments.solver,), options=grid_options(arguments.grid),
-                        compare_starts=not arguments.neighbour_only)
+                        output_samples=arguments.samples, solvers=(arguments.solver,),
+                        options=grid_options(arguments.grid), compare_starts=not arguments.neighbour_only)
     for gait in gaits:
         reached = [r.speed for r in results if r.gait == gait and r.optimal]
         top = f"up to {max(reached):g} m/s" if reached else "no optimal speed"
