@@ -8,6 +8,7 @@ angle bends the knee (the shank swings backward).
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import math
 import tomllib
@@ -124,6 +125,9 @@ class Biped:
         lower, upper: (6,) joint position limits, rad.
         armature: (6,) rotor inertias at the joints, kg m².
         friction: Coulomb coefficient μ.
+        names: the role-to-name mapping given to ``load_robot(..., names=...)`` (the sidecar's is read again
+            at every load).
+        urdf_sha256: SHA-256 of the URDF file's bytes (None for generated models).
         mass: total mass, kg.
 
     """
@@ -138,6 +142,8 @@ class Biped:
     lower: np.ndarray
     upper: np.ndarray
     friction: float
+    names: dict[str, str] = field(default_factory=dict)
+    urdf_sha256: str | None = None
     data: pin.Data = field(init=False, repr=False)
     mass: float = field(init=False)
     exchange_index: np.ndarray = field(init=False, repr=False)
@@ -513,4 +519,10 @@ def load_robot(name_or_path: str | Path = "table3", names: dict[str, str] | None
         lower=np.array(model.lowerPositionLimit[3:], dtype=float),
         upper=np.array(model.upperPositionLimit[3:], dtype=float),
         friction=float(sidecar.get("friction", DEFAULT_FRICTION)),
+        names=dict(names or {}), urdf_sha256=file_sha256(path),
     )
+
+
+def file_sha256(path: Path) -> str:
+    """SHA-256 of a file's bytes, hexadecimal."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()

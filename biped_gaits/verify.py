@@ -14,7 +14,8 @@ import pinocchio as pin
 from scipy.integrate import simpson
 
 from . import contact, dynamics
-from .biped import Biped, load_robot
+from .biped import Biped
+from .optimize import FEASIBILITY_TOLERANCE
 from .options import GaitOptions
 from .result import GaitResult
 
@@ -25,6 +26,15 @@ PHYSICS_TOLERANCES = {
 """Largest error of each physical figure of a consistent result, in the units of ``Check``. The first six are
 roundoff (observed 1e-13 or less); the cost is the file's quadrature of its own samples against the reported
 200-sample criterion (observed 3e-3 with 50 samples per phase, 2e-8 with 210)."""
+TOE_FIGURES = ("under_actuation", "toe_centre_of_pressure")
+"""The figures of a toe rotation, checked only where a result has one."""
+CONSTRAINT_REFERENCES = {
+    "torque": "the torque limit", "joint_velocity": "the velocity limit", "joint_range": "the joint's range",
+    "normal_force": "the robot's weight", "friction": "the robot's weight", "zmp": "the foot's length",
+    "clearance": "the clearance height",
+}
+"""What each constraint's value is a fraction of: the amount by which the limit is exceeded (> 0) or the margin
+left (< 0). ``normal_force`` is the minimum normal force minus the vertical force; ``friction`` is |fx| − μ fz."""
 
 
 @dataclass
@@ -44,12 +54,66 @@ class Check:
     """Toe rotation: largest distance from the point where the ground force acts to the toe, m."""
     cost_relative_error: float = 0.0
     violations: dict[str, float] = field(default_factory=dict)
-    """Largest violation per constraint on the samples, in the units of ``constraints``."""
+    """Largest value per constraint on the samples: the excess over its limit as a fraction of
+    ``CONSTRAINT_REFERENCES`` (≤ 0: it holds, with that margin)."""
+    toe_rotation: bool = False
+    """Whether the result has a toe rotation (the figures ``TOE_FIGURES`` are checked only then)."""
+
+    @property
+    def ok(self) -> bool:
+        """True when the physics is consistent: every figure within its ``PHYSICS_TOLERANCES``.
+
+        The constraints are reported apart, by ``exceeded``: between the optimizer's grid points they may be.
+        """
+        return not self.failures()
+
+    def figures(self) -> dict[str, float]:
+        """The physical figures that apply to this result, by name."""
+        return {name: getattr(self, name) for name in PHYSICS_TOLERANCES
+                if self.toe_rotation or name not in TOE_FIGURES}
 
     def failures(self) -> dict[str, float]:
         """The physical figures above their ``PHYSICS_TOLERANCES``, with their values."""
-        return {name: getattr(self, name) for name, tolerance in PHYSICS_TOLERANCES.items()
-                if not getattr(self, name) <= tolerance}
+        return {name: value for name, value in self.figures().items() if not value <= PHYSICS_TOLERANCES[name]}
+
+    def exceeded(self) -> dict[str, float]:
+        """The constraints exceeded on the samples by more than the optimizer's ``FEASIBILITY_TOLERANCE``."""
+        return {name: value for name, value in self.violations.items() if not value <= FEASIBILITY_TOLERANCE}
+
+    def __str__(self) -> str:
+        """Two tables, the physics against its tolerances and each constraint against its limit, and verdicts."""
+        lines = [f"{'physics (roundoff)':24} {'largest error':>13} {'tolerance':>10}  verdict"]
+        failures = self.failures()
+        for name, value in self.figures().items():
+            verdict = f"FAILS: {value / PHYSICS_TOLERANCES[name]:.3g} times the tolerance" if name in failures \
+                else "passes"
+            lines.append(f"{name:24} {value:13.2e} {PHYSICS_TOLERANCES[name]:10.0e}  {verdict}")
+        lines.append(f"{'constraint':24} {'over limit':>13}  verdict, relative to the limit")
+        for name, value in self.violations.items():
+            lines.append(f"{name:24} {100 * value:+12.3g}%  {_constraint_verdict(name, value)}")
+        exceeded = self.exceeded()
+        if exceeded:
+            name, worst = max(exceeded.items(), key=lambda item: item[1])
+            lines.append(f"constraints: {len(exceeded)} of {len(self.violations)} exceeded on these samples, at most "
+                         f"{name} by {100 * worst:.3g} % of {CONSTRAINT_REFERENCES.get(name, 'its scale')}")
+        else:
+            lines.append(f"constraints: all {len(self.violations)} hold on these samples")
+        if failures:
+            lines.append("inconsistent: " + ", ".join(f"{name} {value:.3g} > {PHYSICS_TOLERANCES[name]:g}"
+                                                      for name, value in failures.items()))
+        else:
+            lines.append("consistent: the physics holds to roundoff")
+        return "\n".join(lines)
+
+
+def _constraint_verdict(name: str, value: float) -> str:
+    """One constraint's verdict in words: passes with its margin, passes to the tolerance, or fails by how much."""
+    reference = CONSTRAINT_REFERENCES.get(name, "its scale")
+    if value <= 0.0:
+        return f"passes, {100 * -value:.3g} % of {reference} to spare"
+    if value <= FEASIBILITY_TOLERANCE:
+        return f"passes to the optimizer's tolerance {FEASIBILITY_TOLERANCE:g} ({100 * value:.2g} % of {reference})"
+    return f"FAILS by {100 * value:.3g} % of {reference}"
 
 
 def _frame_of_body(robot: Biped, body: str) -> int:
@@ -58,10 +122,14 @@ def _frame_of_body(robot: Biped, body: str) -> int:
 
 
 def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOptions | None = None) -> Check:
-    """Re-check ``result``; ``robot`` defaults to the one the file names."""
-    robot = robot or load_robot(result.robot["urdf"] or result.robot["name"])
+    """Re-check ``result``; ``robot`` defaults to the one the file names (``GaitResult.load_biped``).
+
+    ``print(check_result(result))`` shows every figure against its tolerance and every constraint against its
+    limit; ``.ok`` says whether the physics is consistent, ``.exceeded()`` which constraints are exceeded.
+    """
+    robot = robot or result.load_biped()
     options = options or result.gait_options()
-    check = Check()
+    check = Check(toe_rotation=any(p["kind"] == "toe_rotation" for p in result.phases))
     scale = float(robot.torque_limit.max())
     effort = 0.0
 

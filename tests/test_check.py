@@ -1,19 +1,43 @@
 """``biped-gaits check``: a result file re-checked from its URDF alone, and a corrupted one caught."""
 
 import json
+import re
 from pathlib import Path
 
+from biped_gaits import check_result
 from biped_gaits.cli import main
+from biped_gaits.result import GaitResult
+from biped_gaits.verify import PHYSICS_TOLERANCES, Check
 
 DATA = Path(__file__).parent / "data"
 
 
 def test_a_reference_result_is_consistent(capsys):
     assert main(["check", str(DATA / "table3_gait4_1.2.json")]) == 0
-    out = capsys.readouterr().out
-    assert "under_actuation" in out and "toe_centre_of_pressure" in out
-    assert "consistent: the physics holds to roundoff" in out
-    assert "FAILS" not in out
+    lines = capsys.readouterr().out.splitlines()
+    physics = [line for line in lines if line.split(" ")[0] in PHYSICS_TOLERANCES]
+    assert len(physics) == len(PHYSICS_TOLERANCES) and all(line.endswith("passes") for line in physics)
+    assert "consistent: the physics holds to roundoff" in lines
+
+
+def test_check_result_prints_what_passes_and_what_fails_relative_to_each_limit():
+    """A margin is a pass with what is left, an excess within the optimizer's tolerance a pass, anything more a
+    failure by its share of the limit; ``ok`` is the physics alone."""
+    check = Check(violations={"torque": -0.3, "zmp": 7.9e-7, "clearance": 0.04})
+    text = str(check)
+    assert re.search(r"^torque .* passes, 30 % of the torque limit to spare$", text, re.M)
+    assert re.search(r"^zmp .* passes to the optimizer's tolerance 1e-06 \(7.9e-05 % of the foot's length\)$", text,
+                     re.M)
+    assert re.search(r"^clearance .* FAILS by 4 % of the clearance height$", text, re.M)
+    assert "constraints: 1 of 3 exceeded on these samples, at most clearance by 4 % of the clearance height" in text
+    assert check.ok and check.exceeded() == {"clearance": 0.04}
+    assert "under_actuation" not in text  # no toe rotation: its figures do not apply
+
+
+def test_check_result_of_a_file_is_readable_and_ok():
+    check = check_result(GaitResult.load(DATA / "table3_gait1_0.5.json"))
+    assert check.ok and str(check).splitlines()[-1] == "consistent: the physics holds to roundoff"
+    assert "Check(" not in str(check)
 
 
 def test_a_changed_torque_is_caught(tmp_path, capsys):
@@ -23,8 +47,9 @@ def test_a_changed_torque_is_caught(tmp_path, capsys):
     path.write_text(json.dumps(document))
     assert main(["check", str(path)]) == 1
     out = capsys.readouterr().out
-    assert "equations_of_motion" in out and "FAILS" in out
+    assert re.search(r"^equations_of_motion .* FAILS: [0-9.e+]+ times the tolerance$", out, re.M)
     assert out.strip().splitlines()[-1].startswith("inconsistent: equations_of_motion")
+    assert not check_result(GaitResult.load(path)).ok
 
 
 def test_a_force_moved_off_the_toe_is_caught(tmp_path, capsys):
@@ -41,7 +66,8 @@ def test_a_denser_resampling_shows_the_violations_between_grid_points(capsys):
     assert main(["check", str(DATA / "table3_gait1_0.5.json"), "--samples", "40"]) == 0
     out = capsys.readouterr().out
     assert "40 samples in its phases" in out
-    assert "clearance" in out and "violated on these samples" in out
+    assert re.search(r"^clearance .* FAILS by [0-9.]+ % of the clearance height$", out, re.M)
+    assert "status optimal: every constraint holds on the optimizer's 20-point grid" in out
 
 
 def test_a_missing_file_is_one_clear_line(tmp_path, capsys):

@@ -15,6 +15,6 @@ def test_the_python_example_of_the_readme_runs(tmp_path, monkeypatch, capsys):
     exec(compile(example.group(1), "README.md", "exec"), namespace)
     result, results = namespace["result"], namespace["results"]
     assert result.status == "optimal" and (tmp_path / "gait4.json").is_file()
-    assert "Check(" in capsys.readouterr().out
+    assert "consistent: the physics holds to roundoff" in capsys.readouterr().out  # check_result prints readably
     assert {(r.gait, r.speed) for r in results} >= {(1, 0.4), (4, 1.2)}
     assert (tmp_path / "sweep" / "table3" / "index.json").is_file()

@@ -12,14 +12,13 @@ import numpy as np
 import pinocchio as pin
 from matplotlib.figure import Figure
 
-from biped_gaits import load_robot
 from biped_gaits.result import GaitResult
 
 FORMATS = ("png", "svg")
 
 
 def _robot_for(result: GaitResult):
-    return load_robot(result.robot["urdf"] or result.robot["name"])
+    return result.load_biped()
 
 
 def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8) -> list[Path]:

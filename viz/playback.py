@@ -15,7 +15,6 @@ from pathlib import Path
 
 import meshcat
 
-from biped_gaits import load_robot
 from biped_gaits.result import GaitResult
 
 from . import meshcat_server
@@ -63,7 +62,7 @@ def play(result: GaitResult, open_browser: bool = False, half_steps: int = DEFAU
     server, zmq_url, url = meshcat_server.start()
     try:
         viewer = meshcat.Visualizer(zmq_url=zmq_url)
-        robot = load_robot(result.robot["urdf"] or result.robot["name"])
+        robot = result.load_biped()
         draw(viewer, robot, walk(result, robot, half_steps), repetitions=LOOPS)
     except BaseException:
         server.terminate()
@@ -85,7 +84,7 @@ def export_html(result: GaitResult, path: str | Path, half_steps: int = DEFAULT_
         half_steps: how many half steps to walk before the animation starts over.
 
     """
-    robot = load_robot(result.robot["urdf"] or result.robot["name"])
+    robot = result.load_biped()
     viewer = recorder()
     draw(viewer, robot, walk(result, robot, half_steps), repetitions=LOOPS)
     title = f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s"

@@ -5,9 +5,8 @@ from __future__ import annotations
 import argparse
 
 from ..errors import InvalidInput
-from ..optimize import FEASIBILITY_TOLERANCE
 from ..result import GaitResult
-from ..verify import PHYSICS_TOLERANCES, check_result
+from ..verify import check_result
 from .common import EXIT_NOT_OPTIMAL, Commands
 
 
@@ -36,25 +35,12 @@ def run(arguments: argparse.Namespace) -> int:
             raise InvalidInput(f"--samples {arguments.samples}: give at least 3 samples per phase")
         result = result.resampled(arguments.samples)
     check = check_result(result)
-    toe = any(p["kind"] == "toe_rotation" for p in result.phases)
     counts = "/".join(str(len(p["t"])) for p in result.phases)
+    grid = result.gait_options().samples
     print(f"{result.robot['name']} gait {result.gait} at {result.speed:g} m/s: {result.status}, cost "
-          f"{result.cost:.6g} N² m s; {counts} samples in its phases "
-          f"(the optimizer's grid: {result.gait_options().samples} per phase)")
-    print(f"{'physics':24} {'largest error':>13} {'tolerance':>10}")
-    failures = check.failures()
-    for name, tolerance in PHYSICS_TOLERANCES.items():
-        if name in ("under_actuation", "toe_centre_of_pressure") and not toe:
-            continue
-        verdict = "FAILS" if name in failures else "ok"
-        print(f"{name:24} {getattr(check, name):13.2e} {tolerance:10.0e}  {verdict}")
-    print(f"{'constraint':24} {'largest value':>13}  (scaled, holds where <= 0)")
-    for name, value in check.violations.items():
-        print(f"{name:24} {value:13.3g}  {'violated on these samples' if value > FEASIBILITY_TOLERANCE else 'holds'}")
-    if failures:
-        print("inconsistent: " + ", ".join(f"{k} {v:.3g} > {PHYSICS_TOLERANCES[k]:g}" for k, v in failures.items()))
-        return EXIT_NOT_OPTIMAL
-    print("consistent: the physics holds to roundoff" + ("; a constraint violated here is violated between the "
-          "grid points the optimizer saw (its status covers that grid; optimize --grid N refines it)"
-          if max(check.violations.values(), default=0.0) > FEASIBILITY_TOLERANCE else ""))
-    return 0
+          f"{result.cost:.6g} N² m s; {counts} samples in its phases (the optimizer's grid: {grid} per phase)")
+    if check.exceeded() and result.optimal:
+        print(f"status optimal: every constraint holds on the optimizer's {grid}-point grid; these samples lie "
+              "between its points, where a constraint may be exceeded (optimize --grid N refines the grid)")
+    print(check)
+    return 0 if check.ok else EXIT_NOT_OPTIMAL

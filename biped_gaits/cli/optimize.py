@@ -13,7 +13,8 @@ def add(commands: Commands) -> None:
     """Register the command and its options."""
     command = commands.add_parser(
         "optimize", help="optimize one gait at one speed and write its result file",
-        description="Optimize the cyclic gait GAIT of ROBOT at SPEED; write the result file (DESIGN.md section 4).",
+        description="Optimize the cyclic gait GAIT of ROBOT at SPEED; write the result file (its fields: "
+                    "docs/result-file.md).",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     add_problem_options(command)
     command.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
