@@ -6,13 +6,20 @@ the cheaper optimal result is kept. A speed counts
 as reachable by a gait when its optimization ends ``optimal`` (every constraint holds on the grid).
 
 The store is a directory with one result file per (gait, speed), ``gait{G}_{speed:.3f}.json``, each written
-atomically, and ``index.json`` listing them; a run killed at any point and resumed skips the files that exist.
+atomically, and ``index.json`` listing them with what the sweep was asked (robot, gaits, speeds, options:
+docs/result-file.md); a run killed at any point and resumed skips the files that exist, and a folder that holds
+another sweep, or no sweep, is refused.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import math
+import multiprocessing
 import os
+import re
+import signal
 import tempfile
 import time
 from collections.abc import Callable, Iterable
@@ -24,6 +31,7 @@ import numpy as np
 
 from .biped import Biped, load_robot
 from .errors import InvalidInput
+from .gaits import check_gait
 from .optimize import optimize
 from .result import GaitResult
 
@@ -31,6 +39,13 @@ SPEED_DIGITS = 3
 """Speeds are rounded to mm/s in file names and comparisons."""
 GIVE_UP = 2
 """Failed speeds in a row, past an optimal one, after which a sweep stops going faster with a gait."""
+INDEX = "index.json"
+SCHEDULER_ADDRESS = re.compile(r"^(tcp|tls|ws|wss|ucx)://[^\s/:]+:\d+/?$")
+"""The form of a Dask scheduler's address."""
+
+
+class SweepFolderError(InvalidInput):
+    """A sweep folder that holds another sweep, or something that is no sweep."""
 
 
 def result_name(gait: int, speed: float) -> str:
@@ -91,6 +106,8 @@ class Store:
     """
 
     directory: Path
+    sweep: dict[str, Any] | None = None
+    """What the sweep was asked (``sweep_record``), kept in ``index.json``; None: the one recorded there."""
     _rows: dict[str, tuple[tuple[int, int], dict[str, Any]]] = field(default_factory=dict, repr=False)
 
     def path(self, gait: int, speed: float) -> Path:
@@ -113,8 +130,40 @@ class Store:
         found = [GaitResult.load(p) for p in sorted(self.directory.glob("gait*_*.json"))]
         return sorted(found, key=lambda r: (r.gait, r.speed))
 
+    def recorded(self) -> dict[str, Any] | None:
+        """The sweep record of ``index.json``, or None when there is none (no index, or one of an older version)."""
+        try:
+            index = json.loads((self.directory / INDEX).read_text())
+        except (OSError, ValueError):
+            return None
+        return index.get("sweep") if isinstance(index, dict) else None
+
+    def claim(self) -> None:
+        """Make the directory this sweep's (create it, record ``sweep``) unless it holds another sweep or no sweep.
+
+        Raises:
+            SweepFolderError: ``index.json`` records another robot, other gaits, speeds or options (the message
+                names each difference), or the directory holds files but no ``index.json``.
+        """
+        assert self.sweep is not None
+        if self.directory.is_dir() and any(self.directory.iterdir()):
+            if not (self.directory / INDEX).is_file():
+                raise SweepFolderError(f"'{self.directory}' is not empty and holds no sweep (no {INDEX}): choose "
+                                       "a new or empty folder")
+            recorded = self.recorded()
+            if recorded is not None and recorded != self.sweep:
+                differences = "; ".join(_differences(recorded, self.sweep))
+                raise SweepFolderError(f"'{self.directory}' holds another sweep ({differences}): resume it with "
+                                       "the same robot and options, or choose another folder")
+        self.directory.mkdir(parents=True, exist_ok=True)
+        self.write_index()
+
     def write_index(self) -> None:
-        """``index.json``: gait, speed, status, cost and file of every stored result (written atomically)."""
+        """``index.json``: the sweep record and the gait, speed, status, cost and file of every stored result.
+
+        Written atomically.
+        """
+        self.sweep = self.sweep or self.recorded()
         rows = []
         for path in sorted(self.directory.glob("gait*_*.json")):
             stat = path.stat()
@@ -129,8 +178,40 @@ class Store:
         rows.sort(key=lambda row: (row["gait"], row["speed"]))
         handle, temporary = tempfile.mkstemp(dir=self.directory, prefix=".index.", suffix=".tmp")
         with os.fdopen(handle, "w") as stream:
-            json.dump({"results": rows}, stream, indent=1)
-        os.replace(temporary, self.directory / "index.json")
+            json.dump({"sweep": self.sweep, "results": rows} if self.sweep else {"results": rows}, stream, indent=1)
+        os.replace(temporary, self.directory / INDEX)
+
+
+def sweep_record(robot: Biped, gaits: list[int], speeds: list[float], options: dict[str, Any]) -> dict[str, Any]:
+    """What a sweep is asked, as JSON: the robot (name, URDF, its SHA-256), gaits, speeds and options."""
+    def plain(value: Any) -> Any:
+        if dataclasses.is_dataclass(value) and not isinstance(value, type):
+            return dataclasses.asdict(value)
+        raise TypeError(f"{type(value).__name__} in the sweep options")
+
+    urdf = os.path.abspath(robot.urdf) if robot.urdf else None
+    return json.loads(json.dumps({
+        "robot": {"name": robot.name, "urdf": urdf, "urdf_sha256": robot.urdf_sha256},
+        "gaits": sorted(gaits), "speeds": sorted(speeds), "options": options,
+    }, default=plain))
+
+
+def _differences(recorded: dict[str, Any], asked: dict[str, Any]) -> list[str]:
+    """What differs between two sweep records, in words (the URDF's path may differ: the folder may move)."""
+    out = []
+    robot = recorded.get("robot", {})
+    if robot.get("name") != asked["robot"]["name"]:
+        out.append(f"robot {robot.get('name')} there, {asked['robot']['name']} here")
+    elif robot.get("urdf_sha256") != asked["robot"]["urdf_sha256"]:
+        out.append(f"the robot's URDF has changed: sha256 {robot.get('urdf_sha256')} there, "
+                   f"{asked['robot']['urdf_sha256']} here")
+    for key in ("gaits", "speeds"):
+        if recorded.get(key) != asked[key]:
+            out.append(f"{key} {recorded.get(key)} there, {asked[key]} here")
+    there, here = recorded.get("options", {}), asked["options"]
+    out += [f"{key} {there.get(key)} there, {here.get(key)} here" for key in sorted(set(there) | set(here))
+            if there.get(key) != here.get(key)]
+    return out
 
 
 def sweep_gait(
@@ -259,23 +340,87 @@ def _bisect(robot: Biped, gait: int, best: GaitResult, high: float, resolution: 
 
 
 def parse_speeds(text: str) -> list[float]:
-    """Speeds from ``START:STOP:STEP`` (inclusive of STOP) or a comma-separated list, m/s."""
+    """Speeds from ``START:STOP:STEP`` (inclusive of STOP) or a comma-separated list, m/s.
+
+    A range runs upward: ``1.2:0.4:0.2`` (STOP below START) is refused with the range to write instead (a sweep
+    solves its speeds from the slowest up, whatever their order).
+
+    Raises:
+        InvalidInput: not a range or list of numbers, a STEP that is not positive, STOP below START, or a speed
+            that is not positive.
+    """
+    usage = "write START:STOP:STEP (m/s, STOP included), e.g. 0.1:1.5:0.1, or a list, e.g. 0.3,0.5"
     try:
-        if ":" in text:
-            start, stop, step = (float(v) for v in text.split(":"))
-            if not step > 0 or stop < start:
-                raise ValueError
-            count = int(np.floor((stop - start) / step + 1e-9)) + 1
-            return [round(start + i * step, SPEED_DIGITS) for i in range(count)]
-        return [round(float(v), SPEED_DIGITS) for v in text.split(",")]
+        values = [float(v) for v in text.split(":" if ":" in text else ",")]
     except ValueError as error:
-        raise ValueError(f"speeds '{text}': write START:STOP:STEP with STEP > 0, e.g. 0.1:1.5:0.1, "
-                         "or a list 0.3,0.5") from error
+        raise InvalidInput(f"speeds '{text}': {usage}") from error
+    if ":" in text:
+        if len(values) != 3:
+            raise InvalidInput(f"speeds '{text}': {usage}")
+        start, stop, step = values
+        if not step > 0:
+            raise InvalidInput(f"speeds '{text}': STEP {step:g} is not positive; {usage}")
+        if stop < start:
+            raise InvalidInput(f"speeds '{text}': STOP {stop:g} is below START {start:g}; a range runs upward: "
+                               f"{stop:g}:{start:g}:{step:g}")
+        values = [start + i * step for i in range(int(np.floor((stop - start) / step + 1e-9)) + 1)]
+    speeds = [round(v, SPEED_DIGITS) if math.isfinite(v) else v for v in values]
+    if not all(math.isfinite(v) and v > 0 for v in speeds):
+        raise InvalidInput(f"speeds '{text}': walking speeds are positive, at least 0.001 m/s; {usage}")
+    return speeds
 
 
-def _sweep_worker(arguments: tuple[str, int, list[float], str, dict[str, Any]]) -> int:
-    robot, gait, speeds, directory, options = arguments
-    return len(sweep_gait(robot, gait, speeds, Store(Path(directory)), **options))
+def largest_optimal_speeds(results: Iterable[GaitResult]) -> dict[int, tuple[GaitResult, bool]]:
+    """Each gait's fastest optimal result, and whether it is capped.
+
+    Capped: no faster speed was tried with that gait, so the sweep's range ended there and the gait may well go
+    faster (otherwise a faster speed ended not optimal: the largest speed is bracketed).
+    """
+    results = list(results)
+    out: dict[int, tuple[GaitResult, bool]] = {}
+    for gait in sorted({r.gait for r in results}):
+        tried = [r for r in results if r.gait == gait]
+        optimal = [r for r in tried if r.optimal]
+        if optimal:
+            fastest = max(optimal, key=lambda r: r.speed)
+            out[gait] = fastest, fastest.speed >= max(r.speed for r in tried)
+    return out
+
+
+Task = tuple[str, int, list[float], str, dict[str, Any], dict[str, Any]]
+"""One gait's sweep: robot, gait, speeds, directory, sweep record, options."""
+
+
+def _sweep_worker(arguments: Task) -> int:
+    robot, gait, speeds, directory, record, options = arguments
+    return len(sweep_gait(robot, gait, speeds, Store(Path(directory), record), **options))
+
+
+def _ignore_interrupts() -> None:
+    """In a worker process: leave Ctrl-C to the parent, which stops the workers (no traceback from each)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _check_sweep_arguments(gaits: list[int], speeds: list[float], workers: int, scheduler: str | None,
+                           options: dict[str, Any]) -> None:
+    """Raise ``InvalidInput`` (or ``UnknownGait``) for a sweep that cannot run, before anything is written."""
+    if not gaits:
+        raise InvalidInput("no gaits: give at least one gait of Table 1, e.g. 1,4")
+    for gait in gaits:
+        check_gait(gait)
+    if not speeds or not all(math.isfinite(s) and s > 0 for s in speeds):
+        raise InvalidInput(f"speeds {speeds}: give positive walking speeds, m/s, e.g. 0.1:1.5:0.1")
+    if not isinstance(workers, int) or workers < 1:
+        raise InvalidInput(f"workers {workers}: give at least 1 worker process (--workers)")
+    resolution = options.get("resolution")
+    if resolution is not None and not (math.isfinite(resolution) and resolution > 0):
+        raise InvalidInput(f"resolution {resolution}: give a positive bisection resolution in m/s, e.g. 0.025 "
+                           "(--resolution 0: no refinement)")
+    samples = options.get("output_samples", 2)
+    if not isinstance(samples, int) or samples < 2:
+        raise InvalidInput(f"output samples {samples}: give at least 2 output samples per phase (--samples)")
+    if scheduler is not None and not SCHEDULER_ADDRESS.match(scheduler):
+        raise InvalidInput(f"scheduler '{scheduler}': give a Dask scheduler's address, e.g. tcp://host:8786")
 
 
 def sweep(
@@ -294,30 +439,41 @@ def sweep(
         robot: shipped robot name or URDF path (each worker loads it).
         gaits: gait numbers.
         speeds: m/s.
-        directory: the store. With a Dask cluster its workers write there: they must see it (a LocalCluster,
-            or a shared filesystem).
+        directory: the store: new, empty, or one this same sweep wrote (robot, gaits, speeds and options are
+            recorded in its ``index.json``). With a Dask cluster its workers write there: they must see it (a
+            LocalCluster, or a shared filesystem).
         workers: local processes (1 runs in this process); not used with ``scheduler``.
         progress: called as ``progress(done, total)`` while the sweep runs (``total``: the grid's results;
-            ``done`` counts the refinement's results too).
+            ``done`` counts the refinement's results too, and a gait that gives up leaves fewer).
         scheduler: address of a running Dask distributed scheduler (``tcp://host:8786``) to run the gaits on
             its workers instead of local processes (needs ``pip install biped-gaits[dask]``).
-        options: passed to ``sweep_gait`` (``resolution``) and ``optimize``.
-    """
-    from concurrent.futures import Future, ProcessPoolExecutor, wait
+        options: passed to ``sweep_gait`` (``resolution``) and ``optimize`` (``output_samples``, ...).
 
-    store = Store(Path(directory))
-    store.directory.mkdir(parents=True, exist_ok=True)
-    speeds, gaits = list(speeds), list(gaits)
+    Raises:
+        InvalidInput: a bad gait, speed, worker count, resolution, output samples or scheduler address.
+        SweepFolderError: ``directory`` holds another sweep or no sweep.
+
+    On Ctrl-C (``KeyboardInterrupt``) the worker processes are stopped; the results stored so far stay, and the
+    same call continues from them.
+    """
+    speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
+    _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
+    biped = load_robot(robot)
+    store = Store(Path(directory), sweep_record(biped, gaits, speeds, options))
+    store.claim()
     total = len(speeds) * len(gaits)
     # The toe-rotation gaits first: their sweeps take the longest (table3: gait 6 105 s, 5 71 s, 4 46 s, 3 30 s,
     # 1 and 2 5 s on one core), and the pool then fills the workers' remaining time with the short ones.
     order = sorted(gaits, key=lambda gait: -gait)
-    tasks = [(robot, gait, speeds, str(store.directory.resolve()), options) for gait in order]
+    location = biped.urdf and os.path.abspath(biped.urdf)  # workers may run elsewhere
+    tasks: list[Task] = [(location or robot, gait, speeds, str(store.directory.resolve()), store.sweep or {}, options)
+                         for gait in order]
 
     def report() -> None:
         if progress:
             progress(len(list(store.directory.glob("gait*_*.json"))), total)
 
+    report()
     if scheduler is not None:
         _sweep_on_dask(scheduler, tasks, report)
     elif workers <= 1:
@@ -325,19 +481,20 @@ def sweep(
             _sweep_worker(task)
             report()
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            pending: set[Future[int]] = {pool.submit(_sweep_worker, task) for task in tasks}
+        # A pool whose exit terminates the workers: on Ctrl-C (or a worker's error) no solve runs on unseen.
+        with multiprocessing.Pool(min(workers, len(tasks)), initializer=_ignore_interrupts) as pool:
+            pending = [pool.apply_async(_sweep_worker, (task,)) for task in tasks]
             while pending:
-                finished, pending = wait(pending, timeout=1.0)
-                for future in finished:
-                    future.result()
+                pending[0].wait(timeout=1.0)
+                for finished in [p for p in pending if p.ready()]:
+                    finished.get()  # raises a worker's error here
+                    pending.remove(finished)
                 report()
     store.write_index()
     return store.results()
 
 
-def _sweep_on_dask(scheduler: str, tasks: list[tuple[str, int, list[float], str, dict[str, Any]]],
-                   report: Callable[[], None]) -> None:
+def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]) -> None:
     """Run the sweep tasks on the workers of a Dask distributed scheduler."""
     try:
         from distributed import Client
@@ -350,9 +507,13 @@ def _sweep_on_dask(scheduler: str, tasks: list[tuple[str, int, list[float], str,
                            "or give its address, e.g. tcp://host:8786") from error
     with client:
         futures = [client.submit(_sweep_worker, task, pure=False) for task in tasks]
-        while not all(future.done() for future in futures):
-            time.sleep(1.0)
-            report()
+        try:
+            while not all(future.done() for future in futures):
+                time.sleep(1.0)
+                report()
+        except KeyboardInterrupt:
+            client.cancel(futures)
+            raise
         client.gather(futures)  # raises a worker's error here
         report()
 

@@ -1,26 +1,47 @@
 """Sweeps: continuation over speed, the store, and a killed run resumed to the same results."""
 
+import json
 import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 
+from biped_gaits import InvalidInput, load_robot
 from biped_gaits.options import GaitOptions
-from biped_gaits.sweep import Store, parse_speeds, sweep, sweep_gait
+from biped_gaits.result import GaitResult
+from biped_gaits.sweep import (
+    Store,
+    SweepFolderError,
+    largest_optimal_speeds,
+    parse_speeds,
+    result_name,
+    sweep,
+    sweep_gait,
+    sweep_record,
+)
 
 SPEEDS = [0.5, 0.55]
 GRID = 8
 OPTIONS = {"solvers": ("slsqp",), "output_samples": 5, "options": GaitOptions(samples=GRID)}
 
 
+DATA = Path(__file__).parent / "data"
+CLI = [sys.executable, "-m", "biped_gaits.cli"]
+
+
 def test_parse_speeds():
     assert parse_speeds("0.1:0.5:0.1") == [0.1, 0.2, 0.3, 0.4, 0.5]
     assert parse_speeds("0.3,0.7") == [0.3, 0.7]
-    with pytest.raises(ValueError, match="START:STOP:STEP"):
+    with pytest.raises(InvalidInput, match="STOP 0 is below START 1; a range runs upward: 0:1:0.1"):
         parse_speeds("1:0:0.1")
+    with pytest.raises(InvalidInput, match="walking speeds are positive"):
+        parse_speeds("0.3,-0.5")
+    with pytest.raises(InvalidInput, match="write START:STOP:STEP"):
+        parse_speeds("0.1:0.5")
 
 
 def test_killed_sweep_resumes_to_the_uninterrupted_results(tmp_path):
@@ -40,7 +61,7 @@ def test_killed_sweep_resumes_to_the_uninterrupted_results(tmp_path):
     stored = sorted(p.name for p in killed.glob("gait*_*.json"))
     assert 1 <= len(stored) < len(SPEEDS), stored
 
-    resumed = sweep("table3", [1], SPEEDS, killed, **OPTIONS)
+    resumed = sweep("table3", [1], SPEEDS, killed, resolution=0.025, compare_starts=True, **OPTIONS)  # the CLI's
     assert [(r.speed, r.status) for r in resumed] == [(r.speed, r.status) for r in reference]
     for ours, theirs in zip(resumed, reference, strict=True):
         assert ours.cost == pytest.approx(theirs.cost, rel=1e-9)
@@ -55,9 +76,81 @@ def test_cli_sweep_refuses_to_overwrite_without_resume(tmp_path):
     assert run.returncode == 2 and "--resume" in run.stderr
 
 
+def recorded_sweep(folder: Path, robot: str = "table3", gaits=(1,), speeds=(0.5, 0.55)) -> Store:
+    store = Store(folder, sweep_record(load_robot(robot), list(gaits), list(speeds), OPTIONS))
+    store.claim()
+    return store
+
+
+@pytest.mark.parametrize(("robot", "gaits", "speeds", "options", "difference"), [
+    ("phema", [1], SPEEDS, OPTIONS, "robot table3 there, phema here"),
+    ("table3", [1, 4], SPEEDS, OPTIONS, "gaits [1] there, [1, 4] here"),
+    ("table3", [1], [0.5, 0.6], OPTIONS, "speeds [0.5, 0.55] there, [0.5, 0.6] here"),
+    ("table3", [1], SPEEDS, {**OPTIONS, "output_samples": 7}, "output_samples 5 there, 7 here"),
+])
+def test_a_folder_of_another_sweep_is_refused_naming_the_difference(tmp_path, robot, gaits, speeds, options,
+                                                                    difference):
+    recorded_sweep(tmp_path)
+    with pytest.raises(SweepFolderError, match=difference.replace("[", r"\[").replace("]", r"\]")):
+        sweep(robot, gaits, speeds, tmp_path, **options)
+    assert [p.name for p in tmp_path.iterdir()] == ["index.json"]  # nothing solved, nothing written
+
+
+def test_a_folder_with_a_changed_urdf_is_refused(tmp_path):
+    store = recorded_sweep(tmp_path)
+    index = json.loads((tmp_path / "index.json").read_text())
+    index["sweep"]["robot"]["urdf_sha256"] = "0" * 64
+    (tmp_path / "index.json").write_text(json.dumps(index))
+    with pytest.raises(SweepFolderError, match="the robot's URDF has changed: sha256 0{64} there"):
+        sweep("table3", [1], SPEEDS, store.directory, **OPTIONS)
+
+
+def test_a_folder_that_is_no_sweep_is_refused(tmp_path):
+    (tmp_path / "notes.txt").write_text("my notes")
+    with pytest.raises(SweepFolderError, match="is not empty and holds no sweep"):
+        sweep("table3", [1], SPEEDS, tmp_path, **OPTIONS)
+    assert [p.name for p in tmp_path.iterdir()] == ["notes.txt"]
+
+
+def test_cli_resume_of_another_robots_sweep_is_one_line(tmp_path):
+    recorded_sweep(tmp_path)
+    run = subprocess.run([*CLI, "sweep", "--robot", "phema", "--resume", "--out", str(tmp_path), "--gaits", "1"],
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1
+    assert "holds another sweep (robot table3 there, phema here" in run.stderr
+
+
+def test_ctrl_c_stops_the_workers_and_says_how_to_resume(tmp_path):
+    """SIGINT during a two-worker sweep: exit 130, no traceback, one line with the command that resumes, and the
+    worker processes stopped (no file appears afterwards)."""
+    out = tmp_path / "interrupted"
+    command = [*CLI, "sweep", "--gaits", "1,2", "--speeds", "0.4:0.7:0.1", "--out", str(out), "--workers", "2",
+               "--solver", "slsqp", "--samples", "5", "--grid", str(GRID), "--resolution", "0"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not list(out.glob("gait*_*.json")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 130 and "Traceback" not in err
+    last = err.replace("\r", "\n").strip().splitlines()[-1]
+    assert last.startswith("biped-gaits: interrupted") and last.endswith(
+        f"--grid {GRID} --resolution 0 --resume"), last
+    stored = sorted(p.name for p in out.iterdir())
+    time.sleep(2.0)
+    assert sorted(p.name for p in out.iterdir()) == stored and len(stored) < 9
+    assert json.loads((out / "index.json").read_text())["sweep"]["gaits"] == [1, 2]
+
+
+def test_a_largest_speed_at_the_end_of_what_was_tried_is_capped(tmp_path):
+    results = [GaitResult.load(p) for p in sorted(DATA.glob("table3_gait*.json"))]
+    assert all(capped for _, capped in largest_optimal_speeds(results).values())
+    failed = replace(results[0], speed=0.6, status="infeasible")  # gait 1 tried faster, and failed there
+    largest = largest_optimal_speeds([*results, failed])
+    assert largest[1][0].speed == 0.5 and not largest[1][1] and largest[4][1]
+
+
 def test_report_and_figures_of_a_store(tmp_path):
-    from biped_gaits.result import GaitResult
-    from biped_gaits.sweep import result_name
     from viz.report import write_report
 
     data = Path(__file__).parent / "data"
@@ -66,7 +159,8 @@ def test_report_and_figures_of_a_store(tmp_path):
         result.save(tmp_path / result_name(result.gait, result.speed))
     results = Store(tmp_path).results()
     report = write_report(results, tmp_path / "report").read_text()
-    assert "## Maximum speed per gait" in report and "4 toe, impact" in report
+    assert "## Maximum speed per gait" in report and "| 4 toe, impact | ≥ 1.2 (capped) | 1783 |" in report
+    assert "| 4 vs 1 | none | – | – | unknown: both capped |" in report
     assert "| 4 vs 1 |" in report  # the toe-rotation comparison row exists
     for figure in ("cost_speed", "best_gait", "max_speed"):
         assert (tmp_path / "report" / f"table3_{figure}.png").stat().st_size > 5000

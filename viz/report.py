@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from biped_gaits.result import GaitResult
+from biped_gaits.sweep import largest_optimal_speeds
 
 from .figures import result_figures
 from .sweep_figures import GAIT_LABELS, best_gait_per_speed, optimal_by_gait, sweep_figures
@@ -39,6 +40,7 @@ def toe_rotation_gains(results: list[GaitResult]) -> list[dict[str, str]]:
     ``VANISHING_TOE_ROTATION``.
     """
     table = optimal_by_gait(results)
+    largest = largest_optimal_speeds(results)
     rows = []
     for without, with_toe in TOE_PAIRS:
         if without not in table or with_toe not in table:
@@ -52,11 +54,22 @@ def toe_rotation_gains(results: list[GaitResult]) -> list[dict[str, str]]:
             "speeds": f"{common[0]:g}–{common[-1]:g}" if common else "none",
             "ratio": f"{min(ratios):.2f} to {max(ratios):.2f}" if ratios else "–",
             "fastest": f"{common[-1]:g}: {ratios[-1]:.2f}" if ratios else "–",
-            "extra_speed": f"{table[with_toe][-1].speed - table[without][-1].speed:+.2f}",
+            "extra_speed": _extra_speed(largest, without, with_toe),
             "vanishing": ", ".join(f"{r.speed:g}" for r in table[with_toe] if _toe_duration(r) < VANISHING_TOE_ROTATION)
             or "none",
         })
     return rows
+
+
+def _extra_speed(largest: dict[int, tuple[GaitResult, bool]], without: int, with_toe: int) -> str:
+    """The largest speed of ``with_toe`` minus that of ``without``, m/s, a bound where one of them is capped."""
+    (plain, plain_capped), (toe, toe_capped) = largest[without], largest[with_toe]
+    difference = f"{toe.speed - plain.speed:+.2f}"
+    if plain_capped and toe_capped:
+        return "unknown: both capped"
+    if toe_capped:
+        return f"≥ {difference} ({with_toe} capped)"
+    return f"≤ {difference} ({without} capped)" if plain_capped else difference
 
 
 def _toe_duration(result: GaitResult) -> float:
@@ -70,7 +83,6 @@ def write_report(results: list[GaitResult], directory: str | Path) -> Path:
     directory.mkdir(parents=True, exist_ok=True)
     figures = [p for p in sweep_figures(results, directory) if p.suffix == ".png"]
     name = results[0].robot["name"] if results else "no results"
-    table = optimal_by_gait(results)
     lines = [f"# {name}: optimal gaits over walking speed", ""]
     solved = sum(r.optimal for r in results)
     lines += [f"{solved} optimal of {len(results)} optimizations (robot mass {results[0].robot['mass']:.2f} kg)."
@@ -81,11 +93,12 @@ def write_report(results: list[GaitResult], directory: str | Path) -> Path:
     for start, stop, gait in speed_bands(results):
         costs = [r.cost for s, r in best.items() if start <= s <= stop]
         lines.append(f"| {start:g}–{stop:g} | {GAIT_LABELS[gait]} | {min(costs):.4g}–{max(costs):.4g} |")
-    lines += ["", "## Maximum speed per gait", "", "| gait | largest optimal speed (m/s) | cost there (N² m s) |",
-              "|---|---|---|"]
-    for gait in sorted(table):
-        fastest = table[gait][-1]
-        lines.append(f"| {GAIT_LABELS[gait]} | {fastest.speed:g} | {fastest.cost:.4g} |")
+    lines += ["", "## Maximum speed per gait", "", "Capped: the sweep tried no faster speed with that gait (its range "
+              "ended there), so the gait may go faster.", "",
+              "| gait | largest optimal speed (m/s) | cost there (N² m s) |", "|---|---|---|"]
+    for gait, (fastest, capped) in largest_optimal_speeds(results).items():
+        reach = f"≥ {fastest.speed:g} (capped)" if capped else f"{fastest.speed:g}"
+        lines.append(f"| {GAIT_LABELS[gait]} | {reach} | {fastest.cost:.4g} |")
     lines += ["", "## What the toe rotation buys", "",
               "| gaits | common speeds (m/s) | cost ratio with/without | at the fastest common speed | extra max speed "
               f"(m/s) | speeds where the toe rotation vanishes (< {VANISHING_TOE_ROTATION * 1e3:g} ms) |",

@@ -13,6 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 from biped_gaits.result import GaitResult
+from biped_gaits.sweep import largest_optimal_speeds
 
 from .figures import save_figure
 
@@ -77,12 +78,20 @@ def best_gait(results: list[GaitResult], path: Path) -> list[Path]:
 
 
 def maximum_speed(results: list[GaitResult], path: Path) -> list[Path]:
-    """The largest speed at which each gait ended optimal."""
-    table = optimal_by_gait(results)
+    """The largest speed at which each gait ended optimal.
+
+    Hatched and marked where it is capped: the sweep tried no faster speed with that gait, which may go faster.
+    """
+    largest = largest_optimal_speeds(results)
     figure, axes = plt.subplots(figsize=(8, 3.5))
-    gaits = sorted(table)
-    axes.barh([GAIT_LABELS[g] for g in gaits], [table[g][-1].speed for g in gaits],
-              color=[GAIT_STYLES[g][0] for g in gaits], hatch=None)
+    gaits = sorted(largest)
+    bars = axes.barh([GAIT_LABELS[g] for g in gaits], [largest[g][0].speed for g in gaits],
+                     color=[GAIT_STYLES[g][0] for g in gaits])
+    for bar, gait in zip(bars, gaits, strict=True):
+        if largest[gait][1]:
+            bar.set_hatch("//")
+            middle = (bar.get_width(), bar.get_y() + bar.get_height() / 2)
+            axes.annotate(" capped: the sweep's range ended here", middle, va="center", fontsize=8)
     axes.set_xlabel("largest optimal walking speed (m/s)")
     axes.set_title(f"{_robot_name(results)}: how fast each gait goes")
     return save_figure(figure, path)

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from collections.abc import Sequence
 
 from ..errors import BipedGaitsError
 from . import check, optimize, play, plot, report, robots, sweep
-from .common import EXIT_BAD_INPUT
+from .common import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 
 COMMANDS = (robots, optimize, sweep, plot, report, play, check)
 """The subcommands, in the order ``--help`` lists them."""
@@ -20,11 +21,13 @@ EPILOG = """examples:
   biped-gaits check g1.json                            re-check its physics from the URDF and the file alone
   biped-gaits play g1.json                             watch it in the browser (meshcat, Ctrl-C to stop)
   biped-gaits play g1.json --html g1.html              the same as one self-contained HTML page
-  biped-gaits sweep --gaits 1,4 --speeds 0.2:1.2:0.2 --out sweep/table3 && biped-gaits report sweep/table3
+  biped-gaits sweep --gaits 1,4 --speeds 0.2:1.2:0.2 && biped-gaits report    both in sweep/table3
 
 Gaits (Table 1 of the paper): 1 flat foot + impact, 2 flat foot impactless, 3 flat foot + finite double
 support, 4 toe rotation + impact, 5 toe rotation impactless, 6 toe rotation + finite double support.
-Exit code 0 when the result is optimal (check: consistent), 1 when it is not, 2 on bad input."""
+Exit code 0 when the result is optimal (check: consistent), 1 when it is not, 2 on bad input, 130 on Ctrl-C."""
+NEGATIVE_VALUE = re.compile(r"^-\.?\d")
+"""A value that starts like a negative number (``-0.4:1.2:0.2``), which argparse would take for an option."""
 
 
 def parser() -> argparse.ArgumentParser:
@@ -40,9 +43,25 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
-    arguments = parser().parse_args(argv)
+    words = list(sys.argv[1:] if argv is None else argv)
+    arguments = parser().parse_args(_attach_negative_values(words))
+    arguments.command_line = words
     try:
         return int(arguments.run(arguments))
     except BipedGaitsError as error:
         print(f"biped-gaits: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("biped-gaits: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _attach_negative_values(words: list[str]) -> list[str]:
+    """``--option -0.4:...`` as ``--option=-0.4:...``, so that the command's own check explains a negative value."""
+    out: list[str] = []
+    for word in words:
+        if out and NEGATIVE_VALUE.match(word) and out[-1].startswith("--") and "=" not in out[-1]:
+            out[-1] = f"{out[-1]}={word}"
+        else:
+            out.append(word)
+    return out

@@ -4,9 +4,21 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
+from ..biped import load_robot
+from ..errors import ResultFileError
 from ..optimize import optimize
-from .common import EXIT_NOT_OPTIMAL, Commands, add_problem_options, grid_options, progress
+from ..result import GaitResult
+from .common import (
+    EXIT_NOT_OPTIMAL,
+    Commands,
+    add_problem_options,
+    grid_options,
+    output_file,
+    output_folder,
+    progress,
+)
 
 
 def add(commands: Commands) -> None:
@@ -20,6 +32,8 @@ def add(commands: Commands) -> None:
     command.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
     command.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
     command.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
+    command.add_argument("--force", action="store_true",
+                         help="replace an optimal result in --out with one that is not (by default it is kept)")
     command.add_argument("--derivatives", choices=("exact", "finite_differences"), default="exact",
                          help="exact: chained from Pinocchio's analytic derivatives; finite_differences: the solver's")
     command.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
@@ -28,25 +42,41 @@ def add(commands: Commands) -> None:
 
 
 def run(arguments: argparse.Namespace) -> int:
-    """Optimize, save, print the summary; 0 when optimal."""
-    with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {arguments.robot}"):
-        result = optimize(arguments.robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
+    """Check the outputs, optimize, save, print the summary; 0 when optimal."""
+    robot = load_robot(arguments.robot)
+    out = output_file(arguments.out or f"{robot.name}_gait{arguments.gait}_{arguments.speed:g}.json", "--out")
+    plots = output_folder(arguments.plots, "--plots") if arguments.plots else None
+    html = output_file(arguments.html, "--html", ".html") if arguments.html else None
+    with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}"):
+        result = optimize(robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
                           solver=arguments.solver, options=grid_options(arguments.grid),
                           derivatives=arguments.derivatives)
-    out = arguments.out or f"{result.robot['name']}_gait{result.gait}_{result.speed:g}.json"
-    result.save(out)
+    kept = not result.optimal and not arguments.force and _holds_an_optimal_result(out)
     print(f"{result.status}: cost {result.cost:.6g} N² m s, step {result.step_length:.4f} m, half step "
           f"{result.duration:.4f} s, max violation {result.max_violation:.2g}, {result.solver['iterations']} "
-          f"iterations, {result.solver['time_s']:.2f} s -> {out}")
-    if result.status != "optimal":
+          f"iterations, {result.solver['time_s']:.2f} s" + (" (not written)" if kept else f" -> {out}"))
+    if not result.optimal:
         print(f"biped-gaits: {result.message}", file=sys.stderr)
-    if arguments.plots:
+    if kept:
+        print(f"biped-gaits: kept '{out}': it holds an optimal gait and this one is {result.status}; nothing written "
+              "(--force replaces it)", file=sys.stderr)
+        return EXIT_NOT_OPTIMAL
+    result.save(out)
+    if plots:
         from viz.figures import result_figures
 
-        for path in result_figures(result, arguments.plots):
+        for path in result_figures(result, plots):
             print(f"figure {path}")
-    if arguments.html:
+    if html:
         from viz import export_html
 
-        print(f"page {export_html(result, arguments.html)}")
+        print(f"page {export_html(result, html)}")
     return 0 if result.optimal else EXIT_NOT_OPTIMAL
+
+
+def _holds_an_optimal_result(path: Path) -> bool:
+    """Whether ``path`` is a readable result file of an optimal gait."""
+    try:
+        return path.is_file() and GaitResult.load(path).optimal
+    except ResultFileError:
+        return False

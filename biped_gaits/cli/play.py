@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ..result import GaitResult
-from .common import Commands
+from .common import Commands, output_file
 
 
 def add(commands: Commands) -> None:
@@ -24,9 +24,10 @@ def run(arguments: argparse.Namespace) -> int:
     """Write the page, or serve until Ctrl-C."""
     import viz
 
+    html = output_file(arguments.html, "--html", ".html") if arguments.html else None
     result = GaitResult.load(arguments.result)
-    if arguments.html:
-        print(f"page {viz.export_html(result, arguments.html)}")
+    if html:
+        print(f"page {viz.export_html(result, html)}")
         return 0
     playback = viz.play(result)
     print("biped-gaits: serving on 127.0.0.1; press Ctrl-C to stop", file=sys.stderr)

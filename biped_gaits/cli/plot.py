@@ -8,7 +8,7 @@ from pathlib import Path
 from ..errors import InvalidInput
 from ..result import GaitResult
 from ..sweep import Store
-from .common import Commands
+from .common import Commands, output_folder
 
 
 def add(commands: Commands) -> None:
@@ -27,13 +27,14 @@ def run(arguments: argparse.Namespace) -> int:
     from viz.sweep_figures import sweep_figures
 
     source = Path(arguments.source)
+    out = output_folder(arguments.out or (source if source.is_dir() else source.parent), "--out")
     if source.is_dir():
         results = Store(source).results()
         if not results:
             raise InvalidInput(f"'{source}' holds no result files: give a sweep directory (biped-gaits sweep --out)")
-        written = sweep_figures(results, arguments.out or source)
+        written = sweep_figures(results, out)
     else:
-        written = result_figures(GaitResult.load(source), arguments.out or source.parent)
+        written = result_figures(GaitResult.load(source), out)
     for path in written:
         print(f"figure {path}")
     return 0

@@ -3,15 +3,21 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import sys
-from pathlib import Path
 
 from tqdm import tqdm
 
 from ..errors import InvalidInput
-from ..gaits import check_gait
-from ..sweep import Store, parse_speeds, sweep
-from .common import Commands, add_problem_options, grid_options
+from ..sweep import INDEX, Store, largest_optimal_speeds, parse_speeds, sweep
+from .common import (
+    EXIT_INTERRUPTED,
+    Commands,
+    add_problem_options,
+    default_sweep_folder,
+    grid_options,
+    output_folder,
+)
 
 
 def add(commands: Commands) -> None:
@@ -19,14 +25,17 @@ def add(commands: Commands) -> None:
     command = commands.add_parser(
         "sweep", help="optimize gaits over a range of speeds by continuation into a resumable directory",
         description="Solve each gait at each speed, warm-starting every speed from its solved neighbour; one "
-                    "result file per (gait, speed) and an index.json in --out. A killed run continues with "
-                    "--resume.", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+                    "result file per (gait, speed) and an index.json (robot, gaits, speeds, options) in --out. A "
+                    "killed or interrupted run continues with --resume and the same options.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     add_problem_options(command)
     command.add_argument("--gaits", default="1,2,3,4,5,6", help="comma-separated gaits of Table 1")
-    command.add_argument("--speeds", default="0.1:1.5:0.1", help="START:STOP:STEP (m/s, STOP included) or a list")
-    command.add_argument("--out", default="sweep", help="directory of the results")
-    command.add_argument("--workers", type=int, default=2, help="worker processes (one gait each)")
-    command.add_argument("--resume", action="store_true", help="keep the results already in --out")
+    command.add_argument("--speeds", default="0.1:1.5:0.1",
+                         help="START:STOP:STEP (m/s, STOP included, START <= STOP) or a list")
+    command.add_argument("--out", help="directory of the results (default sweep/ROBOT, where report looks)")
+    command.add_argument("--workers", type=int, default=2, help="worker processes (one gait each), at least 1")
+    command.add_argument("--resume", action="store_true",
+                         help="continue the sweep in --out (same robot, gaits, speeds and options)")
     command.add_argument("--resolution", type=float, default=0.025,
                          help="refine each gait's largest speed by bisection past the fastest optimal one to this "
                               "(m/s); 0: no refinement")
@@ -40,32 +49,57 @@ def add(commands: Commands) -> None:
 
 
 def run(arguments: argparse.Namespace) -> int:
-    """Run the sweep with a progress bar; print each gait's optimal speeds."""
+    """Run the sweep with a progress bar; print each gait's optimal speeds; 130 on Ctrl-C."""
+    speeds = parse_speeds(arguments.speeds)
     try:
-        speeds = parse_speeds(arguments.speeds)
         gaits = [int(g) for g in arguments.gaits.split(",")]
     except ValueError as error:
-        raise InvalidInput(str(error) if "speeds" in str(error) else
-                           f"gaits '{arguments.gaits}': write gait numbers separated by commas, e.g. 1,4") from error
-    for gait in gaits:
-        check_gait(gait)
-    store = Store(Path(arguments.out))
-    if store.directory.is_dir() and any(store.directory.glob("gait*_*.json")) and not arguments.resume:
-        raise InvalidInput(f"'{arguments.out}' already holds results: pass --resume to continue that sweep, "
+        raise InvalidInput(f"--gaits '{arguments.gaits}': write gait numbers separated by commas, e.g. 1,4") from error
+    if arguments.resolution < 0:
+        raise InvalidInput(f"--resolution {arguments.resolution:g}: give a positive resolution in m/s, or 0 for none")
+    out = output_folder(arguments.out or default_sweep_folder(arguments.robot), "--out")
+    if not arguments.resume and ((out / INDEX).is_file() or any(out.glob("gait*_*.json"))):
+        raise InvalidInput(f"'{out}' already holds results: pass --resume to continue that sweep, "
                            "or choose another --out")
-    with tqdm(total=len(speeds) * len(gaits), desc=f"sweep {arguments.robot}", unit="gait",
-              file=sys.stderr) as bar:
-        def advance(done: int, total: int) -> None:
-            bar.n = done
-            bar.refresh()
+    bars: list[tqdm] = []  # shown from the first report on: bad input is refused before, without a bar
 
-        results = sweep(arguments.robot, gaits, speeds, store.directory, workers=arguments.workers,
-                        progress=advance, scheduler=arguments.scheduler, resolution=arguments.resolution or None,
+    def advance(done: int, total: int) -> None:
+        if not bars:
+            bars.append(tqdm(total=total, initial=done, desc=f"sweep {arguments.robot}", unit="result",
+                             file=sys.stderr))
+        bars[0].total = max(total, done)
+        bars[0].n = done
+        bars[0].refresh()
+
+    try:
+        results = sweep(arguments.robot, gaits, speeds, out, workers=arguments.workers, progress=advance,
+                        scheduler=arguments.scheduler, resolution=arguments.resolution or None,
                         output_samples=arguments.samples, solvers=(arguments.solver,),
                         options=grid_options(arguments.grid), compare_starts=not arguments.neighbour_only)
+    except KeyboardInterrupt:
+        for bar in bars:
+            bar.close()
+        print(f"biped-gaits: interrupted (results kept in {out}: {len(Store(out).results())}); continue with: "
+              f"{_resume_command(arguments.command_line)}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    for bar in bars:
+        bar.total = bar.n = len(results)  # a gait that gave up early solves fewer speeds, refinement more
+        bar.close()
+    largest = largest_optimal_speeds(results)
     for gait in gaits:
-        reached = [r.speed for r in results if r.gait == gait and r.optimal]
-        top = f"up to {max(reached):g} m/s" if reached else "no optimal speed"
-        print(f"gait {gait}: {len(set(reached) & set(speeds))} of {len(speeds)} speeds optimal, {top}")
-    print(f"results and index.json in {store.directory}")
+        solved = len({r.speed for r in results if r.gait == gait and r.optimal} & set(speeds))
+        if gait in largest:
+            fastest, capped = largest[gait]
+            reach = f"up to {fastest.speed:g} m/s" + (
+                " (capped: the sweep tried no faster speed; it may go faster)" if capped else "")
+        else:
+            reach = "no optimal speed"
+        print(f"gait {gait}: {solved} of {len(speeds)} speeds optimal, {reach}")
+    print(f"results and {INDEX} in {out}")
     return 0
+
+
+def _resume_command(command_line: list[str]) -> str:
+    """The command that continues an interrupted sweep: the same, with ``--resume``."""
+    words = ["biped-gaits", *command_line]
+    return shlex.join(words if "--resume" in words else [*words, "--resume"])
