@@ -1,4 +1,4 @@
-"""Re-check a result file with nothing but the robot's URDF and the file (DESIGN.md section 4).
+"""Re-check a result file (docs/result-file.md) with nothing but the robot's URDF and the file.
 
 Independent of how the gait was computed: the equations of motion at every sample with the stated contact
 forces, the contact points fixed, the limits and contact conditions on the samples, the periodicity after

@@ -93,11 +93,13 @@ def stored_sweep(folder: Path) -> None:
     Store(folder).write_index()
 
 
-def test_sweep_and_report_share_one_default_folder(places, no_solve, capsys):
+def test_sweep_and_report_share_one_default_folder(places, no_solve, monkeypatch, capsys):
     stored_sweep(places / "sweep" / "table3")
     assert main(["sweep"]) == 2  # it would write where the report reads
     assert "'sweep/table3' already holds results" in capsys.readouterr().err
-    assert main(["report"]) == 0 and (places / "sweep" / "table3" / "REPORT.md").is_file()
+    written = []
+    monkeypatch.setattr("viz.report.write_report", lambda results, out: written.append((len(results), out)) or out)
+    assert main(["report"]) == 0 and written == [(6, Path("sweep") / "table3")]
 
 
 def test_the_progress_bar_counts_results_and_ends_at_their_number(places, monkeypatch, capsys):
