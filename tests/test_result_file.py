@@ -56,7 +56,7 @@ def test_the_new_robot_fields_keep_the_shape_of_the_interface(own_result):
     assert run.returncode == 0 and "shape ok" in run.stdout, run.stdout
 
 
-def test_check_and_plot_work_from_another_directory(own_result, tmp_path, monkeypatch, capsys):
+def test_check_play_and_plot_work_from_another_directory(own_result, tmp_path, monkeypatch, capsys):
     path, _ = own_result
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
@@ -65,6 +65,7 @@ def test_check_and_plot_work_from_another_directory(own_result, tmp_path, monkey
     assert "consistent: the physics holds to roundoff" in capsys.readouterr().out
     assert main(["plot", str(path), "--out", "figures"]) == 0
     assert (elsewhere / "figures").is_dir() and any((elsewhere / "figures").glob("*.png"))
+    assert main(["play", str(path), "--html", "page.html"]) == 0 and (elsewhere / "page.html").stat().st_size > 1e4
 
 
 def test_a_folder_moved_with_its_urdf_still_finds_it(own_result, tmp_path, capsys):

@@ -217,3 +217,18 @@ def test_the_kinematic_guess_is_compared_and_the_cheaper_optimum_kept(monkeypatc
     assert calls == ["neighbour", "kinematic"] and kept.cost == 1.0
     calls.clear()
     assert module.solve_with_continuation(None, 4, 1.2, neighbour).cost == 2.0 and calls == ["neighbour"]
+
+
+def test_the_bar_chart_marks_a_capped_largest_speed(monkeypatch):
+    import viz.sweep_figures as figures
+
+    drawn = []
+    monkeypatch.setattr(figures, "save_figure", lambda figure, path: drawn.append(figure) or [])
+    results = [GaitResult.load(p) for p in sorted(DATA.glob("table3_gait*.json"))]
+    failed = replace(results[0], speed=0.6, status="infeasible")  # gait 1 bracketed, the others capped
+    figures.maximum_speed([*results, failed], Path("unused"))
+    axes = drawn[0].axes[0]
+    hatches = {label.get_text(): bar.get_hatch() for label, bar in zip(axes.get_yticklabels(), axes.patches,
+                                                                          strict=True)}
+    assert hatches["1 flat, impact"] is None and hatches["4 toe, impact"] == "//"
+    assert sum("capped" in text.get_text() for text in axes.texts) == 5
