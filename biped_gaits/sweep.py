@@ -151,10 +151,10 @@ class Store:
                 raise SweepFolderError(f"'{self.directory}' is not empty and holds no sweep (no {INDEX}): choose "
                                        "a new or empty folder")
             recorded = self.recorded()
-            if recorded is not None and recorded != self.sweep:
-                differences = "; ".join(_differences(recorded, self.sweep))
-                raise SweepFolderError(f"'{self.directory}' holds another sweep ({differences}): resume it with "
-                                       "the same robot and options, or choose another folder")
+            differences = _differences(recorded, self.sweep) if recorded is not None else []
+            if differences:
+                raise SweepFolderError(f"'{self.directory}' holds another sweep ({'; '.join(differences)}): resume "
+                                       "it with the same robot and options, or choose another folder")
         self.directory.mkdir(parents=True, exist_ok=True)
         self.write_index()
 
@@ -208,9 +208,17 @@ def _differences(recorded: dict[str, Any], asked: dict[str, Any]) -> list[str]:
     for key in ("gaits", "speeds"):
         if recorded.get(key) != asked[key]:
             out.append(f"{key} {recorded.get(key)} there, {asked[key]} here")
-    there, here = recorded.get("options", {}), asked["options"]
+    there, here = _flat(recorded.get("options", {})), _flat(asked["options"])
     out += [f"{key} {there.get(key)} there, {here.get(key)} here" for key in sorted(set(there) | set(here))
             if there.get(key) != here.get(key)]
+    return out
+
+
+def _flat(options: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested options as one level of dotted keys (``options.samples``: the constraint grid)."""
+    out: dict[str, Any] = {}
+    for key, value in options.items():
+        out |= _flat(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value}
     return out
 
 

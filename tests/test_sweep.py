@@ -87,6 +87,7 @@ def recorded_sweep(folder: Path, robot: str = "table3", gaits=(1,), speeds=(0.5,
     ("table3", [1, 4], SPEEDS, OPTIONS, "gaits [1] there, [1, 4] here"),
     ("table3", [1], [0.5, 0.6], OPTIONS, "speeds [0.5, 0.55] there, [0.5, 0.6] here"),
     ("table3", [1], SPEEDS, {**OPTIONS, "output_samples": 7}, "output_samples 5 there, 7 here"),
+    ("table3", [1], SPEEDS, {**OPTIONS, "options": GaitOptions(samples=9)}, "options.samples 8 there, 9 here"),
 ])
 def test_a_folder_of_another_sweep_is_refused_naming_the_difference(tmp_path, robot, gaits, speeds, options,
                                                                     difference):
@@ -94,6 +95,14 @@ def test_a_folder_of_another_sweep_is_refused_naming_the_difference(tmp_path, ro
     with pytest.raises(SweepFolderError, match=difference.replace("[", r"\[").replace("]", r"\]")):
         sweep(robot, gaits, speeds, tmp_path, **options)
     assert [p.name for p in tmp_path.iterdir()] == ["index.json"]  # nothing solved, nothing written
+
+
+def test_a_folder_whose_urdf_path_alone_differs_is_the_same_sweep(tmp_path):
+    store = recorded_sweep(tmp_path)
+    index = json.loads((tmp_path / "index.json").read_text())
+    index["sweep"]["robot"]["urdf"] = "/elsewhere/table3.urdf"  # the folder moved with its robot
+    (tmp_path / "index.json").write_text(json.dumps(index))
+    Store(tmp_path, store.sweep).claim()
 
 
 def test_a_folder_with_a_changed_urdf_is_refused(tmp_path):
