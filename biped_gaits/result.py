@@ -156,12 +156,13 @@ class GaitResult:
         digest = f" (sha256 {expected})" if expected else ""
         if urdf and not Path(urdf).is_file():
             raise ResultFileError(f"the URDF of this {record['name']} result is not at {where}{digest}: put that "
-                                  "file back, or keep the result file where it was beside it")
+                                  "file back, or move the result file and the URDF together")
         robot = load_robot(urdf or record["name"], names=record.get("names") or None)
         if expected and robot.urdf_sha256 != expected:
-            raise ResultFileError(f"the URDF {where} has changed since this {record['name']} result was optimized: "
-                                  f"sha256 {robot.urdf_sha256}, the result expects {expected}; restore that file "
-                                  "or optimize again")
+            changed = f"'{urdf}'" if urdf else f"of the shipped robot {record['name']}"
+            raise ResultFileError(f"the URDF {changed} has changed since this result was optimized: sha256 "
+                                  f"{robot.urdf_sha256}, the result expects {expected}; restore that file or "
+                                  "optimize again")
         return robot
 
     def gait_options(self) -> GaitOptions:
