@@ -14,7 +14,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.transforms import blended_transform_factory
 
-from biped_gaits import Biped, load_robot
+from biped_gaits import Biped
 from biped_gaits.files import result_stem
 from biped_gaits.result import GaitResult
 
@@ -22,7 +22,7 @@ FORMATS = ("png", "svg")
 
 
 def _robot_for(result: GaitResult) -> Biped:
-    return load_robot(result.robot["urdf"] or result.robot["name"])
+    return result.load_biped()
 
 
 def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8) -> list[Path]:
