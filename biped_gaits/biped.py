@@ -14,7 +14,7 @@ import tomllib
 import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 
@@ -22,7 +22,7 @@ import numpy as np
 import pinocchio as pin
 import yourdfpy
 
-from .errors import FrameNotFound, RobotDescriptionError, UnknownRobot
+from .errors import FrameNotFound, InvalidInput, RobotDescriptionError, UnknownRobot
 from .urdf_checks import check_urdf, leg_chains, warn_missing_meshes
 
 SIDES = ("left", "right")
@@ -142,6 +142,7 @@ class Biped:
     mass: float = field(init=False)
     exchange_index: np.ndarray = field(init=False, repr=False)
     revolute_chains: dict[int, tuple[list[int], np.ndarray]] = field(init=False, repr=False)
+    _variants: dict[tuple, Biped] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         self.data = self.model.createData()
@@ -151,6 +152,41 @@ class Biped:
         index[left.joints], index[right.joints] = right.joints, left.joints
         self.exchange_index = index
         self.revolute_chains = {}
+        self._variants = {}
+
+    def with_joint_ranges(self, ranges: Sequence[tuple[str, float | None, float | None]]) -> Biped:
+        """The same robot with some joint position ranges replaced (``GaitOptions.joint_ranges``), cached.
+
+        Args:
+            ranges: ``(joint, lower, upper)`` in rad; ``joint`` a name of ``joint_names`` or a role (``hip``,
+                ``knee``, ``ankle``: both legs); a ``None`` end keeps this robot's.
+
+        Raises:
+            InvalidInput: an unknown joint, or a range whose lower end is not below its upper end.
+        """
+        key = tuple(ranges)
+        if not key:
+            return self
+        if key not in self._variants:
+            lower, upper = self.lower.copy(), self.upper.copy()
+            for joint, low, high in key:
+                for index in self._joint_indices(joint):
+                    lower[index] = lower[index] if low is None else low
+                    upper[index] = upper[index] if high is None else high
+                    if not lower[index] < upper[index]:
+                        raise InvalidInput(f"joint range of '{joint}' on {self.name}: {lower[index]:g} to "
+                                           f"{upper[index]:g} rad is empty; give a lower end below the upper end")
+            self._variants[key] = replace(self, lower=lower, upper=upper)
+        return self._variants[key]
+
+    def _joint_indices(self, joint: str) -> list[int]:
+        """Indices into ``joint_names`` of a joint name or of a role (both legs)."""
+        if joint in self.joint_names:
+            return [self.joint_names.index(joint)]
+        if joint in JOINT_ROLES:
+            return [getattr(self.legs[side], joint) - 3 for side in SIDES]
+        raise InvalidInput(f"no joint '{joint}' on {self.name}: give a role ({', '.join(JOINT_ROLES)}) or one of "
+                           f"{', '.join(self.joint_names)}")
 
     def revolute_chain(self, frame: int) -> tuple[list[int], np.ndarray]:
         """The revolute joints from the world to a frame (the base pitch first) and their velocity indices."""

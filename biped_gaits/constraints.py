@@ -7,6 +7,8 @@ units of the clearance height.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .biped import Biped
@@ -40,27 +42,68 @@ def centre_of_pressure(cop: np.ndarray, heel_x: float, toe_x: float) -> np.ndarr
     return np.column_stack([(cop - toe_x) / length, (heel_x - cop) / length])
 
 
-def clearance(heights: np.ndarray, t: np.ndarray, window: tuple[float, float], height: float,
-              ends: tuple[bool, bool]) -> np.ndarray:
-    """Swing-foot points above ``height · sin(π (t − t0) / (t1 − t0))`` over the single support: (N', k).
+@dataclass(frozen=True)
+class SwingWindow:
+    """Where the single support's clearance sinusoid starts and ends, per swing point (toe, heel).
 
-    ``ends``: whether the first and the last sample are at the window's start and end. Those samples are left
-    out: there the sinusoid is 0 and the points are on the ground by construction (rows ``0 − z`` that are 0
-    to rounding whatever the parameters, whose linearization ``±1e-17 + 0 · d <= 0`` would be inconsistent).
-    Which samples are left out depends on the phase's place in the half step only, not on the parameters.
+    ``start`` and ``end`` (2,) are the single support's first and last instants, s (profile ``"time"``), or
+    each swing point's x at lift-off and at touchdown, m (profile ``"position"``); ``start_tangent`` and
+    ``end_tangent`` (2, n) are their tangents when differentiating.
     """
-    phase, inside = _window_phase(t, window, ends)
-    floor = height * np.sin(np.pi * np.clip(phase[inside], 0.0, 1.0))
-    return (floor[:, None] - heights[inside]) / height
+
+    profile: str
+    start: np.ndarray
+    end: np.ndarray
+    start_tangent: np.ndarray | None = None
+    end_tangent: np.ndarray | None = None
+
+    def progress(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """How far each swing point is through its window (N, 2): ``(c − c₀) / (c₁ − c₀)``.
+
+        ``c`` is the time ``t`` (N,) or the point's x (``points`` (N, 2, 2): x, z of toe and heel). A point
+        whose window is empty or backward (``c₁ ≤ c₀``: a swing point that does not move forward) gets
+        progress 0 everywhere, so only ``z ≥ 0`` binds it.
+        """
+        coordinate = self._coordinate(t, points)
+        span = self.end - self.start
+        return np.where(span > 0.0, (coordinate - self.start) / np.where(span > 0.0, span, 1.0), 0.0)
+
+    def progress_tangent(self, t: np.ndarray, points: np.ndarray, times: np.ndarray,
+                         points_tangent: np.ndarray) -> np.ndarray:
+        """Tangent (N, 2, n) of ``progress`` from those of the times (N, n) and of ``points`` (N, 2, 2, n)."""
+        assert self.start_tangent is not None and self.end_tangent is not None, "a window without tangents"
+        progress = self.progress(t, points)
+        d_coordinate = times[:, None, :] if self.profile == "time" else points_tangent[:, :, 0]
+        span = self.end - self.start
+        d_span = self.end_tangent - self.start_tangent
+        moved = d_coordinate - self.start_tangent - progress[:, :, None] * d_span
+        return np.where((span > 0.0)[None, :, None], moved / np.where(span > 0.0, span, 1.0)[None, :, None], 0.0)
+
+    def _coordinate(self, t: np.ndarray, points: np.ndarray) -> np.ndarray:
+        return np.broadcast_to(t[:, None], (len(t), 2)) if self.profile == "time" else points[:, :, 0]
 
 
-def _window_phase(t: np.ndarray, window: tuple[float, float], ends: tuple[bool, bool]) -> tuple[np.ndarray, np.ndarray]:
-    """``(t − t0) / (t1 − t0)`` and the samples kept (all but the ends that are on the window's ends)."""
-    start, end = window
-    inside = np.ones(len(t), dtype=bool)
+def clearance(points: np.ndarray, t: np.ndarray, window: SwingWindow, height: float,
+              ends: tuple[bool, bool]) -> np.ndarray:
+    """Swing-foot points above ``height · sin(π p)``, ``p`` each point's progress through the window: (N', 2).
+
+    ``points`` (N, 2, 2): x, z of the swing toe and heel. ``ends``: whether the first and the last sample are
+    at the window's start and end. Those samples are left out: there the sinusoid is 0 and the points are on
+    the ground by construction (rows ``0 − z`` that are 0 to rounding whatever the parameters, whose
+    linearization ``±1e-17 + 0 · d <= 0`` would be inconsistent). Which samples are left out depends on the
+    phase's place in the half step only, not on the parameters.
+    """
+    inside = _inside(len(t), ends)
+    floor = height * np.sin(np.pi * np.clip(window.progress(t, points), 0.0, 1.0))
+    return ((floor - points[:, :, 1]) / height)[inside]
+
+
+def _inside(n: int, ends: tuple[bool, bool]) -> np.ndarray:
+    """The samples kept by ``clearance``: all but the ends that are on the window's ends."""
+    inside = np.ones(n, dtype=bool)
     inside[0] &= not ends[0]
     inside[-1] &= not ends[1]
-    return (t - start) / (end - start), inside
+    return inside
 
 
 # Tangents (derivatives with respect to the n gait parameters, a trailing axis of length n) of the above.
@@ -91,12 +134,12 @@ def centre_of_pressure_tangent(cop: np.ndarray, heel_x: float, toe_x: float) -> 
     return np.stack([cop, -cop], axis=1) / (toe_x - heel_x)
 
 
-def clearance_tangent(heights: np.ndarray, t: np.ndarray, times: np.ndarray, window: tuple[float, float],
-                      window_tangent: np.ndarray, height: float, ends: tuple[bool, bool]) -> np.ndarray:
-    """Tangent (N', k, n) of ``clearance`` from those of the heights (N, k, n), times (N, n), window (2, n)."""
-    start, end = window
-    phase, inside = _window_phase(t, window, ends)
-    moved = (times - window_tangent[0] - phase[:, None] * (window_tangent[1] - window_tangent[0])) / (end - start)
-    within = ((phase > 0.0) & (phase < 1.0))[:, None]
-    floor = height * np.pi * np.cos(np.pi * np.clip(phase, 0.0, 1.0))[:, None] * np.where(within, moved, 0.0)
-    return ((floor[:, None, :] - heights) / height)[inside]
+def clearance_tangent(points: np.ndarray, t: np.ndarray, window: SwingWindow, height: float,
+                      ends: tuple[bool, bool], points_tangent: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """Tangent (N', 2, n) of ``clearance`` from those of ``points`` (N, 2, 2, n) and of the times (N, n)."""
+    progress = window.progress(t, points)
+    within = ((progress > 0.0) & (progress < 1.0))[:, :, None]
+    d_progress = window.progress_tangent(t, points, times, points_tangent)
+    slope = height * np.pi * np.cos(np.pi * np.clip(progress, 0.0, 1.0))
+    d_floor = slope[:, :, None] * np.where(within, d_progress, 0.0)
+    return ((d_floor - points_tangent[:, :, 1]) / height)[_inside(len(t), ends)]

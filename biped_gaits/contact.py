@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from .biped import Biped
+from .biped import Biped, Leg
 
 PLANAR_ROWS = np.array([0, 2, 4])
 """Rows ``vx, vz, ωy`` of a 6-D spatial quantity."""
@@ -78,6 +78,16 @@ def frame_pitch(biped: Biped, frame: int) -> float:
     """World pitch of a frame (rotation about +y), rad."""
     rotation = biped.data.oMf[frame].rotation
     return float(np.arctan2(rotation[0, 2], rotation[0, 0]))
+
+
+def swing_points(biped: Biped, swing: Leg) -> np.ndarray:
+    """World x, z of a swing foot's toe and heel (2, 2), m."""
+    return np.array([biped.data.oMf[f].translation[::2] for f in (swing.toe_frame, swing.heel_frame)])
+
+
+def swing_point_jacobians(biped: Biped, swing: Leg) -> np.ndarray:
+    """Jacobians (2, 2, 9) of the x, z of a swing foot's toe and heel (the rows of ``swing_points``)."""
+    return np.array([frame_jacobian(biped, f)[:2] for f in (swing.toe_frame, swing.heel_frame)])
 
 
 def frame_jacobian(biped: Biped, frame: int) -> np.ndarray:

@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import charts, contact, derivatives, transitions
+from . import charts, constraints, contact, derivatives, transitions
 from .biped import Biped
 from .errors import UnknownGait
 from .options import GaitOptions
@@ -248,6 +248,7 @@ def _free_coordinates(spec: GaitSpec) -> list[bool]:
 def layout(robot: Biped, gait: int, options: GaitOptions) -> Layout:
     """The parameter blocks of a gait with their bounds (see the module's table)."""
     spec = GAITS[check_gait(gait)]
+    robot = robot.with_joint_ranges(options.joint_ranges)
     knee = robot.legs[STANCE].knee - 3
     knee_range = (float(robot.lower[knee]), float(robot.upper[knee]))
     knee_rate = (-float(robot.velocity_limit[knee]), float(robot.velocity_limit[knee]))
@@ -314,6 +315,39 @@ def _middle_zero(values: np.ndarray) -> np.ndarray:
     return np.concatenate([values[:1], np.zeros((1, *values.shape[1:])), values[1:]])
 
 
+def _add_clearance(single_support: list[PhaseMotion], options: GaitOptions) -> None:
+    """Add the swing foot's clearance rows to the single support's phases (flat foot, then toe rotation).
+
+    The sinusoid's window is the single support: its start and end times (profile ``"time"``), or each swing
+    point's x at lift-off (the first sample) and at touchdown (the last one; profile ``"position"``). The first
+    and last samples of the single support are left out (``constraints.clearance``).
+    """
+    first, last = single_support[0], single_support[-1]
+    if options.clearance_profile == "time":
+        start, end = np.full(2, first.t[0]), np.full(2, last.t[-1])
+    else:
+        assert first.swing_points is not None and last.swing_points is not None
+        start, end = first.swing_points[0, :, 0], last.swing_points[-1, :, 0]
+    tangents: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
+    if first.jacobians is not None and last.jacobians is not None:
+        if options.clearance_profile == "time":
+            tangents = np.tile(first.jacobians.times[0], (2, 1)), np.tile(last.jacobians.times[-1], (2, 1))
+        else:
+            assert first.jacobians.swing_points is not None and last.jacobians.swing_points is not None
+            tangents = first.jacobians.swing_points[0, :, 0], last.jacobians.swing_points[-1, :, 0]
+    window = constraints.SwingWindow(options.clearance_profile, start, end, *tangents)
+    for index, phase in enumerate(single_support):
+        assert phase.swing_points is not None
+        ends = (index == 0, index == len(single_support) - 1)
+        phase.constraints["clearance"] = constraints.clearance(phase.swing_points, phase.t, window,
+                                                               options.clearance, ends)
+        if phase.jacobians is not None:
+            assert phase.jacobians.swing_points is not None
+            phase.jacobians.constraints["clearance"] = constraints.clearance_tangent(
+                phase.swing_points, phase.t, window, options.clearance, ends, phase.jacobians.swing_points,
+                phase.jacobians.times)
+
+
 def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samples: int | None = None,
               tangents: np.ndarray | None = None) -> HalfStep:
     """Build the half step of ``gait`` from its parameter vector ``x``.
@@ -329,6 +363,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
             quantity ``name`` below has its tangent ``d_name`` (9, n) or (n,).
     """
     spec = GAITS[check_gait(gait)]
+    robot = robot.with_joint_ranges(options.joint_ranges)
     plan = layout(robot, gait, options)
     p = plan.unpack(np.asarray(x, dtype=float))
     seed = plan.unpack(tangents) if tangents is not None else None
@@ -371,10 +406,10 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
                 seed["heel_off_rates"])
             toe_tangents = {"start_q": dq_heel_off, "start_v": dv_heel_off, "end_path": selectors @ dq_touch,
                             "end_slope": selectors @ dv_touch, "initial_rate": seed["initial_rate"][0],
-                            "t0": d_flat_duration, "swing_start": zero}
+                            "t0": d_flat_duration}
         toe, toe_duration = toe_rotation(
             robot, STANCE, (heel_off_q, heel_off_v), (selectors @ q_touch, selectors @ v_touch),
-            float(p["initial_rate"][0]), grid, weights, flat_duration, 0.0, options, toe_tangents)
+            float(p["initial_rate"][0]), grid, weights, flat_duration, options, toe_tangents)
         single_end = flat_duration + toe_duration
         flat_end = (p["heel_off"], p["heel_off_rates"])
         v_touch = toe.v[-1]  # the path slope times ṡ(1)
@@ -425,11 +460,10 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         start_q = dq_end[robot.exchange_index]
         start_q[0] -= d_step
         flat_tangents = {"start_q": start_q, "start_v": dv_closing[robot.exchange_index], "middle": seed["middle"],
-                         "end_q": d_flat_end[0], "end_v": d_flat_end[1], "duration": d_flat_duration, "t0": zero,
-                         "window": np.vstack([zero, d_single_end])}
+                         "end_q": d_flat_end[0], "end_v": d_flat_end[1], "duration": d_flat_duration, "t0": zero}
 
     phases.append(flat_foot(robot, STANCE, start, p["middle"], flat_end, flat_duration, grid, weights, 0.0,
-                            (0.0, single_end), options, flat_tangents))
+                            options, flat_tangents))
     if spec.toe_rotation:
         records.append(Transition(0, "impactless", heel_off_v, heel_off_v))
         phases.append(toe)
@@ -451,6 +485,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         phases.append(double_support(robot, STANCE, step, (q_touch, v_touch), (ds_chart, ds_rates), ds_duration,
                                      coefficients, grid, weights, single_end, options, ds_tangents))
         records.append(Transition(len(phases) - 1, "impactless", v_end, v_end))
+    _add_clearance(phases[: 1 + spec.toe_rotation], options)
     boundary["reach"] = -np.array(reach) / robot.leg_length**2
     if seed is None:
         return HalfStep(int(gait), step, phases, records, boundary)

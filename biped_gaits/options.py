@@ -5,6 +5,18 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .errors import InvalidInput
+
+CLEARANCE_PROFILES = ("position", "time")
+"""What the swing foot's clearance sinusoid is a function of (``GaitOptions.clearance_profile``)."""
+PRESETS = {"straight-knees": (("knee", 0.0, None),)}
+"""Named ``joint_ranges``: ``straight-knees`` lets the knees stretch fully (the release before the 6° knee range
+of the paper robots)."""
+
+JointRange = tuple[str, float | None, float | None]
+"""``(joint, lower, upper)``, rad: a URDF joint name or a role (``hip``, ``knee``, ``ankle``: both legs); a
+``None`` end keeps the URDF's."""
+
 
 @dataclass(frozen=True)
 class GaitOptions:
@@ -18,6 +30,13 @@ class GaitOptions:
             forward).
         min_double_support: shortest finite double support, s.
         max_phase_duration: longest phase, s (a bound that keeps the search away from standing still).
+        clearance_profile: what the clearance sinusoid is a function of (the paper says only "a sinusoidal
+            function" of maximum ``clearance``): ``"position"``, each swing point's horizontal progress from
+            lift-off to touchdown, ``z ≥ h sin(π (x − x_lo) / (x_td − x_lo))`` (a point that does not move
+            forward only stays above the ground); or ``"time"``, ``z ≥ h sin(π t / T_single)``, which makes a
+            swing foot that lifts off at rest (every impactless gait) jerk upward.
+        joint_ranges: joint position ranges that replace the URDF's (``JointRange``), e.g.
+            ``(("knee", 0.0, None),)`` for fully stretchable knees; ``Biped.with_joint_ranges`` applies them.
     """
 
     samples: int = 20
@@ -26,3 +45,25 @@ class GaitOptions:
     torso_pitch_range: tuple[float, float] = (math.radians(-6.0), math.radians(20.0))
     min_double_support: float = 0.05
     max_phase_duration: float = 2.0
+    clearance_profile: str = "position"
+    joint_ranges: tuple[JointRange, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.clearance_profile not in CLEARANCE_PROFILES:
+            raise InvalidInput(f"clearance profile '{self.clearance_profile}': give one of "
+                               f"{', '.join(CLEARANCE_PROFILES)}")
+        ranges = tuple((str(joint), _angle(lower), _angle(upper)) for joint, lower, upper in self.joint_ranges)
+        for joint, lower, upper in ranges:
+            if lower is not None and upper is not None and not lower < upper:
+                raise InvalidInput(f"joint range of '{joint}': the lower end {lower:g} rad must be below the "
+                                   f"upper end {upper:g} rad")
+        object.__setattr__(self, "joint_ranges", ranges)
+
+
+def _angle(value: float | None) -> float | None:
+    """A joint-range end as a float, rad (``None`` kept); NaN or infinite is an ``InvalidInput``."""
+    if value is None:
+        return None
+    if not math.isfinite(float(value)):
+        raise InvalidInput(f"joint range end {value!r}: give a finite angle in rad, or None to keep the URDF's")
+    return float(value)

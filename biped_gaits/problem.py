@@ -26,8 +26,8 @@ class GaitProblem:
     """
 
     def __init__(self, robot: Biped, gait: int, speed: float, options: GaitOptions | None = None):
-        self.robot, self.gait, self.speed = robot, gait, float(speed)
         self.options = options or GaitOptions()
+        self.robot, self.gait, self.speed = robot.with_joint_ranges(self.options.joint_ranges), gait, float(speed)
         self.layout: Layout = layout(robot, gait, self.options)
         self.center = 0.5 * (self.layout.upper + self.layout.lower)
         self.half_width = 0.5 * (self.layout.upper - self.layout.lower)

@@ -123,6 +123,9 @@ class GaitResult:
         values = dict(self.options)
         if "torso_pitch_range" in values:
             values["torso_pitch_range"] = tuple(values["torso_pitch_range"])
+        # Files written before the clearance profile was an option used the time profile.
+        values.setdefault("clearance_profile", "time")
+        values["joint_ranges"] = tuple(tuple(r) for r in values.get("joint_ranges", ()))
         return GaitOptions(**values)
 
     def resampled(self, samples: int, robot: Biped | None = None) -> GaitResult:

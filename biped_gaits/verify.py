@@ -59,8 +59,8 @@ def _frame_of_body(robot: Biped, body: str) -> int:
 
 def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOptions | None = None) -> Check:
     """Re-check ``result``; ``robot`` defaults to the one the file names."""
-    robot = robot or load_robot(result.robot["urdf"] or result.robot["name"])
     options = options or result.gait_options()
+    robot = (robot or load_robot(result.robot["urdf"] or result.robot["name"])).with_joint_ranges(options.joint_ranges)
     check = Check()
     scale = float(robot.torque_limit.max())
     effort = 0.0
@@ -68,8 +68,20 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
     def worst(name: str, values: np.ndarray) -> None:
         check.violations[name] = max(check.violations.get(name, -np.inf), float(np.max(values)))
 
-    single = [p for p in result.phases if p["kind"] != "double_support"]
-    swing_window = (float(single[0]["t"][0]), float(single[-1]["t"][-1]))
+    single = [i for i, p in enumerate(result.phases) if p["kind"] != "double_support"]
+    swing = robot.legs["right" if result.phases[0]["stance_leg"] == "left" else "left"]
+    swing_frames = (swing.toe_frame, swing.heel_frame)
+
+    def swing_points(q: np.ndarray) -> np.ndarray:
+        pin.framesForwardKinematics(robot.model, robot.data, q)
+        return np.array([robot.data.oMf[f].translation[::2] for f in swing_frames])
+
+    # The clearance window: the single support's first and last instants, or each swing point's x there.
+    first, last = result.phase_arrays(single[0]), result.phase_arrays(single[-1])
+    if options.clearance_profile == "time":
+        window = np.full(2, first["t"][0]), np.full(2, last["t"][-1])
+    else:
+        window = swing_points(first["q"][0])[:, 0], swing_points(last["q"][-1])[:, 0]
     for index, phase in enumerate(result.phases):
         arrays = result.phase_arrays(index)
         t, q, v, a, tau = (arrays[k] for k in ("t", "q", "v", "a", "tau"))
@@ -108,13 +120,13 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
             length = leg.toe_length + leg.heel_length
             worst("zmp", np.maximum(cop - leg.toe_length, -leg.heel_length - cop) / length)
         if phase["kind"] != "double_support":
-            swing = robot.legs["right" if phase["stance_leg"] == "left" else "left"]
-            fraction = np.clip((t - swing_window[0]) / (swing_window[1] - swing_window[0]), 0.0, 1.0)
-            floor = options.clearance * np.sin(np.pi * fraction)
             for k in range(len(t)):
-                pin.framesForwardKinematics(robot.model, robot.data, q[k])
-                lowest = min(robot.data.oMf[f].translation[2] for f in (swing.toe_frame, swing.heel_frame))
-                worst("clearance", np.array([(floor[k] - lowest) / options.clearance]))
+                points = swing_points(q[k])
+                coordinate = np.full(2, t[k]) if options.clearance_profile == "time" else points[:, 0]
+                span = window[1] - window[0]
+                fraction = np.clip((coordinate - window[0]) / np.where(span > 0, span, np.inf), 0.0, 1.0)
+                floor = options.clearance * np.sin(np.pi * fraction)
+                worst("clearance", (floor - points[:, 1]) / options.clearance)
     check.cost_relative_error = abs(effort / result.step_length - result.cost) / result.cost
     first = result.phase_arrays(0)
     last = result.phase_arrays(len(result.phases) - 1)

@@ -9,6 +9,7 @@ import pytest
 from biped_gaits import charts, contact, derivatives, dynamics
 from biped_gaits.biped import load_robot
 from biped_gaits.gaits import half_step
+from biped_gaits.options import GaitOptions
 from biped_gaits.phases import double_support, flat_foot, toe_rotation
 from biped_gaits.problem import GaitProblem
 from biped_gaits.quadrature import simpson_weights
@@ -115,7 +116,7 @@ def sampled_flat_foot(x, options, tangents=None):
     start = np.concatenate([np.zeros(3), x[:6]]), np.concatenate([np.zeros(3), x[6:12]])
     grid = np.linspace(0.0, 1.0, 7)
     return flat_foot(ROBOT, "left", start, x[12:18], (x[18:24], x[24:30]), x[30], grid, simpson_weights(7), 0.1,
-                     (0.1, 0.1 + 1.2 * x[30]), options, tangents)
+                     options, tangents)
 
 
 def test_flat_foot_jacobians_match_central_differences():
@@ -124,34 +125,29 @@ def test_flat_foot_jacobians_match_central_differences():
     pad = np.zeros((3, len(x)))
     tangents = {"start_q": np.vstack([pad, seed[:6]]), "start_v": np.vstack([pad, seed[6:12]]),
                 "middle": seed[12:18], "end_q": seed[18:24], "end_v": seed[24:30], "duration": seed[30],
-                "t0": np.zeros(len(x)), "window": np.vstack([np.zeros(len(x)), 1.2 * seed[30]])}
-    motion = sampled_flat_foot(x, options, tangents)
-    assert motion.jacobians is not None
-    for name, jacobian in motion.jacobians.constraints.items():
-        expected = central(lambda y, key=name: np.ravel(sampled_flat_foot(y, options).constraints[key]), x)
-        np.testing.assert_allclose(jacobian.reshape(-1, len(x)), expected, atol=1e-6, err_msg=name)
-    effort = central(lambda y: np.array([sampled_flat_foot(y, options).effort]), x)[0]
-    np.testing.assert_allclose(motion.jacobians.effort, effort, rtol=1e-6)
-    final = central(lambda y: np.concatenate(sampled_flat_foot(y, options).final_state()), x)
-    np.testing.assert_allclose(np.vstack([motion.jacobians.final_q, motion.jacobians.final_v]), final, atol=1e-6)
+                "t0": np.zeros(len(x))}
+    assert_phase_jacobians(lambda y: sampled_flat_foot(y, options), x, sampled_flat_foot(x, options, tangents),
+                           atol=1e-6, final_atol=1e-6)
 
 
 REFERENCES = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
 """The reference cases of tests/data (table3)."""
 
 
-def near_reference(gait):
+def near_reference(gait, options=None):
     """The problem, a point 0.01 (scaled) off the reference optimum, and the 7-sample half step there with tangents."""
-    problem = GaitProblem(ROBOT, gait, REFERENCES[gait])
+    problem = GaitProblem(ROBOT, gait, REFERENCES[gait], options)
     reference = GaitResult.load(DATA / f"table3_gait{gait}_{REFERENCES[gait]:g}.json")
     x = problem.parameters(np.clip(problem.scaled(np.array(reference.parameters)) + 0.01, -1.0, 1.0))
     return problem, x, half_step(ROBOT, gait, x, problem.options, samples=7, tangents=np.eye(len(x)))
 
 
-@pytest.mark.parametrize("gait", sorted(REFERENCES))
-def test_half_step_jacobians_match_central_differences(gait):
-    """At a point near the reference optimum (every existence condition of the toe rotation holds)."""
-    problem, x, step = near_reference(gait)
+@pytest.mark.parametrize(("gait", "profile"), [(g, "position") for g in sorted(REFERENCES)] + [(2, "time"),
+                                                                                              (6, "time")])
+def test_half_step_jacobians_match_central_differences(gait, profile):
+    """At a point near the reference optimum (every existence condition of the toe rotation holds), with the
+    clearance along the ground (the default) and in time."""
+    problem, x, step = near_reference(gait, GaitOptions(clearance_profile=profile))
 
     def values(y):
         other = half_step(ROBOT, gait, y, problem.options, samples=7)
@@ -199,18 +195,24 @@ def test_momentum_tangents_match_differences_of_the_momentum_about_a_point():
     np.testing.assert_allclose(np.vstack(tangents), central(values, x), atol=1e-6)
 
 
-def assert_phase_jacobians(sample, x, motion):
-    """Every constraint, the effort, the duration and the final state of a phase against central differences."""
+def assert_phase_jacobians(sample, x, motion, atol=2e-6, final_atol=1e-5):
+    """Every constraint, the effort, the duration, the final state, the times and the swing points of a phase
+    against central differences."""
     assert motion.jacobians is not None
     for name, jacobian in motion.jacobians.constraints.items():
         expected = central(lambda y, key=name: np.ravel(sample(y).constraints[key]), x)
-        np.testing.assert_allclose(jacobian.reshape(-1, len(x)), expected, atol=2e-6, err_msg=name)
+        np.testing.assert_allclose(jacobian.reshape(-1, len(x)), expected, atol=atol, err_msg=name)
     effort = central(lambda y: np.array([sample(y).effort]), x)[0]
     np.testing.assert_allclose(motion.jacobians.effort, effort, rtol=1e-6, atol=1e-6 * abs(motion.effort))
     np.testing.assert_allclose(motion.jacobians.duration, central(lambda y: np.array([sample(y).duration]), x)[0],
                                atol=1e-8)
     final = central(lambda y: np.concatenate(sample(y).final_state()), x)
-    np.testing.assert_allclose(np.vstack([motion.jacobians.final_q, motion.jacobians.final_v]), final, atol=1e-5)
+    np.testing.assert_allclose(np.vstack([motion.jacobians.final_q, motion.jacobians.final_v]), final,
+                               atol=final_atol)
+    np.testing.assert_allclose(motion.jacobians.times, central(lambda y: sample(y).t, x), atol=1e-8)
+    if motion.swing_points is not None:
+        points = central(lambda y: np.ravel(sample(y).swing_points), x)
+        np.testing.assert_allclose(motion.jacobians.swing_points.reshape(-1, len(x)), points, atol=atol)
 
 
 def test_toe_rotation_jacobians_match_central_differences():
@@ -225,11 +227,11 @@ def test_toe_rotation_jacobians_match_central_differences():
 
     def sample(y, tangents=None):
         return toe_rotation(ROBOT, "left", (y[:9], y[9:18]), (y[18:25], y[25:32]), y[32], grid, simpson_weights(7),
-                            y[33], 0.0, problem.options, tangents)[0]
+                            y[33], problem.options, tangents)[0]
 
     seed = np.eye(len(x))
     tangents = {"start_q": seed[:9], "start_v": seed[9:18], "end_path": seed[18:25], "end_slope": seed[25:32],
-                "initial_rate": seed[32], "t0": seed[33], "swing_start": np.zeros(len(x))}
+                "initial_rate": seed[32], "t0": seed[33]}
     assert_phase_jacobians(sample, x, sample(x, tangents))
 
 

@@ -135,5 +135,5 @@ def double_support(
             "front_support": constraints.support_force_tangent(robot, d_heel),
             "feet_above_ground": np.stack([-coordinate_tangent[:, 0], coordinate_tangent[:, 1]], axis=1),
             "reach": -d_margin / leg_scale,
-        })
+        }, tangents["t0"][None, :] + np.outer(tau, d_duration))
     return motion

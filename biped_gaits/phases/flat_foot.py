@@ -26,7 +26,6 @@ def flat_foot(
     tau: np.ndarray,
     weights: np.ndarray,
     t0: float,
-    swing_window: tuple[float, float],
     options: GaitOptions,
     tangents: dict[str, np.ndarray] | None = None,
 ) -> PhaseMotion:
@@ -42,10 +41,9 @@ def flat_foot(
         tau: normalized sample times in [0, 1].
         weights: quadrature weights on ``tau`` for ``∫₀¹ dτ``.
         t0: time of the phase start in the half step, s.
-        swing_window: the single support's start and end times, s (for the clearance sinusoid).
         options: constraint settings.
         tangents: to differentiate (see ``derivatives``), the tangents of the inputs: ``start_q``, ``start_v``
-            (9, n), ``middle``, ``end_q``, ``end_v`` (6, n), ``duration``, ``t0`` (n,), ``window`` (2, n).
+            (9, n), ``middle``, ``end_q``, ``end_v`` (6, n), ``duration``, ``t0`` (n,).
             The result then carries ``jacobians``.
     """
     basis = quartic(tau)
@@ -56,7 +54,7 @@ def flat_foot(
     accelerations = basis.second @ data / duration**2
     n = len(tau)
     q, v, a = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
-    torque, force, cop, heights = np.zeros((n, 6)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2))
+    torque, force, cop, points = np.zeros((n, 6)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2, 2))
     leg, swing = robot.legs[stance], robot.legs[charts.other(stance)]
     held = [contact.flat_contact(robot, stance)]
     selectors = np.eye(9)[3:]
@@ -69,18 +67,18 @@ def flat_foot(
         joint_tangents = timed_tangents(basis, data, d_data, duration, d_duration)
         records: list[derivatives.FrameRecord] = []
         dynamics_records: list[derivatives.DynamicsRecord] = []
-        swing_rows, moment = np.zeros((n, 2, 9)), np.zeros(n)
+        swing_rows, moment = np.zeros((n, 2, 2, 9)), np.zeros(n)
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, 0.0, joints[k], leg.toe_length)
         v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
-        heights[k] = robot.data.oMf[swing.toe_frame].translation[2], robot.data.oMf[swing.heel_frame].translation[2]
+        points[k] = contact.swing_points(robot, swing)
         result = dynamics.flat_foot_dynamics(robot, stance, q[k], v[k], a[k])
         torque[k], force[k], cop[k] = result.tau, result.force, result.cop
         if tangents is not None:
             moment[k] = result.moment
             derivatives.kinematics_derivatives(robot, q[k], v[k], a[k])
             records.append(derivatives.record_frame(robot, held[0].frame))
-            swing_rows[k] = [contact.frame_jacobian(robot, f)[1] for f in (swing.toe_frame, swing.heel_frame)]
+            swing_rows[k] = contact.swing_point_jacobians(robot, swing)
             dynamics_records.append(derivatives.record_dynamics(robot, q[k], v[k], a[k]))
     if tangents is not None:
         stance_record = derivatives.stack(records)
@@ -93,11 +91,8 @@ def flat_foot(
         dtorque, dforce = unknowns[:, :6], unknowns[:, 6:8]
         # cop = x_toe − m_y / f_z with the toe fixed.
         dcop = -(unknowns[:, 8] * force[:, 1, None] - moment[:, None] * unknowns[:, 7]) / force[:, 1, None] ** 2
-        dheights = swing_rows @ dq
+        d_points = np.einsum("kpcj,kjn->kpcn", swing_rows, dq)
     t = t0 + tau * duration
-    # The single support starts with this phase, and ends with it unless a toe rotation follows (then the
-    # window's end is later: the same float t0 + duration only when it ends here).
-    ends = (True, swing_window[1] == t0 + duration)
     motion = PhaseMotion(
         kind="flat_foot", stance=stance, t=t, q=q, v=v, a=a, tau=torque,
         contacts=[ContactForce(held[0].body, np.column_stack([cop, np.zeros(n)]), force)],
@@ -107,8 +102,8 @@ def flat_foot(
             "joint_range": constraints.joint_limits(robot, q),
             "support": constraints.support_force(robot, force, options.min_normal_force),
             "zmp": constraints.centre_of_pressure(cop, -leg.heel_length, leg.toe_length),
-            "clearance": constraints.clearance(heights, t, swing_window, options.clearance, ends),
         },
+        swing_points=points,
     )
     if tangents is not None:
         times = tangents["t0"][None, :] + np.outer(tau, tangents["duration"])
@@ -118,7 +113,5 @@ def flat_foot(
             "joint_range": constraints.joint_limits_tangent(robot, dq),
             "support": constraints.support_force_tangent(robot, dforce),
             "zmp": constraints.centre_of_pressure_tangent(dcop, -leg.heel_length, leg.toe_length),
-            "clearance": constraints.clearance_tangent(dheights, t, times, swing_window, tangents["window"],
-                                                       options.clearance, ends),
-        })
+        }, times, d_points)
     return motion

@@ -27,6 +27,8 @@ class PhaseJacobians:
         final_q, final_v: (9, n) tangents of ``final_state()``.
         torque: (N, 6, n) tangents of ``PhaseMotion.tau``.
         weights: (N, n) tangents of ``PhaseMotion.weights``.
+        times: (N, n) tangents of ``PhaseMotion.t``.
+        swing_points: (N, 2, 2, n) tangents of ``PhaseMotion.swing_points`` (single support).
     """
 
     constraints: dict[str, np.ndarray]
@@ -36,14 +38,17 @@ class PhaseJacobians:
     final_v: np.ndarray
     torque: np.ndarray
     weights: np.ndarray
+    times: np.ndarray
+    swing_points: np.ndarray | None = None
 
     @classmethod
     def of(cls, motion: PhaseMotion, torque: np.ndarray, weights: np.ndarray, duration: np.ndarray,
-           final_q: np.ndarray, final_v: np.ndarray, constraints: dict[str, np.ndarray]) -> PhaseJacobians:
+           final_q: np.ndarray, final_v: np.ndarray, constraints: dict[str, np.ndarray], times: np.ndarray,
+           swing_points: np.ndarray | None = None) -> PhaseJacobians:
         """From the tangents of the torques (N, 6, n) and of the quadrature weights (N, n) of ``motion``."""
         squares = np.einsum("ij,ij->i", motion.tau, motion.tau)
         effort = squares @ weights + 2.0 * np.einsum("i,ij,ijn->n", motion.weights, motion.tau, torque)
-        return cls(constraints, effort, duration, final_q, final_v, torque, weights)
+        return cls(constraints, effort, duration, final_q, final_v, torque, weights, times, swing_points)
 
 
 @dataclass
@@ -61,6 +66,8 @@ class PhaseMotion:
         weights: (N,) quadrature weights for ``∫ f dt`` over the phase, s.
         constraints: named (N,) or (N, k) arrays of inequality values, feasible where ``<= 0``, each in its
             own scaled unit (see ``constraints.py``).
+        swing_points: (N, 2, 2) world x, z of the swing foot's toe and heel in single support, m (for the
+            clearance, which ``gaits.half_step`` adds to ``constraints`` once the single support's window is known).
         jacobians: their derivatives, when the phase was sampled with tangents.
     """
 
@@ -75,6 +82,7 @@ class PhaseMotion:
     duration: float
     weights: np.ndarray
     constraints: dict[str, np.ndarray] = field(default_factory=dict)
+    swing_points: np.ndarray | None = None
     jacobians: PhaseJacobians | None = None
 
     @property

@@ -40,7 +40,6 @@ def toe_rotation(
     s: np.ndarray,
     weights: np.ndarray,
     t0: float,
-    swing_start: float,
     options: GaitOptions,
     tangents: dict[str, np.ndarray] | None = None,
 ) -> tuple[PhaseMotion, float]:
@@ -56,10 +55,9 @@ def toe_rotation(
         s: path-parameter samples in [0, 1].
         weights: quadrature weights on ``s`` for ``∫₀¹ ds``.
         t0: start time in the half step, s.
-        swing_start: start time of the single support, s; it ends with this phase (clearance sinusoid).
         options: constraint settings.
         tangents: to differentiate (see ``derivatives``), the tangents of the inputs: ``start_q``, ``start_v``
-            (9, n), ``end_path``, ``end_slope`` (7, n), ``initial_rate``, ``t0``, ``swing_start`` (n,). The phase
+            (9, n), ``end_path``, ``end_slope`` (7, n), ``initial_rate``, ``t0`` (n,). The phase
             then carries ``jacobians``.
 
     Returns:
@@ -75,7 +73,7 @@ def toe_rotation(
     path, slope, curvature = basis.values @ data, basis.first @ data, basis.second @ data
     n = len(s)
     q, v1, a1 = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
-    inertia, inertia_rate, gravity_moment, heights = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2))
+    inertia, inertia_rate, gravity_moment, points = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2, 2))
     if tangents is not None:
         d_initial = tangents["initial_rate"]
         d_data = np.stack([selectors @ tangents["start_q"],
@@ -84,18 +82,18 @@ def toe_rotation(
         path_tangents = tuple(np.einsum("kr,rjn->kjn", b, d_data) for b in (basis.values, basis.first, basis.second))
         toe_records: list[derivatives.FrameRecord] = []
         momentum_records: list[derivatives.MomentumRecord] = []
-        swing_rows = np.zeros((n, 2, 9))
+        swing_rows = np.zeros((n, 2, 2, 9))
     for k in range(n):
         q[k] = charts.stance_configuration(robot, stance, path[k, 0], path[k, 1:], leg.toe_length)
         v1[k], a1[k] = charts.constrained_motion(robot, held, selectors, q[k], slope[k], curvature[k])
-        heights[k] = robot.data.oMf[swing.toe_frame].translation[2], robot.data.oMf[swing.heel_frame].translation[2]
+        points[k] = contact.swing_points(robot, swing)
         inertia[k] = dynamics.angular_momentum_about(robot, toe, q[k], v1[k])
         inertia_rate[k] = dynamics.angular_momentum_rate_about(robot, toe, q[k], v1[k], a1[k])
         gravity_moment[k] = robot.mass * robot.gravity * (robot.data.com[0][0] - toe[0])
         if tangents is not None:
             derivatives.kinematics_derivatives(robot, q[k], v1[k], a1[k])
             toe_records.append(derivatives.record_frame(robot, held[0].frame))
-            swing_rows[k] = [contact.frame_jacobian(robot, f)[1] for f in (swing.toe_frame, swing.heel_frame)]
+            swing_rows[k] = contact.swing_point_jacobians(robot, swing)
             momentum_records.append(derivatives.record_momentum(robot, toe, q[k], v1[k], a1[k]))
     integral = cumulative_weights(n) @ (gravity_moment * inertia)
     momentum_squared = (inertia[0] * initial_rate) ** 2 + 2.0 * integral
@@ -109,7 +107,7 @@ def toe_rotation(
         toe_record = derivatives.stack(toe_records)
         dq, dv1, da1 = derivatives.constrained_tangents(derivatives.HeldContacts.of([toe_record], held), selectors,
                                                         *path_tangents)
-        d_heights = swing_rows @ dq
+        d_points = np.einsum("kpcj,kjn->kpcn", swing_rows, dq)
         d_inertia, d_inertia_rate, d_gravity = derivatives.momentum_tangents(
             robot, derivatives.stack(momentum_records), dq, dv1, da1)
         time_law = _time_law_tangents(
@@ -137,7 +135,6 @@ def toe_rotation(
     t = t0 + elapsed
     momentum_scale = robot.mass * robot.leg_length**2
     phase_constraints = {
-        "clearance": constraints.clearance(heights, t, (swing_start, t[-1]), options.clearance, SWING_ENDS),
         "actuators": constraints.actuator_limits(robot, torque, v),
         "joint_range": constraints.joint_limits(robot, q),
         "support": constraints.support_force(robot, force, options.min_normal_force),
@@ -149,27 +146,22 @@ def toe_rotation(
     phase = PhaseMotion(
         kind="toe_rotation", stance=stance, t=t, q=q, v=v, a=a, tau=torque,
         contacts=[ContactForce(held[0].body, np.tile(toe, (n, 1)), force)],
-        duration=duration, weights=weights / rate, constraints=phase_constraints,
+        duration=duration, weights=weights / rate, constraints=phase_constraints, swing_points=points,
     )
     if tangents is not None:
         times = tangents["t0"][None, :] + d_elapsed
-        window = np.vstack([tangents["swing_start"], times[-1]])
         phase.jacobians = PhaseJacobians.of(phase, dtorque, -weights[:, None] * d_rate / rate[:, None] ** 2,
                                             d_elapsed[-1], dq[-1], dv[-1], {
-            "clearance": constraints.clearance_tangent(d_heights, t, times, (swing_start, t[-1]), window,
-                                                       options.clearance, SWING_ENDS),
             "actuators": constraints.actuator_limits_tangent(robot, dtorque, dv),
             "joint_range": constraints.joint_limits_tangent(robot, dq),
             "support": constraints.support_force_tangent(robot, dforce),
             "heel_above_ground": -path_tangents[0][:, 0],
             "path_inertia": -d_inertia / momentum_scale,
             "path_momentum": -d_momentum_squared / momentum_scale**2,
-        })
+        }, times, d_points)
     return phase, duration
 
 
-SWING_ENDS = (False, True)
-"""The single support ends with the toe rotation, which does not start it (``constraints.clearance``)."""
 ACTUATED_ROWS = np.array([0, 1, 3, 4, 5, 6, 7, 8])
 """The equations that give the toe force and the torques; the base pitch row is the under-actuated one."""
 
