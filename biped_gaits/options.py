@@ -9,13 +9,12 @@ from .errors import InvalidInput
 
 CLEARANCE_PROFILES = ("position", "time")
 """What the swing foot's clearance sinusoid is a function of (``GaitOptions.clearance_profile``)."""
-PRESETS = {"straight-knees": (("knee", 0.0, None),)}
-"""Named ``joint_ranges``: ``straight-knees`` lets the knees stretch fully (the release before the 6° knee range
-of the paper robots)."""
-
 JointRange = tuple[str, float | None, float | None]
 """``(joint, lower, upper)``, rad: a URDF joint name or a role (``hip``, ``knee``, ``ankle``: both legs); a
 ``None`` end keeps the URDF's."""
+PRESETS: dict[str, tuple[JointRange, ...]] = {"straight-knees": (("knee", 0.0, None),)}
+"""Named ``joint_ranges``: ``straight-knees`` lets the knees stretch fully (the release before the 6° knee range
+of the paper robots)."""
 
 
 @dataclass(frozen=True)

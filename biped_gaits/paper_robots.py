@@ -17,8 +17,12 @@ Choices where the paper is silent (they apply to all three robots):
 * **Sole points**: the toe is ``l_d`` ahead of and the heel ``l_g`` behind the ankle, both ``h_p`` below it.
   For Rabbit, ``l_d + l_g = 0.25 m`` while the table gives a foot length of 0.21 m; the foot
   characteristics row is the one used.
-* **Joint ranges** (the paper gives none; DESIGN.md asks for them): hip ±90°, knee 0 to 140° bending one
-  way (the shank swings backward: positive rotation about +y), ankle ±60°.
+* **Joint ranges** (the paper gives none; DESIGN.md asks for them): hip ±90°, knee 6° to 140° bending one
+  way (the shank swings backward: positive rotation about +y), ankle ±60°. The knee never stretches fully:
+  no real biped runs its knees into full extension, the paper's arccos parametrization of the hip is singular
+  there, and with the clearance along the ground the impact gaits otherwise land at straight-knee optima far
+  cheaper than the paper's (table3's gait 1 at 0.5 m/s: 278 N² m s with straight knees, the paper 697). A
+  user restores 0° with ``GaitOptions(joint_ranges=PRESETS["straight-knees"])`` or ``--preset straight-knees``.
 * **Friction** μ = 2/3 (section 4.1) for all three robots; **armature** (rotor inertia reflected at the
   joint) from the "actuator inertia" row, so only Rabbit's knees and hips have one (0.83 kg m²).
 * The two hips sit at the torso origin, 0.1 m apart along y for display only: a y offset changes nothing in
@@ -36,7 +40,8 @@ from .planar_urdf import Body, Box, JointLimits, PlanarBiped, write
 JOINTS = ("hip", "knee", "ankle")
 HIP_HALF_WIDTH = 0.05
 """Lateral (y) offset of each hip from the torso origin, m (display only)."""
-JOINT_RANGES = {"hip": (-math.pi / 2, math.pi / 2), "knee": (0.0, math.radians(140.0)), "ankle": (-1.0472, 1.0472)}
+JOINT_RANGES = {"hip": (-math.pi / 2, math.pi / 2), "knee": (math.radians(6.0), math.radians(140.0)),
+                "ankle": (-1.0472, 1.0472)}
 """Joint position limits, rad (lower, upper)."""
 FRICTION = 2.0 / 3.0
 

@@ -8,6 +8,7 @@ divided by a reference cost, and the speed ``d/T = v`` is the equality ``(d − 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -97,9 +98,9 @@ class GaitProblem:
         """All sampled and boundary inequalities, feasible where ``<= 0``."""
         return self.evaluate(y).inequalities()
 
-    def initial_guess(self) -> np.ndarray:
-        """A kinematic start in scaled variables (see ``kinematic_guess``)."""
-        return self.scaled(np.clip(kinematic_guess(self), self.layout.lower, self.layout.upper))
+    def initial_guess(self, shape: KinematicShape | None = None) -> np.ndarray:
+        """A kinematic start in scaled variables (see ``kinematic_guess``), inside the bounds."""
+        return self.scaled(np.clip(kinematic_guess(self, shape), self.layout.lower, self.layout.upper))
 
 
 def middle_joints(robot: Biped, stance_knee: float, swing_knee: float, swing_thigh: float, torso: float) -> np.ndarray:
@@ -116,27 +117,47 @@ def middle_joints(robot: Biped, stance_knee: float, swing_knee: float, swing_thi
     return q[3:]
 
 
-def kinematic_guess(problem: GaitProblem) -> np.ndarray:
+@dataclass(frozen=True)
+class KinematicShape:
+    """The free choices of a kinematic start (``kinematic_guess``).
+
+    Attributes:
+        step: step length, leg lengths; ``None``: ``0.45 + 0.35 v`` (v in m/s).
+        knee: knee bend at touchdown and of the stance knee at mid-stance, rad (at least 0.02 rad above the knee
+            range's lower end).
+        toe_share: share of the half step in toe rotation (gaits 4-6).
+        double_share: share of the half step in double support (gaits 3 and 6).
+    """
+
+    step: float | None = None
+    knee: float = 0.15
+    toe_share: float = 0.2
+    double_share: float = 0.15
+
+
+def kinematic_guess(problem: GaitProblem, shape: KinematicShape | None = None) -> np.ndarray:
     """A start any robot can use: a step growing with speed, slightly bent knees, still boundaries.
 
-    Step ``d = leg · (0.45 + 0.35 v)`` (m, v in m/s) and the half-step duration ``d / v``, split into flat foot
-    (65 %), toe rotation (20 %, gaits 4-6) and double support (15 %, gaits 3 and 6; the rest is flat foot
-    where a sub-phase is absent). At touchdown the knees bend 0.15 rad, the torso leans 0.05 rad forward, a
-    landing heel points 0.15 rad up and a back heel is 0.15 rad up. At mid-swing the hip is above the stance
-    ankle and the swing knee bends 0.8 rad; at heel-off the joints are half-way between mid-swing and
-    touchdown with the stance foot flat. The toe rotation's path runs straight from heel-off to touchdown at
-    the constant rate 1 / duration, which sets the heel-off joint velocities; the other boundary velocities
-    and the front heel's force start at zero.
+    By default (``KinematicShape``) a step ``d = leg · (0.45 + 0.35 v)`` (m, v in m/s) and the half-step
+    duration ``d / v``, split into flat foot (65 %), toe rotation (20 %, gaits 4-6) and double support (15 %,
+    gaits 3 and 6; the rest is flat foot where a sub-phase is absent). At touchdown the knees bend 0.15 rad,
+    the torso leans 0.05 rad forward, a landing heel points 0.15 rad up and a back heel is 0.15 rad up. At
+    mid-swing the hip is above the stance ankle and the swing knee bends 0.8 rad; at heel-off the joints are
+    half-way between mid-swing and touchdown with the stance foot flat. The toe rotation's path runs straight
+    from heel-off to touchdown at the constant rate 1 / duration, which sets the heel-off joint velocities; the
+    other boundary velocities and the front heel's force start at zero.
     """
     robot, speed, options = problem.robot, problem.speed, problem.options
+    shape = shape or KinematicShape()
     spec = GAITS[problem.gait]
-    step = robot.leg_length * (0.45 + 0.35 * speed)
+    step = robot.leg_length * (0.45 + 0.35 * speed if shape.step is None else shape.step)
     if not math.isfinite(step):
         raise InvalidInput(f"speed {speed!r} m/s: give a finite positive walking speed")
     total = step / speed
-    torso, knee, foot = 0.05, 0.15, 0.15
-    double = max(0.15 * total, options.min_double_support + 0.01) if spec.double_support else 0.0
-    toe = 0.2 * total if spec.toe_rotation else 0.0
+    knee_floor = float(robot.lower[robot.legs[STANCE].knee - 3])
+    torso, knee, foot = 0.05, max(shape.knee, knee_floor + 0.02), 0.15
+    double = max(shape.double_share * total, options.min_double_support + 0.01) if spec.double_support else 0.0
+    toe = shape.toe_share * total if spec.toe_rotation else 0.0
     chart = np.array([foot if spec.toe_rotation else 0.0, -foot if spec.double_support else 0.0, knee, knee, torso])
     free = np.array([spec.toe_rotation, spec.double_support, True, True, True])
     values: dict[str, np.ndarray] = {

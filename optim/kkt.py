@@ -29,12 +29,16 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
 
     Stationarity is ``||g + je'y + ji'z + zbox||_inf`` and complementarity
     ``max(z_i |h_i|, |zbox_i| * distance to its bound)``, both divided by
-    ``s_d = max(1, min(mean(|multipliers|), T) / 100)``, so that large multipliers do
-    not make the test unreachable.  IPOPT uses the mean alone; the largest term
-    ``T = ||(|je|'|y| + |ji|'|z| + |zbox|)||_inf`` of the stationarity sum bounds it so
-    that a huge multiplier of a row with a vanishing gradient (degenerate active sets:
-    such multipliers cost nothing in the sum) cannot loosen the test.  All inputs are
-    in scaled units.
+    ``s_d = max(1, min(mean(|multipliers|), T, ||g||_inf) / 100)``, so that large
+    multipliers do not make the test unreachable.  IPOPT uses the mean alone; the largest
+    term ``T = ||(|je|'|y| + |ji|'|z| + |zbox|)||_inf`` of the stationarity sum bounds it
+    so that a huge multiplier of a row with a vanishing gradient (degenerate active sets:
+    such multipliers cost nothing in the sum) cannot loosen the test; and the gradient's
+    own size bounds it so that huge multipliers of nearly dependent rows, which cancel one
+    another in the sum, cannot either (at a KKT point the multipliers' sum balances ``g``;
+    a least-squares estimate on a degenerate active set reached 1e15 and had scaled a
+    residual of 38, with ``||g|| = 180``, to 4e-10 at a point that was no optimum).  All
+    inputs are in scaled units.
 
     Args:
         g: Scaled objective gradient.
@@ -56,7 +60,7 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
     count = y.size + z.size + zbox.size
     mean = (np.abs(y).sum() + z.sum() + np.abs(zbox).sum()) / count
     terms = float(np.max(np.abs(je).T @ np.abs(y) + np.abs(ji).T @ np.abs(z) + np.abs(zbox), initial=0.0))
-    sd = max(1.0, min(mean, terms) / MULTIPLIER_NORMALIZATION)
+    sd = max(1.0, min(mean, terms, float(np.max(np.abs(g), initial=0.0))) / MULTIPLIER_NORMALIZATION)
     comp = float(np.max(z * np.abs(h), initial=0.0))
     dist = np.where(zbox > 0, ub - x, x - lb)
     active = zbox != 0

@@ -81,7 +81,7 @@
     <child link="left_tibia"/>
     <origin xyz="0 0 -0.3" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="2.44346" effort="170" velocity="4"/>
+    <limit lower="0.10472" upper="2.44346" effort="170" velocity="4"/>
   </joint>
   <joint name="left_ankle" type="revolute">
     <parent link="left_tibia"/>
@@ -164,7 +164,7 @@
     <child link="right_tibia"/>
     <origin xyz="0 0 -0.3" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0" upper="2.44346" effort="170" velocity="4"/>
+    <limit lower="0.10472" upper="2.44346" effort="170" velocity="4"/>
   </joint>
   <joint name="right_ankle" type="revolute">
     <parent link="right_tibia"/>

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -10,7 +11,7 @@ from contextlib import contextmanager
 from tqdm import tqdm
 
 from ..errors import InvalidInput
-from ..options import GaitOptions
+from ..options import CLEARANCE_PROFILES, PRESETS, GaitOptions, JointRange
 
 EXIT_NOT_OPTIMAL = 1
 """A result that is not optimal (or, for ``check``, not consistent)."""
@@ -28,13 +29,38 @@ def add_problem_options(command: argparse.ArgumentParser) -> None:
                          help="this project's SQP, or SciPy's SLSQP for comparison")
     command.add_argument("--grid", type=int, default=GaitOptions.samples,
                          help="constraint grid points per phase (the paper's 20)")
+    command.add_argument("--clearance-profile", choices=CLEARANCE_PROFILES, default=GaitOptions.clearance_profile,
+                         help="the swing foot stays above 3 cm × sin(π p): p its horizontal progress from lift-off "
+                              "to touchdown (position), or the time through the single support (time)")
+    command.add_argument("--joint-range", action="append", default=[], metavar="JOINT=LOW:HIGH",
+                         help="replace a joint's position range, degrees, JOINT a role (hip, knee, ankle: both legs) "
+                              "or a URDF joint name; an empty end keeps the URDF's (knee=0: lets the knees "
+                              "stretch fully); repeat for several joints")
+    command.add_argument("--preset", choices=sorted(PRESETS),
+                         help="named joint ranges: straight-knees = knee=0: (the release before the 6° knee range)")
 
 
-def grid_options(points: int) -> GaitOptions:
-    """Default constraint settings with ``points`` grid points per phase."""
-    if points < 3:
-        raise InvalidInput(f"--grid {points}: give at least 3 grid points per phase")
-    return GaitOptions(samples=points)
+def problem_options(arguments: argparse.Namespace) -> GaitOptions:
+    """The constraint settings of ``add_problem_options``'s arguments."""
+    if arguments.grid < 3:
+        raise InvalidInput(f"--grid {arguments.grid}: give at least 3 grid points per phase")
+    ranges: tuple[JointRange, ...] = PRESETS[arguments.preset] if arguments.preset else ()
+    ranges += tuple(parse_joint_range(text) for text in arguments.joint_range)
+    return GaitOptions(samples=arguments.grid, clearance_profile=arguments.clearance_profile, joint_ranges=ranges)
+
+
+def parse_joint_range(text: str) -> JointRange:
+    """``JOINT=LOW:HIGH`` in degrees (an end may be empty: the URDF's) as a ``JointRange`` in rad."""
+    joint, _, ends = text.partition("=")
+    low, colon, high = ends.partition(":")
+    try:
+        if not joint or not colon:
+            raise ValueError
+        values = [None if not end.strip() else math.radians(float(end)) for end in (low, high)]
+    except ValueError:
+        raise InvalidInput(f"--joint-range '{text}': write JOINT=LOW:HIGH in degrees, e.g. knee=6:140 or knee=0:"
+                           ) from None
+    return joint.strip(), values[0], values[1]
 
 
 @contextmanager

@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ..optimize import optimize
-from .common import EXIT_NOT_OPTIMAL, Commands, add_problem_options, grid_options, progress
+from .common import EXIT_NOT_OPTIMAL, Commands, add_problem_options, problem_options, progress
 
 
 def add(commands: Commands) -> None:
@@ -30,7 +30,7 @@ def run(arguments: argparse.Namespace) -> int:
     """Optimize, save, print the summary; 0 when optimal."""
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {arguments.robot}"):
         result = optimize(arguments.robot, arguments.gait, arguments.speed, samples=arguments.samples,
-                          solver=arguments.solver, options=grid_options(arguments.grid),
+                          solver=arguments.solver, options=problem_options(arguments),
                           derivatives=arguments.derivatives)
     out = arguments.out or f"{result.robot['name']}_gait{result.gait}_{result.speed:g}.json"
     result.save(out)

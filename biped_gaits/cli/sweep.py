@@ -11,7 +11,7 @@ from tqdm import tqdm
 from ..errors import InvalidInput
 from ..gaits import check_gait
 from ..sweep import Store, parse_speeds, sweep
-from .common import Commands, add_problem_options, grid_options
+from .common import Commands, add_problem_options, problem_options
 
 
 def add(commands: Commands) -> None:
@@ -61,7 +61,7 @@ def run(arguments: argparse.Namespace) -> int:
 
         results = sweep(arguments.robot, gaits, speeds, store.directory, workers=arguments.workers,
                         progress=advance, scheduler=arguments.scheduler, resolution=arguments.resolution or None,
-                        samples=arguments.samples, solvers=(arguments.solver,), options=grid_options(arguments.grid),
+                        samples=arguments.samples, solvers=(arguments.solver,), options=problem_options(arguments),
                         compare_starts=not arguments.neighbour_only)
     for gait in gaits:
         reached = [r.speed for r in results if r.gait == gait and r.optimal]

@@ -6,6 +6,7 @@ import numpy as np
 
 from optim import Problem, solve
 from optim.bfgs import DampedBFGS
+from optim.kkt import kkt_error
 from tests.optim.hs_problems import LIBRARY
 
 
@@ -107,3 +108,15 @@ def test_structured_sr1_survives_overflow_and_exact_secants() -> None:
     assert quasi_newton.identity and np.all(quasi_newton.remainder == 0.0)
     assert np.allclose(quasi_newton.combined(np.full((2, 2), np.inf)), EIGENVALUE_FLOOR * np.eye(2))
     assert np.allclose(quasi_newton.combined(np.diag([-1.0, 5.0])), np.diag([EIGENVALUE_FLOOR, 5.0]))
+
+
+def test_cancelling_multipliers_of_dependent_rows_do_not_scale_the_kkt_error_away():
+    """Two opposite rows with multipliers of 1e15 cancel in the stationarity sum: they certify nothing, and the
+    residual (the whole gradient here) must stay the error (a least-squares estimate had scaled a residual of 38
+    to 4e-10 that way, and a gait 6 % of the way to its optimum was reported optimal after 0 iterations)."""
+    g = np.array([1.0, 0.0])
+    ji = np.array([[0.0, 1.0], [0.0, -1.0]])
+    z = np.array([1e15, 1e15])
+    error = kkt_error(g, np.zeros((0, 2)), ji, np.zeros(2), np.zeros(2), -np.ones(2), np.ones(2), np.zeros(0), z,
+                      np.zeros(2))
+    assert error >= 1.0
