@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import asdict
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +13,7 @@ import numpy as np
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
+from . import starts as portfolio
 from .biped import Biped, load_robot
 from .errors import InvalidInput
 from .gaits import check_gait, half_step
@@ -38,7 +39,15 @@ INFEASIBILITY_THRESHOLD = 1e-3
 between ``FEASIBILITY_TOLERANCE`` and this the result is ``failed``, not proven infeasible."""
 
 
+SLSQP_KKT_TOLERANCE = 1e-2
+"""Largest relative KKT error (``kkt_error``) of a point SLSQP reports converged for the status ``optimal``.
+SLSQP stops on a small change of the objective, not on the KKT conditions: measured on table3, 3e-3 to 4e-3 at
+optima that optim reaches too (gaits 1 and 2 at 0.5 and 0.4 m/s), 0.69 at gait 3's 'optimal' 1584 N² m s at
+0.7 m/s from the kinematic guess (optim reaches 1466 from there); it once stopped after one iteration,
+'optimal', at 19701 on gait 1 where other starts reach 750."""
 DERIVATIVES = ("exact", "finite_differences")
+DEFAULT_STARTS = 3
+"""Starts ``optimize`` tries by default (``starts.PORTFOLIO``)."""
 
 
 def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_iter: int,
@@ -74,8 +83,31 @@ def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_i
                       **({"jac": lambda x: -problem.inequality_jacobian(x)} if exact else {})}],
         options={"maxiter": max_iter, "ftol": tol})
     status = {0: "optimal", 9: "iteration_limit", 4: "infeasible"}.get(int(scipy_result.status), "failed")
-    return {"x": scipy_result.x, "status": status, "message": str(scipy_result.message),
-            "iterations": int(scipy_result.nit), "evaluations": int(scipy_result.nfev)}
+    message = str(scipy_result.message)
+    kkt = kkt_error(problem, scipy_result.x)
+    if status == "optimal" and kkt > SLSQP_KKT_TOLERANCE:
+        status, message = "failed", (f"SLSQP reported convergence ({message}) at a point whose KKT error is "
+                                     f"{kkt:.2g} (relative to the gradient; optim's test with least-squares "
+                                     f"multipliers; above {SLSQP_KKT_TOLERANCE:g})")
+    return {"x": scipy_result.x, "status": status, "message": message, "iterations": int(scipy_result.nit),
+            "evaluations": int(scipy_result.nfev), "kkt_error": kkt}
+
+
+def kkt_error(problem: GaitProblem, y: np.ndarray) -> float:
+    """The scaled KKT error of ``optim.kkt`` at ``y`` with least-squares multipliers, relative to the gradient.
+
+    Divided by ``max(1, ||∇f||∞)``: SLSQP stops on a small change of the objective, and at the optima optim
+    reaches too its points have absolute errors of 1e-3 to 1e-2 with gradients of 10 to 200 (scaled units).
+    """
+    from optim.kkt import kkt_error as error
+    from optim.kkt import least_squares_multipliers
+
+    y = np.clip(np.asarray(y, dtype=float), -1.0, 1.0)
+    lower, upper = -np.ones(len(y)), np.ones(len(y))
+    arrays = (problem.objective_gradient(y), problem.equality_jacobian(y), problem.inequality_jacobian(y),
+              problem.inequalities(y))
+    absolute = error(*arrays, y, lower, upper, *least_squares_multipliers(*arrays, y, lower, upper))
+    return float(absolute / max(1.0, float(np.max(np.abs(arrays[0])))))
 
 
 def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
@@ -134,6 +166,157 @@ def _violations(problem: GaitProblem, y: np.ndarray, samples: int | None = None)
     return out, step.cost
 
 
+@dataclass
+class Attempt:
+    """One solve from one start: where it started, how it ended, and what it took.
+
+    ``y`` is the end point (scaled variables of the problem solved); ``iterations``, ``evaluations`` and
+    ``time_s`` (wall, s) add up every stage of the start (phase 1, the solve, a retry, a homotopy's steps).
+    """
+
+    start: str
+    solver: str
+    status: str
+    message: str
+    y: np.ndarray
+    grid_cost: float
+    iterations: int = 0
+    evaluations: int = 0
+    time_s: float = 0.0
+    kkt_error: float | None = None
+    violation: float = 0.0
+
+    def record(self) -> dict[str, Any]:
+        """The attempt as the result file keeps it (``solver.attempts``)."""
+        return {"start": self.start, "solver": self.solver, "status": self.status, "cost": self.grid_cost,
+                "iterations": self.iterations, "evaluations": self.evaluations, "time_s": self.time_s,
+                "max_violation": self.violation}
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """What every attempt of one ``optimize`` call shares."""
+
+    solver: str
+    exact: bool
+    max_iter: int
+    tol: float
+
+
+def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settings) -> Attempt:
+    """Solve ``problem`` from ``y0``: phase 1, the solver, and the verdict on a solve that did not end optimal.
+
+    A start that violates the constraints is first moved to the feasible set (phase 1, ``smallest_violation``):
+    the SQP's elastic iterations from far outside it crawl (gait 6 of table3 from the kinematic guess: 300
+    iterations). After a failed solve the violation is minimized from where the solver stopped; a feasible
+    point found there is solved from once more. ``infeasible`` needs a converged violation minimization above
+    ``INFEASIBILITY_THRESHOLD`` at a regular point (the toe rotation's time law exists there).
+    """
+    began = time.perf_counter()
+    iterations = evaluations = 0
+    run: dict[str, Any] = {}
+    for retry in (False, True):
+        first = None
+        if _largest_violation(problem, y0) > FEASIBILITY_TOLERANCE:
+            first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, settings.exact)
+            if first[1] <= FEASIBILITY_TOLERANCE:
+                y0 = first[0]
+        # Where the start's violation minimization converged outside the feasible set, the SQP gets a shorter
+        # budget: that is a hint (not a proof: gait 1 at 1.1 m/s from the kinematic start stalls at 0.008, and
+        # the SQP from there ends optimal in 24 iterations), and at speeds a gait cannot reach the SQP otherwise
+        # runs its whole limit (300 iterations, 20 to 30 s) before the violation is minimized again.
+        doubtful = (first is not None and first[2] and first[1] > INFEASIBILITY_THRESHOLD
+                    and problem.evaluate(first[0]).regular)
+        budget = min(settings.max_iter, DOUBTFUL_START_ITERATIONS) if doubtful else settings.max_iter
+        run = _solve(settings.solver, problem, settings.exact, y0, budget, settings.tol)
+        iterations, evaluations = iterations + run["iterations"], evaluations + run["evaluations"]
+        y = np.asarray(run["x"], dtype=float)
+        grid, grid_cost = _violations(problem, y)
+        max_violation = max(grid.values())
+        status, message = run["status"], run["message"]
+        if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
+            status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
+        if status == "optimal" or max_violation <= FEASIBILITY_TOLERANCE:
+            break
+        # Is there a feasible point at all? Minimize the violation from where the solver stopped; the start's
+        # own minimization ran before the solve (a start the solver left infeasible when it was feasible says
+        # nothing about the feasible set). A solver that stopped where it started (a first QP it could not
+        # solve) would repeat that minimization: its result is reused.
+        from_end = first if first is not None and np.array_equal(y, y0) else smallest_violation(
+            problem, y, PHASE_ONE_ITERATIONS, settings.exact)
+        if from_end[1] <= FEASIBILITY_TOLERANCE and not retry:
+            y0 = from_end[0]
+            continue
+        y_best, violation, converged = min([from_end, first or (y0, 0.0, True)], key=lambda attempt: attempt[1])
+        regular = problem.evaluate(y_best).regular
+        if converged and regular and violation > INFEASIBILITY_THRESHOLD:
+            status, y = "infeasible", y_best
+            grid, grid_cost = _violations(problem, y)
+            max_violation = max(grid.values())
+            message = (f"gait {problem.gait} of {problem.robot.name} cannot walk at {problem.speed:g} m/s: "
+                       f"minimizing the largest constraint violation from the start and from where the solver "
+                       f"stopped ({message}) converged, at best to {violation:.3g} (a local minimum: another start "
+                       f"may still find a gait)")
+        else:
+            status = "failed" if status == "infeasible" else status
+            message += (f"; minimizing the violation from there and from the start reached {violation:.3g}"
+                        f"{'' if converged else ' without converging'}"
+                        f"{'' if regular else ' where the toe rotation has no time law (no evidence either way)'}")
+        worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
+        message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)
+        break
+    return Attempt(start, settings.solver, status, message, y, grid_cost, iterations, evaluations,
+                   time.perf_counter() - began, run.get("kkt_error"), max_violation)
+
+
+def _from_start(problem: GaitProblem, robot: Biped, name: str, settings: _Settings,
+                given: np.ndarray | None = None) -> Attempt:
+    """The attempt from the start ``name`` of ``starts.PORTFOLIO`` (or ``"given"``: the parameters ``given``)."""
+    if name == "given":
+        assert given is not None
+        return _attempt(problem, np.clip(problem.scaled(given), -1.0, 1.0), name, settings)
+    if name in portfolio.SHAPES:
+        return _attempt(problem, problem.initial_guess(portfolio.SHAPES[name]), name, settings)
+    if name == "homotopy":
+        stages = [GaitProblem(robot, problem.gait, problem.speed, options)
+                  for options in portfolio.knee_homotopy(problem)]
+        return _chain(stages, stages[0].initial_guess(), name, settings)
+    assert name == "flat_foot"
+    flat_problem = GaitProblem(robot, portfolio.FLAT_FOOT_GAIT[problem.gait], problem.speed, problem.options)
+    flat = _from_start(flat_problem, robot, "homotopy" if portfolio.applicable(flat_problem, "homotopy")
+                       else "kinematic", settings)
+    embedded = portfolio.embed_flat_foot(problem, flat_problem.parameters(flat.y))
+    attempt = _attempt(problem, problem.scaled(embedded), name, settings)
+    return _added(attempt, flat)
+
+
+def _chain(stages: list[GaitProblem], y0: np.ndarray, name: str, settings: _Settings) -> Attempt:
+    """Solve each problem of ``stages`` from the last one's end point (a homotopy); the last attempt, totalled."""
+    done: list[Attempt] = []
+    for stage in stages:
+        start = y0 if not done else np.clip(stage.scaled(stages[len(done) - 1].parameters(done[-1].y)), -1.0, 1.0)
+        done.append(_attempt(stage, start, name, settings))
+    last = done[-1]
+    for attempt in done[:-1]:
+        last = _added(last, attempt)
+    return last
+
+
+def _added(attempt: Attempt, before: Attempt) -> Attempt:
+    """``attempt`` with the iterations, evaluations and time of ``before`` (a stage that prepared its start)."""
+    return replace(attempt, iterations=attempt.iterations + before.iterations,
+                   evaluations=attempt.evaluations + before.evaluations, time_s=attempt.time_s + before.time_s)
+
+
+def _best(attempts: list[Attempt]) -> Attempt:
+    """The cheapest optimal attempt; without one, the least violating infeasible one, else the least violating."""
+    optimal = [a for a in attempts if a.status == "optimal"]
+    if optimal:
+        return min(optimal, key=lambda a: a.grid_cost)
+    infeasible = [a for a in attempts if a.status == "infeasible"]
+    return min(infeasible or attempts, key=lambda a: a.violation)
+
+
 @threadpool_limits.wrap(limits=1, user_api="blas")
 def optimize(
     robot: Biped | str | Path,
@@ -142,12 +325,12 @@ def optimize(
     *,
     options: GaitOptions | None = None,
     start: np.ndarray | None = None,
+    starts: int | None = None,
     samples: int = 50,
     solver: str = "optim",
     max_iter: int = 300,
     tol: float = 1e-6,
     derivatives: str = "exact",
-    retried: bool = False,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
 
@@ -156,24 +339,27 @@ def optimize(
         gait: gait number of Table 1.
         speed: walking speed d/T, m/s.
         options: constraint settings (paper section 4.1 by default).
-        start: parameter vector to start from (for instance a solved neighbour's ``parameters``); the kinematic
-            guess by default.
+        start: parameter vector to start from (for instance a solved neighbour's ``parameters``), tried first.
+        starts: how many starts to try: the first of ``biped_gaits.starts.PORTFOLIO`` that apply to the gait
+            and the robot, after ``start`` when one is given; the cheapest optimum is kept. Default
+            ``DEFAULT_STARTS``, or 1 (``start`` alone) when a start is given.
         samples: evenly spaced output samples per phase written to the result.
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).
-        max_iter: iteration limit of the solver.
+        max_iter: iteration limit of the solver, per solve.
         tol: the solver's optimality tolerance.
         derivatives: ``"exact"`` (from Pinocchio's analytic derivatives, ``GaitProblem.differentiate``) or
             ``"finite_differences"`` (the solver's).
-        retried: set on the one retry from a feasible point found after a failed solve.
 
     Returns:
         The result, ``status == "optimal"`` only when the solver converged and every constraint holds on the
-        optimization grid to ``FEASIBILITY_TOLERANCE``.
+        optimization grid to ``FEASIBILITY_TOLERANCE``. ``solver.attempts`` records every start;
+        ``solver.time_s`` is the wall time of the whole call.
 
     BLAS runs on one thread meanwhile: its threads only slow down the small matrices of a gait (measured: one
     evaluation with derivatives 16 ms on one thread, 34 ms on two), and sweeps run one solve per core.
     """
-    robot = robot if isinstance(robot, Biped) else load_robot(robot)
+    began = time.perf_counter()
+    base = robot if isinstance(robot, Biped) else load_robot(robot)
     gait = check_gait(gait)
     if not isinstance(speed, int | float) or not math.isfinite(speed) or speed <= 0:
         raise InvalidInput(f"speed {speed!r} m/s: give a finite positive walking speed, e.g. 0.5")
@@ -183,80 +369,41 @@ def optimize(
         raise InvalidInput(f"unknown solver '{solver}': give one of {', '.join(SOLVERS)}")
     if derivatives not in DERIVATIVES:
         raise InvalidInput(f"unknown derivatives '{derivatives}': give one of {', '.join(DERIVATIVES)}")
-    problem = GaitProblem(robot, gait, float(speed), options)
+    problem = GaitProblem(base, gait, float(speed), options)
     exact = derivatives == "exact"
     problem.differentiate_every_evaluation = exact and solver == "optim"
-    options = problem.options
-    if start is None:
-        y0 = problem.initial_guess()
-    else:
+    names: list[str] = []
+    if start is not None:
         start = np.asarray(start, dtype=float)
         if start.shape != (problem.layout.size,) or not np.all(np.isfinite(start)):
             raise InvalidInput(f"start must be {problem.layout.size} finite parameters for gait {gait}")
-        y0 = np.clip(problem.scaled(start), -1.0, 1.0)
-    began = time.perf_counter()
-    # A start that violates the constraints is first moved to the feasible set (phase 1): the SQP's elastic
-    # iterations from far outside it crawl (gait 6 of table3 from the kinematic guess: 300 iterations).
-    first = None
-    if _largest_violation(problem, y0) > FEASIBILITY_TOLERANCE:
-        first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, exact)
-        if first[1] <= FEASIBILITY_TOLERANCE:
-            y0 = first[0]
-    # Where the start's violation minimization converged outside the feasible set, the SQP gets a shorter
-    # budget: that is a hint (not a proof: gait 1 at 1.1 m/s from the kinematic start stalls at 0.008, and the
-    # SQP from there ends optimal in 24 iterations), and at speeds a gait cannot reach the SQP otherwise runs
-    # its whole limit (300 iterations, 20 to 30 s) before the violation is minimized again from where it
-    # stopped.
-    doubtful = (first is not None and first[2] and first[1] > INFEASIBILITY_THRESHOLD
-                and problem.evaluate(first[0]).regular)
-    run = _solve(solver, problem, exact, y0, min(max_iter, DOUBTFUL_START_ITERATIONS) if doubtful else max_iter, tol)
-    elapsed = time.perf_counter() - began
-    y = np.asarray(run["x"], dtype=float)
-    grid, grid_cost = _violations(problem, y)
-    max_violation = max(grid.values())
-    status, message = run["status"], run["message"]
-    if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
-        status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
-    elif status != "optimal" and max_violation > FEASIBILITY_TOLERANCE:
-        # Is there a feasible point at all? Minimize the violation from where the solver stopped; the start's own
-        # minimization ran before the solve (a start the solver left infeasible when it was feasible says
-        # nothing about the feasible set). A solver that stopped where it started (a first QP it could not
-        # solve) would repeat that minimization: its result is reused.
-        if first is not None and np.array_equal(y, y0):
-            from_end = first
-        else:
-            from_end = smallest_violation(problem, y, PHASE_ONE_ITERATIONS, exact)
-        if from_end[1] <= FEASIBILITY_TOLERANCE and not retried:
-            return optimize(robot, gait, speed, options=options, start=problem.parameters(from_end[0]),
-                            samples=samples, solver=solver, max_iter=max_iter, tol=tol, derivatives=derivatives,
-                            retried=True)
-        y_best, violation, converged = min([from_end, first or (y0, 0.0, True)], key=lambda attempt: attempt[1])
-        regular = problem.evaluate(y_best).regular
-        if converged and regular and violation > INFEASIBILITY_THRESHOLD:
-            status, y = "infeasible", y_best
-            grid, grid_cost = _violations(problem, y)
-            max_violation = max(grid.values())
-            message = (f"gait {gait} of {robot.name} cannot walk at {speed:g} m/s: minimizing the largest constraint "
-                       f"violation from the start and from where the solver stopped ({message}) converged, at "
-                       f"best to {violation:.3g} (a local minimum: another start may still find a gait)")
-        else:
-            status = "failed" if status == "infeasible" else status
-            message += (f"; minimizing the violation from there and from the start reached {violation:.3g}"
-                        f"{'' if converged else ' without converging'}"
-                        f"{'' if regular else ' where the toe rotation has no time law (no evidence either way)'}")
-        worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
-        message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)
+        names.append("given")
+    count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
+    if not isinstance(count, int) or count < 1:
+        raise InvalidInput(f"starts {starts!r}: give a positive number of starts")
+    names += [name for name in portfolio.PORTFOLIO if portfolio.applicable(problem, name)]
+    settings = _Settings(solver, exact, max_iter, tol)
+    attempts = [_from_start(problem, base, name, settings, start) for name in names[:count]]
+    best = _best(attempts)
+    y = best.y
+    grid, _ = _violations(problem, y)
     dense, cost = _violations(problem, y, DENSE_SAMPLES)
-    output = half_step(robot, gait, problem.parameters(y), problem.options, samples)
-    details = {k: v for k, v in run.items() if k not in ("x", "status", "message")}
-    solver_record = {"name": solver, "time_s": elapsed, "grid_cost": grid_cost,
-                     "derivatives": "exact" if exact else "finite_differences", **details}
+    output = half_step(problem.robot, gait, problem.parameters(y), problem.options, samples)
+    optimal_costs = [a.grid_cost for a in attempts if a.status == "optimal"]
+    solver_record = {
+        "name": solver, "time_s": time.perf_counter() - began, "grid_cost": best.grid_cost,
+        "derivatives": "exact" if exact else "finite_differences", "start": best.start,
+        "iterations": best.iterations, "evaluations": best.evaluations, "kkt_error": best.kkt_error,
+        "attempts": [a.record() for a in attempts],
+        "starts": {"tried": len(attempts), "optimal": len(optimal_costs),
+                   "within_1_percent": sum(c <= 1.01 * best.grid_cost for c in optimal_costs)},
+    }
     return GaitResult(
-        robot=robot_record(robot), gait=gait, speed=float(speed), status=status, message=message,
-        cost=cost, step_length=output.step, duration=output.duration, max_violation=max_violation,
+        robot=robot_record(problem.robot), gait=gait, speed=float(speed), status=best.status, message=best.message,
+        cost=cost, step_length=output.step, duration=output.duration, max_violation=max(grid.values()),
         solver=solver_record, parameters=problem.parameters(y).tolist(),
         phases=phase_records(output), transitions=transition_records(output),
         options=asdict(problem.options),
-        violations={"grid": max_violation, "between_grid_points": max(dense.values()),
+        violations={"grid": max(grid.values()), "between_grid_points": max(dense.values()),
                     **{f"grid.{k}": v for k, v in grid.items()}},
     )

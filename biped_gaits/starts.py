@@ -1,0 +1,95 @@
+"""Where a solve starts: the kinematic guesses, the knee-range homotopy and the flat-foot embedding.
+
+These problems have many local optima, and which one a solver reaches depends on its start. ``optimize`` runs
+a small deterministic portfolio of the starts below (``PORTFOLIO``, the first ``starts`` that apply to the
+gait and the robot) and keeps the cheapest optimum:
+
+``homotopy``
+    the knee range's lower end as a homotopy parameter: the kinematic guess solved with the knees free to
+    stretch fully, then with the lower end at half its value, then at its value, each from the last optimum
+    (``knee_homotopy``). With the paper robots' 6° range the kinematic guess alone lands gait 1 of table3 at
+    0.5 m/s in an optimum four times dearer (3195 instead of 750 N² m s).
+``kinematic``
+    ``problem.kinematic_guess`` (``KinematicShape()``).
+``flat_foot`` (gaits 4-6)
+    the optimum of the same gait without the toe rotation (gait 1, 2 or 3 at the same speed, from its own
+    kinematic homotopy) with a vanishing toe rotation inserted before touchdown (``embed_flat_foot``): its time
+    law always exists, where a kinematic guess at a low speed often has none.
+``bent_knees``, ``long_step``, ``long_toe``
+    kinematic guesses of other shapes: knees bent 0.3 rad; a step of 0.9 leg lengths; a toe rotation of 30 %.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from . import charts
+from .gaits import GAITS, STANCE, half_step
+from .options import GaitOptions
+from .problem import GaitProblem, KinematicShape
+
+PORTFOLIO = ("homotopy", "kinematic", "flat_foot", "bent_knees", "long_step", "long_toe")
+"""The starts in the order ``optimize`` tries them."""
+SHAPES = {"kinematic": KinematicShape(), "bent_knees": KinematicShape(knee=0.3),
+          "long_step": KinematicShape(step=0.9), "long_toe": KinematicShape(toe_share=0.3)}
+"""The kinematic starts of ``PORTFOLIO``."""
+FLAT_FOOT_GAIT = {4: 1, 5: 2, 6: 3}
+"""The gait without the toe rotation of each toe-rotation gait (Table 1)."""
+VANISHING_ROTATION = 0.003
+"""Duration of the toe rotation inserted by ``embed_flat_foot``, s."""
+VANISHING_PITCH = 1e-4
+"""Stance foot pitch at the end of that rotation, rad (the heel 0.02 mm up on table3; its rate at touchdown,
+``2 ε ṡ``, 0.07 rad/s, leaves the flat-foot gait's touchdown velocity all but unchanged)."""
+
+
+def applicable(problem: GaitProblem, name: str) -> bool:
+    """Whether the start ``name`` differs from the others for this gait and robot."""
+    knee_floor = float(problem.robot.lower[problem.robot.legs[STANCE].knee - 3])
+    if name == "homotopy":
+        return knee_floor > 0.0
+    if name in ("flat_foot", "long_toe"):
+        return GAITS[problem.gait].toe_rotation
+    return name in SHAPES
+
+
+def knee_homotopy(problem: GaitProblem) -> list[GaitOptions]:
+    """The problems of the knee homotopy, the last one ``problem``'s: knee lower end 0, half of it, all of it."""
+    floor = float(problem.robot.lower[problem.robot.legs[STANCE].knee - 3])
+    ranges = problem.options.joint_ranges
+    return [replace(problem.options, joint_ranges=(*ranges, ("knee", fraction * floor, None)))
+            for fraction in (0.0, 0.5)] + [problem.options]
+
+
+def embed_flat_foot(problem: GaitProblem, flat: np.ndarray) -> np.ndarray:
+    """Parameters of the toe-rotation gait ``problem`` from an optimum ``flat`` of its flat-foot gait.
+
+    The flat-foot gait's half step is kept, except that its last ``VANISHING_ROTATION`` seconds become a toe
+    rotation: it ends at touchdown with the stance foot pitched by ``VANISHING_PITCH`` (a path pitch ``ε s²``:
+    it starts flat and still); heel-off is that touchdown configuration moved back along the flat-foot gait's
+    touchdown joint velocity by the rotation's duration, with that velocity; ``ṡ(0)`` is one over the duration.
+    """
+    robot, gait = problem.robot, problem.gait
+    flat_gait = FLAT_FOOT_GAIT[gait]
+    flat_problem = GaitProblem(robot, flat_gait, problem.speed, problem.options)
+    p = flat_problem.layout.unpack(np.asarray(flat, dtype=float))
+    touchdown_phase = half_step(robot, flat_gait, flat, problem.options).phases[0]
+    v_touch = touchdown_phase.v[-1][3:]
+    delta, pitch = VANISHING_ROTATION, VANISHING_PITCH
+    values = {name: p[name] for name in ("step", "duration", "middle") + (("ds_final", "ds_final_rates",
+              "ds_duration", "front_force") if GAITS[gait].double_support else ())}
+    values["duration"] = p["duration"] - delta
+    values["touchdown"] = np.concatenate([[pitch], p["touchdown"]])
+    free = np.array([True, GAITS[gait].double_support, True, True, True])
+    chart = np.zeros(5)
+    chart[free] = values["touchdown"]
+    q_touch, _ = charts.double_contact_configuration(robot, STANCE, float(p["step"][0]), chart)
+    values["heel_off"] = q_touch[3:] - v_touch * delta
+    values["heel_off_rates"] = v_touch
+    values["initial_rate"] = np.array([1.0 / delta])
+    # Path slopes per unit ṡ: the pitch's 2ε, then the joint rates (gait 4) or the free chart coordinates' rates
+    # (gaits 5, 6) of the flat-foot gait times the rotation's duration.
+    rates = v_touch if GAITS[gait].impact else p["touchdown_rates"]
+    values["touchdown_rates"] = np.concatenate([[2.0 * pitch], rates * delta])
+    return np.clip(problem.layout.pack(values), problem.layout.lower, problem.layout.upper)
