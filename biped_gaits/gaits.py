@@ -25,7 +25,7 @@ block               meaning                                                     
 ``heel_off_rates``  joint rates there (4-6)                                     . . . 6 6 6
 ``duration``        flat-foot duration, s                                       1 1 1 1 1 1
 ``middle``          joint angles at half the flat-foot phase                    6 6 6 6 6 6
-``initial_rate``    ṡ(0) of the toe rotation, 1/s (4-6)                         . . . 1 1 1
+``log_initial_rate`` ln ṡ(0) of the toe rotation, ṡ(0) in 1/s (4-6)              . . . 1 1 1
 ``ds_final``        back foot pitch, knees, torso at the end of double support  . . 4 . . 4
 ``ds_final_rates``  their rates                                                 . . 4 . . 4
 ``ds_duration``     double-support duration, s                                  . . 1 . . 1
@@ -39,6 +39,7 @@ followed by a toe rotation is ``heel_off``; its "final configuration" of the toe
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,7 +66,9 @@ INITIAL_RATE_BOUNDS = (0.5, 400.0)
 """Bounds on ``ṡ(0)``, the toe rotation's initial path rate, 1/s. At the upper one the toe rotation lasts about
 2 ms: where the rotation does not pay (table3's gait 4 below 0.7 m/s) the optimum shrinks it onto this bound,
 the flat-foot gait with a vanishing toe rotation. (With 40 1/s, 15 ms, that bound held gait 4 at 0.3 m/s at
-304 N² m s, twice gait 1's 162: an artefact; with 400 it is 155.)"""
+304 N² m s, twice gait 1's 162: an artefact; with 400 it is 155.) The parameter is ``ln ṡ(0)``: scaled linearly
+onto [−1, 1] over three decades, ``ṡ(0)`` itself had made a rotation of 20 1/s a hundredth of the range (rabbit's
+gait 4 then stopped at 0.775 m/s where it had reached 2.5 with the bound at 40)."""
 
 
 @dataclass(frozen=True)
@@ -275,7 +278,8 @@ def layout(robot: Biped, gait: int, options: GaitOptions) -> Layout:
         blocks += [_block("heel_off", joint_range), _block("heel_off_rates", joint_rates)]
     blocks += [_block("duration", [(0.05, options.max_phase_duration)]), _block("middle", joint_range)]
     if spec.toe_rotation:
-        blocks.append(_block("initial_rate", [INITIAL_RATE_BOUNDS]))
+        lowest, highest = INITIAL_RATE_BOUNDS
+        blocks.append(_block("log_initial_rate", [(math.log(lowest), math.log(highest))]))
     if spec.double_support:
         force = robot.friction * robot.mass * robot.gravity
         blocks += [_block("ds_final", [coordinate_bounds[0], knee_range, knee_range, closing_torso]),
@@ -395,6 +399,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
     records: list[Transition] = []
     flat_stance = [contact.flat_contact(robot, STANCE)]
     if spec.toe_rotation:
+        initial_rate = math.exp(float(p["log_initial_rate"][0]))
         heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, p["heel_off"], robot.legs[STANCE].toe_length)
         heel_off_v = transitions.held_velocity(robot, heel_off_q, flat_stance, np.eye(9)[3:], p["heel_off_rates"])
         selectors = charts.joint_selectors(robot, STANCE)
@@ -405,11 +410,12 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
                 derivatives.HeldContacts.at(robot, flat_stance), np.eye(9)[3:], seed["heel_off"],
                 seed["heel_off_rates"])
             toe_tangents = {"start_q": dq_heel_off, "start_v": dv_heel_off, "end_path": selectors @ dq_touch,
-                            "end_slope": selectors @ dv_touch, "initial_rate": seed["initial_rate"][0],
+                            "end_slope": selectors @ dv_touch,
+                            "initial_rate": initial_rate * seed["log_initial_rate"][0],
                             "t0": d_flat_duration}
         toe, toe_duration = toe_rotation(
             robot, STANCE, (heel_off_q, heel_off_v), (selectors @ q_touch, selectors @ v_touch),
-            float(p["initial_rate"][0]), grid, weights, flat_duration, options, toe_tangents)
+            initial_rate, grid, weights, flat_duration, options, toe_tangents)
         single_end = flat_duration + toe_duration
         flat_end = (p["heel_off"], p["heel_off_rates"])
         v_touch = toe.v[-1]  # the path slope times ṡ(1)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -325,7 +325,7 @@ def optimize(
     *,
     options: GaitOptions | None = None,
     start: np.ndarray | None = None,
-    starts: int | None = None,
+    starts: int | Sequence[str] | None = None,
     samples: int = 50,
     solver: str = "optim",
     max_iter: int = 300,
@@ -340,9 +340,9 @@ def optimize(
         speed: walking speed d/T, m/s.
         options: constraint settings (paper section 4.1 by default).
         start: parameter vector to start from (for instance a solved neighbour's ``parameters``), tried first.
-        starts: how many starts to try: the first of ``biped_gaits.starts.PORTFOLIO`` that apply to the gait
-            and the robot, after ``start`` when one is given; the cheapest optimum is kept. Default
-            ``DEFAULT_STARTS``, or 1 (``start`` alone) when a start is given.
+        starts: which starts to try, the cheapest optimum kept: a number N, the first N of
+            ``biped_gaits.starts.PORTFOLIO`` that apply to the gait and the robot (after ``start`` when one is
+            given), or names from it. Default ``DEFAULT_STARTS``, or 1 (``start`` alone) when a start is given.
         samples: evenly spaced output samples per phase written to the result.
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).
         max_iter: iteration limit of the solver, per solve.
@@ -378,12 +378,21 @@ def optimize(
         if start.shape != (problem.layout.size,) or not np.all(np.isfinite(start)):
             raise InvalidInput(f"start must be {problem.layout.size} finite parameters for gait {gait}")
         names.append("given")
-    count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
-    if not isinstance(count, int) or count < 1:
-        raise InvalidInput(f"starts {starts!r}: give a positive number of starts")
-    names += [name for name in portfolio.PORTFOLIO if portfolio.applicable(problem, name)]
+    if isinstance(starts, str) or (starts is not None and not isinstance(starts, int)):
+        chosen = [starts] if isinstance(starts, str) else list(starts)
+        unknown = [name for name in chosen if name not in portfolio.PORTFOLIO]
+        if unknown or not chosen:
+            raise InvalidInput(f"starts {starts!r}: give a number, or names from {', '.join(portfolio.PORTFOLIO)}")
+        names += [name for name in chosen if portfolio.applicable(problem, name) or name == "kinematic"]
+    else:
+        count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
+        if isinstance(count, bool) or count < 1:
+            raise InvalidInput(f"starts {starts!r}: give a positive number of starts")
+        names = (names + [name for name in portfolio.PORTFOLIO if portfolio.applicable(problem, name)])[:count]
+    if not names:
+        raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     settings = _Settings(solver, exact, max_iter, tol)
-    attempts = [_from_start(problem, base, name, settings, start) for name in names[:count]]
+    attempts = [_from_start(problem, base, name, settings, start) for name in names]
     best = _best(attempts)
     y = best.y
     grid, _ = _violations(problem, y)

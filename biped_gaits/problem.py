@@ -177,7 +177,7 @@ def kinematic_guess(problem: GaitProblem, shape: KinematicShape | None = None) -
         heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, heel_off, stance.toe_length)
         straight = selectors @ q_touch - selectors @ heel_off_q
         values["touchdown_rates"] = straight if spec.impact else _chart_slope(spec, straight)
-        values["initial_rate"] = np.array([1.0 / toe])
+        values["log_initial_rate"] = np.array([math.log(1.0 / toe)])
         values["heel_off_rates"] = straight[1:] / toe  # the straight path's joint slopes times ṡ(0)
     if spec.double_support:
         values["ds_final"] = np.array([foot, knee, knee, torso])

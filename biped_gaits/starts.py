@@ -21,6 +21,7 @@ gait and the robot) and keeps the cheapest optimum:
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -87,7 +88,7 @@ def embed_flat_foot(problem: GaitProblem, flat: np.ndarray) -> np.ndarray:
     q_touch, _ = charts.double_contact_configuration(robot, STANCE, float(p["step"][0]), chart)
     values["heel_off"] = q_touch[3:] - v_touch * delta
     values["heel_off_rates"] = v_touch
-    values["initial_rate"] = np.array([1.0 / delta])
+    values["log_initial_rate"] = np.array([math.log(1.0 / delta)])
     # Path slopes per unit ṡ: the pitch's 2ε, then the joint rates (gait 4) or the free chart coordinates' rates
     # (gaits 5, 6) of the flat-foot gait times the rotation's duration.
     rates = v_touch if GAITS[gait].impact else p["touchdown_rates"]

@@ -222,7 +222,8 @@ def test_toe_rotation_jacobians_match_central_differences():
     toe = step.phases[1]
     p = problem.layout.unpack(x0)
     selectors = charts.joint_selectors(ROBOT, "left")
-    x = np.concatenate([toe.q[0], toe.v[0], selectors @ toe.q[-1], p["touchdown_rates"], p["initial_rate"], [0.2]])
+    x = np.concatenate([toe.q[0], toe.v[0], selectors @ toe.q[-1], p["touchdown_rates"],
+                        np.exp(p["log_initial_rate"]), [0.2]])
     grid = np.linspace(0.0, 1.0, 7)
 
     def sample(y, tangents=None):
