@@ -188,9 +188,12 @@ class Attempt:
 
     def record(self) -> dict[str, Any]:
         """The attempt as the result file keeps it (``solver.attempts``)."""
-        return {"start": self.start, "solver": self.solver, "status": self.status, "cost": self.grid_cost,
+        def finite(value: float) -> float | None:  # JSON has no inf
+            return value if math.isfinite(value) else None
+
+        return {"start": self.start, "solver": self.solver, "status": self.status, "cost": finite(self.grid_cost),
                 "iterations": self.iterations, "evaluations": self.evaluations, "time_s": self.time_s,
-                "max_violation": self.violation}
+                "max_violation": finite(self.violation)}
 
 
 @dataclass(frozen=True)
@@ -271,7 +274,24 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
 
 def _from_start(problem: GaitProblem, robot: Biped, name: str, settings: _Settings,
                 given: np.ndarray | None = None) -> Attempt:
-    """The attempt from the start ``name`` of ``starts.PORTFOLIO`` (or ``"given"``: the parameters ``given``)."""
+    """The attempt from the start ``name`` of ``starts.PORTFOLIO`` (or ``"given"``: the parameters ``given``).
+
+    A point where the half step's linear systems are singular (a double support whose heel and toe coincide,
+    from a step shorter than the foot) ends the attempt ``failed`` with that reason, not with a traceback.
+    """
+    began = time.perf_counter()
+    try:
+        return _prepared(problem, robot, name, settings, given)
+    except np.linalg.LinAlgError as error:
+        return Attempt(name, settings.solver, "failed", f"the solve from the {name} start reached a point where the "
+                       f"half step cannot be evaluated ({error}: a degenerate contact geometry)",
+                       np.clip(problem.initial_guess(), -1.0, 1.0), math.inf, time_s=time.perf_counter() - began,
+                       violation=math.inf)
+
+
+def _prepared(problem: GaitProblem, robot: Biped, name: str, settings: _Settings,
+              given: np.ndarray | None) -> Attempt:
+    """``_from_start`` without its guard."""
     if name == "given":
         assert given is not None
         return _attempt(problem, np.clip(problem.scaled(given), -1.0, 1.0), name, settings)
@@ -283,8 +303,8 @@ def _from_start(problem: GaitProblem, robot: Biped, name: str, settings: _Settin
         return _chain(stages, stages[0].initial_guess(), name, settings)
     assert name == "flat_foot"
     flat_problem = GaitProblem(robot, portfolio.FLAT_FOOT_GAIT[problem.gait], problem.speed, problem.options)
-    flat = _from_start(flat_problem, robot, "homotopy" if portfolio.applicable(flat_problem, "homotopy")
-                       else "kinematic", settings)
+    flat = _prepared(flat_problem, robot, "homotopy" if portfolio.applicable(flat_problem, "homotopy")
+                     else "kinematic", settings, None)
     embedded = portfolio.embed_flat_foot(problem, flat_problem.parameters(flat.y))
     attempt = _attempt(problem, problem.scaled(embedded), name, settings)
     return _added(attempt, flat)

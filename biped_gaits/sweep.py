@@ -31,6 +31,8 @@ SPEED_DIGITS = 3
 """Speeds are rounded to mm/s in file names and comparisons."""
 GIVE_UP = 2
 """Failed speeds in a row, past an optimal one, after which a sweep stops going faster with a gait."""
+CONSISTENCY = 0.005
+"""A neighbour's optimum that lowers a speed's cost by more than this share replaces it (``_consistent``)."""
 
 
 def result_name(gait: int, speed: float) -> str:
@@ -55,30 +57,56 @@ def solve_with_continuation(
     compare: bool = False,
     **options: Any,
 ) -> GaitResult:
-    """Optimize from the neighbour's parameters, then from the kinematic guess; return the best result.
+    """Optimize from the neighbour's optimum and, where asked, from the default portfolio's first start.
 
-    Each start runs every solver in turn until one ends optimal. The kinematic guess (when ``kinematic``) is
-    tried when the neighbour's start did not end optimal, or always with ``compare``: then the cheaper optimal
-    result is kept.
+    The portfolio's first start (``biped_gaits.starts.PORTFOLIO``: the knee homotopy from the kinematic guess
+    on the paper robots) is tried when ``kinematic`` and there is no optimal neighbour, or always with
+    ``compare``; ``optimize`` keeps the cheaper optimum. Each solver runs in turn until one ends optimal.
 
     Raises:
         ValueError: when there is no start to try (no optimal neighbour and ``kinematic`` false).
     """
-    starts: list[np.ndarray | None] = [np.asarray(neighbour.parameters)] if neighbour and neighbour.optimal else []
-    starts += [None] if kinematic else []
-    if not starts:
+    start = np.asarray(neighbour.parameters) if neighbour and neighbour.optimal else None
+    portfolio = 1 if kinematic and (compare or start is None) else 0
+    if start is None and not portfolio:
         raise ValueError("no start to try: give an optimal neighbour or allow the kinematic guess")
     best: GaitResult | None = None
-    for start in starts:
-        for solver in solvers:
-            result = optimize(robot, gait, speed, start=start, solver=solver, **options)
-            best = _better(best, result)
-            if result.optimal:
-                break
-        if best is not None and best.optimal and not compare:
+    for solver in solvers:
+        result = optimize(robot, gait, speed, start=start, starts=portfolio + (start is not None), solver=solver,
+                          **options)
+        best = _better(best, result)
+        if result.optimal:
             break
     assert best is not None
     return best
+
+
+def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store: Store | None,
+                on_result: Callable[[GaitResult], None] | None = None, **options: Any) -> None:
+    """Re-solve every speed from its neighbours' optima until none lowers a cost by more than ``CONSISTENCY``.
+
+    Continuation stays in the basin it started in, so an upward and a downward pass can leave a spike (table3's
+    gait 4 in the previous release: 1265, 2100 and 1409 N² m s at 0.8, 0.9 and 1.0 m/s). Each (speed,
+    neighbour optimum) pair is solved once; a result that improves is stored and its neighbours are tried again.
+    """
+    tried: set[tuple[float, float, float]] = set()
+    changed = True
+    while changed:
+        changed = False
+        ordered = sorted(results)
+        for index, speed in enumerate(ordered):
+            for other in ordered[max(index - 1, 0): index] + ordered[index + 1: index + 2]:
+                neighbour = results[other]
+                if not neighbour.optimal or (speed, other, neighbour.cost) in tried:
+                    continue
+                tried.add((speed, other, neighbour.cost))
+                current = results[speed]
+                retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
+                if retry.optimal and (not current.optimal or retry.cost < (1.0 - CONSISTENCY) * current.cost):
+                    results[speed] = _keep(store, retry)
+                    changed = True
+                    if on_result:
+                        on_result(retry)
 
 
 @dataclass
@@ -142,6 +170,7 @@ def sweep_gait(
     resolution: float | None = None,
     give_up: int | None = GIVE_UP,
     compare_starts: bool = True,
+    consistent: bool = True,
     **options: Any,
 ) -> list[GaitResult]:
     """Solve one gait over speeds by continuation in both directions; stored results are reused (resume).
@@ -149,7 +178,7 @@ def sweep_gait(
     Upward first, each speed started from its slower solved neighbour, until ``give_up`` speeds in a row past
     an optimal one fail (the faster speeds are not tried: past its largest speed a gait's every start fails,
     slowly); then downward, where a speed that did not end optimal is tried again from its faster solved
-    neighbour (the better result is kept). With
+    neighbour (the better result is kept); then the consistency pass (``consistent``). With
     ``resolution``, the largest reachable speed is then refined by bisection between the fastest optimal speed
     and the next one (``max_speed``); those results are stored and returned too.
 
@@ -161,9 +190,12 @@ def sweep_gait(
         on_result: called after each speed (e.g. to advance a progress bar).
         resolution: m/s, the bisection's resolution (None: no refinement).
         give_up: consecutive failures past an optimal speed that end the upward pass (None: try every speed).
-        compare_starts: on the upward pass, also solve each speed from the kinematic guess when its neighbour's
-            start ended optimal, and keep the cheaper: continuation stays in the basin it started in (table3's
-            gait 4 at 1.2 m/s: 3625 N² m s from its neighbour, 1783 from the kinematic guess).
+        compare_starts: on the upward pass, also solve each speed from the portfolio's first start when its
+            neighbour's start ended optimal, and keep the cheaper: continuation stays in the basin it started in
+            (table3's gait 4 at 1.2 m/s in an earlier release: 3625 N² m s from its neighbour, 1783 from the
+            kinematic guess).
+        consistent: after both passes, re-solve each speed from its neighbours' optima until none lowers a cost
+            by more than ``CONSISTENCY`` (``_consistent``): one curve, without spikes between basins.
         options: passed to ``solve_with_continuation`` (``solvers``) and ``optimize`` (samples, ...).
     """
     robot = robot if isinstance(robot, Biped) else load_robot(robot)
@@ -188,6 +220,8 @@ def sweep_gait(
             retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
             results[speed] = _keep(store, _better(results[speed], retry))
         neighbour = results[speed] if results[speed].optimal else neighbour
+    if consistent:
+        _consistent(robot, gait, results, store, **options)
     reached = [speed for speed in ordered if results[speed].optimal]
     beyond = [speed for speed in ordered if reached and speed > reached[-1]]
     if resolution and beyond:

@@ -106,20 +106,22 @@ def test_sweep_refines_the_largest_speed_past_the_fastest_optimal_one(tmp_path):
     assert sorted(r.speed for r in store.results()) == speeds
 
 
-def test_the_kinematic_guess_is_compared_and_the_cheaper_optimum_kept(monkeypatch):
+def test_the_portfolio_is_compared_with_the_neighbour_on_the_way_up(monkeypatch):
+    """With ``compare`` one optimize call gets the neighbour's start and the portfolio's first start (it keeps the
+    cheaper optimum); without, the neighbour alone; without a neighbour, the portfolio alone."""
     import importlib
     from types import SimpleNamespace
 
     module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
     calls = []
 
-    def fake_optimize(robot, gait, speed, start=None, solver="optim", **options):
-        calls.append("kinematic" if start is None else "neighbour")
-        return SimpleNamespace(optimal=True, cost=1.0 if start is None else 2.0, parameters=[0.0])
+    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", **options):
+        calls.append((start is not None, starts))
+        return SimpleNamespace(optimal=True, cost=1.0, parameters=[0.0])
 
     monkeypatch.setattr(module, "optimize", fake_optimize)
     neighbour = SimpleNamespace(optimal=True, parameters=[0.0])
-    kept = module.solve_with_continuation(None, 4, 1.2, neighbour, compare=True)
-    assert calls == ["neighbour", "kinematic"] and kept.cost == 1.0
-    calls.clear()
-    assert module.solve_with_continuation(None, 4, 1.2, neighbour).cost == 2.0 and calls == ["neighbour"]
+    module.solve_with_continuation(None, 4, 1.2, neighbour, compare=True)
+    module.solve_with_continuation(None, 4, 1.2, neighbour)
+    module.solve_with_continuation(None, 4, 1.2, None)
+    assert calls == [(True, 2), (True, 1), (False, 1)]

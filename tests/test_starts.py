@@ -1,0 +1,75 @@
+"""The starts of ``optimize``: the portfolio, its record, the flat-foot embedding, and starts that go wrong."""
+
+import time
+
+import numpy as np
+import pytest
+
+from biped_gaits import load_robot, optimize
+from biped_gaits.errors import InvalidInput
+from biped_gaits.problem import GaitProblem, KinematicShape
+from biped_gaits.starts import FLAT_FOOT_GAIT, VANISHING_ROTATION, embed_flat_foot, knee_homotopy
+
+WALL_TIME_TOLERANCE = 0.05
+"""``solver.time_s`` against the wall time of the call (issue: within 5 %)."""
+
+
+@pytest.fixture(scope="module")
+def gait1():
+    """Gait 1 of table3 at 0.5 m/s from two starts, and the wall time of the call."""
+    began = time.perf_counter()
+    result = optimize("table3", 1, 0.5, starts=["homotopy", "kinematic"], samples=5)
+    return result, time.perf_counter() - began
+
+
+def test_every_start_is_recorded_and_the_cheapest_optimum_kept(gait1):
+    result, _ = gait1
+    attempts = result.solver["attempts"]
+    assert [a["start"] for a in attempts] == ["homotopy", "kinematic"]
+    optimal = [a["cost"] for a in attempts if a["status"] == "optimal"]
+    assert result.status == "optimal" and result.solver["grid_cost"] == min(optimal)
+    assert result.solver["starts"] == {"tried": 2, "optimal": len(optimal),
+                                       "within_1_percent": sum(c <= 1.01 * min(optimal) for c in optimal)}
+    assert result.solver["iterations"] == next(a["iterations"] for a in attempts if a["cost"] == min(optimal))
+
+
+def test_time_s_is_the_wall_time_of_the_whole_call(gait1):
+    result, wall = gait1
+    assert abs(result.solver["time_s"] - wall) <= WALL_TIME_TOLERANCE * wall
+    assert sum(a["time_s"] for a in result.solver["attempts"]) <= result.solver["time_s"]
+
+
+def test_the_knee_homotopy_ends_at_the_problem_itself(table3):
+    problem = GaitProblem(table3, 1, 0.5)
+    stages = knee_homotopy(problem)
+    floor = table3.lower[table3.legs["left"].knee - 3]
+    assert floor > 0.0 and stages[-1] == problem.options
+    assert [s.joint_ranges[-1][1] for s in stages[:-1]] == pytest.approx([0.0, 0.5 * floor])
+
+
+@pytest.mark.parametrize("gait", [4, 5, 6])
+def test_a_flat_foot_optimum_embedded_has_a_time_law(table3, gait):
+    """At 0.4 m/s, where the kinematic guess of a toe-rotation gait has none (its s(t) does not exist)."""
+    kinematic = GaitProblem(table3, gait, 0.4)
+    assert not kinematic.evaluate(kinematic.initial_guess()).regular
+    flat = optimize(table3, FLAT_FOOT_GAIT[gait], 0.4, starts=["kinematic"], samples=5, max_iter=60)
+    embedded = kinematic.evaluate(kinematic.scaled(embed_flat_foot(kinematic, np.array(flat.parameters))))
+    assert embedded.regular
+    assert embedded.phases[1].duration == pytest.approx(VANISHING_ROTATION, rel=0.1)
+    assert embedded.duration == pytest.approx(flat.duration, rel=1e-3)
+
+
+def test_a_degenerate_start_fails_with_its_reason_and_no_traceback(table3):
+    """A step of 0.3 leg lengths puts gait 3's front heel behind the back toe: the double support is singular."""
+    problem = GaitProblem(table3, 3, 0.7)
+    start = problem.parameters(problem.initial_guess(KinematicShape(step=0.3)))
+    result = optimize(table3, 3, 0.7, start=start, samples=5)
+    assert result.status == "failed" and "singular" in result.message
+    assert result.solver["attempts"][0]["cost"] is None
+
+
+def test_unknown_starts_are_bad_input(table3):
+    with pytest.raises(InvalidInput, match="homotopy"):
+        optimize(table3, 1, 0.5, starts=["sideways"])
+    with pytest.raises(InvalidInput, match="positive"):
+        optimize(table3, 1, 0.5, starts=0)
