@@ -42,8 +42,9 @@ def main() -> None:
                     continue
                 optimal += result["status"] == "optimal"
                 starts = result["solver"]["starts"]
-                print(f"{gait:>4} {speed:>5} {result['status']:>16} {result['cost']:9.1f} {result['solver']['start']:>10} "
-                      f"{starts['optimal']:>6} of {starts['tried']:<5} {wall:7.1f}", flush=True)
+                print(f"{gait:>4} {speed:>5} {result['status']:>16} {result['cost']:9.1f} "
+                      f"{result['solver']['start']:>10} {starts['optimal']:>6} of {starts['tried']:<5} {wall:7.1f}",
+                      flush=True)
     print(f"{optimal} of {total} optimal")
 
 

@@ -5,7 +5,7 @@ import time
 import numpy as np
 import pytest
 
-from biped_gaits import load_robot, optimize
+from biped_gaits import optimize
 from biped_gaits.errors import InvalidInput
 from biped_gaits.problem import GaitProblem, KinematicShape
 from biped_gaits.starts import FLAT_FOOT_GAIT, VANISHING_ROTATION, embed_flat_foot, knee_homotopy
