@@ -10,9 +10,9 @@ from .common import (
     EXIT_NOT_OPTIMAL,
     Commands,
     add_problem_options,
-    grid_options,
     output_file,
     output_folder,
+    problem_options,
     progress,
 )
 
@@ -49,7 +49,7 @@ def run(arguments: argparse.Namespace) -> int:
     html = output_file(arguments.html, "--html", ".html") if arguments.html else None
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}"):
         result = optimize(robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
-                          solver=arguments.solver, options=grid_options(arguments.grid),
+                          solver=arguments.solver, options=problem_options(arguments),
                           derivatives=arguments.derivatives)
     kept = not result.optimal and not arguments.force and _holds_an_optimal_result(out)
     print(f"{result.status}: cost {result.cost:.6g} N² m s, step {result.step_length:.4f} m, half step "

@@ -12,8 +12,8 @@ from .common import (
     Commands,
     add_problem_options,
     default_sweep_folder,
-    grid_options,
     output_folder,
+    problem_options,
 )
 
 
@@ -76,7 +76,7 @@ def run(arguments: argparse.Namespace) -> int:
         results = sweep(arguments.robot, gaits, speeds, out, workers=arguments.workers, progress=advance,
                         scheduler=arguments.scheduler, resolution=arguments.resolution or None,
                         output_samples=arguments.samples, solvers=(arguments.solver,),
-                        options=grid_options(arguments.grid), compare_starts=not arguments.neighbour_only)
+                        options=problem_options(arguments), compare_starts=not arguments.neighbour_only)
     except KeyboardInterrupt:
         for bar in bars:
             bar.close()
