@@ -46,8 +46,8 @@ optima that optim reaches too (gaits 1 and 2 at 0.5 and 0.4 m/s), 0.69 at gait 3
 0.7 m/s from the kinematic guess (optim reaches 1466 from there); it once stopped after one iteration,
 'optimal', at 19701 on gait 1 where other starts reach 750."""
 DERIVATIVES = ("exact", "finite_differences")
-DEFAULT_STARTS = 3
-"""Starts ``optimize`` tries by default (``starts.PORTFOLIO``)."""
+DEFAULT_STARTS = 2
+"""Starts ``optimize`` tries by default (the first of ``starts.ordered``)."""
 
 
 def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_iter: int,
@@ -361,8 +361,8 @@ def optimize(
         options: constraint settings (paper section 4.1 by default).
         start: parameter vector to start from (for instance a solved neighbour's ``parameters``), tried first.
         starts: which starts to try, the cheapest optimum kept: a number N, the first N of
-            ``biped_gaits.starts.PORTFOLIO`` that apply to the gait and the robot (after ``start`` when one is
-            given), or names from it. Default ``DEFAULT_STARTS``, or 1 (``start`` alone) when a start is given.
+            ``biped_gaits.starts.ordered(problem)`` (after ``start`` when one is given), or names from
+            ``biped_gaits.starts.PORTFOLIO``. Default ``DEFAULT_STARTS``, or 1 (``start`` alone) when a start is given.
         output_samples: evenly spaced samples per phase written to the result (the constraint grid is
             ``options.samples``).
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).
@@ -409,7 +409,7 @@ def optimize(
         count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
         if isinstance(count, bool) or count < 1:
             raise InvalidInput(f"starts {starts!r}: give a positive number of starts")
-        names = (names + [name for name in portfolio.PORTFOLIO if portfolio.applicable(problem, name)])[:count]
+        names = (names + portfolio.ordered(problem))[:count]
     if not names:
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     settings = _Settings(solver, exact, max_iter, tol)

@@ -145,7 +145,8 @@ def kinematic_guess(problem: GaitProblem, shape: KinematicShape | None = None) -
     mid-swing the hip is above the stance ankle and the swing knee bends 0.8 rad; at heel-off the joints are
     half-way between mid-swing and touchdown with the stance foot flat. The toe rotation's path runs straight
     from heel-off to touchdown at the constant rate 1 / duration, which sets the heel-off joint velocities; the
-    other boundary velocities and the front heel's force start at zero.
+    other boundary velocities and the front heel's force start at zero. Where the toe rotation would have no time
+    law (eq. (24)), the step grows by ``LONGER_STEP`` until it has one.
     """
     robot, speed, options = problem.robot, problem.speed, problem.options
     shape = shape or KinematicShape()
@@ -153,36 +154,55 @@ def kinematic_guess(problem: GaitProblem, shape: KinematicShape | None = None) -
     step = robot.leg_length * (0.45 + 0.35 * speed if shape.step is None else shape.step)
     if not math.isfinite(step):
         raise InvalidInput(f"speed {speed!r} m/s: give a finite positive walking speed")
-    total = step / speed
     knee_floor = float(robot.lower[robot.legs[STANCE].knee - 3])
     torso, knee, foot = 0.05, max(shape.knee, knee_floor + 0.02), 0.15
-    double = max(shape.double_share * total, options.min_double_support + 0.01) if spec.double_support else 0.0
-    toe = shape.toe_share * total if spec.toe_rotation else 0.0
     chart = np.array([foot if spec.toe_rotation else 0.0, -foot if spec.double_support else 0.0, knee, knee, torso])
     free = np.array([spec.toe_rotation, spec.double_support, True, True, True])
-    values: dict[str, np.ndarray] = {
-        "step": np.array([step]), "touchdown": chart[free], "duration": np.array([total - toe - double]),
-        "middle": middle_joints(robot, knee, 0.8, -0.1, torso),
-    }
-    for block in problem.layout.blocks:
-        if block.name.endswith("rates") or block.name == "front_force":
-            values[block.name] = np.zeros(block.size)
-    if spec.toe_rotation:
-        q_touch, _ = charts.double_contact_configuration(robot, STANCE, step, chart)
-        heel_off = 0.5 * (values["middle"] + q_touch[3:])
-        stance = robot.legs[STANCE]
-        heel_off[stance.ankle - 3] = -torso - heel_off[stance.hip - 3] - heel_off[stance.knee - 3]
-        values["heel_off"] = heel_off
-        selectors = charts.joint_selectors(robot, STANCE)
-        heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, heel_off, stance.toe_length)
-        straight = selectors @ q_touch - selectors @ heel_off_q
-        values["touchdown_rates"] = straight if spec.impact else _chart_slope(spec, straight)
-        values["log_initial_rate"] = np.array([math.log(1.0 / toe)])
-        values["heel_off_rates"] = straight[1:] / toe  # the straight path's joint slopes times ṡ(0)
-    if spec.double_support:
-        values["ds_final"] = np.array([foot, knee, knee, torso])
-        values["ds_duration"] = np.array([double])
-    return problem.layout.pack(values)
+
+    def pack(step: float, toe: float) -> np.ndarray:
+        total = step / speed
+        double = max(shape.double_share * total, options.min_double_support + 0.01) if spec.double_support else 0.0
+        values: dict[str, np.ndarray] = {
+            "step": np.array([step]), "touchdown": chart[free], "duration": np.array([total - toe - double]),
+            "middle": middle_joints(robot, knee, 0.8, -0.1, torso),
+        }
+        for block in problem.layout.blocks:
+            if block.name.endswith("rates") or block.name == "front_force":
+                values[block.name] = np.zeros(block.size)
+        if spec.toe_rotation:
+            q_touch, _ = charts.double_contact_configuration(robot, STANCE, step, chart)
+            heel_off = 0.5 * (values["middle"] + q_touch[3:])
+            stance = robot.legs[STANCE]
+            heel_off[stance.ankle - 3] = -torso - heel_off[stance.hip - 3] - heel_off[stance.knee - 3]
+            values["heel_off"] = heel_off
+            selectors = charts.joint_selectors(robot, STANCE)
+            heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, heel_off, stance.toe_length)
+            straight = selectors @ q_touch - selectors @ heel_off_q
+            values["touchdown_rates"] = straight if spec.impact else _chart_slope(spec, straight)
+            values["log_initial_rate"] = np.array([math.log(1.0 / toe)])
+            values["heel_off_rates"] = straight[1:] / toe  # the straight path's joint slopes times ṡ(0)
+        if spec.double_support:
+            values["ds_final"] = np.array([foot, knee, knee, torso])
+            values["ds_duration"] = np.array([double])
+        return problem.layout.pack(values)
+
+    if not spec.toe_rotation:
+        return pack(step, 0.0)
+    # A short step can leave the toe rotation without a time law (the robot turns backward about the toe at
+    # heel-off, I(0) < 0: table3's gaits 4-6 below 1 m/s); the step then grows until it has one.
+    lengths = np.arange(step, MAX_GUESS_STEP * robot.leg_length, LONGER_STEP * robot.leg_length)
+    for longer in (float(length) for length in lengths):
+        x = pack(longer, shape.toe_share * longer / speed)
+        inside = np.clip(x, problem.layout.lower, problem.layout.upper)
+        if half_step(robot, problem.gait, inside, options).regular:
+            return x
+    return pack(step, shape.toe_share * step / speed)
+
+
+LONGER_STEP = 0.05
+"""Increment of a toe-rotation gait's kinematic step in search of a time law, leg lengths."""
+MAX_GUESS_STEP = 1.2
+"""Longest kinematic step tried, leg lengths."""
 
 
 def _chart_slope(spec: GaitSpec, straight: np.ndarray) -> np.ndarray:

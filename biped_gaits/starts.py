@@ -1,22 +1,26 @@
 """Where a solve starts: the kinematic guesses, the knee-range homotopy and the flat-foot embedding.
 
 These problems have many local optima, and which one a solver reaches depends on its start. ``optimize`` runs
-a small deterministic portfolio of the starts below (``PORTFOLIO``, the first ``starts`` that apply to the
-gait and the robot) and keeps the cheapest optimum:
+a small deterministic portfolio of the starts below (the first ``starts`` of ``ordered(problem)``) and keeps
+the cheapest optimum:
 
+``flat_foot`` (gaits 4-6)
+    the optimum of the same gait without the toe rotation (gait 1, 2 or 3 at the same speed, from its own
+    knee homotopy) with a vanishing toe rotation inserted before touchdown (``embed_flat_foot``).
 ``homotopy``
     the knee range's lower end as a homotopy parameter: the kinematic guess solved with the knees free to
     stretch fully, then with the lower end at half its value, then at its value, each from the last optimum
     (``knee_homotopy``). With the paper robots' 6° range the kinematic guess alone lands gait 1 of table3 at
-    0.5 m/s in an optimum four times dearer (3195 instead of 750 N² m s).
+    0.5 m/s in an optimum four times dearer (3195 instead of 749 N² m s).
 ``kinematic``
     ``problem.kinematic_guess`` (``KinematicShape()``).
-``flat_foot`` (gaits 4-6)
-    the optimum of the same gait without the toe rotation (gait 1, 2 or 3 at the same speed, from its own
-    kinematic homotopy) with a vanishing toe rotation inserted before touchdown (``embed_flat_foot``): its time
-    law always exists, where a kinematic guess at a low speed often has none.
-``bent_knees``, ``long_step``, ``long_toe``
-    kinematic guesses of other shapes: knees bent 0.3 rad; a step of 0.9 leg lengths; a toe rotation of 30 %.
+``long_step``, ``bent_knees``, ``long_toe``
+    kinematic guesses of other shapes: a step of 0.9 leg lengths; knees bent 0.3 rad; a toe rotation of 30 %.
+
+The order (``ORDER``) is measured (``python benchmarks/starts.py``, every start alone on 18 cases of the three
+robots): the flat-foot gaits reach their best from the homotopy, the toe-rotation gaits from the flat-foot
+embedding or the kinematic guess, whichever; the toe gaits' homotopy reaches the same optima as those two but
+slowly at low speeds (table3's gait 4 at 0.4 m/s: 500 iterations, the embedding 111).
 """
 
 from __future__ import annotations
@@ -31,8 +35,11 @@ from .gaits import GAITS, STANCE, half_step
 from .options import GaitOptions
 from .problem import GaitProblem, KinematicShape
 
-PORTFOLIO = ("homotopy", "kinematic", "flat_foot", "bent_knees", "long_step", "long_toe")
-"""The starts in the order ``optimize`` tries them."""
+PORTFOLIO = ("flat_foot", "homotopy", "kinematic", "long_step", "bent_knees", "long_toe")
+"""Every start by name."""
+ORDER = {"without_toe_rotation": ("homotopy", "kinematic", "long_step", "bent_knees"),
+         "with_toe_rotation": ("flat_foot", "kinematic", "homotopy", "long_step", "long_toe", "bent_knees")}
+"""The order in which ``optimize`` tries the starts, for the gaits without and with the toe rotation."""
 SHAPES = {"kinematic": KinematicShape(), "bent_knees": KinematicShape(knee=0.3),
           "long_step": KinematicShape(step=0.9), "long_toe": KinematicShape(toe_share=0.3)}
 """The kinematic starts of ``PORTFOLIO``."""
@@ -43,6 +50,12 @@ VANISHING_ROTATION = 0.003
 VANISHING_PITCH = 1e-4
 """Stance foot pitch at the end of that rotation, rad (the heel 0.02 mm up on table3; its rate at touchdown,
 ``2 ε ṡ``, 0.07 rad/s, leaves the flat-foot gait's touchdown velocity all but unchanged)."""
+
+
+def ordered(problem: GaitProblem) -> list[str]:
+    """The starts of ``ORDER`` that apply to ``problem``, in order."""
+    kind = "with_toe_rotation" if GAITS[problem.gait].toe_rotation else "without_toe_rotation"
+    return [name for name in ORDER[kind] if applicable(problem, name)]
 
 
 def applicable(problem: GaitProblem, name: str) -> bool:

@@ -72,8 +72,8 @@ def solve_with_continuation(
 ) -> GaitResult:
     """Optimize from the neighbour's optimum and, where asked, from the default portfolio's first start.
 
-    The portfolio's first start (``biped_gaits.starts.PORTFOLIO``: the knee homotopy from the kinematic guess
-    on the paper robots) is tried when ``kinematic`` and there is no optimal neighbour, or always with
+    The portfolio's first start (``biped_gaits.starts.ordered``: the knee homotopy, or for the toe-rotation
+    gaits the flat-foot embedding) is tried when ``kinematic`` and there is no optimal neighbour, or always with
     ``compare``; ``optimize`` keeps the cheaper optimum. Each solver runs in turn until one ends optimal.
 
     Raises:
