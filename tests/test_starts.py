@@ -49,14 +49,26 @@ def test_the_knee_homotopy_ends_at_the_problem_itself(table3):
 
 @pytest.mark.parametrize("gait", [4, 5, 6])
 def test_a_flat_foot_optimum_embedded_has_a_time_law(table3, gait):
-    """At 0.4 m/s, where the kinematic guess of a toe-rotation gait has none (its s(t) does not exist)."""
-    kinematic = GaitProblem(table3, gait, 0.4)
-    assert not kinematic.evaluate(kinematic.initial_guess()).regular
+    """At 0.4 m/s, where the kinematic guess of the default step has none (its s(t) does not exist)."""
+    problem = GaitProblem(table3, gait, 0.4)
     flat = optimize(table3, FLAT_FOOT_GAIT[gait], 0.4, starts=["kinematic"], output_samples=5, max_iter=60)
-    embedded = kinematic.evaluate(kinematic.scaled(embed_flat_foot(kinematic, np.array(flat.parameters))))
+    embedded = problem.evaluate(problem.scaled(embed_flat_foot(problem, np.array(flat.parameters))))
     assert embedded.regular
     assert embedded.phases[1].duration == pytest.approx(VANISHING_ROTATION, rel=0.1)
     assert embedded.duration == pytest.approx(flat.duration, rel=1e-3)
+
+
+@pytest.mark.parametrize("gait", [4, 5, 6])
+def test_a_kinematic_guess_lengthens_its_step_until_its_toe_rotation_has_a_time_law(table3, gait, monkeypatch):
+    """Table3's default step at 0.4 m/s (0.59 leg lengths) turns the robot backward about the toe at heel-off."""
+    problem = GaitProblem(table3, gait, 0.4)
+    guess = problem.initial_guess()
+    assert problem.evaluate(guess).regular
+    assert problem.parameters(guess)[0] > 0.59 * table3.leg_length + 1e-9
+    monkeypatch.setattr("biped_gaits.problem.MAX_GUESS_STEP", 0.0)  # no longer step tried: the default's
+    default = problem.initial_guess()
+    assert problem.parameters(default)[0] == pytest.approx(0.59 * table3.leg_length)
+    assert not problem.evaluate(default).regular
 
 
 def test_a_degenerate_start_fails_with_its_reason_and_no_traceback(table3):
