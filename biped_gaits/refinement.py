@@ -46,12 +46,8 @@ Solve = Callable[[GaitProblem, np.ndarray], dict[str, Any]]
 
 
 def grid_only(options: GaitOptions) -> frozenset[str]:
-    """The constraints held on the optimizer's grid only: the clearance sinusoid in time (module docstring).
-
-    Time is the only clearance profile here; with the profile along the ground (issue 15) this is for
-    ``options.clearance_profile == "time"`` only.
-    """
-    return frozenset({"clearance"})
+    """The constraints held on the optimizer's grid only: the clearance sinusoid in time (module docstring)."""
+    return frozenset({"clearance"}) if options.clearance_profile == "time" else frozenset()
 
 
 def dense_samples(problem: GaitProblem) -> int:

@@ -51,9 +51,10 @@ def test_check_with_the_dense_samples_sees_what_the_result_reports(unrefined, tm
     """``check --samples 200`` re-samples the motion the optimizer saw: its largest violation is the file's."""
     path = unrefined.save(tmp_path / "unrefined.json")
     assert main(["check", str(path), "--samples", str(DENSE_SAMPLES)]) == 0
-    assert "violated on these samples" in capsys.readouterr().out
-    seen = max(check_result(unrefined.resampled(DENSE_SAMPLES)).violations.values())
-    assert seen == pytest.approx(unrefined.violations["between_grid_points"], rel=1e-6)
+    assert "exceeded on these samples" in capsys.readouterr().out
+    check = check_result(unrefined.resampled(DENSE_SAMPLES))
+    assert check.exceeded()
+    assert max(check.violations.values()) == pytest.approx(unrefined.violations["between_grid_points"], rel=1e-6)
 
 
 def test_rows_at_other_instants_sample_the_same_motion():

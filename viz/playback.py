@@ -6,16 +6,14 @@ ZMP as a marker, with meshcat's animation controls ("Open Controls", then "Anima
 
 from __future__ import annotations
 
-import os
 import subprocess
-import tempfile
 import webbrowser
 from dataclasses import dataclass
 from pathlib import Path
 
 import meshcat
 
-from biped_gaits import load_robot
+from biped_gaits.files import write_atomically
 from biped_gaits.result import GaitResult
 
 from . import meshcat_server
@@ -63,7 +61,7 @@ def play(result: GaitResult, open_browser: bool = False, half_steps: int = DEFAU
     server, zmq_url, url = meshcat_server.start()
     try:
         viewer = meshcat.Visualizer(zmq_url=zmq_url)
-        robot = load_robot(result.robot["urdf"] or result.robot["name"])
+        robot = result.load_biped()
         draw(viewer, robot, walk(result, robot, half_steps), repetitions=LOOPS)
     except BaseException:
         server.terminate()
@@ -85,19 +83,8 @@ def export_html(result: GaitResult, path: str | Path, half_steps: int = DEFAULT_
         half_steps: how many half steps to walk before the animation starts over.
 
     """
-    robot = load_robot(result.robot["urdf"] or result.robot["name"])
+    robot = result.load_biped()
     viewer = recorder()
     draw(viewer, robot, walk(result, robot, half_steps), repetitions=LOOPS)
     title = f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s"
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            stream.write(page_html(viewer, title))
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
-    return path
+    return write_atomically(path, page_html(viewer, title))

@@ -3,19 +3,22 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
+import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
-
-from tqdm import tqdm
+from pathlib import Path
 
 from ..errors import InvalidInput
-from ..options import GaitOptions
+from ..options import CLEARANCE_PROFILES, PRESETS, GaitOptions, JointRange
 
 EXIT_NOT_OPTIMAL = 1
 """A result that is not optimal (or, for ``check``, not consistent)."""
 EXIT_BAD_INPUT = 2
 """Bad input: one line on stderr, nothing written."""
+EXIT_INTERRUPTED = 130
+"""Ctrl-C: 128 + SIGINT, the shell's convention."""
 
 Commands = argparse._SubParsersAction  # the object ``add_subparsers`` returns
 
@@ -28,18 +31,94 @@ def add_problem_options(command: argparse.ArgumentParser) -> None:
                          help="this project's SQP, or SciPy's SLSQP for comparison")
     command.add_argument("--grid", type=int, default=GaitOptions.samples,
                          help="constraint grid points per phase (the paper's 20)")
+    command.add_argument("--clearance-profile", choices=CLEARANCE_PROFILES, default=GaitOptions.clearance_profile,
+                         help="the swing foot stays above 3 cm × sin(π p): p its horizontal progress from lift-off "
+                              "to touchdown (position), or the time through the single support (time)")
+    command.add_argument("--joint-range", action="append", default=[], metavar="JOINT=LOW:HIGH",
+                         help="replace a joint's position range, degrees, JOINT a role (hip, knee, ankle: both legs) "
+                              "or a URDF joint name; an empty end keeps the URDF's (knee=0: lets the knees "
+                              "stretch fully); repeat for several joints")
+    command.add_argument("--preset", choices=sorted(PRESETS),
+                         help="named joint ranges: straight-knees = knee=0: (the release before the 6° knee range)")
 
 
-def grid_options(points: int) -> GaitOptions:
-    """Default constraint settings with ``points`` grid points per phase."""
-    if points < 3:
-        raise InvalidInput(f"--grid {points}: give at least 3 grid points per phase")
-    return GaitOptions(samples=points)
+def default_sweep_folder(robot: str) -> Path:
+    """The folder ``sweep`` writes and ``report`` reads by default: ``sweep/NAME`` (a URDF's file name)."""
+    return Path("sweep") / (Path(robot).stem if robot.endswith(".urdf") else robot)
+
+
+def output_file(path: str | Path, option: str, suffix: str = ".json") -> Path:
+    """The file an option names, checked before any work: not a folder, in a folder that can be written.
+
+    Raises:
+        InvalidInput: ``path`` is a folder, lies below a file, or its folder cannot be written.
+    """
+    target = Path(path)
+    if target.is_dir():
+        raise InvalidInput(f"{option} {path}: that is a folder; give a file name in it, e.g. "
+                           f"{target / ('gait' + suffix)}")
+    _check_writable(target.parent, option, path)
+    return target
+
+
+def output_folder(path: str | Path, option: str) -> Path:
+    """The folder an option names, checked before any work: not a file, and it or its parent can be written.
+
+    Raises:
+        InvalidInput: ``path`` is a file, lies below a file, or cannot be created or written.
+    """
+    target = Path(path)
+    if target.exists() and not target.is_dir():
+        raise InvalidInput(f"{option} {path}: that is a file, not a folder; give a folder")
+    _check_writable(target, option, path)
+    return target
+
+
+def _check_writable(folder: Path, option: str, path: str | Path) -> None:
+    """Raise ``InvalidInput`` unless a file can be created in ``folder`` (or in its nearest existing ancestor).
+
+    It tries: the permission bits alone miss /proc, read-only mounts and the root user.
+    """
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise InvalidInput(f"{option} {path}: '{existing}' is a file, not a folder")
+    try:
+        with tempfile.TemporaryFile(dir=existing):
+            pass
+    except OSError as error:
+        raise InvalidInput(f"{option} {path}: cannot write in '{existing}' ({error.strerror or error})") from error
+
+
+def problem_options(arguments: argparse.Namespace) -> GaitOptions:
+    """The constraint settings of ``add_problem_options``'s arguments."""
+    if arguments.grid < 3:
+        raise InvalidInput(f"--grid {arguments.grid}: give at least 3 grid points per phase")
+    ranges: tuple[JointRange, ...] = PRESETS[arguments.preset] if arguments.preset else ()
+    ranges += tuple(parse_joint_range(text) for text in arguments.joint_range)
+    return GaitOptions(samples=arguments.grid, clearance_profile=arguments.clearance_profile, joint_ranges=ranges)
+
+
+def parse_joint_range(text: str) -> JointRange:
+    """``JOINT=LOW:HIGH`` in degrees (an end may be empty: the URDF's) as a ``JointRange`` in rad."""
+    joint, _, ends = text.partition("=")
+    low, colon, high = ends.partition(":")
+    try:
+        if not joint or not colon:
+            raise ValueError
+        values = [None if not end.strip() else math.radians(float(end)) for end in (low, high)]
+    except ValueError:
+        raise InvalidInput(f"--joint-range '{text}': write JOINT=LOW:HIGH in degrees, e.g. knee=6:140 or knee=0:"
+                           ) from None
+    return joint.strip(), values[0], values[1]
 
 
 @contextmanager
 def progress(what: str) -> Iterator[None]:
     """Show a spinner with the elapsed time on stderr while a solve runs."""
+    from tqdm import tqdm
+
     with tqdm(desc=f"optimizing {what}", bar_format="{desc}: {elapsed}", file=sys.stderr, leave=False) as bar:
         yield
         bar.update()
