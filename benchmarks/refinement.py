@@ -39,7 +39,7 @@ def dense_figures(result: GaitResult) -> tuple[float, float]:
     values, names = step.inequalities(), step.inequality_names()
     clearance = np.array(["clearance" in name for name in names])
     dip = max(float(np.max(values[clearance], initial=0.0)), 0.0) * problem.options.clearance * 1e3
-    return max(float(np.max(values[~clearance])), 0.0), dip
+    return max(float(np.max(values[~clearance])), 0.0) + 0.0, dip  # + 0.0: no -0.0
 
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
