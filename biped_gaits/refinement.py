@@ -12,9 +12,10 @@ One constraint stays on the grid: the clearance sinusoid in time (``grid_only``;
 the ground). A swing foot that lifts off at rest (every impactless gait) has no vertical speed while that
 sinusoid rises at ``π h / T``: no motion is above it just after lift-off, and an impact gait must throw its
 foot up at that speed. Refined, it drove the lift-off ever closer to the sinusoid: table3's gait 1 at 0.5 m/s
-from 1884 to 4705 N² m s, gait 3 at 0.7 m/s from 2066 to 6206, both then ``failed``. The dense check still reports it (``violations.between_grid_points``). The
-clearance as a sinusoid of each swing point's progress along the ground (issue 15) has no such corner and is
-refined like the rest (``benchmarks/refinement.py``: 18 cases on the three robots end optimal, no dip left).
+from 1884 to 4705 N² m s, gait 3 at 0.7 m/s from 2066 to 6206, both then ``failed``. The dense check still
+reports it (``violations.between_grid_points``). The clearance as a sinusoid of each swing point's progress
+along the ground has no such corner and is refined like the rest (``benchmarks/refinement.py``: 18 cases on
+the three robots end optimal, no dip left).
 
 What stays: the criterion keeps its quadrature on the grid's nodes, and the toe rotation keeps the time law
 integrated on them (``PhaseGrid``): an extra row is a sample of the same motion, with exact derivatives (the
