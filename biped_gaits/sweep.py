@@ -95,14 +95,14 @@ def solve_with_continuation(
 
 
 def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store: Store | None,
-                on_result: Callable[[GaitResult], None] | None = None, **options: Any) -> None:
+                tried: set[tuple[float, float, float]], **options: Any) -> None:
     """Re-solve every speed from its neighbours' optima until none lowers a cost by more than ``CONSISTENCY``.
 
     Continuation stays in the basin it started in, so an upward and a downward pass can leave a spike (table3's
     gait 4 in the previous release: 1265, 2100 and 1409 N² m s at 0.8, 0.9 and 1.0 m/s). Each (speed,
-    neighbour optimum) pair is solved once; a result that improves is stored and its neighbours are tried again.
+    neighbour optimum) pair is solved once (``tried``: those the passes solved already); a result that improves
+    is stored and its neighbours are tried again.
     """
-    tried: set[tuple[float, float, float]] = set()
     changed = True
     while changed:
         changed = False
@@ -118,8 +118,6 @@ def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store
                 if retry.optimal and (not current.optimal or retry.cost < (1.0 - CONSISTENCY) * current.cost):
                     results[speed] = _keep(store, retry)
                     changed = True
-                    if on_result:
-                        on_result(retry)
 
 
 @dataclass
@@ -287,31 +285,38 @@ def sweep_gait(
     ordered = sorted(round(float(s), SPEED_DIGITS) for s in speeds)
     results: dict[float, GaitResult] = {}
     neighbour: GaitResult | None = None
+    tried: set[tuple[float, float, float]] = set()  # (speed, neighbour's speed, its cost) solved from
     failures = 0
-    for speed in ordered:  # upward, each speed from its slower solved neighbour
-        if give_up and neighbour is not None and failures >= give_up:
-            break
+    for index, speed in enumerate(ordered):  # upward, each speed from its slower solved neighbour
         stored = store.load(gait, speed) if store else None
         results[speed] = stored or _keep(store, solve_with_continuation(robot, gait, speed, neighbour,
                                                                         compare=compare_starts, **options))
+        if neighbour is not None and index and neighbour.speed == ordered[index - 1]:
+            tried.add((speed, neighbour.speed, neighbour.cost))
         neighbour = results[speed] if results[speed].optimal else neighbour
         failures = 0 if results[speed].optimal else failures + 1
         if on_result:
             on_result(results[speed])
+        # Past an optimal speed, a certified infeasible one (a converged violation minimization, ``optimize``)
+        # or ``give_up`` failures in a row end the way up: every start of a speed the gait cannot reach fails,
+        # slowly (10 to 35 s each for the toe gaits).
+        if give_up and neighbour is not None and (results[speed].status == "infeasible" or failures >= give_up):
+            break
     neighbour = None
     ordered = sorted(results)
     for speed in reversed(ordered):  # downward over the failures, from the faster solved neighbour
         if not results[speed].optimal and neighbour is not None:
             retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
             results[speed] = _keep(store, _better(results[speed], retry))
+            tried.add((speed, neighbour.speed, neighbour.cost))
         neighbour = results[speed] if results[speed].optimal else neighbour
     if consistent:
-        _consistent(robot, gait, results, store, **options)
+        _consistent(robot, gait, results, store, tried, **options)
     reached = [speed for speed in ordered if results[speed].optimal]
     beyond = [speed for speed in ordered if reached and speed > reached[-1]]
     if resolution and beyond:
-        _, _, tried = _bisect(robot, gait, results[reached[-1]], beyond[0], resolution, store, **options)
-        results.update(tried)
+        _, _, midpoints = _bisect(robot, gait, results[reached[-1]], beyond[0], resolution, store, **options)
+        results.update(midpoints)
     return [results[speed] for speed in sorted(results)]
 
 

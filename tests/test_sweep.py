@@ -243,3 +243,50 @@ def test_the_bar_chart_marks_a_capped_largest_speed(monkeypatch):
                                                                           strict=True)}
     assert hatches["1 flat, impact"] is None and hatches["4 toe, impact"] == "//"
     assert sum("capped" in text.get_text() for text in axes.texts) == 5
+
+
+def test_the_consistency_pass_removes_a_spike_between_basins(monkeypatch, table3):
+    """At 2 m/s every start but the faster neighbour's lands in basin B (twice basin A's cost): the passes up and
+    down leave that spike, and re-solving from the neighbours' optima removes it."""
+    import importlib
+    from types import SimpleNamespace
+
+    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
+    cost = {0.0: 1.0, 1.0: 2.0}  # basin A, basin B
+
+    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", **options):
+        basins = []
+        if start is not None:  # a neighbour's basin, except from the slower neighbour into 2 m/s
+            basins.append(1.0 if speed == 2.0 and start[1] < speed else start[0])
+        if start is None or starts > 1:  # the portfolio
+            basins.append(1.0 if speed == 2.0 else 0.0)
+        basin = min(basins, key=cost.get)
+        return SimpleNamespace(optimal=True, status="optimal", cost=cost[basin] * speed, speed=speed, gait=gait,
+                               parameters=[basin, speed])
+
+    monkeypatch.setattr(module, "optimize", fake_optimize)
+    spiky = module.sweep_gait(table3, 4, [1.0, 2.0, 3.0], consistent=False)
+    assert [r.parameters[0] for r in spiky] == [0.0, 1.0, 0.0]
+    smooth = module.sweep_gait(table3, 4, [1.0, 2.0, 3.0])
+    assert [r.parameters[0] for r in smooth] == [0.0, 0.0, 0.0]
+
+
+def test_the_way_up_ends_at_the_first_certified_infeasible_speed(monkeypatch, table3):
+    """Past an optimal speed, one ``infeasible`` result (a converged violation minimization) ends the way up;
+    two failures that are not certified do too (``GIVE_UP``)."""
+    import importlib
+    from types import SimpleNamespace
+
+    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
+    verdict = {}
+
+    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", **options):
+        status = "optimal" if speed < 2.0 else verdict["past"]
+        return SimpleNamespace(optimal=status == "optimal", status=status, cost=speed, speed=speed, gait=gait,
+                               parameters=[speed])
+
+    monkeypatch.setattr(module, "optimize", fake_optimize)
+    verdict["past"] = "infeasible"
+    assert [r.speed for r in module.sweep_gait(table3, 4, [1.0, 2.0, 3.0, 4.0, 5.0])] == [1.0, 2.0]
+    verdict["past"] = "failed"
+    assert [r.speed for r in module.sweep_gait(table3, 4, [1.0, 2.0, 3.0, 4.0, 5.0])] == [1.0, 2.0, 3.0]
