@@ -501,21 +501,62 @@ def sweep(
     """
     speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
     _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
-    biped = load_robot(robot)
-    store = Store(Path(directory), sweep_record(biped, gaits, speeds, options))
-    store.claim()
+    store, tasks = _claimed(robot, gaits, speeds, directory, options)
     total = len(speeds) * len(gaits)
-    # The toe-rotation gaits first: their sweeps take the longest (table3: gait 6 105 s, 5 71 s, 4 46 s, 3 30 s,
-    # 1 and 2 5 s on one core), and the pool then fills the workers' remaining time with the short ones.
-    order = sorted(gaits, key=lambda gait: -gait)
-    location = biped.urdf and os.path.abspath(biped.urdf)  # workers may run elsewhere
-    tasks: list[Task] = [(location or robot, gait, speeds, str(store.directory.resolve()), store.sweep or {}, options)
-                         for gait in order]
 
     def report() -> None:
         if progress:
             progress(len(list(store.directory.glob("gait*_*.json"))), total)
 
+    _run(_longest_first(tasks), workers, scheduler, report)
+    store.write_index()
+    return store.results()
+
+
+def sweep_robots(
+    robots: dict[str, str | Path],
+    gaits: Iterable[int],
+    speeds: Iterable[float],
+    workers: int = 1,
+    scheduler: str | None = None,
+    **options: Any,
+) -> dict[str, list[GaitResult]]:
+    """``sweep`` of several robots (name or URDF: directory) in one pool: every (robot, gait) task, longest first.
+
+    One pool keeps the workers busy where one robot's sweep would leave them idle behind its slowest gait.
+    Returns each robot's results.
+    """
+    speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
+    _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
+    claimed = {robot: _claimed(robot, gaits, speeds, directory, options) for robot, directory in robots.items()}
+    _run(_longest_first([task for _, tasks in claimed.values() for task in tasks]), workers, scheduler, lambda: None)
+    for store, _ in claimed.values():
+        store.write_index()
+    return {robot: store.results() for robot, (store, _) in claimed.items()}
+
+
+def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str | Path,
+             options: dict[str, Any]) -> tuple[Store, list[Task]]:
+    """The store of one robot's sweep (claimed: ``SweepFolderError`` if it holds another) and its gait tasks."""
+    biped = load_robot(robot)
+    store = Store(Path(directory), sweep_record(biped, gaits, speeds, options))
+    store.claim()
+    location = biped.urdf and os.path.abspath(biped.urdf)  # workers may run elsewhere
+    return store, [(location or robot, gait, speeds, str(store.directory.resolve()), store.sweep or {}, options)
+                   for gait in gaits]
+
+
+def _longest_first(tasks: list[Task]) -> list[Task]:
+    """The tasks, the toe-rotation gaits first.
+
+    Their sweeps take the longest (table3: gait 6 105 s, 5 71 s, 4 46 s, 3 30 s, 1 and 2 5 s on one core), and a
+    pool then fills the workers' remaining time with the short ones.
+    """
+    return sorted(tasks, key=lambda task: -task[1])
+
+
+def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callable[[], None]) -> None:
+    """Run the gait tasks on a Dask scheduler, in this process (``workers <= 1``) or on a pool of processes."""
     report()
     if scheduler is not None:
         _sweep_on_dask(scheduler, tasks, report)
@@ -533,8 +574,6 @@ def sweep(
                     finished.get()  # raises a worker's error here
                     pending.remove(finished)
                 report()
-    store.write_index()
-    return store.results()
 
 
 def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]) -> None:

@@ -290,3 +290,14 @@ def test_the_way_up_ends_at_the_first_certified_infeasible_speed(monkeypatch, ta
     assert [r.speed for r in module.sweep_gait(table3, 4, [1.0, 2.0, 3.0, 4.0, 5.0])] == [1.0, 2.0]
     verdict["past"] = "failed"
     assert [r.speed for r in module.sweep_gait(table3, 4, [1.0, 2.0, 3.0, 4.0, 5.0])] == [1.0, 2.0, 3.0]
+
+
+def test_several_robots_share_one_pool_and_keep_their_stores(tmp_path):
+    from biped_gaits.sweep import sweep_robots
+
+    folders = {"table3": tmp_path / "table3", "phema": tmp_path / "phema"}
+    swept = sweep_robots(folders, [1], [0.5], workers=2, **OPTIONS)
+    assert {robot: [(r.robot["name"], r.speed) for r in results] for robot, results in swept.items()} == {
+        "table3": [("table3", 0.5)], "phema": [("phema", 0.5)]}
+    for robot, folder in folders.items():
+        assert [r.robot["name"] for r in Store(folder).results()] == [robot]
