@@ -17,7 +17,7 @@ from . import starts as portfolio
 from .biped import Biped, load_robot
 from .errors import InvalidInput
 from .gaits import check_gait, half_step
-from .options import GaitOptions
+from .options import DEFAULT_STARTS, GaitOptions
 from .problem import GaitProblem
 from .result import GaitResult, phase_records, robot_record, transition_records
 
@@ -46,8 +46,6 @@ optima that optim reaches too (gaits 1 and 2 at 0.5 and 0.4 m/s), 0.69 at gait 3
 0.7 m/s from the kinematic guess (optim reaches 1466 from there); it once stopped after one iteration,
 'optimal', at 19701 on gait 1 where other starts reach 750."""
 DERIVATIVES = ("exact", "finite_differences")
-DEFAULT_STARTS = 2
-"""Starts ``optimize`` tries by default (the first of ``starts.ordered``)."""
 
 
 def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_iter: int,

@@ -12,6 +12,8 @@ CLEARANCE_PROFILES = ("position", "time")
 JointRange = tuple[str, float | None, float | None]
 """``(joint, lower, upper)``, rad: a URDF joint name or a role (``hip``, ``knee``, ``ankle``: both legs); a
 ``None`` end keeps the URDF's."""
+DEFAULT_STARTS = 2
+"""How many starts ``optimize`` tries by default (the first of ``biped_gaits.starts.ordered``)."""
 PRESETS: dict[str, tuple[JointRange, ...]] = {"straight-knees": (("knee", 0.0, None),)}
 """Named ``joint_ranges``: ``straight-knees`` lets the knees stretch fully (the release before the 6° knee range
 of the paper robots)."""

@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..options import DEFAULT_STARTS
 from .common import (
     EXIT_NOT_OPTIMAL,
     Commands,
@@ -28,6 +29,9 @@ def add(commands: Commands) -> None:
     command.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
     command.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
     command.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
+    command.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
+                         help="try the first N starts of biped_gaits.starts.ordered (the knee homotopy, the flat-foot "
+                              "embedding, kinematic guesses) and keep the cheapest optimum")
     command.add_argument("--force", action="store_true",
                          help="replace an optimal result in --out with one that is not (by default it is kept)")
     command.add_argument("--derivatives", choices=("exact", "finite_differences"), default="exact",
@@ -50,11 +54,14 @@ def run(arguments: argparse.Namespace) -> int:
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}"):
         result = optimize(robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
                           solver=arguments.solver, options=problem_options(arguments),
-                          derivatives=arguments.derivatives)
+                          derivatives=arguments.derivatives, starts=arguments.starts)
     kept = not result.optimal and not arguments.force and _holds_an_optimal_result(out)
+    starts = result.solver["starts"]
     print(f"{result.status}: cost {result.cost:.6g} N² m s, step {result.step_length:.4f} m, half step "
-          f"{result.duration:.4f} s, max violation {result.max_violation:.2g}, {result.solver['iterations']} "
-          f"iterations, {result.solver['time_s']:.2f} s" + (" (not written)" if kept else f" -> {out}"))
+          f"{result.duration:.4f} s, max violation {result.max_violation:.2g}; from the {result.solver['start']} "
+          f"start of {starts['tried']} ({starts['optimal']} optimal, {starts['within_1_percent']} within 1 %), "
+          f"{result.solver['iterations']} iterations, {result.solver['time_s']:.2f} s"
+          + (" (not written)" if kept else f" -> {out}"))
     if not result.optimal:
         print(f"biped-gaits: {result.message}", file=sys.stderr)
     if kept:
