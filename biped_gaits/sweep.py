@@ -95,14 +95,14 @@ def solve_with_continuation(
 
 
 def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store: Store | None,
-                on_result: Callable[[GaitResult], None] | None = None, **options: Any) -> None:
+                tried: set[tuple[float, float, float]], **options: Any) -> None:
     """Re-solve every speed from its neighbours' optima until none lowers a cost by more than ``CONSISTENCY``.
 
     Continuation stays in the basin it started in, so an upward and a downward pass can leave a spike (table3's
     gait 4 in the previous release: 1265, 2100 and 1409 N² m s at 0.8, 0.9 and 1.0 m/s). Each (speed,
-    neighbour optimum) pair is solved once; a result that improves is stored and its neighbours are tried again.
+    neighbour optimum) pair is solved once (``tried``: those the passes solved already); a result that improves
+    is stored and its neighbours are tried again.
     """
-    tried: set[tuple[float, float, float]] = set()
     changed = True
     while changed:
         changed = False
@@ -118,8 +118,6 @@ def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store
                 if retry.optimal and (not current.optimal or retry.cost < (1.0 - CONSISTENCY) * current.cost):
                     results[speed] = _keep(store, retry)
                     changed = True
-                    if on_result:
-                        on_result(retry)
 
 
 @dataclass
@@ -287,31 +285,38 @@ def sweep_gait(
     ordered = sorted(round(float(s), SPEED_DIGITS) for s in speeds)
     results: dict[float, GaitResult] = {}
     neighbour: GaitResult | None = None
+    tried: set[tuple[float, float, float]] = set()  # (speed, neighbour's speed, its cost) solved from
     failures = 0
-    for speed in ordered:  # upward, each speed from its slower solved neighbour
-        if give_up and neighbour is not None and failures >= give_up:
-            break
+    for index, speed in enumerate(ordered):  # upward, each speed from its slower solved neighbour
         stored = store.load(gait, speed) if store else None
         results[speed] = stored or _keep(store, solve_with_continuation(robot, gait, speed, neighbour,
                                                                         compare=compare_starts, **options))
+        if neighbour is not None and index and neighbour.speed == ordered[index - 1]:
+            tried.add((speed, neighbour.speed, neighbour.cost))
         neighbour = results[speed] if results[speed].optimal else neighbour
         failures = 0 if results[speed].optimal else failures + 1
         if on_result:
             on_result(results[speed])
+        # Past an optimal speed, a certified infeasible one (a converged violation minimization, ``optimize``)
+        # or ``give_up`` failures in a row end the way up: every start of a speed the gait cannot reach fails,
+        # slowly (10 to 35 s each for the toe gaits).
+        if give_up and neighbour is not None and (results[speed].status == "infeasible" or failures >= give_up):
+            break
     neighbour = None
     ordered = sorted(results)
     for speed in reversed(ordered):  # downward over the failures, from the faster solved neighbour
         if not results[speed].optimal and neighbour is not None:
             retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
             results[speed] = _keep(store, _better(results[speed], retry))
+            tried.add((speed, neighbour.speed, neighbour.cost))
         neighbour = results[speed] if results[speed].optimal else neighbour
     if consistent:
-        _consistent(robot, gait, results, store, **options)
+        _consistent(robot, gait, results, store, tried, **options)
     reached = [speed for speed in ordered if results[speed].optimal]
     beyond = [speed for speed in ordered if reached and speed > reached[-1]]
     if resolution and beyond:
-        _, _, tried = _bisect(robot, gait, results[reached[-1]], beyond[0], resolution, store, **options)
-        results.update(tried)
+        _, _, midpoints = _bisect(robot, gait, results[reached[-1]], beyond[0], resolution, store, **options)
+        results.update(midpoints)
     return [results[speed] for speed in sorted(results)]
 
 
@@ -496,21 +501,62 @@ def sweep(
     """
     speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
     _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
-    biped = load_robot(robot)
-    store = Store(Path(directory), sweep_record(biped, gaits, speeds, options))
-    store.claim()
+    store, tasks = _claimed(robot, gaits, speeds, directory, options)
     total = len(speeds) * len(gaits)
-    # The toe-rotation gaits first: their sweeps take the longest (table3: gait 6 105 s, 5 71 s, 4 46 s, 3 30 s,
-    # 1 and 2 5 s on one core), and the pool then fills the workers' remaining time with the short ones.
-    order = sorted(gaits, key=lambda gait: -gait)
-    location = biped.urdf and os.path.abspath(biped.urdf)  # workers may run elsewhere
-    tasks: list[Task] = [(location or robot, gait, speeds, str(store.directory.resolve()), store.sweep or {}, options)
-                         for gait in order]
 
     def report() -> None:
         if progress:
             progress(len(list(store.directory.glob("gait*_*.json"))), total)
 
+    _run(_longest_first(tasks), workers, scheduler, report)
+    store.write_index()
+    return store.results()
+
+
+def sweep_robots(
+    robots: dict[str, str | Path],
+    gaits: Iterable[int],
+    speeds: Iterable[float],
+    workers: int = 1,
+    scheduler: str | None = None,
+    **options: Any,
+) -> dict[str, list[GaitResult]]:
+    """``sweep`` of several robots (name or URDF: directory) in one pool: every (robot, gait) task, longest first.
+
+    One pool keeps the workers busy where one robot's sweep would leave them idle behind its slowest gait.
+    Returns each robot's results.
+    """
+    speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
+    _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
+    claimed = {robot: _claimed(robot, gaits, speeds, directory, options) for robot, directory in robots.items()}
+    _run(_longest_first([task for _, tasks in claimed.values() for task in tasks]), workers, scheduler, lambda: None)
+    for store, _ in claimed.values():
+        store.write_index()
+    return {robot: store.results() for robot, (store, _) in claimed.items()}
+
+
+def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str | Path,
+             options: dict[str, Any]) -> tuple[Store, list[Task]]:
+    """The store of one robot's sweep (claimed: ``SweepFolderError`` if it holds another) and its gait tasks."""
+    biped = load_robot(robot)
+    store = Store(Path(directory), sweep_record(biped, gaits, speeds, options))
+    store.claim()
+    location = biped.urdf and os.path.abspath(biped.urdf)  # workers may run elsewhere
+    return store, [(location or robot, gait, speeds, str(store.directory.resolve()), store.sweep or {}, options)
+                   for gait in gaits]
+
+
+def _longest_first(tasks: list[Task]) -> list[Task]:
+    """The tasks, the toe-rotation gaits first.
+
+    Their sweeps take the longest (table3: gait 6 105 s, 5 71 s, 4 46 s, 3 30 s, 1 and 2 5 s on one core), and a
+    pool then fills the workers' remaining time with the short ones.
+    """
+    return sorted(tasks, key=lambda task: -task[1])
+
+
+def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callable[[], None]) -> None:
+    """Run the gait tasks on a Dask scheduler, in this process (``workers <= 1``) or on a pool of processes."""
     report()
     if scheduler is not None:
         _sweep_on_dask(scheduler, tasks, report)
@@ -528,8 +574,6 @@ def sweep(
                     finished.get()  # raises a worker's error here
                     pending.remove(finished)
                 report()
-    store.write_index()
-    return store.results()
 
 
 def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]) -> None:
