@@ -106,6 +106,11 @@ def _inside(n: int, ends: tuple[bool, bool]) -> np.ndarray:
     return inside
 
 
+def clearance_samples(count: int, ends: tuple[bool, bool]) -> np.ndarray:
+    """The samples (indices) of the rows of ``clearance`` out of ``count`` (``_inside``)."""
+    return np.flatnonzero(_inside(count, ends))
+
+
 # Tangents (derivatives with respect to the n gait parameters, a trailing axis of length n) of the above.
 
 

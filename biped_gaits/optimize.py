@@ -16,15 +16,14 @@ from threadpoolctl import threadpool_limits
 from . import starts as portfolio
 from .biped import Biped, load_robot
 from .errors import InvalidInput
-from .gaits import check_gait, half_step
+from .gaits import check_gait, sampled_half_step
 from .options import DEFAULT_STARTS, GaitOptions
 from .problem import GaitProblem
+from .refinement import dense_check, refine
 from .result import GaitResult, phase_records, robot_record, transition_records
 
 FEASIBILITY_TOLERANCE = 1e-6
 """Largest violation (scaled units, see ``constraints``) of a result reported ``optimal``."""
-DENSE_SAMPLES = 200
-"""Samples per phase of the check between the optimization grid points."""
 SOLVERS = ("optim", "slsqp")
 PHASE_ONE_ITERATIONS = 1000
 """Iteration limit of the violation minimization after a failed solve."""
@@ -154,9 +153,12 @@ def _largest_violation(problem: GaitProblem, y: np.ndarray) -> float:
     return max(float(np.max(problem.inequalities(y))), float(np.max(np.abs(problem.equalities(y)))), 0.0)
 
 
-def _violations(problem: GaitProblem, y: np.ndarray, samples: int | None = None) -> tuple[dict[str, float], float]:
-    """Largest violation per constraint group (``speed`` for the equality) at ``y``, and the criterion there."""
-    step = half_step(problem.robot, problem.gait, problem.parameters(y), problem.options, samples)
+def _violations(problem: GaitProblem, y: np.ndarray, dense: bool = False) -> tuple[dict[str, float], float]:
+    """Largest violation per constraint group (``speed`` for the equality) at ``y``, and the criterion there.
+
+    On the problem's grid, or with ``dense`` on the dense check grid (``refinement.dense_check``).
+    """
+    step = dense_check(problem, y) if dense else problem.evaluate(y)
     out: dict[str, float] = {}
     for name, value in zip(step.inequality_names(), step.inequalities(), strict=True):
         out[name] = max(out.get(name, 0.0), float(value) if math.isfinite(value) else math.inf)
@@ -370,9 +372,10 @@ def optimize(
             ``"finite_differences"`` (the solver's).
 
     Returns:
-        The result, ``status == "optimal"`` only when the solver converged and every constraint holds on the
-        optimization grid to ``FEASIBILITY_TOLERANCE``. ``solver.attempts`` records every start;
-        ``solver.time_s`` is the wall time of the whole call.
+        The result, ``status == "optimal"`` only when the solver converged and every constraint holds to
+        ``FEASIBILITY_TOLERANCE`` on the optimization grid and on the dense check grid (the best start's solve
+        refined, ``refinement``). ``solver.attempts`` records every start; ``solver.time_s`` is the wall time of
+        the whole call.
 
     BLAS runs on one thread meanwhile: its threads only slow down the small matrices of a gait (measured: one
     evaluation with derivatives 16 ms on one thread, 34 ms on two), and sweeps run one solve per core.
@@ -413,21 +416,26 @@ def optimize(
     settings = _Settings(solver, exact, max_iter, tol)
     attempts = [_from_start(problem, base, name, settings, start) for name in names]
     best = _best(attempts)
-    y = best.y
-    grid, _ = _violations(problem, y)
-    dense, cost = _violations(problem, y, DENSE_SAMPLES)
-    output = half_step(problem.robot, gait, problem.parameters(y), problem.options, output_samples)
+    run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
+                                       "iterations": best.iterations, "evaluations": best.evaluations},
+                             lambda refined, y0: _solve(solver, refined, exact, y0, max_iter, tol),
+                             FEASIBILITY_TOLERANCE)
+    y = np.asarray(run["x"], dtype=float)
+    grid, grid_cost = _violations(problem, y)
+    dense, cost = _violations(problem, y, dense=True)
+    output = sampled_half_step(problem.robot, gait, problem.parameters(y), problem.options, output_samples)
     optimal_costs = [a.grid_cost for a in attempts if a.status == "optimal"]
     solver_record = {
-        "name": solver, "time_s": time.perf_counter() - began, "grid_cost": best.grid_cost,
+        "name": solver, "time_s": time.perf_counter() - began, "grid_cost": grid_cost,
         "derivatives": "exact" if exact else "finite_differences", "start": best.start,
-        "iterations": best.iterations, "evaluations": best.evaluations, "kkt_error": best.kkt_error,
+        "iterations": run["iterations"], "evaluations": run["evaluations"],
+        "kkt_error": run.get("kkt_error", best.kkt_error), "refinement": refinement,
         "attempts": [a.record() for a in attempts],
         "starts": {"tried": len(attempts), "optimal": len(optimal_costs),
                    "within_1_percent": sum(c <= 1.01 * best.grid_cost for c in optimal_costs)},
     }
     return GaitResult(
-        robot=robot_record(problem.robot), gait=gait, speed=float(speed), status=best.status, message=best.message,
+        robot=robot_record(problem.robot), gait=gait, speed=float(speed), status=run["status"], message=run["message"],
         cost=cost, step_length=output.step, duration=output.duration, max_violation=max(grid.values()),
         solver=solver_record, parameters=problem.parameters(y).tolist(),
         phases=phase_records(output), transitions=transition_records(output),

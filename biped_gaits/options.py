@@ -31,6 +31,8 @@ class GaitOptions:
             forward).
         min_double_support: shortest finite double support, s.
         max_phase_duration: longest phase, s (a bound that keeps the search away from standing still).
+        refinement_rounds: how many times at most the constraints are added where the dense check finds them
+            violated between the grid points, and the gait solved again (``refinement``); 0 (or less) checks only.
         clearance_profile: what the clearance sinusoid is a function of (the paper says only "a sinusoidal
             function" of maximum ``clearance``): ``"position"``, each swing point's horizontal progress from
             lift-off to touchdown, ``z ≥ h sin(π (x − x_lo) / (x_td − x_lo))`` (a point that does not move
@@ -46,6 +48,7 @@ class GaitOptions:
     torso_pitch_range: tuple[float, float] = (math.radians(-6.0), math.radians(20.0))
     min_double_support: float = 0.05
     max_phase_duration: float = 2.0
+    refinement_rounds: int = 6
     clearance_profile: str = "position"
     joint_ranges: tuple[JointRange, ...] = ()
 

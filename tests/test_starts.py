@@ -27,10 +27,15 @@ def test_every_start_is_recorded_and_the_cheapest_optimum_kept(gait1):
     attempts = result.solver["attempts"]
     assert [a["start"] for a in attempts] == ["homotopy", "kinematic"]
     optimal = [a["cost"] for a in attempts if a["status"] == "optimal"]
-    assert result.status == "optimal" and result.solver["grid_cost"] == min(optimal)
+    best = next(a for a in attempts if a["cost"] == min(optimal))
+    assert result.status == "optimal" and result.solver["start"] == best["start"]
     assert result.solver["starts"] == {"tried": 2, "optimal": len(optimal),
                                        "within_1_percent": sum(c <= 1.01 * min(optimal) for c in optimal)}
-    assert result.solver["iterations"] == next(a["iterations"] for a in attempts if a["cost"] == min(optimal))
+    # The best start's solve, then refined where its motion breaks a limit between the grid points.
+    refinement = result.solver["refinement"]
+    assert result.solver["iterations"] == best["iterations"] + refinement["iterations"]
+    assert result.solver["grid_cost"] == (pytest.approx(min(optimal), rel=0.02) if refinement["rounds"]
+                                          else min(optimal))
 
 
 def test_time_s_is_the_wall_time_of_the_whole_call(gait1):

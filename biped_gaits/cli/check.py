@@ -20,8 +20,9 @@ def add(commands: Commands) -> None:
                     "roundoff, 1 when it does not.")
     command.add_argument("result", metavar="RESULT.json", help="a result file (biped-gaits optimize --out)")
     command.add_argument("--samples", type=int, metavar="N",
-                         help="first recompute the motion from the file's parameters with N samples per phase, "
-                              "to see the constraints between the optimizer's grid points (e.g. 200)")
+                         help="first recompute the motion from the file's parameters with N samples per phase "
+                              "(the motion the optimizer saw), to see the constraints between its grid points "
+                              "(e.g. 200, its dense check)")
     command.set_defaults(run=run)
 
 
@@ -41,7 +42,8 @@ def run(arguments: argparse.Namespace) -> int:
     print(f"{result.robot['name']} gait {result.gait} at {result.speed:g} m/s: {result.status}, cost "
           f"{result.cost:.6g} N² m s; {counts} samples in its phases (the optimizer's grid: {grid} per phase)")
     if check.exceeded() and result.optimal:
-        print(f"status optimal: every constraint holds on the optimizer's {grid}-point grid; these samples lie "
-              "between its points, where a constraint may be exceeded (optimize --grid N refines the grid)")
+        print(f"status optimal: every constraint holds on the optimizer's {grid}-point grid and on its dense check "
+              "(solver.refinement in the file) but those it holds on the grid only (its grid_only); these samples "
+              "are others between its points")
     print(check)
     return 0 if check.ok else EXIT_NOT_OPTIMAL

@@ -66,6 +66,7 @@ class PhaseMotion:
         weights: (N,) quadrature weights for ``∫ f dt`` over the phase, s.
         constraints: named (N,) or (N, k) arrays of inequality values, feasible where ``<= 0``, each in its
             own scaled unit (see ``constraints.py``).
+        rows: for a constraint not imposed at every sample (the clearance), the sample (index) of each row.
         swing_points: (N, 2, 2) world x, z of the swing foot's toe and heel in single support, m (for the
             clearance, which ``gaits.half_step`` adds to ``constraints`` once the single support's window is known).
         jacobians: their derivatives, when the phase was sampled with tangents.
@@ -82,6 +83,7 @@ class PhaseMotion:
     duration: float
     weights: np.ndarray
     constraints: dict[str, np.ndarray] = field(default_factory=dict)
+    rows: dict[str, np.ndarray] = field(default_factory=dict)
     swing_points: np.ndarray | None = None
     jacobians: PhaseJacobians | None = None
 
@@ -93,3 +95,14 @@ class PhaseMotion:
     def final_state(self) -> tuple[np.ndarray, np.ndarray]:
         """``(q, v)`` at the end of the phase."""
         return self.q[-1].copy(), self.v[-1].copy()
+
+    def constraint_samples(self, name: str) -> np.ndarray:
+        """The sample (index) of each row of ``constraints[name]``."""
+        return self.rows.get(name, np.arange(len(self.t)))
+
+    def at(self, samples: np.ndarray) -> PhaseMotion:
+        """The motion at some of its samples (indices): times, states, torques, forces, weights; no constraints."""
+        return PhaseMotion(self.kind, self.stance, self.t[samples], self.q[samples], self.v[samples],
+                           self.a[samples], self.tau[samples],
+                           [ContactForce(c.body, c.point[samples], c.force[samples]) for c in self.contacts],
+                           self.duration, self.weights[samples])
