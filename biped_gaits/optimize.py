@@ -38,12 +38,13 @@ INFEASIBILITY_THRESHOLD = 1e-3
 between ``FEASIBILITY_TOLERANCE`` and this the result is ``failed``, not proven infeasible."""
 
 
-SLSQP_KKT_TOLERANCE = 1e-2
+SLSQP_KKT_TOLERANCE = 0.05
 """Largest relative KKT error (``kkt_error``) of a point SLSQP reports converged for the status ``optimal``.
-SLSQP stops on a small change of the objective, not on the KKT conditions: measured on table3, 3e-3 to 4e-3 at
-optima that optim reaches too (gaits 1 and 2 at 0.5 and 0.4 m/s), 0.69 at gait 3's 'optimal' 1584 N² m s at
-0.7 m/s from the kinematic guess (optim reaches 1466 from there); it once stopped after one iteration,
-'optimal', at 19701 on gait 1 where other starts reach 750."""
+SLSQP stops on a small change of the objective, not on the KKT conditions: measured, 3e-3 to 4e-3 at optima
+that optim reaches too on table3 (gaits 1 and 2 at 0.5 and 0.4 m/s) and 0.02 on the biped of
+tests/test_own_biped.py (gait 1 at 0.5 m/s); 0.69 at table3's gait 3 'optimal' at 1584 N² m s at 0.7 m/s from
+the kinematic guess (optim reaches 1466 from there). It once stopped after one iteration, 'optimal', at 19701 on
+gait 1 where other starts reach 750. The test tells a point that is no KKT point, not which local optimum."""
 DERIVATIVES = ("exact", "finite_differences")
 
 

@@ -88,10 +88,12 @@ def test_a_toe_rotation_without_time_law_is_not_regular(table3):
     assert problem.evaluate(problem.scaled(np.array(reference.parameters))).regular
 
 
-def test_a_start_without_time_law_fails_honestly_and_still_saves(tmp_path):
-    """Gait 4 at 0.3 m/s from the kinematic guess: the toe rotation has no time law there (torques ~1e24 N m), no
-    QP can be solved; the result says so, is not called infeasible, and is a valid JSON file (no KKT error)."""
-    result = optimize("table3", 4, 0.3, output_samples=5)
+def test_a_start_without_time_law_fails_honestly_and_still_saves(tmp_path, monkeypatch):
+    """Gait 4 at 0.3 m/s from the kinematic guess of the default step (its step not lengthened): the toe rotation
+    has no time law there (torques ~1e24 N m), no QP can be solved; the result says so, is not called infeasible,
+    and is a valid JSON file (no KKT error)."""
+    monkeypatch.setattr("biped_gaits.problem.MAX_GUESS_STEP", 0.0)
+    result = optimize("table3", 4, 0.3, output_samples=5, starts=["kinematic"])
     assert result.status == "failed" and "no time law" in result.message
     assert result.solver["kkt_error"] is None
     assert GaitResult.load(result.save(tmp_path / "r.json")).status == "failed"
@@ -105,7 +107,7 @@ def test_gait_1_at_1_1_m_s_from_the_kinematic_start():
 
 def test_output_samples_and_the_grid_are_named_apart():
     """``optimize(output_samples=)`` writes the result's samples; the constraint grid is ``GaitOptions.samples``
-    (``--grid``); the retry flag is internal."""
+    (``--grid``); no retry flag is public (the retry from a feasible point is inside one start's attempt)."""
     parameters = inspect.signature(optimize).parameters
     assert "output_samples" in parameters and "samples" not in parameters
-    assert [name for name in parameters if "retr" in name] == ["_retried"]
+    assert [name for name in parameters if "retr" in name] == []

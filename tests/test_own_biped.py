@@ -284,9 +284,10 @@ def test_a_found_mesh_is_read_from_anywhere(tmp_path):
 
 @pytest.mark.parametrize(("gait", "speed"), [(1, 0.5), (4, 1.0)])
 def test_own_biped_walks_optimally(tmp_path, gait, speed):
-    """On a coarse grid (10 points per phase): about 10 s for gait 1 and 45 s for gait 4 with SLSQP."""
+    """On a coarse grid (10 points per phase), with the default solver and starts: about 0.5 s for gait 1, 3 s for
+    gait 4."""
     robot = load_quietly(write(tmp_path, biped()))
-    result = optimize(robot, gait, speed, options=GaitOptions(samples=10), solver="slsqp")
+    result = optimize(robot, gait, speed, options=GaitOptions(samples=10))
     assert result.status == "optimal", result.message
     assert result.violations["grid.speed"] <= FEASIBILITY_TOLERANCE  # |d − v T| / leg length, as optimize measures it
     assert result.step_length / result.duration == pytest.approx(speed, rel=1e-5)

@@ -1,6 +1,7 @@
 """The shipped robots, the URDF generator and the validation of a URDF."""
 
 import importlib.metadata
+import math
 import re
 import subprocess
 import sys
@@ -43,7 +44,7 @@ def test_limits_and_armature_reach_the_model(rabbit):
     assert list(rabbit.velocity_limit) == [8.4, 8.4, 4.2] * 2
     assert list(rabbit.armature) == [0.83, 0.83, 0.0] * 2
     assert rabbit.friction == pytest.approx(2 / 3)
-    assert rabbit.lower[1] == 0.0  # the knee bends one way only
+    assert rabbit.lower[1] == float(f"{math.radians(6.0):.6g}")  # the knee bends one way, never straight (6 digits)
 
 
 def test_foot_geometry_and_leg_length(table3):

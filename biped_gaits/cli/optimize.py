@@ -56,10 +56,11 @@ def run(arguments: argparse.Namespace) -> int:
                           solver=arguments.solver, options=problem_options(arguments),
                           derivatives=arguments.derivatives, starts=arguments.starts)
     kept = not result.optimal and not arguments.force and _holds_an_optimal_result(out)
-    starts = result.solver["starts"]
+    starts = result.solver.get("starts")  # absent from the files of earlier releases
+    origin = (f"; from the {result.solver['start']} start of {starts['tried']} ({starts['optimal']} optimal, "
+              f"{starts['within_1_percent']} within 1 %)" if starts else "")
     print(f"{result.status}: cost {result.cost:.6g} N² m s, step {result.step_length:.4f} m, half step "
-          f"{result.duration:.4f} s, max violation {result.max_violation:.2g}; from the {result.solver['start']} "
-          f"start of {starts['tried']} ({starts['optimal']} optimal, {starts['within_1_percent']} within 1 %), "
+          f"{result.duration:.4f} s, max violation {result.max_violation:.2g}{origin}, "
           f"{result.solver['iterations']} iterations, {result.solver['time_s']:.2f} s"
           + (" (not written)" if kept else f" -> {out}"))
     if not result.optimal:
