@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from optim.qp import QPSolution, solve_qp
+from optim.qp import QPSolution, QPSolver, solve_qp
 
 FloatArray = NDArray[np.float64]
 
@@ -30,7 +30,7 @@ SLACK_CURVATURE = 1e-2
 
 def solve_elastic(bmat: FloatArray, g: FloatArray, je: FloatArray, c: FloatArray, gmat: FloatArray,
                   u: FloatArray, soft: NDArray[np.intp], eq_weights: FloatArray,
-                  soft_weights: FloatArray, backend: str = "nnls") -> QPSolution | None:
+                  soft_weights: FloatArray, solver: QPSolver | None = None) -> QPSolution | None:
     """Solve the elastic QP.
 
     Args:
@@ -43,7 +43,7 @@ def solve_elastic(bmat: FloatArray, g: FloatArray, je: FloatArray, c: FloatArray
         soft: Indices of the rows of ``gmat`` that get a slack (those violated at ``d = 0``).
         eq_weights: Weights of the slacks ``p`` and ``q`` of each equality.
         soft_weights: Weights of the slacks of the rows ``soft``.
-        backend: The QP solver (see ``optim.qp.solve_qp``).
+        solver: The QP engine (see ``optim.qp.solve_qp``).
 
     Returns:
         ``d`` with the multipliers of the original rows, or None if the
@@ -63,7 +63,7 @@ def solve_elastic(bmat: FloatArray, g: FloatArray, je: FloatArray, c: FloatArray
     rows[:m, :n] = gmat
     rows[soft, n + 2 * m_eq + np.arange(soft.size)] = -1.0
     rows[m:, n:] = -np.eye(ns)
-    sol = solve_qp(big, grad, a, -c, rows, np.concatenate([u, np.zeros(ns)]), backend)
+    sol = solve_qp(big, grad, a, -c, rows, np.concatenate([u, np.zeros(ns)]), solver)
     if sol is None:
         return None
     return QPSolution(d=sol.d[:n], y=sol.y, z=sol.z[:m])

@@ -1,68 +1,188 @@
-"""Dense convex QP by proxsuite's ProxQP (primal-dual proximal augmented Lagrangian), the alternative backend.
+"""Dense convex QP by proxsuite's ProxQP (primal-dual proximal augmented Lagrangian), the alternative engine.
 
-Solves ``min 0.5 d'Bd + g'd  s.t.  A d = b,  G d <= u`` as ``optim.qp`` does, for ``solve(...,
-qp_solver="proxsuite")``. ProxQP is iterative: its solutions satisfy the rows to ``EPS_ABS`` (not exactly, as
-the least-distance solver does), its multipliers are accurate to the same order, and infeasibility is a
-certificate found to ``EPS_PRIMAL_INF``. proxsuite's default ``eps_primal_inf = 1e-4`` reports feasible QPs
-infeasible on warm re-solves; ``1e-9`` does not (DESIGN.md).
+Solves ``min 0.5 d'Bd + g'd  s.t.  A d = b,  G d <= u`` as :func:`optim.qp.least_distance_qp` does, for
+``solve(..., qp_solver="proxsuite")``, in four steps:
+
+1. Rows with a vanishing gradient (``|G_i|`` at roundoff) are taken out: they must hold at ``d = 0`` (within
+   ``optim.qp.RANK_TOL``), else the QP is inconsistent. ProxQP cannot have them: its Ruiz equilibration of a
+   zero row ``0 d <= 0`` makes the duals diverge (1e33 after 4 iterations) and ends in a false primal
+   infeasibility certificate (gait 3 of table3 at 0.7 m/s: the first QP; gait 4 at 1.2 m/s: every QP).
+2. Rows with a single nonzero ``c d_j <= u_i`` become box constraints on ``d_j`` (the trust bounds and the
+   elastic slacks' ``s >= 0``): ProxQP's box constraints, not rows.
+3. ProxQP solves the rest to ``eps_abs`` (from the SQP's tolerances), cold or warm-started from a primal
+   guess and equality multipliers. Not from inequality multipliers: proxsuite 0.8.0, warm-started with a
+   nonzero ``z``, returns different solutions (1e-13 to 1e-9 apart, different iteration counts) for the same
+   QP and the same guess on a fresh ``QP`` object, which made the SQP's path differ from run to run.
+4. The solution is polished on its active set (one equality-constrained solve, the rows with a positive
+   multiplier held as equalities): when that point satisfies every row and its multipliers are non-negative,
+   it is the exact solution (as the least-distance solver's) and replaces ProxQP's iterate; otherwise
+   ProxQP's iterate is kept (it satisfies the rows to ``eps_abs``).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 from proxsuite import proxqp
 
-from optim.qp import QPSolution
+from optim.qp import FEASIBILITY_TOL, RANK_TOL, QPSolution, violated
 
 FloatArray = NDArray[np.float64]
 
-EPS_ABS = 1e-12
-"""Absolute primal and dual residual at which ProxQP stops."""
-EPS_PRIMAL_INF = 1e-9
-"""ProxQP's primal infeasibility threshold."""
 MAX_ITER = 1000
-"""ProxQP iteration limit; a QP not solved within it counts as failed (None)."""
+"""ProxQP's outer iteration limit; a QP not solved within it counts as failed (None)."""
 UNBOUNDED = 1e20
-"""Lower bound given to ProxQP for the one-sided rows ``G d <= u``."""
+"""Bound given to ProxQP for the sides of rows and variables that have none (proxsuite's infinity)."""
 
 
-def solve_proxqp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray, u: FloatArray,
-                 warm: QPSolution | None = None) -> QPSolution | None:
-    """Solve the QP with ProxQP, warm-started from ``warm`` when given; None unless ProxQP reports it solved.
+@dataclass(frozen=True)
+class ProxQP:
+    """ProxQP with the accuracy the SQP needs; a :data:`optim.qp.QPSolver`.
 
-    Args:
-        bmat: Positive definite Hessian ``B``, ``(n, n)``.
-        g: Gradient, ``(n,)``.
-        a: Equality matrix ``(m_e, n)``.
-        b: Equality right-hand side ``(m_e,)``.
-        gmat: Inequality matrix ``(m, n)``.
-        u: Inequality right-hand side ``(m,)``.
-        warm: A primal-dual guess of the same dimensions.
-
-    Returns:
-        The solution (multipliers with the sign conventions of ``optim.qp``), or None.
+    Attributes:
+        eps_abs: Absolute primal and dual residual at which ProxQP stops (``eps_rel`` is 0).
+        eps_infeasible: ProxQP's primal and dual infeasibility thresholds. proxsuite's default
+            ``eps_primal_inf = 1e-4`` reports feasible QPs infeasible on warm re-solves; 1e-9 does not
+            (DESIGN.md).
 
     """
-    n, m_eq, m_in = g.size, b.size, u.size
-    qp = proxqp.dense.QP(n, m_eq, m_in)
-    qp.settings.eps_abs = EPS_ABS
-    qp.settings.eps_rel = 0.0
-    qp.settings.eps_primal_inf = EPS_PRIMAL_INF
-    qp.settings.max_iter = MAX_ITER
-    qp.settings.initial_guess = (proxqp.InitialGuess.WARM_START if warm is not None
-                                 else proxqp.InitialGuess.EQUALITY_CONSTRAINED_INITIAL_GUESS)
-    qp.init(bmat, g, a if m_eq else None, b if m_eq else None, gmat if m_in else None,
-            np.full(m_in, -UNBOUNDED) if m_in else None, u if m_in else None)
-    if warm is not None:
-        qp.solve(warm.d, warm.y, warm.z)
-    else:
-        qp.solve()
-    if qp.results.info.status != proxqp.PROXQP_SOLVED:
-        return None
-    d = np.array(qp.results.x)
-    y = np.array(qp.results.y) if m_eq else np.zeros(0)
-    z = np.maximum(np.array(qp.results.z), 0.0) if m_in else np.zeros(0)
-    if not (np.all(np.isfinite(d)) and np.all(np.isfinite(y)) and np.all(np.isfinite(z))):
-        return None
+
+    eps_abs: float
+    eps_infeasible: float
+
+    def __call__(self, bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+                 u: FloatArray, warm: QPSolution | None = None) -> QPSolution | None:
+        """Solve the QP; None when it is inconsistent or ProxQP does not report it solved.
+
+        Args:
+            bmat: Positive definite Hessian ``B``, ``(n, n)``.
+            g: Gradient, ``(n,)``.
+            a: Equality matrix ``(m_e, n)``.
+            b: Equality right-hand side ``(m_e,)``.
+            gmat: Inequality matrix ``(m, n)``.
+            u: Inequality right-hand side ``(m,)``.
+            warm: A primal guess and equality multipliers (its ``z`` is not used, see the module).
+
+        Returns:
+            The solution (multipliers with the sign conventions of ``optim.qp``), or None.
+
+        """
+        n, m = g.size, u.size
+        norms = np.max(np.abs(gmat), axis=1, initial=0.0)
+        constant = norms <= RANK_TOL * max(1.0, float(np.max(norms, initial=0.0)))
+        if np.any(u[constant] < -RANK_TOL * (1.0 + np.abs(u[constant]))):
+            return None
+        single = ~constant & (np.count_nonzero(gmat, axis=1) == 1)
+        rows = np.flatnonzero(~constant & ~single)
+        box = _Boxes(gmat, u, np.flatnonzero(single), n)
+        solved = self._proxqp(bmat, g, a, b, gmat[rows], u[rows], box, warm)
+        if solved is None:
+            return None
+        d, y, z_rows, z_box = solved
+        z = np.zeros(m)
+        z[rows] = np.maximum(z_rows, 0.0)
+        z[box.rows] = box.row_multipliers(z_box)
+        return _polished(bmat, g, a, b, gmat, u, QPSolution(d=d, y=y, z=z))
+
+    def _proxqp(self, bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+                u: FloatArray, box: _Boxes, warm: QPSolution | None
+                ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
+        """ProxQP's ``(d, y, z of the rows, z of the boxes)``, or None unless it reports the QP solved."""
+        n, m_eq, m_in = g.size, b.size, u.size
+        qp = proxqp.dense.QP(n, m_eq, m_in, box.any)
+        settings = qp.settings
+        settings.eps_abs = self.eps_abs
+        settings.eps_rel = 0.0
+        settings.eps_primal_inf = self.eps_infeasible
+        settings.eps_dual_inf = self.eps_infeasible
+        settings.max_iter = MAX_ITER
+        settings.initial_guess = (proxqp.InitialGuess.WARM_START if warm is not None
+                                  else proxqp.InitialGuess.EQUALITY_CONSTRAINED_INITIAL_GUESS)
+        rows = (gmat, np.full(m_in, -UNBOUNDED), u) if m_in else (None, None, None)
+        if box.any:
+            qp.init(bmat, g, a if m_eq else None, b if m_eq else None, *rows, box.lower, box.upper)
+        else:
+            qp.init(bmat, g, a if m_eq else None, b if m_eq else None, *rows)
+        if warm is not None:
+            qp.solve(warm.d, warm.y if m_eq else None, None)
+        else:
+            qp.solve()
+        if qp.results.info.status != proxqp.PROXQP_SOLVED:
+            return None
+        d = np.array(qp.results.x)
+        y = np.array(qp.results.y) if m_eq else np.zeros(0)
+        z = np.array(qp.results.z) if m_in or box.any else np.zeros(0)
+        if not (np.all(np.isfinite(d)) and np.all(np.isfinite(y)) and np.all(np.isfinite(z))):
+            return None
+        return d, y, z[:m_in], z[m_in:] if box.any else np.zeros(n)
+
+
+class _Boxes:
+    """The single-nonzero rows ``c d_j <= u_i`` of ``G d <= u`` as bounds ``lower <= d <= upper``.
+
+    Args:
+        gmat: Inequality matrix.
+        u: Its right-hand side.
+        rows: The rows with one nonzero.
+        n: Number of variables.
+
+    """
+
+    def __init__(self, gmat: FloatArray, u: FloatArray, rows: NDArray[np.intp], n: int):
+        self.rows = rows
+        self.any = rows.size > 0
+        self.column = np.argmax(gmat[rows] != 0.0, axis=1)
+        self.coefficient = gmat[rows, self.column]
+        self.bound = u[rows] / self.coefficient
+        upper = self.coefficient > 0.0
+        self.upper = np.full(n, UNBOUNDED)
+        self.lower = np.full(n, -UNBOUNDED)
+        np.minimum.at(self.upper, self.column[upper], self.bound[upper])
+        np.maximum.at(self.lower, self.column[~upper], self.bound[~upper])
+        self._upper_side = upper
+
+    def row_multipliers(self, z_box: FloatArray) -> FloatArray:
+        """Multipliers of the rows from ProxQP's box multipliers ``z_box`` (positive on an active upper bound).
+
+        A bound's multiplier goes to the first row that sets it (``z_i c_i = z_box_j``); other rows get 0.
+        """
+        z = np.zeros(self.rows.size)
+        taken = np.zeros((2, z_box.size), bool)
+        for k, (j, side) in enumerate(zip(self.column, self._upper_side, strict=True)):
+            value = z_box[j] if side else -z_box[j]
+            limit = self.upper[j] if side else self.lower[j]
+            if value > 0.0 and self.bound[k] == limit and not taken[int(side), j]:
+                z[k] = z_box[j] / self.coefficient[k]
+                taken[int(side), j] = True
+        return z
+
+
+def _polished(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray, u: FloatArray,
+              sol: QPSolution) -> QPSolution:
+    """``sol`` polished on its active set (the rows with ``z > 0`` held as equalities), when that is a solution.
+
+    The equality-constrained QP's KKT system is solved by least squares (a degenerate active set, more
+    rows than variables, has a singular one); its point replaces ``sol`` when it violates no row (to
+    ``optim.qp.FEASIBILITY_TOL``), solves that system to the same tolerance and has non-negative
+    multipliers: then it satisfies the KKT conditions of the whole QP exactly, with exact complementarity.
+    """
+    n, m_eq = g.size, b.size
+    active = np.flatnonzero(sol.z > 0.0)
+    rows = np.vstack([a, gmat[active]])
+    size = n + rows.shape[0]
+    kkt = np.zeros((size, size))
+    kkt[:n, :n] = bmat
+    kkt[:n, n:] = rows.T
+    kkt[n:, :n] = rows
+    rhs = np.concatenate([-g, b, u[active]])
+    solution = np.linalg.lstsq(kkt, rhs, rcond=None)[0]
+    d, y, z_active = solution[:n], solution[n:n + m_eq], solution[n + m_eq:]
+    residual = float(np.max(np.abs(kkt @ solution - rhs), initial=0.0))
+    if (not residual <= FEASIBILITY_TOL * (1.0 + float(np.max(np.abs(rhs), initial=0.0)))
+            or np.any(z_active < 0.0) or np.any(violated(gmat, u, d))):
+        return sol
+    z = np.zeros(u.size)
+    z[active] = z_active
     return QPSolution(d=d, y=y, z=z)

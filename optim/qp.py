@@ -15,6 +15,7 @@ the nearly-parallel sampled constraints of trajectory problems.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -52,6 +53,14 @@ class QPSolution:
     d: FloatArray
     y: FloatArray
     z: FloatArray
+
+
+class QPSolver(Protocol):
+    """A QP engine: :func:`least_distance_qp` or :class:`optim.proxqp.ProxQP`."""
+
+    def __call__(self, bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+                 u: FloatArray, warm: QPSolution | None = None) -> QPSolution | None:
+        """The solution of ``min 0.5 d'Bd + g'd  s.t.  A d = b,  G d <= u``, or None (inconsistent, or failed)."""
 
 
 def _null_space(a: FloatArray, b: FloatArray, n: int) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
@@ -104,10 +113,10 @@ def _solves_least_distance(e: FloatArray, f: FloatArray, y: FloatArray) -> bool:
     denom = 1.0 - float(f @ y)
     if denom <= INCONSISTENT_TOL:
         return True
-    return not np.any(_violated(-e, -f, e.T @ y / denom))
+    return not np.any(violated(-e, -f, e.T @ y / denom))
 
 
-def _violated(gmat: FloatArray, u: FloatArray, d: FloatArray) -> NDArray[np.bool_]:
+def violated(gmat: FloatArray, u: FloatArray, d: FloatArray) -> NDArray[np.bool_]:
     """Rows of ``G d <= u`` violated by more than ``FEASIBILITY_TOL`` relative to the size of their terms.
 
     Roundoff in ``G d`` grows with ``|G| |d|``; a (nearly) inconsistent system can pass the NNLS residual
@@ -117,7 +126,7 @@ def _violated(gmat: FloatArray, u: FloatArray, d: FloatArray) -> NDArray[np.bool
 
 
 def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
-             u: FloatArray, backend: str = "nnls") -> QPSolution | None:
+             u: FloatArray, solver: QPSolver | None = None) -> QPSolution | None:
     """Solve the QP by constraint generation; None when it is inconsistent (or ``Z'BZ`` is not positive definite).
 
     Sampled trajectory constraints give QPs with far more rows than variables (gait 4: 1809 rows, 32
@@ -135,18 +144,15 @@ def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat
         b: Equality right-hand side ``(m_e,)``.
         gmat: Inequality matrix ``(m, n)``.
         u: Inequality right-hand side ``(m,)``.
-        backend: ``"nnls"`` (the least-distance solver below) or ``"proxsuite"`` (``optim.proxqp``, warm-started
-            on each enlarged working set from the previous solution).
+        solver: The engine of each working set's QP, warm-started on each enlarged working set from the previous
+            solution; the least-distance solver below by default.
 
     Returns:
         The solution, or None.
 
     """
     m, width = u.size, WORKING_ROWS * g.size
-    if backend == "proxsuite":
-        from optim.proxqp import solve_proxqp as solver
-    else:
-        solver = _least_distance_qp
+    solver = solver or least_distance_qp
     if m <= 2 * width:
         return solver(bmat, g, a, b, gmat, u)
     distance = u / np.maximum(np.linalg.norm(gmat, axis=1), np.finfo(float).tiny)
@@ -160,14 +166,14 @@ def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat
             return None
         z = np.zeros(m)
         z[rows] = sol.z
-        violated = _violated(gmat, u, sol.d) & ~working
-        if not violated.any():
+        missed = violated(gmat, u, sol.d) & ~working
+        if not missed.any():
             return QPSolution(d=sol.d, y=sol.y, z=z)
-        working |= violated
+        working |= missed
         warm = QPSolution(d=sol.d, y=sol.y, z=z[working])
 
 
-def _least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+def least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
                        u: FloatArray, warm: QPSolution | None = None) -> QPSolution | None:
     """Solve the QP on all its rows; None when they are inconsistent (or ``Z'BZ`` is not positive definite).
 
@@ -224,7 +230,7 @@ def _least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatA
             w, z[live] = ldp[0], ldp[1] * scale
         v = solve_triangular(chol.T, w - lq, lower=False)
     d = dp + zb @ v
-    if np.any(_violated(gmat, u, d)):
+    if np.any(violated(gmat, u, d)):
         return None
     yeq = np.zeros(a.shape[0])
     if a.shape[0]:

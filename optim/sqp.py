@@ -17,7 +17,7 @@ from optim.kkt import kkt_error, least_squares_multipliers, max_violation
 from optim.merit import Penalties, l1_violation
 from optim.options import Options
 from optim.problem import Problem
-from optim.qp import solve_qp
+from optim.qp import QPSolver, least_distance_qp, solve_qp
 from optim.result import IterationRecord, Multipliers, Result
 from optim.scaling import Scaling, compute_scaling
 from optim.structured import StructuredSR1
@@ -53,6 +53,8 @@ CENTRAL_SWITCH_VIOLATION = 100.0
 MIN_BACKTRACK = 0.1
 MAX_BACKTRACK = 0.5
 HESSIAN_MULTIPLIER_CAP = 1e3
+QP_ACCURACY = 1e-2
+"""An iterative QP engine's residual tolerance, in multiples of the smaller of ``tol`` and ``feasibility_tol``."""
 
 
 @dataclass
@@ -151,6 +153,15 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
     return _SQP(ev, scaling, opts, callback, start).run(point)
 
 
+def _qp_engine(opts: Options) -> QPSolver:
+    """The QP engine of ``opts.qp_solver``; ProxQP's accuracy is ``QP_ACCURACY`` times the SQP's tolerances."""
+    if opts.qp_solver == "proxsuite":
+        from optim.proxqp import ProxQP
+
+        return ProxQP(eps_abs=QP_ACCURACY * min(opts.tol, opts.feasibility_tol), eps_infeasible=opts.infeasibility_tol)
+    return least_distance_qp
+
+
 class _SQP:
     """State of one SQP solve."""
 
@@ -170,6 +181,7 @@ class _SQP:
         self.lower = np.flatnonzero(np.isfinite(ev.lb))
         eye = np.eye(ev.n)
         self.box_rows = np.vstack([eye[self.upper], -eye[self.lower]])
+        self.qp = _qp_engine(opts)
 
     # ------------------------------------------------------------ helpers
     def scaled(self, p: Point) -> _Scaled:
@@ -215,7 +227,7 @@ class _SQP:
         """Normal QP step, or the relaxed (elastic) step when the linearization is inconsistent."""
         b = self.matrix(s)
         gmat, u = self.rows(s, x, s.h)
-        sol = solve_qp(b, s.g, s.je, -s.c, gmat, u, self.opts.qp_solver)
+        sol = solve_qp(b, s.g, s.je, -s.c, gmat, u, self.qp)
         if sol is not None:
             z, zbox = self.split(sol.z)
             return _Step(d=sol.d, y=sol.y, z=z, zbox=zbox, elastic=False, feasibility_reduction=s.violation)
@@ -227,7 +239,7 @@ class _SQP:
         for _ in range(MAX_STEERING + 1):
             w_eq = np.maximum(self.penalties.eq, self.weight)
             w_soft = np.maximum(self.penalties.ineq[soft], self.weight)
-            trial = solve_elastic(b, s.g, s.je, s.c, gmat, u, soft, w_eq, w_soft, self.opts.qp_solver)
+            trial = solve_elastic(b, s.g, s.je, s.c, gmat, u, soft, w_eq, w_soft, self.qp)
             if trial is None:
                 # Larger weights only make the least-distance problem worse conditioned.
                 break
@@ -258,7 +270,7 @@ class _SQP:
         weight = FEASIBILITY_WEIGHT
         while True:
             feas = solve_elastic(b, np.zeros_like(s.g), s.je, s.c, gmat, u, soft, np.full(s.c.size, weight),
-                                 np.full(soft.size, weight), self.opts.qp_solver)
+                                 np.full(soft.size, weight), self.qp)
             if feas is not None:
                 return max(s.violation - _linear_violation(s, feas.d), 0.0)
             if weight <= self.opts.elastic_weight:
@@ -345,7 +357,7 @@ class _SQP:
         c_t = self.sc.eq * trial.c
         h_t = self.sc.ineq * trial.h
         gmat, u = self.rows(s, p.x, h_t - s.ji @ d)
-        sol = solve_qp(self.matrix(s), s.g, s.je, s.je @ d - c_t, gmat, u, self.opts.qp_solver)
+        sol = solve_qp(self.matrix(s), s.g, s.je, s.je @ d - c_t, gmat, u, self.qp)
         if sol is None:
             return None
         return self.ev.values(np.clip(p.x + sol.d, self.ev.lb, self.ev.ub))

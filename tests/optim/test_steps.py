@@ -34,7 +34,7 @@ def test_no_second_order_correction_with_linear_constraints() -> None:
 
 def test_constraint_generation_solves_the_whole_qp() -> None:
     """A QP with many more rows than variables: the working-set solution is the solution on all rows."""
-    from optim.qp import _least_distance_qp, solve_qp
+    from optim.qp import least_distance_qp, solve_qp
 
     rng = np.random.default_rng(7)
     n, m = 6, 400
@@ -43,7 +43,7 @@ def test_constraint_generation_solves_the_whole_qp() -> None:
     g = 10.0 * rng.standard_normal(n)
     gmat = rng.standard_normal((m, n))
     u = rng.uniform(0.1, 1.0, m)  # d = 0 is feasible; far from every row is the unconstrained minimizer
-    screened, whole = solve_qp(bmat, g, np.zeros((0, n)), np.zeros(0), gmat, u), _least_distance_qp(
+    screened, whole = solve_qp(bmat, g, np.zeros((0, n)), np.zeros(0), gmat, u), least_distance_qp(
         bmat, g, np.zeros((0, n)), np.zeros(0), gmat, u)
     assert screened is not None and whole is not None
     assert np.abs(gmat @ whole.d - u).min() < 1e-9  # some row is active: the constraints matter
