@@ -6,17 +6,25 @@ Solves ``min 0.5 d'Bd + g'd  s.t.  A d = b,  G d <= u`` as :func:`optim.qp.least
 1. Rows with a vanishing gradient (``|G_i|`` at roundoff) are taken out: they must hold at ``d = 0`` (within
    ``optim.qp.RANK_TOL``), else the QP is inconsistent. ProxQP cannot have them: its Ruiz equilibration of a
    zero row ``0 d <= 0`` makes the duals diverge (1e33 after 4 iterations) and ends in a false primal
-   infeasibility certificate (gait 3 of table3 at 0.7 m/s: the first QP; gait 4 at 1.2 m/s: every QP).
-2. Rows with a single nonzero ``c d_j <= u_i`` become box constraints on ``d_j`` (the trust bounds and the
+   infeasibility certificate (gait 3 of table3 at 0.7 m/s: its first QP; gait 4 at 1.2 m/s: every QP).
+2. Rows with a single nonzero ``c d_j <= u_i`` become box constraints on ``d_j`` (the SQP's bounds, the
    elastic slacks' ``s >= 0``): ProxQP's box constraints, not rows.
-3. ProxQP solves the rest to ``eps_abs`` (from the SQP's tolerances), cold or warm-started from a primal
-   guess and equality multipliers. Not from inequality multipliers: proxsuite 0.8.0, warm-started with a
-   nonzero ``z``, returns different solutions (1e-13 to 1e-9 apart, different iteration counts) for the same
-   QP and the same guess on a fresh ``QP`` object, which made the SQP's path differ from run to run.
-4. The solution is polished on its active set (one equality-constrained solve, the rows with a positive
-   multiplier held as equalities): when that point satisfies every row and its multipliers are non-negative,
-   it is the exact solution (as the least-distance solver's) and replaces ProxQP's iterate; otherwise
-   ProxQP's iterate is kept (it satisfies the rows to ``eps_abs``).
+3. ProxQP solves the rest to ``eps_abs`` (from the SQP's tolerances), cold, or warm-started from a primal
+   guess and the equality multipliers, not the inequality ones: with box constraints proxsuite 0.8.0 takes
+   a warm-start ``z`` without its box part, and a solve so started (gait 1 of table3, its second working
+   set) ran for minutes instead of a millisecond.
+4. The solution is polished on its active set (one equality-constrained solve, the rows whose multiplier
+   exceeds ``ACTIVE_MULTIPLIER`` held as equalities): when that point satisfies every row and its
+   multipliers are non-negative, it is the exact solution (as the least-distance solver's) and replaces
+   ProxQP's iterate; otherwise ProxQP's iterate is kept (it satisfies the rows to ``eps_abs``).
+
+The polish also makes the solve reproducible. proxsuite's vectorized builds (AVX2, AVX512, the ones it loads
+on x86) give results that depend on the addresses of its work arrays: the same QP solved twice in one
+process, with other allocations in between, differs by 1e-13 to 1e-11 (12 of 12 gait QPs; 0 of 12 with
+its plain build, which the package does not let one choose), and the SQP amplified that into different
+paths (gait 3 of table3: 107, 39 and 42 iterations in three runs). The polished point is computed by NumPy
+from the active set alone, which that noise does not change: the six headline gaits then take the same path
+in every run. A QP whose polish fails still carries the noise.
 """
 
 from __future__ import annotations
@@ -35,6 +43,10 @@ MAX_ITER = 1000
 """ProxQP's outer iteration limit; a QP not solved within it counts as failed (None)."""
 UNBOUNDED = 1e20
 """Bound given to ProxQP for the sides of rows and variables that have none (proxsuite's infinity)."""
+ACTIVE_MULTIPLIER = 100.0
+"""Rows whose ProxQP multiplier exceeds this times ``eps_abs`` times ``max(1, max z)`` form the active set
+that is polished. With ``z > 0`` instead, the polish failed on 9 QPs out of 10 of the gait problems (ProxQP
+leaves multipliers of 1e-77 on inactive rows); with this, on about 1 in 100."""
 
 
 @dataclass(frozen=True)
@@ -84,7 +96,8 @@ class ProxQP:
         z = np.zeros(m)
         z[rows] = np.maximum(z_rows, 0.0)
         z[box.rows] = box.row_multipliers(z_box)
-        return _polished(bmat, g, a, b, gmat, u, QPSolution(d=d, y=y, z=z))
+        active = np.flatnonzero(z > ACTIVE_MULTIPLIER * self.eps_abs * max(1.0, float(np.max(z, initial=0.0))))
+        return _polished(bmat, g, a, b, gmat, u, active, QPSolution(d=d, y=y, z=z))
 
     def _proxqp(self, bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
                 u: FloatArray, box: _Boxes, warm: QPSolution | None
@@ -160,8 +173,8 @@ class _Boxes:
 
 
 def _polished(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray, u: FloatArray,
-              sol: QPSolution) -> QPSolution:
-    """``sol`` polished on its active set (the rows with ``z > 0`` held as equalities), when that is a solution.
+              active: NDArray[np.intp], sol: QPSolution) -> QPSolution:
+    """``sol`` polished on the rows ``active`` (held as equalities), when that gives a solution.
 
     The equality-constrained QP's KKT system is solved by least squares (a degenerate active set, more
     rows than variables, has a singular one); its point replaces ``sol`` when it violates no row (to
@@ -169,7 +182,6 @@ def _polished(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gma
     multipliers: then it satisfies the KKT conditions of the whole QP exactly, with exact complementarity.
     """
     n, m_eq = g.size, b.size
-    active = np.flatnonzero(sol.z > 0.0)
     rows = np.vstack([a, gmat[active]])
     size = n + rows.shape[0]
     kkt = np.zeros((size, size))

@@ -83,6 +83,7 @@ class Result:
         kkt_error: Scaled KKT error at ``x`` (see :func:`optim.solve`).
         multipliers: Lagrange multipliers at ``x`` (unscaled).
         time_s: Wall-clock time of the solve in seconds.
+        qp_time_s: Wall-clock time spent in the QP engine (``qp_solver``), in seconds.
         history: One :class:`IterationRecord` per iteration.
 
     """
@@ -98,4 +99,5 @@ class Result:
     kkt_error: float
     multipliers: Multipliers
     time_s: float
+    qp_time_s: float = 0.0
     history: list[IterationRecord] = field(default_factory=list)

@@ -17,7 +17,7 @@ from optim.kkt import kkt_error, least_squares_multipliers, max_violation
 from optim.merit import Penalties, l1_violation
 from optim.options import Options
 from optim.problem import Problem
-from optim.qp import QPSolver, least_distance_qp, solve_qp
+from optim.qp import QPSolution, QPSolver, least_distance_qp, solve_qp
 from optim.result import IterationRecord, Multipliers, Result
 from optim.scaling import Scaling, compute_scaling
 from optim.structured import StructuredSR1
@@ -162,6 +162,22 @@ def _qp_engine(opts: Options) -> QPSolver:
     return least_distance_qp
 
 
+class _TimedQP:
+    """A QP engine that adds up the wall-clock time of its calls (``Result.qp_time_s``)."""
+
+    def __init__(self, engine: QPSolver):
+        self.engine = engine
+        self.seconds = 0.0
+
+    def __call__(self, bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+                 u: FloatArray, warm: QPSolution | None = None) -> QPSolution | None:
+        began = time.perf_counter()
+        try:
+            return self.engine(bmat, g, a, b, gmat, u, warm)
+        finally:
+            self.seconds += time.perf_counter() - began
+
+
 class _SQP:
     """State of one SQP solve."""
 
@@ -181,7 +197,7 @@ class _SQP:
         self.lower = np.flatnonzero(np.isfinite(ev.lb))
         eye = np.eye(ev.n)
         self.box_rows = np.vstack([eye[self.upper], -eye[self.lower]])
-        self.qp = _qp_engine(opts)
+        self.qp = _TimedQP(_qp_engine(opts))
 
     # ------------------------------------------------------------ helpers
     def scaled(self, p: Point) -> _Scaled:
@@ -483,4 +499,5 @@ class _SQP:
         return Result(x=p.x.copy(), fun=float(p.f), success=status == "optimal", status=status,
                       message=message, nit=nit, nfev=self.ev.nfev, max_violation=self.violation(p),
                       kkt_error=float(kkt), multipliers=multipliers, time_s=time.perf_counter() - self.start,
+                      qp_time_s=self.qp.seconds,
                       history=self.history)

@@ -30,8 +30,8 @@ def test_analytic_derivatives(hs: HSProblem) -> None:
 
 @pytest.mark.parametrize("hs", LIBRARY, ids=[p.name for p in LIBRARY])
 def test_proxsuite_qp_subproblems(hs: HSProblem) -> None:
-    """The ProxQP backend; its iterative QP solutions bound the KKT accuracy (HS065 stalls at ~4e-7)."""
-    _check(hs, True, OBJECTIVE_RTOL, qp_solver="proxsuite", tol=1e-6)
+    """The ProxQP engine, at the default tol=1e-8 as the least-distance solver (polished on its active sets)."""
+    _check(hs, True, OBJECTIVE_RTOL, qp_solver="proxsuite", tol=1e-8)
 
 
 @pytest.mark.parametrize("name", FD_PROBLEMS)
