@@ -4,9 +4,12 @@ Run from the repository root: ``python benchmarks/qp_engines.py [--runs 3]``.
 
 The six headline cases of table3 (gait 1 at 0.5, 2 at 0.4, 3 at 0.7, 4 at 1.2, 5 at 1.2, 6 at 1.2 m/s) are
 posed as ``biped_gaits.optimize`` poses them (``_solve`` with exact derivatives: the Gauss–Newton matrix as
-the known part of the Hessian, ``tol=1e-6``, ``feasibility_tol`` 1e-8, bounds ±1, from the phase-1 start
-``smallest_violation`` of the kinematic guess), with BLAS on one thread; each run solves each case with both
-engines back to back in this process, so that their time ratio holds on a shared machine. Per case: status,
+the known part of the Hessian, ``tol=1e-6``, ``feasibility_tol`` 1e-8, bounds ±1), from the start of the
+solve whose result ``optimize`` reports: the phase-1 start (``smallest_violation`` of the kinematic guess),
+or, where the default engine's solve from there does not end optimal (gait 5: the iteration limit), the
+violation minimized again from where it stopped, as ``optimize`` retries. BLAS runs on one thread; each run
+solves each case with both engines back to back in this process, so that their time ratio holds on a
+shared machine. Per case: status,
 iterations, cost, QP time (``Result.qp_time_s``, the median over the runs), total time and the QPs' share of
 it, whether the runs of an engine took the same path (iterations and cost to the last bit), and the cost
 difference. Then the Hock–Schittkowski library (tests/optim) at ``tol=1e-8`` with both engines.
@@ -19,6 +22,7 @@ import statistics
 import sys
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from threadpoolctl import threadpool_limits
@@ -34,8 +38,9 @@ from tests.optim.hs_problems import LIBRARY
 
 CASES = ((1, 0.5), (2, 0.4), (3, 0.7), (4, 1.2), (5, 1.2), (6, 1.2))
 """(gait, speed in m/s) of the headline cases, table3."""
-MAX_ITER = 300
-"""``biped_gaits.optimize``'s iteration limit."""
+SOLVE_OPTIONS: dict[str, Any] = {"tol": 1e-6, "max_iter": 300, "feasibility_tol": FEASIBILITY_TOLERANCE * 1e-2,
+                                 "hessian_scaling": False}
+"""The options ``biped_gaits.optimize._solve`` gives ``optim.solve`` with exact derivatives."""
 COST_RTOL = 1e-3
 """Largest relative cost difference between the engines that counts as the same optimum."""
 HS_TOL = 1e-8
@@ -55,26 +60,30 @@ class Run:
 
 
 def pose(gait: int, speed: float) -> tuple[optim.Problem, np.ndarray]:
-    """The NLP and the start of ``biped_gaits.optimize`` for ``gait`` of table3 at ``speed``."""
+    """The NLP of ``biped_gaits.optimize`` for ``gait`` of table3 at ``speed`` and the start (see the module)."""
     problem = GaitProblem(load_robot("table3"), gait, speed)
     problem.differentiate_every_evaluation = True
-    y0 = problem.initial_guess()
-    if _largest_violation(problem, y0) > FEASIBILITY_TOLERANCE:
-        first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, exact=True)
-        if first[1] <= FEASIBILITY_TOLERANCE:
-            y0 = first[0]
     n = problem.layout.size
     nlp = optim.Problem(objective=problem.objective, gradient=problem.objective_gradient, eq=problem.equalities,
                         eq_jacobian=problem.equality_jacobian, ineq=problem.inequalities,
                         ineq_jacobian=problem.inequality_jacobian, lb=-np.ones(n), ub=np.ones(n),
                         hessian=problem.objective_gauss_newton)
+    y0 = problem.initial_guess()
+    if _largest_violation(problem, y0) > FEASIBILITY_TOLERANCE:
+        first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, exact=True)
+        if first[1] <= FEASIBILITY_TOLERANCE:
+            y0 = first[0]
+    result = optim.solve(nlp, y0, **SOLVE_OPTIONS)
+    if result.status != "optimal":
+        retry = smallest_violation(problem, result.x, PHASE_ONE_ITERATIONS, exact=True)
+        if retry[1] <= FEASIBILITY_TOLERANCE:
+            y0 = retry[0]
     return nlp, y0
 
 
 def solve(nlp: optim.Problem, y0: np.ndarray, engine: str) -> Run:
     """``biped_gaits.optimize._solve``'s call of ``optim.solve``, with ``qp_solver=engine``."""
-    result = optim.solve(nlp, y0, tol=1e-6, max_iter=MAX_ITER, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2,
-                         hessian_scaling=False, qp_solver=engine)
+    result = optim.solve(nlp, y0, qp_solver=engine, **SOLVE_OPTIONS)
     return Run(result.status, result.nit, result.fun, result.qp_time_s, result.time_s)
 
 

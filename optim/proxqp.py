@@ -39,8 +39,9 @@ from optim.qp import FEASIBILITY_TOL, RANK_TOL, QPSolution, violated
 
 FloatArray = NDArray[np.float64]
 
-MAX_ITER = 1000
-"""ProxQP's outer iteration limit; a QP not solved within it counts as failed (None)."""
+MAX_ITER = 300
+"""ProxQP's outer iteration limit; a QP not solved within it counts as failed (None). On gait 6 of table3 at
+1.2 m/s the 75 QPs ProxQP solved took at most 156 outer iterations; one it did not took all of 1000 (48 s)."""
 UNBOUNDED = 1e20
 """Bound given to ProxQP for the sides of rows and variables that have none (proxsuite's infinity)."""
 ACTIVE_MULTIPLIER = 100.0

@@ -94,7 +94,7 @@ def _linear_violation(s: _Scaled, d: FloatArray) -> float:
 
 def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 500,
           callback: Callback | None = None, **options: Any) -> Result:
-    """Minimize ``problem`` from ``x0`` by SQP with damped BFGS and least-distance (NNLS) QPs.
+    """Minimize ``problem`` from ``x0`` by SQP with damped BFGS and least-distance (NNLS) or ProxQP QPs.
 
     Each iteration solves a QP for the scaled problem (elastic l1 version when the
     linearization is inconsistent; its Hessian is damped BFGS, or, when the problem gives an objective
@@ -131,7 +131,9 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
             ``max_penalty`` (1e12, cap of the merit and elastic weights),
             ``hessian_scaling`` (True: rescale the BFGS identity by ``|y|/|s|`` at each
             (re)start, :class:`~optim.bfgs.DampedBFGS`), ``qp_solver`` ("nnls": the
-            least-distance QP of :mod:`optim.qp`; "proxsuite": ProxQP, :mod:`optim.proxqp`).
+            least-distance QP of :mod:`optim.qp`; "proxsuite": ProxQP to ``QP_ACCURACY``
+            times ``min(tol, feasibility_tol)``, polished on its active set,
+            :class:`~optim.proxqp.ProxQP`; ``Result.qp_time_s`` is the time spent in it).
 
     Returns:
         The result.
