@@ -1,0 +1,34 @@
+"""optim's ProxQP engine on a gait problem: optimal at the least-distance solver's cost, the same path every run."""
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+import optim
+from biped_gaits.optimize import FEASIBILITY_TOLERANCE, PHASE_ONE_ITERATIONS, smallest_violation
+from biped_gaits.problem import GaitProblem
+
+
+def test_proxsuite_solves_gait_3_reproducibly_at_the_nnls_cost(table3):
+    """Gait 3 at 0.7 m/s failed at its first QP (a zero row); with other allocations between runs it took 107,
+    39 and 42 iterations."""
+    problem = GaitProblem(table3, 3, 0.7)
+    problem.differentiate_every_evaluation = True
+    n = problem.layout.size
+    nlp = optim.Problem(objective=problem.objective, gradient=problem.objective_gradient, eq=problem.equalities,
+                        eq_jacobian=problem.equality_jacobian, ineq=problem.inequalities,
+                        ineq_jacobian=problem.inequality_jacobian, lb=-np.ones(n), ub=np.ones(n),
+                        hessian=problem.objective_gauss_newton)
+    options = {"tol": 1e-6, "feasibility_tol": FEASIBILITY_TOLERANCE * 1e-2, "hessian_scaling": False}
+    with threadpool_limits(limits=1, user_api="blas"):
+        y0, violation, _ = smallest_violation(problem, problem.initial_guess(), PHASE_ONE_ITERATIONS, exact=True)
+        assert violation <= FEASIBILITY_TOLERANCE
+        nnls = optim.solve(nlp, y0, qp_solver="nnls", **options)
+        runs = []
+        for clutter in (0, 300):
+            padding = [np.ones(k + 1) for k in range(clutter)]
+            runs.append(optim.solve(nlp, y0, qp_solver="proxsuite", **options))
+            assert len(padding) == clutter
+    assert nnls.status == "optimal"
+    assert all(run.status == "optimal" and abs(run.fun - nnls.fun) <= 1e-3 * abs(nnls.fun) for run in runs)
+    assert runs[0].nit == runs[1].nit and runs[0].fun == runs[1].fun and np.array_equal(runs[0].x, runs[1].x)
+    assert 0.0 < runs[0].qp_time_s < runs[0].time_s
