@@ -150,26 +150,27 @@ class _Boxes:
         self.column = np.argmax(gmat[rows] != 0.0, axis=1)
         self.coefficient = gmat[rows, self.column]
         self.bound = u[rows] / self.coefficient
-        upper = self.coefficient > 0.0
+        self.bounds_above = self.coefficient > 0.0
+        """Whether each row bounds its variable from above (``c > 0``) or from below."""
+        above = self.bounds_above
         self.upper = np.full(n, UNBOUNDED)
         self.lower = np.full(n, -UNBOUNDED)
-        np.minimum.at(self.upper, self.column[upper], self.bound[upper])
-        np.maximum.at(self.lower, self.column[~upper], self.bound[~upper])
-        self._upper_side = upper
+        np.minimum.at(self.upper, self.column[above], self.bound[above])
+        np.maximum.at(self.lower, self.column[~above], self.bound[~above])
 
     def row_multipliers(self, z_box: FloatArray) -> FloatArray:
         """Multipliers of the rows from ProxQP's box multipliers ``z_box`` (positive on an active upper bound).
 
         A bound's multiplier goes to the first row that sets it (``z_i c_i = z_box_j``); other rows get 0.
         """
+        column, above = self.column, self.bounds_above
+        value = np.where(above, z_box[column], -z_box[column])
+        limit = np.where(above, self.upper[column], self.lower[column])
+        setting = np.flatnonzero((value > 0.0) & (self.bound == limit))
+        _, first = np.unique(2 * column[setting] + above[setting], return_index=True)
+        chosen = setting[first]
         z = np.zeros(self.rows.size)
-        taken = np.zeros((2, z_box.size), bool)
-        for k, (j, side) in enumerate(zip(self.column, self._upper_side, strict=True)):
-            value = z_box[j] if side else -z_box[j]
-            limit = self.upper[j] if side else self.lower[j]
-            if value > 0.0 and self.bound[k] == limit and not taken[int(side), j]:
-                z[k] = z_box[j] / self.coefficient[k]
-                taken[int(side), j] = True
+        z[chosen] = z_box[column[chosen]] / self.coefficient[chosen]
         return z
 
 
