@@ -7,7 +7,7 @@ then ``viz.report.write_report`` into DOCS/ROBOT (REPORT.md, PNG and SVG figures
 beside it. Prints the time and each robot's counts.
 
 usage: python benchmarks/study.py [--robots table3,phema,rabbit] [--out study] [--docs docs/study]
-                                  [--speeds 0.1:2.5:0.1] [--workers 2] [--resolution 0.025] [--solvers optim,slsqp]
+                                  [--speeds 0.1:2.5:0.1] [--workers 2] [--resolution 0.025] [--solvers optim]
 """
 
 import argparse
@@ -25,8 +25,8 @@ parser.add_argument("--docs", type=Path, default=Path("docs/study"), help="the r
 parser.add_argument("--speeds", default="0.1:2.5:0.1")
 parser.add_argument("--workers", type=int, default=2)
 parser.add_argument("--resolution", type=float, default=0.025)
-parser.add_argument("--solvers", default="optim,slsqp",
-                    help="tried in turn at each speed and start until one ends optimal")
+parser.add_argument("--solvers", default="optim",
+                    help="tried in turn at each speed and start until one ends optimal (optim,slsqp: SciPy's SLSQP where optim fails)")
 arguments = parser.parse_args()
 began = time.perf_counter()
 robots = arguments.robots.split(",")

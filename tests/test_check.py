@@ -63,11 +63,15 @@ def test_a_force_moved_off_the_toe_is_caught(tmp_path, capsys):
 
 
 def test_a_denser_resampling_shows_the_violations_between_grid_points(capsys):
-    assert main(["check", str(DATA / "table3_gait1_0.5.json"), "--samples", "40"]) == 0
+    """Talos's gait 1 of an earlier release, optimized on its grid alone, dips under the clearance between the
+    grid's points; a reference of this release, refined (``biped_gaits.refinement``), holds there too."""
+    assert main(["check", str(DATA / "talos_sagittal_gait1_0.8.json"), "--samples", "40"]) == 0
     out = capsys.readouterr().out
     assert "40 samples in its phases" in out
     assert re.search(r"^clearance .* FAILS by [0-9.]+ % of the clearance height$", out, re.M)
     assert "status optimal: every constraint holds on the optimizer's 20-point grid" in out
+    assert main(["check", str(DATA / "table3_gait1_0.5.json"), "--samples", "40"]) == 0
+    assert "constraints: all 7 hold on these samples" in capsys.readouterr().out
 
 
 def test_a_missing_file_is_one_clear_line(tmp_path, capsys):

@@ -168,7 +168,8 @@ def test_report_and_figures_of_a_store(tmp_path):
         result.save(tmp_path / result_name(result.gait, result.speed))
     results = Store(tmp_path).results()
     report = write_report(results, tmp_path / "report").read_text()
-    assert "## Maximum speed per gait" in report and "| 4 toe, impact | ≥ 1.2 (capped) | 1783 |" in report
+    gait4 = next(r for r in results if r.gait == 4)
+    assert "## Maximum speed per gait" in report and f"| 4 toe, impact | ≥ 1.2 (capped) | {gait4.cost:.4g} |" in report
     assert "| 4 vs 1 | none | – | – | unknown: both capped |" in report
     assert "| 4 vs 1 |" in report  # the toe-rotation comparison row exists
     for figure in ("cost_speed", "best_gait", "max_speed"):

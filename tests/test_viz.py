@@ -103,7 +103,7 @@ def test_exported_page_shows_the_robot_walking(gait1, tmp_path):
     assert set(re.findall(r"https?://[^\s\"'<>)]+", text)) <= {"http://www.w3.org/1999/xhtml"}
     assert not re.search(r"<(script|link|img)[^>]+(src|href)=", text)
 
-    times = (0.2, 3.0)  # the second, 1.4 m further at 0.5 m/s, the last half step of six
+    times = (0.2, 5.5 * gait1.duration)  # the second in the last half step of six (the page stops after them)
     shots = [_screenshot(page, t, tmp_path / f"at_{t}.png", tmp_path / "profile") for t in times]
     for t, image in zip(times, shots, strict=True):
         masks = _robot_pixels(image)
