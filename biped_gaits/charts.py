@@ -199,7 +199,7 @@ def constrained_velocity(
     Reads the Jacobians of ``biped.data``: call ``contact.update_kinematics(biped, q)`` first. The rows of the
     contacts and the selectors must number 9 together.
     """
-    system = np.vstack([constraint_jacobian(biped, contacts), selectors])
+    system = constraint_jacobian(biped, contacts, below=selectors)
     rhs = np.concatenate([np.zeros(system.shape[0] - len(rates)), rates])
     return _solve(system, rhs)
 
@@ -211,7 +211,7 @@ def constrained_acceleration(
 
     Needs ``contact.update_kinematics(biped, q, v)`` for the drift ``J̇ v``.
     """
-    system = np.vstack([constraint_jacobian(biped, contacts), selectors])
+    system = constraint_jacobian(biped, contacts, below=selectors)
     rhs = np.concatenate([-constraint_drift(biped, contacts), accelerations])
     return _solve(system, rhs)
 
@@ -226,15 +226,15 @@ def constrained_motion(
     placements at ``q`` and the velocities at ``(q, v)``.
     """
     update_kinematics(biped, q)
-    system = np.vstack([constraint_jacobian(biped, contacts), selectors])
+    system = constraint_jacobian(biped, contacts, below=selectors)
     try:
         inverse = linear.inverse(system)
     except np.linalg.LinAlgError:
         inverse = np.linalg.pinv(system)
     held = system.shape[0] - len(rates)
-    v = inverse @ np.concatenate([np.zeros(held), rates])
+    v = inverse[:, held:] @ rates
     update_drifts(biped, q, v)
-    a = inverse @ np.concatenate([-constraint_drift(biped, contacts), accelerations])
+    a = inverse[:, held:] @ accelerations - inverse[:, :held] @ constraint_drift(biped, contacts)
     return v, a
 
 

@@ -50,14 +50,17 @@ def flat_contact(biped: Biped, side: str) -> Contact:
     return Contact(leg.toe_frame, biped.model.frames[leg.foot_frame].name, flat=True)
 
 
+ZERO_ACCELERATION = np.zeros(9)
+ZERO_ACCELERATION.setflags(write=False)
+"""``a = 0`` (9,) for the drifts, shared (read-only)."""
+
+
 def update_kinematics(biped: Biped, q: np.ndarray, v: np.ndarray | None = None) -> None:
     """Placements, joint Jacobians and (with ``v``) velocities and zero-acceleration drifts of every frame."""
     model, data = biped.model, biped.data
-    if v is None:
-        pin.computeJointJacobians(model, data, q)
-    else:
-        pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
-        pin.computeJointJacobians(model, data, q)
+    if v is not None:
+        pin.forwardKinematics(model, data, q, v, ZERO_ACCELERATION)
+    pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
 
 
@@ -66,7 +69,7 @@ def update_drifts(biped: Biped, q: np.ndarray, v: np.ndarray) -> None:
 
     Keeps the Jacobians and frame placements of a previous ``update_kinematics(biped, q)`` at the same ``q``.
     """
-    pin.forwardKinematics(biped.model, biped.data, q, v, np.zeros(biped.model.nv))
+    pin.forwardKinematics(biped.model, biped.data, q, v, ZERO_ACCELERATION)
 
 
 def frame_position(biped: Biped, frame: int) -> np.ndarray:
@@ -106,15 +109,24 @@ def point_jacobian(biped: Biped, frame: int, offset: np.ndarray | None = None) -
 
 def frame_drift(biped: Biped, frame: int) -> np.ndarray:
     """``J̇ v`` of ``vx, vz, ωy``: the classical acceleration of the frame origin when ``a = 0`` (3,)."""
-    acceleration = pin.getFrameClassicalAcceleration(biped.model, biped.data, frame, LWA)
-    return np.array([acceleration.linear[0], acceleration.linear[2], acceleration.angular[1]])
+    return pin.getFrameClassicalAcceleration(biped.model, biped.data, frame, LWA).vector[PLANAR_ROWS]
 
 
-def constraint_jacobian(biped: Biped, contacts: list[Contact]) -> np.ndarray:
-    """Stacked (m, 9) Jacobian of the held contacts (3 rows per flat foot, 2 per point)."""
-    return np.vstack([frame_jacobian(biped, c.frame)[: c.rows] for c in contacts])
+def constraint_jacobian(biped: Biped, contacts: list[Contact], below: np.ndarray | None = None) -> np.ndarray:
+    """Stacked (m, 9) Jacobian of the held contacts (3 rows per flat foot, 2 per point), then the rows ``below``."""
+    rows = sum(c.rows for c in contacts)
+    stacked = np.empty((rows if below is None else rows + len(below), biped.model.nv))
+    row = 0
+    for c in contacts:
+        stacked[row:row + c.rows] = frame_jacobian(biped, c.frame)[: c.rows]
+        row += c.rows
+    if below is not None:
+        stacked[rows:] = below
+    return stacked
 
 
 def constraint_drift(biped: Biped, contacts: list[Contact]) -> np.ndarray:
     """Stacked ``J̇ v`` of the held contacts (needs ``update_kinematics`` with ``v``)."""
+    if len(contacts) == 1:
+        return frame_drift(biped, contacts[0].frame)[: contacts[0].rows]
     return np.concatenate([frame_drift(biped, c.frame)[: c.rows] for c in contacts])

@@ -7,6 +7,8 @@ and a half step solves a few hundred of them per evaluation. Batched systems (a 
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 from scipy.linalg import lapack
 
@@ -24,4 +26,12 @@ def solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
 
 def inverse(matrix: np.ndarray) -> np.ndarray:
     """``matrix⁻¹`` (k, k); raises ``numpy.linalg.LinAlgError`` when it is exactly singular."""
-    return solve(matrix, np.eye(len(matrix)))
+    return solve(matrix, _identity(len(matrix)))
+
+
+@cache
+def _identity(size: int) -> np.ndarray:
+    """The read-only identity (size, size) (``dgesv`` copies its right-hand side)."""
+    identity = np.eye(size)
+    identity.setflags(write=False)
+    return identity
