@@ -101,7 +101,7 @@ Record = TypeVar("Record", FrameRecord, DynamicsRecord, MomentumRecord)
 
 def stack(records: list[Record]) -> Record:
     """One record of arrays stacked over the samples (a leading axis)."""
-    return type(records[0])(*(np.stack(field) for field in zip(*records, strict=True)))
+    return type(records[0])(*(np.array(field) for field in zip(*records, strict=True)))
 
 
 def kinematics_derivatives(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | None = None) -> None:
@@ -117,11 +117,16 @@ def record_frame(biped: Biped, frame: int) -> FrameRecord:
     # Pinocchio returns the derivatives as arrays of their own (views of them are safe); placements, velocities
     # and accelerations refer to its memory (copied).
     v_dq, a_dq, a_dv, a_da = (d[PLANAR_SLICE] for d in pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL))
-    joints, _ = biped.revolute_chain(frame)
-    chain = np.array([data.oMi[j].translation for j in joints] + [data.oMf[frame].translation])[:, ::2]
+    _, index = biped.revolute_chain(frame)
+    placement = data.oMf[frame]
+    rotation, origin = placement.rotation[::2, ::2].copy(), placement.translation[::2]
+    # The joints' origins from the world Jacobian's columns ∂p/∂q_i = Ω (p − p_i) (``force_hessian``): one
+    # product instead of a read of each joint's placement.
+    chain = np.empty((len(index) + 1, 2))
+    chain[:-1] = origin - (rotation @ a_da[:2, index]).T @ OMEGA
+    chain[-1] = origin
     return FrameRecord(v_dq, a_dq, a_dv, a_da, pin.getFrameVelocity(model, data, frame, LOCAL).vector[PLANAR_ROWS],
-                       pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS],
-                       data.oMf[frame].rotation[::2, ::2].copy(), chain)
+                       pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS], rotation, chain)
 
 
 def _outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
