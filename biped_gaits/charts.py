@@ -40,15 +40,16 @@ OMEGA = np.array([[0.0, 1.0], [-1.0, 0.0]])
 """``Ω (x, z) = (z, −x)``: ``e_y × r`` in the plane, and ``d/dθ rotate(θ, r) = Ω rotate(θ, r)``."""
 
 
-def rotate(angle: float, vector: np.ndarray) -> np.ndarray:
+Planar = tuple[float, float]
+"""A planar (x, z) vector as two floats: the per-sample geometry below is scalar arithmetic, which costs less than
+numpy's calls on 2-vectors."""
+
+
+def rotate(angle: float, vector: np.ndarray | Planar) -> Planar:
     """Rotate a planar (x, z) vector by ``angle`` about +y (positive turns +x towards −z)."""
     c, s = math.cos(angle), math.sin(angle)
-    return np.array([c * vector[0] + s * vector[1], -s * vector[0] + c * vector[1]])
-
-
-def direction(angle: float) -> np.ndarray:
-    """Unit vector of a segment at ``angle`` (0 straight down, positive swings backward)."""
-    return np.array([-math.sin(angle), -math.cos(angle)])
+    x, z = vector
+    return c * x + s * z, -s * x + c * z
 
 
 def leg_reach(leg: Leg, knee: float) -> tuple[float, float]:
@@ -59,10 +60,15 @@ def leg_reach(leg: Leg, knee: float) -> tuple[float, float]:
     return math.hypot(along, across), math.atan2(across, along)
 
 
-def leg_vector(leg: Leg, thigh_angle: float, knee: float) -> np.ndarray:
-    """Hip-to-ankle vector (x, z) for an absolute thigh angle and a knee angle (rad)."""
+def leg_vector(leg: Leg, thigh_angle: float, knee: float) -> Planar:
+    """Hip-to-ankle vector (x, z) for an absolute thigh angle and a knee angle (rad).
+
+    The sum of the thigh and shank segments, each ``length · (−sin a, −cos a)`` at its angle ``a`` (0 straight
+    down, positive swings backward).
+    """
     shank_angle = thigh_angle + knee + leg.shank_angle0 - leg.thigh_angle0
-    return leg.thigh * direction(thigh_angle) + leg.shank * direction(shank_angle)
+    return (leg.thigh * -math.sin(thigh_angle) + leg.shank * -math.sin(shank_angle),
+            leg.thigh * -math.cos(thigh_angle) + leg.shank * -math.cos(shank_angle))
 
 
 def foot_pitch_selector(biped: Biped, side: str) -> np.ndarray:
@@ -89,7 +95,7 @@ def joint_selectors(biped: Biped, side: str) -> np.ndarray:
     return np.vstack([foot_pitch_selector(biped, side), np.eye(biped.model.nv)[3:]])
 
 
-def _leg_joints(leg: Leg, base_pitch: float, hip_to_ankle: np.ndarray, knee: float, foot_pitch: float) -> tuple:
+def _leg_joints(leg: Leg, base_pitch: float, hip_to_ankle: Planar, knee: float, foot_pitch: float) -> tuple:
     """Hip, knee and ankle angles of a leg whose hip-to-ankle vector and foot pitch are given."""
     gamma = math.atan2(-hip_to_ankle[0], -hip_to_ankle[1])
     _, offset = leg_reach(leg, knee)
@@ -103,14 +109,16 @@ def stance_configuration(biped: Biped, side: str, foot_pitch: float, joints: np.
     The stance toe is at ``(toe_x, 0)``, the stance foot at ``foot_pitch`` (0 flat), the joint angles (6,) are
     given in ``biped.joint_names`` order.
     """
-    q = np.zeros(biped.model.nq)
+    q = np.empty(biped.model.nq)
     q[3:] = joints
     leg = biped.legs[side]
-    base_pitch = foot_pitch - q[leg.joints].sum()
-    ankle = np.array([toe_x, 0.0]) - rotate(foot_pitch, leg.toe_from_ankle)
-    thigh_angle = base_pitch + q[leg.hip] + leg.thigh_angle0
-    hip = ankle - leg_vector(leg, thigh_angle, q[leg.knee])
-    q[:2] = hip - rotate(base_pitch, leg.hip_point)
+    angles = q.tolist()
+    base_pitch = float(foot_pitch) - (angles[leg.hip] + angles[leg.knee] + angles[leg.ankle])
+    toe_x_offset, toe_z_offset = rotate(foot_pitch, leg.toe_from_ankle)
+    thigh_x, thigh_z = leg_vector(leg, base_pitch + angles[leg.hip] + leg.thigh_angle0, angles[leg.knee])
+    hip_x, hip_z = rotate(base_pitch, leg.hip_point)
+    q[0] = toe_x - toe_x_offset - thigh_x - hip_x
+    q[1] = 0.0 - toe_z_offset - thigh_z - hip_z
     q[2] = base_pitch
     return q
 
@@ -134,56 +142,67 @@ def double_contact_configuration(
         reach; at ``margin <= 0`` the legs cannot reach and ``q`` places the hip on the line of the ankles).
 
     """
-    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = chart
+    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.asarray(chart, dtype=float).tolist()
     rear, fore = biped.legs[back], biped.legs[other(back)]
     back_ankle, front_ankle, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)
-    between = c2 - c1
-    distance = math.hypot(*between)
-    unit = between / distance
+    between_x, between_z = c2[0] - c1[0], c2[1] - c1[1]
+    distance = math.hypot(between_x, between_z)
+    unit_x, unit_z = between_x / distance, between_z / distance
     along = (distance**2 + r1**2 - r2**2) / (2.0 * distance)
     margin = r1**2 - along**2
     height = math.sqrt(max(margin, 0.0))
-    base = c1 + along * unit + height * np.array([-unit[1], unit[0]])
-    q = np.zeros(biped.model.nq)
-    q[:2], q[2] = base, torso_pitch
+    base = (c1[0] + along * unit_x + height * -unit_z, c1[1] + along * unit_z + height * unit_x)
+    q = np.empty(biped.model.nq)
+    q[0], q[1], q[2] = base[0], base[1], torso_pitch
     legs = ((rear, back_ankle, back_knee, back_pitch), (fore, front_ankle, front_knee, front_pitch))
     for leg, ankle, knee, pitch in legs:
-        hip_point = base + rotate(torso_pitch, leg.hip_point)
-        q[leg.joints] = _leg_joints(leg, torso_pitch, ankle - hip_point, knee, pitch)
+        hip_x, hip_z = rotate(torso_pitch, leg.hip_point)
+        hip_to_ankle = ankle[0] - (base[0] + hip_x), ankle[1] - (base[1] + hip_z)
+        q[leg.hip], q[leg.knee], q[leg.ankle] = _leg_joints(leg, torso_pitch, hip_to_ankle, knee, pitch)
     return q, float(margin)
 
 
 def _hip_circles(biped: Biped, back: str, step: float, chart: np.ndarray) -> tuple:
-    """Ankles (x, z) of the double-contact chart and the circles the hip lies on: centres c1, c2, radii r1, r2."""
-    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = chart
+    """Ankles (x, z) of the double-contact chart and the circles the hip lies on: centres c1, c2, radii r1, r2.
+
+    Each point a ``Planar`` pair of floats.
+    """
+    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.asarray(chart, dtype=float).tolist()
     rear, fore = biped.legs[back], biped.legs[other(back)]
-    back_ankle = np.array([rear.toe_from_ankle[0], 0.0]) - rotate(back_pitch, rear.toe_from_ankle)
-    front_ankle = np.array([step + fore.heel_from_ankle[0], 0.0]) - rotate(front_pitch, fore.heel_from_ankle)
+    toe_x, toe_z = rotate(back_pitch, rear.toe_from_ankle)
+    heel_x, heel_z = rotate(front_pitch, fore.heel_from_ankle)
+    back_ankle = (rear.toe_from_ankle[0] - toe_x, 0.0 - toe_z)
+    front_ankle = (step + fore.heel_from_ankle[0] - heel_x, 0.0 - heel_z)
     r1, _ = leg_reach(rear, back_knee)
     r2, _ = leg_reach(fore, front_knee)
-    c1 = back_ankle - rotate(torso_pitch, rear.hip_point)
-    c2 = front_ankle - rotate(torso_pitch, fore.hip_point)
+    rear_hip, fore_hip = rotate(torso_pitch, rear.hip_point), rotate(torso_pitch, fore.hip_point)
+    c1 = (back_ankle[0] - rear_hip[0], back_ankle[1] - rear_hip[1])
+    c2 = (front_ankle[0] - fore_hip[0], front_ankle[1] - fore_hip[1])
     return back_ankle, front_ankle, c1, c2, r1, r2
 
 
 def reach_margin_gradient(biped: Biped, back: str, step: float, chart: np.ndarray) -> np.ndarray:
     """Gradient (6,) of the margin ``h²`` of ``double_contact_configuration`` with respect to (step, chart)."""
-    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = chart
+    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.asarray(chart, dtype=float).tolist()
     rear, fore = biped.legs[back], biped.legs[other(back)]
     _, _, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)
-    d_c1, d_c2, d_r1, d_r2 = np.zeros((2, 6)), np.zeros((2, 6)), np.zeros(6), np.zeros(6)
-    d_c1[:, 1] = -OMEGA @ rotate(back_pitch, rear.toe_from_ankle)
-    d_c1[:, 5] = -OMEGA @ rotate(torso_pitch, rear.hip_point)
-    d_c2[:, 0] = 1.0, 0.0
-    d_c2[:, 2] = -OMEGA @ rotate(front_pitch, fore.heel_from_ankle)
-    d_c2[:, 5] = -OMEGA @ rotate(torso_pitch, fore.hip_point)
-    d_r1[3], d_r2[4] = _reach_slope(rear, back_knee, r1), _reach_slope(fore, front_knee, r2)
-    between = c2 - c1
-    distance = math.hypot(*between)
-    d_distance = between @ (d_c2 - d_c1) / distance
+    between_x, between_z = c2[0] - c1[0], c2[1] - c1[1]
+    # ∂(c2 − c1) per variable, of which (step, chart) moves which centre: ∂rotate(θ, r)/∂θ = Ω rotate(θ, r), and
+    # the centres move against their ankle-to-hip offsets.
+    toe, heel = rotate(back_pitch, rear.toe_from_ankle), rotate(front_pitch, fore.heel_from_ankle)
+    rear_hip, fore_hip = rotate(torso_pitch, rear.hip_point), rotate(torso_pitch, fore.hip_point)
+    d_between = ((1.0, 0.0), (toe[1], -toe[0]), (-heel[1], heel[0]), (0.0, 0.0), (0.0, 0.0),
+                 (rear_hip[1] - fore_hip[1], fore_hip[0] - rear_hip[0]))
+    d_r1 = (0.0, 0.0, 0.0, _reach_slope(rear, back_knee, r1), 0.0, 0.0)
+    d_r2 = (0.0, 0.0, 0.0, 0.0, _reach_slope(fore, front_knee, r2), 0.0)
+    distance = math.hypot(between_x, between_z)
     along = (distance**2 + r1**2 - r2**2) / (2.0 * distance)
-    d_along = (distance * d_distance + r1 * d_r1 - r2 * d_r2) / distance - along * d_distance / distance
-    return 2.0 * r1 * d_r1 - 2.0 * along * d_along
+    gradient = np.empty(6)
+    for i, ((dx, dz), dr1, dr2) in enumerate(zip(d_between, d_r1, d_r2, strict=True)):
+        d_distance = (between_x * dx + between_z * dz) / distance
+        d_along = (distance * d_distance + r1 * dr1 - r2 * dr2) / distance - along * d_distance / distance
+        gradient[i] = 2.0 * r1 * dr1 - 2.0 * along * d_along
+    return gradient
 
 
 def _reach_slope(leg: Leg, knee: float, reach: float) -> float:
