@@ -10,6 +10,7 @@ The functions read kinematic quantities from ``biped.data``: call ``update_kinem
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 import pinocchio as pin
@@ -41,13 +42,19 @@ def point_contact(biped: Biped, side: str, point: str) -> Contact:
     """The toe or heel (``point``) of the foot of leg ``side`` held as a point."""
     leg = biped.legs[side]
     frame = leg.toe_frame if point == "toe" else leg.heel_frame
-    return Contact(frame, biped.model.frames[leg.foot_frame].name, flat=False)
+    return Contact(frame, _frame_name(biped.model, leg.foot_frame), flat=False)
 
 
 def flat_contact(biped: Biped, side: str) -> Contact:
     """The foot of leg ``side`` flat on the ground, held at its toe frame (x, z, pitch)."""
     leg = biped.legs[side]
-    return Contact(leg.toe_frame, biped.model.frames[leg.foot_frame].name, flat=True)
+    return Contact(leg.toe_frame, _frame_name(biped.model, leg.foot_frame), flat=True)
+
+
+@cache
+def _frame_name(model: pin.Model, frame: int) -> str:
+    """A frame's name (``model.frames[frame]`` copies the whole frame: a few µs at every sample)."""
+    return model.frames[frame].name
 
 
 ZERO_ACCELERATION = np.zeros(9)

@@ -27,7 +27,7 @@ import pinocchio as pin
 
 from . import linear
 from .biped import Biped
-from .contact import Contact, constraint_jacobian, frame_jacobian, frame_position, point_contact
+from .contact import Contact, frame_jacobian, frame_position
 
 
 @dataclass(frozen=True)
@@ -117,15 +117,16 @@ def double_support_dynamics(
     The front heel's horizontal force ``front_fx`` (N) is given (the paper's R2x, eq. (30)).
     """
     front = "right" if back == "left" else "left"
-    contacts = [point_contact(biped, back, "toe"), point_contact(biped, front, "heel")]
     rhs = inverse_dynamics(biped, q, v, a)
-    jacobian = constraint_jacobian(biped, contacts)
+    toe = frame_jacobian(biped, biped.legs[back].toe_frame)[:2]
+    heel = frame_jacobian(biped, biped.legs[front].heel_frame)[:2]
     # Unknowns (R1x, R1z, R2z); R2x moves to the right-hand side.
-    base = jacobian[:, :3].T
-    unknown = linear.solve(base[:, [0, 1, 3]], rhs[:3] - base[:, 2] * front_fx)
-    forces = np.array([unknown[0], unknown[1], front_fx, unknown[2]])
-    tau = rhs[3:] - jacobian[:, 3:].T @ forces
-    return DoubleSupportDynamics(tau=tau, back_force=forces[:2], front_force=forces[2:])
+    base = np.empty((3, 3))
+    base[:, :2], base[:, 2] = toe[:, :3].T, heel[1, :3]
+    unknown = linear.solve(base, rhs[:3] - heel[0, :3] * front_fx)
+    back_force, front_force = unknown[:2], np.array([front_fx, unknown[2]])
+    tau = rhs[3:] - toe[:, 3:].T @ back_force - heel[:, 3:].T @ front_force
+    return DoubleSupportDynamics(tau=tau, back_force=back_force, front_force=front_force)
 
 
 def mass_matrix(biped: Biped, q: np.ndarray) -> np.ndarray:
@@ -169,16 +170,20 @@ def angular_momentum_about(biped: Biped, point: np.ndarray, q: np.ndarray, v: np
     From Pinocchio's centroidal momentum ``h_G``: ``σ = L_G + ((c − p) × m v_G)_y``. Armature adds nothing:
     the rotors turn with the joints, not with a rigid rotation of the whole robot.
     """
-    momentum = pin.computeCentroidalMomentum(biped.model, biped.data, q, v)
-    r = biped.data.com[0][[0, 2]] - point
-    return float(momentum.angular[1] + r[1] * momentum.linear[0] - r[0] * momentum.linear[2])
+    return _about(pin.computeCentroidalMomentum(biped.model, biped.data, q, v), biped.data.com[0], point)
 
 
 def angular_momentum_rate_about(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> float:
     """Time derivative of ``angular_momentum_about`` a fixed point (N m): ``L̇_G + ((c − p) × m a_G)_y``."""
-    rate = pin.computeCentroidalMomentumTimeVariation(biped.model, biped.data, q, v, a)
-    r = biped.data.com[0][[0, 2]] - point
-    return float(rate.angular[1] + r[1] * rate.linear[0] - r[0] * rate.linear[2])
+    return _about(pin.computeCentroidalMomentumTimeVariation(biped.model, biped.data, q, v, a), biped.data.com[0],
+                  point)
+
+
+def _about(momentum: pin.Force, com: np.ndarray, point: np.ndarray) -> float:
+    """The y moment about a ground ``point`` (x, z) of a centroidal momentum (or rate) at the centre of mass."""
+    linear_x, _, linear_z, _, angular_y, _ = momentum.vector.tolist()
+    com_x, _, com_z = com.tolist()
+    return angular_y + (com_z - point[1]) * linear_x - (com_x - point[0]) * linear_z
 
 
 def gravity_moment_about(biped: Biped, point: np.ndarray, q: np.ndarray) -> float:
