@@ -48,7 +48,7 @@ numpy's calls on 2-vectors."""
 def rotate(angle: float, vector: np.ndarray | Planar) -> Planar:
     """Rotate a planar (x, z) vector by ``angle`` about +y (positive turns +x towards −z)."""
     c, s = math.cos(angle), math.sin(angle)
-    x, z = vector
+    x, z = vector.tolist() if isinstance(vector, np.ndarray) else vector  # floats: numpy's scalars are slower
     return c * x + s * z, -s * x + c * z
 
 
@@ -171,8 +171,8 @@ def _hip_circles(biped: Biped, back: str, step: float, chart: np.ndarray) -> tup
     rear, fore = biped.legs[back], biped.legs[other(back)]
     toe_x, toe_z = rotate(back_pitch, rear.toe_from_ankle)
     heel_x, heel_z = rotate(front_pitch, fore.heel_from_ankle)
-    back_ankle = (rear.toe_from_ankle[0] - toe_x, 0.0 - toe_z)
-    front_ankle = (step + fore.heel_from_ankle[0] - heel_x, 0.0 - heel_z)
+    back_ankle = (float(rear.toe_from_ankle[0]) - toe_x, 0.0 - toe_z)
+    front_ankle = (float(step + fore.heel_from_ankle[0]) - heel_x, 0.0 - heel_z)
     r1, _ = leg_reach(rear, back_knee)
     r2, _ = leg_reach(fore, front_knee)
     rear_hip, fore_hip = rotate(torso_pitch, rear.hip_point), rotate(torso_pitch, fore.hip_point)

@@ -291,12 +291,12 @@ def unknowns_tangent(dynamics: DynamicsRecord, tangents: tuple[np.ndarray, ...],
 def record_momentum(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> MomentumRecord:
     """The centroidal derivatives at one state for the momentum about a fixed ground ``point`` (x, z)."""
     model, data = biped.model, biped.data
-    momentum_q, rate_q, rate_v, rate_a = (np.array(d) for d in pin.computeCentroidalDynamicsDerivatives(model, data,
-                                                                                                       q, v, a))
+    # The derivatives and the centroidal map are arrays of their own (not views of ``data``): no copies.
+    momentum_q, rate_q, rate_v, rate_a = pin.computeCentroidalDynamicsDerivatives(model, data, q, v, a)
     momentum, rate = data.hg.vector.copy(), data.dhg.vector.copy()
-    lever = data.com[0][[0, 2]] - point
-    centroidal_map = np.array(pin.computeCentroidalMap(model, data, q))
-    com = pin.jacobianCenterOfMass(model, data, q)[[0, 2]]
+    lever = data.com[0][::2] - point
+    centroidal_map = pin.computeCentroidalMap(model, data, q)
+    com = pin.jacobianCenterOfMass(model, data, q)[::2]
     return MomentumRecord(momentum_q, rate_q, rate_v, rate_a, momentum, rate, centroidal_map, com, lever)
 
 
