@@ -241,19 +241,15 @@ def constrained_motion(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Velocity and acceleration (9,) at ``q`` with the contacts held and the selected rates given.
 
-    One factorization of the constraint system serves both; leaves ``biped.data`` with the Jacobians and frame
-    placements at ``q`` and the velocities at ``(q, v)``.
+    The constraint system is built once and solved twice (two LAPACK solves cost less than its inverse and two
+    products); leaves ``biped.data`` with the Jacobians and frame placements at ``q`` and the velocities at
+    ``(q, v)``.
     """
     update_kinematics(biped, q)
     system = constraint_jacobian(biped, contacts, below=selectors)
-    try:
-        inverse = linear.inverse(system)
-    except np.linalg.LinAlgError:
-        inverse = np.linalg.pinv(system)
-    held = system.shape[0] - len(rates)
-    v = inverse[:, held:] @ rates
+    v = _solve(system, np.concatenate([np.zeros(len(system) - len(rates)), rates]))
     update_drifts(biped, q, v)
-    a = inverse[:, held:] @ accelerations - inverse[:, :held] @ constraint_drift(biped, contacts)
+    a = _solve(system, np.concatenate([-constraint_drift(biped, contacts), accelerations]))
     return v, a
 
 
