@@ -56,8 +56,8 @@ class FrameRecord(NamedTuple):
     """Pinocchio's outputs for a frame at one state.
 
     Planar rows (x, z, pitch) in the frame's axes (``LOCAL``) of the velocity and acceleration derivatives, of
-    the velocity and of the spatial acceleration; the rotation (x, z); the origins (x, z) of the revolute joints
-    from the world to the frame, then of the frame (``force_hessian``).
+    the velocity and of the spatial acceleration; the rotation (x, z); the frame's origin (x, z) and the (x, z)
+    rows (2, J) of the Jacobian's columns of the revolute joints from the world to the frame (``chain``).
     """
 
     velocity_q: np.ndarray
@@ -67,7 +67,19 @@ class FrameRecord(NamedTuple):
     velocity: np.ndarray
     acceleration: np.ndarray
     rotation: np.ndarray
-    chain: np.ndarray
+    origin: np.ndarray
+    revolute_columns: np.ndarray
+
+    @property
+    def chain(self) -> np.ndarray:
+        """The origins (x, z) of the revolute joints from the world to the frame, then of the frame (..., J + 1, 2).
+
+        From the Jacobian's columns in world axes, ``∂p/∂q_i = Ω (p − p_i)`` (``force_hessian``): computed on
+        the stacked records, not at every sample.
+        """
+        world = self.rotation @ self.revolute_columns
+        joints = self.origin[..., None, :] - np.swapaxes(world, -1, -2) @ OMEGA
+        return np.concatenate([joints, self.origin[..., None, :]], axis=-2)
 
 
 class DynamicsRecord(NamedTuple):
@@ -119,14 +131,9 @@ def record_frame(biped: Biped, frame: int) -> FrameRecord:
     v_dq, a_dq, a_dv, a_da = (d[PLANAR_SLICE] for d in pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL))
     _, index = biped.revolute_chain(frame)
     placement = data.oMf[frame]
-    rotation, origin = placement.rotation[::2, ::2].copy(), placement.translation[::2]
-    # The joints' origins from the world Jacobian's columns ∂p/∂q_i = Ω (p − p_i) (``force_hessian``): one
-    # product instead of a read of each joint's placement.
-    chain = np.empty((len(index) + 1, 2))
-    chain[:-1] = origin - (rotation @ a_da[:2, index]).T @ OMEGA
-    chain[-1] = origin
     return FrameRecord(v_dq, a_dq, a_dv, a_da, pin.getFrameVelocity(model, data, frame, LOCAL).vector[PLANAR_ROWS],
-                       pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS], rotation, chain)
+                       pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS],
+                       placement.rotation[::2, ::2].copy(), placement.translation[::2].copy(), a_da[:2, index])
 
 
 def _outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -141,7 +148,7 @@ def _rows(top: np.ndarray, last: np.ndarray) -> np.ndarray:
 
 def point_motion(record: FrameRecord) -> PointMotion:
     """Motion of a frame origin in world axes and its derivatives from its record (batched)."""
-    v_dq, a_dq, a_dv, a_da, velocity, spatial, rotation, _ = record
+    v_dq, a_dq, a_dv, a_da, velocity, spatial, rotation = record[:7]
     linear, rate, pitch = velocity[..., :2], velocity[..., 2], a_da[..., 2, :]
     # Classical acceleration in the frame's axes: spatial linear part + ω × v = a + ω Ω v.
     turned = linear @ OMEGA.T
