@@ -81,7 +81,7 @@ def update_drifts(biped: Biped, q: np.ndarray, v: np.ndarray) -> None:
 
 def frame_position(biped: Biped, frame: int) -> np.ndarray:
     """World (x, z) of a frame's origin, m."""
-    return biped.data.oMf[frame].translation[[0, 2]]
+    return biped.data.oMf[frame].translation[::2].copy()
 
 
 def frame_pitch(biped: Biped, frame: int) -> float:

@@ -74,8 +74,8 @@ class Impact:
 
 
 def inverse_dynamics(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """``M(q) a + h(q, v)`` (9,), armature included."""
-    return np.array(pin.rnea(biped.model, biped.data, q, v, a))
+    """``M(q) a + h(q, v)`` (9,), armature included (an array of its own: Pinocchio's ``rnea`` returns a copy)."""
+    return pin.rnea(biped.model, biped.data, q, v, a)
 
 
 def flat_foot_dynamics(biped: Biped, side: str, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> FlatFootDynamics:
