@@ -32,7 +32,7 @@ import pinocchio as pin
 from . import dynamics
 from .biped import Biped
 from .charts import OMEGA
-from .contact import PLANAR_ROWS, PLANAR_SLICE, Contact
+from .contact import PLANAR_ROWS, PLANAR_SLICE, ZERO_ACCELERATION, Contact
 
 LOCAL = pin.ReferenceFrame.LOCAL
 
@@ -119,7 +119,7 @@ def stack(records: list[Record]) -> Record:
 def kinematics_derivatives(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | None = None) -> None:
     """Pinocchio's forward-kinematics derivatives at ``(q, v, a)`` (``a = 0`` when omitted) and frame placements."""
     model, data = biped.model, biped.data
-    pin.computeForwardKinematicsDerivatives(model, data, q, v, np.zeros(model.nv) if a is None else a)
+    pin.computeForwardKinematicsDerivatives(model, data, q, v, ZERO_ACCELERATION if a is None else a)
     pin.updateFramePlacements(model, data)
 
 
@@ -178,7 +178,7 @@ def force_hessian(biped: Biped, frame: int, chain: np.ndarray, force: np.ndarray
     joints' origins, then the point (``FrameRecord.chain``).
     """
     _, index = biped.revolute_chain(frame)
-    lever = np.einsum("...jc,...c->...j", chain[..., -1:, :] - chain[..., :-1, :], force)
+    lever = ((chain[..., -1:, :] - chain[..., :-1, :]) @ force[..., :, None])[..., 0]
     order = np.arange(len(index))
     hessian = np.zeros((*lever.shape[:-1], biped.model.nv, biped.model.nv))
     hessian[..., index[:, None], index[None, :]] = -lever[..., np.maximum.outer(order, order)]

@@ -8,13 +8,14 @@ condition. Precomputing the basis on a grid turns every phase evaluation into th
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
 
 @dataclass(frozen=True)
 class Basis:
-    """Basis polynomials and their first two τ-derivatives on a grid: each (N, number of conditions)."""
+    """Basis polynomials and their first two τ-derivatives on a grid: each (N, number of conditions), read-only."""
 
     values: np.ndarray
     first: np.ndarray
@@ -34,7 +35,10 @@ def _basis(tau: np.ndarray, conditions: np.ndarray) -> Basis:
     second = np.zeros_like(monomials)
     first[:, 1:] = powers[1:] * tau[:, None] ** (powers[1:] - 1)
     second[:, 2:] = powers[2:] * (powers[2:] - 1) * tau[:, None] ** (powers[2:] - 2)
-    return Basis(monomials @ coefficients, first @ coefficients, second @ coefficients)
+    basis = Basis(monomials @ coefficients, first @ coefficients, second @ coefficients)
+    for array in (basis.values, basis.first, basis.second):
+        array.setflags(write=False)
+    return basis
 
 
 def _value_row(tau: float, degree: int) -> np.ndarray:
@@ -46,15 +50,28 @@ def _slope_row(tau: float, degree: int) -> np.ndarray:
 
 
 def cubic(tau: np.ndarray) -> Basis:
-    """Cubic through ``[y(0), y'(0), y(1), y'(1)]`` (eqs. (20), (29))."""
-    rows = [_value_row(0.0, 4), _slope_row(0.0, 4), _value_row(1.0, 4), _slope_row(1.0, 4)]
-    return _basis(np.asarray(tau, dtype=float), np.array(rows))
+    """Cubic through ``[y(0), y'(0), y(1), y'(1)]`` (eqs. (20), (29)); shared between calls on the same grid."""
+    return _cubic(tuple(np.asarray(tau, dtype=float).tolist()))
 
 
 def quartic(tau: np.ndarray) -> Basis:
-    """Quartic through ``[y(0), y'(0), y(1/2), y(1), y'(1)]`` (eq. (19), intermediate configuration at T/2)."""
+    """Quartic through ``[y(0), y'(0), y(1/2), y(1), y'(1)]`` (eq. (19), intermediate configuration at T/2).
+
+    Shared between calls on the same grid.
+    """
+    return _quartic(tuple(np.asarray(tau, dtype=float).tolist()))
+
+
+@cache
+def _cubic(tau: tuple[float, ...]) -> Basis:
+    rows = [_value_row(0.0, 4), _slope_row(0.0, 4), _value_row(1.0, 4), _slope_row(1.0, 4)]
+    return _basis(np.array(tau), np.array(rows))
+
+
+@cache
+def _quartic(tau: tuple[float, ...]) -> Basis:
     rows = [_value_row(0.0, 5), _slope_row(0.0, 5), _value_row(0.5, 5), _value_row(1.0, 5), _slope_row(1.0, 5)]
-    return _basis(np.asarray(tau, dtype=float), np.array(rows))
+    return _basis(np.array(tau), np.array(rows))
 
 
 def quadratic_in_time(tau: np.ndarray, duration: float, coefficients: np.ndarray) -> np.ndarray:
