@@ -287,7 +287,8 @@ def unknowns_tangent(dynamics: DynamicsRecord, tangents: tuple[np.ndarray, ...],
         given: (..., 9, n) the tangent of the given forces' ``Jᵀ f`` at constant ``q``.
     """
     dq, dv, da = tangents
-    rhs = inverse_dynamics_tangent(dynamics, dq, dv, da) - bending @ dq
+    # The tangent of M a + h (``inverse_dynamics_tangent``) less ``bending @ dq``: the q-terms in one product.
+    rhs = (dynamics.by_q - bending) @ dq + dynamics.by_v @ dv + dynamics.mass @ da
     if given is not None:
         rhs = rhs - given
     if rows is not None:
