@@ -10,6 +10,7 @@ The functions read kinematic quantities from ``biped.data``: call ``update_kinem
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 import pinocchio as pin
@@ -41,23 +42,32 @@ def point_contact(biped: Biped, side: str, point: str) -> Contact:
     """The toe or heel (``point``) of the foot of leg ``side`` held as a point."""
     leg = biped.legs[side]
     frame = leg.toe_frame if point == "toe" else leg.heel_frame
-    return Contact(frame, biped.model.frames[leg.foot_frame].name, flat=False)
+    return Contact(frame, _frame_name(biped.model, leg.foot_frame), flat=False)
 
 
 def flat_contact(biped: Biped, side: str) -> Contact:
     """The foot of leg ``side`` flat on the ground, held at its toe frame (x, z, pitch)."""
     leg = biped.legs[side]
-    return Contact(leg.toe_frame, biped.model.frames[leg.foot_frame].name, flat=True)
+    return Contact(leg.toe_frame, _frame_name(biped.model, leg.foot_frame), flat=True)
+
+
+@cache
+def _frame_name(model: pin.Model, frame: int) -> str:
+    """A frame's name (``model.frames[frame]`` copies the whole frame: a few µs at every sample)."""
+    return model.frames[frame].name
+
+
+ZERO_ACCELERATION = np.zeros(9)
+ZERO_ACCELERATION.setflags(write=False)
+"""``a = 0`` (9,) for the drifts, shared (read-only)."""
 
 
 def update_kinematics(biped: Biped, q: np.ndarray, v: np.ndarray | None = None) -> None:
     """Placements, joint Jacobians and (with ``v``) velocities and zero-acceleration drifts of every frame."""
     model, data = biped.model, biped.data
-    if v is None:
-        pin.computeJointJacobians(model, data, q)
-    else:
-        pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
-        pin.computeJointJacobians(model, data, q)
+    if v is not None:
+        pin.forwardKinematics(model, data, q, v, ZERO_ACCELERATION)
+    pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
 
 
@@ -66,12 +76,12 @@ def update_drifts(biped: Biped, q: np.ndarray, v: np.ndarray) -> None:
 
     Keeps the Jacobians and frame placements of a previous ``update_kinematics(biped, q)`` at the same ``q``.
     """
-    pin.forwardKinematics(biped.model, biped.data, q, v, np.zeros(biped.model.nv))
+    pin.forwardKinematics(biped.model, biped.data, q, v, ZERO_ACCELERATION)
 
 
 def frame_position(biped: Biped, frame: int) -> np.ndarray:
     """World (x, z) of a frame's origin, m."""
-    return biped.data.oMf[frame].translation[[0, 2]]
+    return biped.data.oMf[frame].translation[::2].copy()
 
 
 def frame_pitch(biped: Biped, frame: int) -> float:
@@ -106,15 +116,24 @@ def point_jacobian(biped: Biped, frame: int, offset: np.ndarray | None = None) -
 
 def frame_drift(biped: Biped, frame: int) -> np.ndarray:
     """``J̇ v`` of ``vx, vz, ωy``: the classical acceleration of the frame origin when ``a = 0`` (3,)."""
-    acceleration = pin.getFrameClassicalAcceleration(biped.model, biped.data, frame, LWA)
-    return np.array([acceleration.linear[0], acceleration.linear[2], acceleration.angular[1]])
+    return pin.getFrameClassicalAcceleration(biped.model, biped.data, frame, LWA).vector[PLANAR_ROWS]
 
 
-def constraint_jacobian(biped: Biped, contacts: list[Contact]) -> np.ndarray:
-    """Stacked (m, 9) Jacobian of the held contacts (3 rows per flat foot, 2 per point)."""
-    return np.vstack([frame_jacobian(biped, c.frame)[: c.rows] for c in contacts])
+def constraint_jacobian(biped: Biped, contacts: list[Contact], below: np.ndarray | None = None) -> np.ndarray:
+    """Stacked (m, 9) Jacobian of the held contacts (3 rows per flat foot, 2 per point), then the rows ``below``."""
+    rows = sum(c.rows for c in contacts)
+    stacked = np.empty((rows if below is None else rows + len(below), biped.model.nv))
+    row = 0
+    for c in contacts:
+        stacked[row:row + c.rows] = frame_jacobian(biped, c.frame)[: c.rows]
+        row += c.rows
+    if below is not None:
+        stacked[rows:] = below
+    return stacked
 
 
 def constraint_drift(biped: Biped, contacts: list[Contact]) -> np.ndarray:
     """Stacked ``J̇ v`` of the held contacts (needs ``update_kinematics`` with ``v``)."""
+    if len(contacts) == 1:
+        return frame_drift(biped, contacts[0].frame)[: contacts[0].rows]
     return np.concatenate([frame_drift(biped, c.frame)[: c.rows] for c in contacts])

@@ -32,7 +32,7 @@ import pinocchio as pin
 from . import dynamics
 from .biped import Biped
 from .charts import OMEGA
-from .contact import PLANAR_ROWS, PLANAR_SLICE, Contact
+from .contact import PLANAR_ROWS, PLANAR_SLICE, ZERO_ACCELERATION, Contact
 
 LOCAL = pin.ReferenceFrame.LOCAL
 
@@ -56,8 +56,8 @@ class FrameRecord(NamedTuple):
     """Pinocchio's outputs for a frame at one state.
 
     Planar rows (x, z, pitch) in the frame's axes (``LOCAL``) of the velocity and acceleration derivatives, of
-    the velocity and of the spatial acceleration; the rotation (x, z); the origins (x, z) of the revolute joints
-    from the world to the frame, then of the frame (``force_hessian``).
+    the velocity and of the spatial acceleration; the rotation (x, z); the frame's origin (x, z) and the (x, z)
+    rows (2, J) of the Jacobian's columns of the revolute joints from the world to the frame (``chain``).
     """
 
     velocity_q: np.ndarray
@@ -67,7 +67,19 @@ class FrameRecord(NamedTuple):
     velocity: np.ndarray
     acceleration: np.ndarray
     rotation: np.ndarray
-    chain: np.ndarray
+    origin: np.ndarray
+    revolute_columns: np.ndarray
+
+    @property
+    def chain(self) -> np.ndarray:
+        """The origins (x, z) of the revolute joints from the world to the frame, then of the frame (..., J + 1, 2).
+
+        From the Jacobian's columns in world axes, ``∂p/∂q_i = Ω (p − p_i)`` (``force_hessian``): computed on
+        the stacked records, not at every sample.
+        """
+        world = self.rotation @ self.revolute_columns
+        joints = self.origin[..., None, :] - np.swapaxes(world, -1, -2) @ OMEGA
+        return np.concatenate([joints, self.origin[..., None, :]], axis=-2)
 
 
 class DynamicsRecord(NamedTuple):
@@ -101,13 +113,13 @@ Record = TypeVar("Record", FrameRecord, DynamicsRecord, MomentumRecord)
 
 def stack(records: list[Record]) -> Record:
     """One record of arrays stacked over the samples (a leading axis)."""
-    return type(records[0])(*(np.stack(field) for field in zip(*records, strict=True)))
+    return type(records[0])(*(np.array(field) for field in zip(*records, strict=True)))
 
 
 def kinematics_derivatives(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | None = None) -> None:
     """Pinocchio's forward-kinematics derivatives at ``(q, v, a)`` (``a = 0`` when omitted) and frame placements."""
     model, data = biped.model, biped.data
-    pin.computeForwardKinematicsDerivatives(model, data, q, v, np.zeros(model.nv) if a is None else a)
+    pin.computeForwardKinematicsDerivatives(model, data, q, v, ZERO_ACCELERATION if a is None else a)
     pin.updateFramePlacements(model, data)
 
 
@@ -117,11 +129,11 @@ def record_frame(biped: Biped, frame: int) -> FrameRecord:
     # Pinocchio returns the derivatives as arrays of their own (views of them are safe); placements, velocities
     # and accelerations refer to its memory (copied).
     v_dq, a_dq, a_dv, a_da = (d[PLANAR_SLICE] for d in pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL))
-    joints, _ = biped.revolute_chain(frame)
-    chain = np.array([data.oMi[j].translation for j in joints] + [data.oMf[frame].translation])[:, ::2]
+    _, index = biped.revolute_chain(frame)
+    placement = data.oMf[frame]
     return FrameRecord(v_dq, a_dq, a_dv, a_da, pin.getFrameVelocity(model, data, frame, LOCAL).vector[PLANAR_ROWS],
                        pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS],
-                       data.oMf[frame].rotation[::2, ::2].copy(), chain)
+                       placement.rotation[::2, ::2].copy(), placement.translation[::2].copy(), a_da[:2, index])
 
 
 def _outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -136,7 +148,7 @@ def _rows(top: np.ndarray, last: np.ndarray) -> np.ndarray:
 
 def point_motion(record: FrameRecord) -> PointMotion:
     """Motion of a frame origin in world axes and its derivatives from its record (batched)."""
-    v_dq, a_dq, a_dv, a_da, velocity, spatial, rotation, _ = record
+    v_dq, a_dq, a_dv, a_da, velocity, spatial, rotation = record[:7]
     linear, rate, pitch = velocity[..., :2], velocity[..., 2], a_da[..., 2, :]
     # Classical acceleration in the frame's axes: spatial linear part + ω × v = a + ω Ω v.
     turned = linear @ OMEGA.T
@@ -166,7 +178,7 @@ def force_hessian(biped: Biped, frame: int, chain: np.ndarray, force: np.ndarray
     joints' origins, then the point (``FrameRecord.chain``).
     """
     _, index = biped.revolute_chain(frame)
-    lever = np.einsum("...jc,...c->...j", chain[..., -1:, :] - chain[..., :-1, :], force)
+    lever = ((chain[..., -1:, :] - chain[..., :-1, :]) @ force[..., :, None])[..., 0]
     order = np.arange(len(index))
     hessian = np.zeros((*lever.shape[:-1], biped.model.nv, biped.model.nv))
     hessian[..., index[:, None], index[None, :]] = -lever[..., np.maximum.outer(order, order)]
@@ -275,7 +287,8 @@ def unknowns_tangent(dynamics: DynamicsRecord, tangents: tuple[np.ndarray, ...],
         given: (..., 9, n) the tangent of the given forces' ``Jᵀ f`` at constant ``q``.
     """
     dq, dv, da = tangents
-    rhs = inverse_dynamics_tangent(dynamics, dq, dv, da) - bending @ dq
+    # The tangent of M a + h (``inverse_dynamics_tangent``) less ``bending @ dq``: the q-terms in one product.
+    rhs = (dynamics.by_q - bending) @ dq + dynamics.by_v @ dv + dynamics.mass @ da
     if given is not None:
         rhs = rhs - given
     if rows is not None:
@@ -286,12 +299,12 @@ def unknowns_tangent(dynamics: DynamicsRecord, tangents: tuple[np.ndarray, ...],
 def record_momentum(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> MomentumRecord:
     """The centroidal derivatives at one state for the momentum about a fixed ground ``point`` (x, z)."""
     model, data = biped.model, biped.data
-    momentum_q, rate_q, rate_v, rate_a = (np.array(d) for d in pin.computeCentroidalDynamicsDerivatives(model, data,
-                                                                                                       q, v, a))
+    # The derivatives and the centroidal map are arrays of their own (not views of ``data``): no copies.
+    momentum_q, rate_q, rate_v, rate_a = pin.computeCentroidalDynamicsDerivatives(model, data, q, v, a)
     momentum, rate = data.hg.vector.copy(), data.dhg.vector.copy()
-    lever = data.com[0][[0, 2]] - point
-    centroidal_map = np.array(pin.computeCentroidalMap(model, data, q))
-    com = pin.jacobianCenterOfMass(model, data, q)[[0, 2]]
+    lever = data.com[0][::2] - point
+    centroidal_map = pin.computeCentroidalMap(model, data, q)
+    com = pin.jacobianCenterOfMass(model, data, q)[::2]
     return MomentumRecord(momentum_q, rate_q, rate_v, rate_a, momentum, rate, centroidal_map, com, lever)
 
 
