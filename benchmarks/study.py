@@ -26,7 +26,8 @@ parser.add_argument("--speeds", default="0.1:2.5:0.1")
 parser.add_argument("--workers", type=int, default=2)
 parser.add_argument("--resolution", type=float, default=0.025)
 parser.add_argument("--solvers", default="optim",
-                    help="tried in turn at each speed and start until one ends optimal (optim,slsqp: SciPy's SLSQP where optim fails)")
+                    help="tried in turn at each speed and start until one ends optimal "
+                         "(optim,slsqp: SciPy's SLSQP where optim fails)")
 arguments = parser.parse_args()
 began = time.perf_counter()
 robots = arguments.robots.split(",")
