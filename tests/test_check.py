@@ -78,3 +78,16 @@ def test_a_missing_file_is_one_clear_line(tmp_path, capsys):
     assert main(["check", str(tmp_path / "nothing.json")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "cannot read result file" in err[0]
+
+
+def test_a_reader_that_stops_early_gets_no_traceback():
+    """``biped-gaits check FILE | head -1``: the pipe closes under the command, which stops quietly."""
+    import subprocess
+    import sys
+
+    process = subprocess.Popen([sys.executable, "-m", "biped_gaits.cli", "check", str(DATA / "table3_gait6_1.2.json")],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert process.stdout is not None and process.stderr is not None
+    process.stdout.close()  # before the command writes anything
+    error = process.stderr.read().decode()
+    assert process.wait(timeout=60) == 0 and "Traceback" not in error, error

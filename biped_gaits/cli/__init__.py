@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import sys
 import warnings
@@ -74,13 +75,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     arguments.command_line = words
     try:
         with one_line_warnings():
-            return int(arguments.run(arguments))
+            code = int(arguments.run(arguments))
+        sys.stdout.flush()  # here, so that a reader that stopped early is met below
+        return code
     except BipedGaitsError as error:
         print(f"biped-gaits: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("biped-gaits: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:  # the reader of stdout stopped (`biped-gaits check FILE | head`): nothing more to say
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error when Python flushes it
+        return 0
 
 
 def _attach_negative_values(words: list[str]) -> list[str]:
