@@ -63,11 +63,7 @@ def pose(gait: int, speed: float) -> tuple[optim.Problem, np.ndarray]:
     """The NLP of ``biped_gaits.optimize`` for ``gait`` of table3 at ``speed`` and the start (see the module)."""
     problem = GaitProblem(load_robot("table3"), gait, speed)
     problem.differentiate_every_evaluation = True
-    n = problem.layout.size
-    nlp = optim.Problem(objective=problem.objective, gradient=problem.objective_gradient, eq=problem.equalities,
-                        eq_jacobian=problem.equality_jacobian, ineq=problem.inequalities,
-                        ineq_jacobian=problem.inequality_jacobian, lb=-np.ones(n), ub=np.ones(n),
-                        hessian=problem.objective_gauss_newton)
+    nlp = problem.nlp()
     y0 = problem.initial_guess()
     if _largest_violation(problem, y0) > FEASIBILITY_TOLERANCE:
         first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, exact=True)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -57,29 +57,21 @@ def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_i
     gait 4 of table3 from its phase-1 start in 31 iterations, 57 with a damped-BFGS remainder); else the
     solvers' finite differences, and optim's damped BFGS rescales its identity at each (re)start.
     """
-    n = problem.layout.size
-    lower, upper = -np.ones(n), np.ones(n)
-    objective, eq, ineq = problem.objective, problem.equalities, problem.inequalities
-    gradient: Callable | None = problem.objective_gradient if exact else None
-    eq_jacobian: Callable | None = problem.equality_jacobian if exact else None
-    ineq_jacobian: Callable | None = problem.inequality_jacobian if exact else None
+    nlp = problem.nlp(exact)
     if solver == "optim":
         import optim  # this project's SQP; SciPy's SLSQP below needs no import of it
 
-        result = optim.solve(optim.Problem(objective=objective, gradient=gradient, eq=eq, eq_jacobian=eq_jacobian,
-                                           ineq=ineq, ineq_jacobian=ineq_jacobian, lb=lower, ub=upper,
-                                           hessian=problem.objective_gauss_newton if exact else None), x0,
-                             tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2,
+        result = optim.solve(nlp, x0, tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2,
                              hessian_scaling=not exact)
         # JSON has no inf: a solve that never solved a QP has no KKT error (null).
         return {"x": result.x, "status": result.status, "message": result.message, "iterations": result.nit,
                 "evaluations": result.nfev, "kkt_error": result.kkt_error if math.isfinite(result.kkt_error) else None}
     scipy_result = minimize(
-        objective, x0, method="SLSQP", jac=gradient, bounds=list(zip(lower, upper, strict=True)),
-        constraints=[{"type": "eq", "fun": eq, **({"jac": eq_jacobian} if exact else {})},
-                     {"type": "ineq", "fun": lambda x: -ineq(x),
+        problem.objective, x0, method="SLSQP", jac=nlp.gradient, bounds=[(-1.0, 1.0)] * problem.layout.size,
+        constraints=[{"type": "eq", "fun": problem.equalities, **({"jac": nlp.eq_jacobian} if exact else {})},
+                     {"type": "ineq", "fun": lambda x: -problem.inequalities(x),
                       **({"jac": lambda x: -problem.inequality_jacobian(x)} if exact else {})}],
-        options={"maxiter": max_iter, "ftol": tol})
+    options={"maxiter": max_iter, "ftol": tol})
     status = {0: "optimal", 9: "iteration_limit", 4: "infeasible"}.get(int(scipy_result.status), "failed")
     message = str(scipy_result.message)
     kkt = kkt_error(problem, scipy_result.x)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -17,6 +18,9 @@ from .biped import Biped
 from .errors import InvalidInput
 from .gaits import GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout, phase_kinds
 from .options import GaitOptions
+
+if TYPE_CHECKING:
+    import optim
 from .quadrature import PhaseGrid
 
 
@@ -105,6 +109,22 @@ class GaitProblem:
     def inequalities(self, y: np.ndarray) -> np.ndarray:
         """All sampled and boundary inequalities, feasible where ``<= 0``."""
         return self.evaluate(y).inequalities()
+
+    def nlp(self, exact: bool = True) -> optim.Problem:
+        """The program for ``optim``: ``min objective  s.t.  equalities = 0, inequalities ≤ 0, −1 ≤ y ≤ 1``.
+
+        With ``exact``, the derivatives above and the criterion's Gauss–Newton matrix as the known part of the
+        Hessian; else none of them (the solver's finite differences).
+        """
+        import optim  # imported where it is used: the package root and the CLI stay light
+
+        n = self.layout.size
+        return optim.Problem(
+            objective=self.objective, eq=self.equalities, ineq=self.inequalities, lb=-np.ones(n), ub=np.ones(n),
+            gradient=self.objective_gradient if exact else None,
+            eq_jacobian=self.equality_jacobian if exact else None,
+            ineq_jacobian=self.inequality_jacobian if exact else None,
+            hessian=self.objective_gauss_newton if exact else None)
 
     def initial_guess(self, shape: KinematicShape | None = None) -> np.ndarray:
         """A kinematic start in scaled variables (see ``kinematic_guess``), inside the bounds."""

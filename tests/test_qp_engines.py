@@ -13,11 +13,7 @@ def test_proxsuite_solves_gait_3_reproducibly_at_the_nnls_cost(table3):
     39 and 42 iterations."""
     problem = GaitProblem(table3, 3, 0.7)
     problem.differentiate_every_evaluation = True
-    n = problem.layout.size
-    nlp = optim.Problem(objective=problem.objective, gradient=problem.objective_gradient, eq=problem.equalities,
-                        eq_jacobian=problem.equality_jacobian, ineq=problem.inequalities,
-                        ineq_jacobian=problem.inequality_jacobian, lb=-np.ones(n), ub=np.ones(n),
-                        hessian=problem.objective_gauss_newton)
+    nlp = problem.nlp()
     options = {"tol": 1e-6, "feasibility_tol": FEASIBILITY_TOLERANCE * 1e-2, "hessian_scaling": False}
     with threadpool_limits(limits=1, user_api="blas"):
         y0, violation, _ = smallest_violation(problem, problem.initial_guess(), PHASE_ONE_ITERATIONS, exact=True)
