@@ -430,7 +430,7 @@ def optimize(
     return GaitResult(
         robot=robot_record(problem.robot), gait=gait, speed=float(speed), status=run["status"], message=run["message"],
         cost=cost, step_length=output.step, duration=output.duration, max_violation=max(grid.values()),
-        solver=solver_record, parameters=problem.parameters(y).tolist(),
+        solver=solver_record, parameters=problem.parameters(y).tolist(), parameter_names=problem.layout.names(),
         phases=phase_records(output), transitions=transition_records(output),
         options=asdict(problem.options),
         violations={"grid": max(grid.values()), "between_grid_points": max(dense.values()),

@@ -23,7 +23,7 @@ import numpy as np
 from .biped import Biped, load_robot
 from .errors import ResultFileError
 from .files import write_atomically
-from .gaits import STANCE, HalfStep, sampled_half_step
+from .gaits import GAITS, STANCE, HalfStep, layout, sampled_half_step
 from .options import GaitOptions
 
 SCHEMA = "biped-gaits.result/1"
@@ -88,6 +88,7 @@ class GaitResult:
     stance_leg: str = STANCE
     violations: dict[str, float] = field(default_factory=dict)
     options: dict[str, Any] = field(default_factory=dict)
+    parameter_names: list[str] = field(default_factory=list)
     schema: str = SCHEMA
 
     @property
@@ -171,6 +172,14 @@ class GaitResult:
         The motion is the optimizer's (``gaits.sampled_half_step``): the toe rotation keeps its grid's time law.
         """
         robot = robot or self.load_biped()
+        names = layout(robot, self.gait, self.gait_options()).names()
+        # A file without the record predates it: gaits 1-3 kept their parameters since, 4-6 got ln ṡ(0).
+        recorded = self.parameter_names or (names if not GAITS[self.gait].toe_rotation else [])
+        if recorded != names:
+            written = ", ".join(sorted(set(recorded) - set(names))) or "an earlier layout"
+            raise ResultFileError(f"the parameters of this gait {self.gait} result were written with {written}, not "
+                                  f"this release's {', '.join(sorted(set(names) - set(recorded)))}: optimize it "
+                                  "again to recompute its motion (its own samples still re-check without --samples)")
         step = sampled_half_step(robot, self.gait, np.asarray(self.parameters), self.gait_options(), samples)
         return replace(self, phases=phase_records(step), transitions=transition_records(step))
 

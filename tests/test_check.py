@@ -91,3 +91,12 @@ def test_a_reader_that_stops_early_gets_no_traceback():
     process.stdout.close()  # before the command writes anything
     error = process.stderr.read().decode()
     assert process.wait(timeout=60) == 0 and "Traceback" not in error, error
+
+
+def test_an_earlier_layout_of_parameters_is_refused_when_resampling(capsys):
+    """Talos's gait 4 of an earlier release holds ṡ(0) where this release reads ln ṡ(0): recomputing its motion
+    from the parameters would be wrong, so ``--samples`` refuses it; its own samples still re-check."""
+    path = str(DATA / "talos_sagittal_gait4_0.8.json")
+    assert main(["check", path, "--samples", "40"]) == 2
+    assert "optimize it again" in capsys.readouterr().err
+    assert main(["check", path]) == 0
