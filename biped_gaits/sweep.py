@@ -33,6 +33,7 @@ from .errors import InvalidInput
 from .files import SPEED_DIGITS, speed_label, write_atomically
 from .gaits import check_gait
 from .optimize import optimize
+from .options import DEFAULT_STARTS
 from .result import GaitResult
 
 GIVE_UP = 2
@@ -70,17 +71,18 @@ def solve_with_continuation(
     compare: bool = False,
     **options: Any,
 ) -> GaitResult:
-    """Optimize from the neighbour's optimum and, where asked, from the default portfolio's first start.
+    """Optimize from the neighbour's optimum and, where asked, from ``optimize``'s default starts.
 
-    The portfolio's first start (``biped_gaits.starts.ordered``: the knee homotopy, or for the toe-rotation
-    gaits the flat-foot embedding) is tried when ``kinematic`` and there is no optimal neighbour, or always with
-    ``compare``; ``optimize`` keeps the cheaper optimum. Each solver runs in turn until one ends optimal.
+    The default starts (``DEFAULT_STARTS`` of ``biped_gaits.starts.ordered``) are tried when ``kinematic`` and
+    there is no optimal neighbour, or always with ``compare``; ``optimize`` keeps the cheapest optimum. Each
+    solver runs in turn until one ends optimal. (With the first start alone, table3's gait 6 at 0.8 m/s stayed
+    in the flat-foot embedding's basin, 1604 N² m s, where the kinematic guess reaches 1554.)
 
     Raises:
         ValueError: when there is no start to try (no optimal neighbour and ``kinematic`` false).
     """
     start = np.asarray(neighbour.parameters) if neighbour and neighbour.optimal else None
-    portfolio = 1 if kinematic and (compare or start is None) else 0
+    portfolio = DEFAULT_STARTS if kinematic and (compare or start is None) else 0
     if start is None and not portfolio:
         raise ValueError("no start to try: give an optimal neighbour or allow the kinematic guess")
     best: GaitResult | None = None

@@ -213,10 +213,12 @@ def test_sweep_refines_the_largest_speed_past_the_fastest_optimal_one(tmp_path):
 
 
 def test_the_portfolio_is_compared_with_the_neighbour_on_the_way_up(monkeypatch):
-    """With ``compare`` one optimize call gets the neighbour's start and the portfolio's first start (it keeps the
-    cheaper optimum); without, the neighbour alone; without a neighbour, the portfolio alone."""
+    """With ``compare`` one optimize call gets the neighbour's start and the default starts (it keeps the cheapest
+    optimum); without, the neighbour alone; without a neighbour, the default starts alone."""
     import importlib
     from types import SimpleNamespace
+
+    from biped_gaits.options import DEFAULT_STARTS
 
     module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
     calls = []
@@ -230,7 +232,7 @@ def test_the_portfolio_is_compared_with_the_neighbour_on_the_way_up(monkeypatch)
     module.solve_with_continuation(None, 4, 1.2, neighbour, compare=True)
     module.solve_with_continuation(None, 4, 1.2, neighbour)
     module.solve_with_continuation(None, 4, 1.2, None)
-    assert calls == [(True, 2), (True, 1), (False, 1)]
+    assert calls == [(True, 1 + DEFAULT_STARTS), (True, 1), (False, DEFAULT_STARTS)]
 
 
 def test_the_bar_chart_marks_a_capped_largest_speed(monkeypatch):
