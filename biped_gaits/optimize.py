@@ -330,7 +330,6 @@ def _best(attempts: list[Attempt]) -> Attempt:
     return min(infeasible or attempts, key=lambda a: a.violation)
 
 
-@threadpool_limits.wrap(limits=1, user_api="blas")
 def optimize(
     robot: Biped | str | Path,
     gait: int,
@@ -407,16 +406,17 @@ def optimize(
     if not names:
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     settings = _Settings(solver, exact, max_iter, tol)
-    attempts = [_from_start(problem, base, name, settings, start) for name in names]
-    best = _best(attempts)
-    run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
-                                       "iterations": best.iterations, "evaluations": best.evaluations},
-                             lambda refined, y0: _solve(solver, refined, exact, y0, max_iter, tol),
-                             FEASIBILITY_TOLERANCE)
-    y = np.asarray(run["x"], dtype=float)
-    grid, grid_cost = _violations(problem, y)
-    dense, cost = _violations(problem, y, dense=True)
-    output = sampled_half_step(problem.robot, gait, problem.parameters(y), problem.options, output_samples)
+    with threadpool_limits(limits=1, user_api="blas"):  # inside the timed call: its first use takes 0.1 s
+        attempts = [_from_start(problem, base, name, settings, start) for name in names]
+        best = _best(attempts)
+        run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
+                                           "iterations": best.iterations, "evaluations": best.evaluations},
+                                 lambda refined, y0: _solve(solver, refined, exact, y0, max_iter, tol),
+                                 FEASIBILITY_TOLERANCE)
+        y = np.asarray(run["x"], dtype=float)
+        grid, grid_cost = _violations(problem, y)
+        dense, cost = _violations(problem, y, dense=True)
+        output = sampled_half_step(problem.robot, gait, problem.parameters(y), problem.options, output_samples)
     optimal_costs = [a.grid_cost for a in attempts if a.status == "optimal"]
     solver_record = {
         "name": solver, "time_s": time.perf_counter() - began, "grid_cost": grid_cost,
