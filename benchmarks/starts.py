@@ -49,7 +49,7 @@ def study(case: str) -> dict:
     problem = GaitProblem(robot, gait, speed)
     rows: dict[str, dict] = {}
     for name in PORTFOLIO:
-        if applicable(problem, name) or name == "kinematic":
+        if applicable(problem, name):
             rows[name], rows[name]["wall_s"] = timed(robot=robot, gait=gait, speed=speed, starts=[name])
     for offset in NEIGHBOURS:
         neighbour = round(speed + offset, 3)

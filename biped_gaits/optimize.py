@@ -397,7 +397,7 @@ def optimize(
         unknown = [name for name in chosen if name not in portfolio.PORTFOLIO]
         if unknown or not chosen:
             raise InvalidInput(f"starts {starts!r}: give a number, or names from {', '.join(portfolio.PORTFOLIO)}")
-        names += [name for name in chosen if portfolio.applicable(problem, name) or name == "kinematic"]
+        names += [name for name in chosen if portfolio.applicable(problem, name)]
     else:
         count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
         if isinstance(count, bool) or count < 1:
