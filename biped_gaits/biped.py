@@ -214,6 +214,11 @@ class Biped:
         return np.asarray(self.model.armature[3:], dtype=float).copy()
 
     @property
+    def knee_floor(self) -> float:
+        """The knees' lower position limit, rad (the legs are identical)."""
+        return float(self.lower[self.legs["left"].knee - 3])
+
+    @property
     def gravity(self) -> float:
         """Gravity acceleration, m/s² (positive)."""
         return float(-self.model.gravity.linear[2])

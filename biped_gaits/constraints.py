@@ -93,22 +93,14 @@ def clearance(points: np.ndarray, t: np.ndarray, window: SwingWindow, height: fl
     linearization ``±1e-17 + 0 · d <= 0`` would be inconsistent). Which samples are left out depends on the
     phase's place in the half step only, not on the parameters.
     """
-    inside = _inside(len(t), ends)
+    inside = clearance_samples(len(t), ends)
     floor = height * np.sin(np.pi * np.clip(window.progress(t, points), 0.0, 1.0))
     return ((floor - points[:, :, 1]) / height)[inside]
 
 
-def _inside(n: int, ends: tuple[bool, bool]) -> np.ndarray:
-    """The samples kept by ``clearance``: all but the ends that are on the window's ends."""
-    inside = np.ones(n, dtype=bool)
-    inside[0] &= not ends[0]
-    inside[-1] &= not ends[1]
-    return inside
-
-
 def clearance_samples(count: int, ends: tuple[bool, bool]) -> np.ndarray:
-    """The samples (indices) of the rows of ``clearance`` out of ``count`` (``_inside``)."""
-    return np.flatnonzero(_inside(count, ends))
+    """The samples (indices) of the rows of ``clearance`` out of ``count``: all but the ends on the window's ends."""
+    return np.arange(int(ends[0]), count - int(ends[1]))
 
 
 # Tangents (derivatives with respect to the n gait parameters, a trailing axis of length n) of the above.
@@ -147,4 +139,4 @@ def clearance_tangent(points: np.ndarray, t: np.ndarray, window: SwingWindow, he
     d_progress = window.progress_tangent(t, points, times, points_tangent)
     slope = height * np.pi * np.cos(np.pi * np.clip(progress, 0.0, 1.0))
     d_floor = slope[:, :, None] * np.where(within, d_progress, 0.0)
-    return ((d_floor - points_tangent[:, :, 1]) / height)[_inside(len(t), ends)]
+    return ((d_floor - points_tangent[:, :, 1]) / height)[clearance_samples(len(t), ends)]

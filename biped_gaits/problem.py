@@ -182,8 +182,7 @@ def kinematic_guess(problem: GaitProblem, shape: KinematicShape | None = None) -
     step = robot.leg_length * (0.45 + 0.35 * speed if shape.step is None else shape.step)
     if not math.isfinite(step):
         raise InvalidInput(f"speed {speed!r} m/s: give a finite positive walking speed")
-    knee_floor = float(robot.lower[robot.legs[STANCE].knee - 3])
-    torso, knee, foot = 0.05, max(shape.knee, knee_floor + 0.02), 0.15
+    torso, knee, foot = 0.05, max(shape.knee, robot.knee_floor + 0.02), 0.15
     chart = np.array([foot if spec.toe_rotation else 0.0, -foot if spec.double_support else 0.0, knee, knee, torso])
     free = np.array([spec.toe_rotation, spec.double_support, True, True, True])
 

@@ -60,9 +60,8 @@ def ordered(problem: GaitProblem) -> list[str]:
 
 def applicable(problem: GaitProblem, name: str) -> bool:
     """Whether the start ``name`` differs from the others for this gait and robot."""
-    knee_floor = float(problem.robot.lower[problem.robot.legs[STANCE].knee - 3])
     if name == "homotopy":
-        return knee_floor > 0.0
+        return problem.robot.knee_floor > 0.0
     if name in ("flat_foot", "long_toe"):
         return GAITS[problem.gait].toe_rotation
     return name in SHAPES
@@ -70,7 +69,7 @@ def applicable(problem: GaitProblem, name: str) -> bool:
 
 def knee_homotopy(problem: GaitProblem) -> list[GaitOptions]:
     """The problems of the knee homotopy, the last one ``problem``'s: knee lower end 0, half of it, all of it."""
-    floor = float(problem.robot.lower[problem.robot.legs[STANCE].knee - 3])
+    floor = problem.robot.knee_floor
     ranges = problem.options.joint_ranges
     return [replace(problem.options, joint_ranges=(*ranges, ("knee", fraction * floor, None)))
             for fraction in (0.0, 0.5)] + [problem.options]
