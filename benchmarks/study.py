@@ -8,6 +8,7 @@ beside it. Prints the time and each robot's counts.
 
 usage: python benchmarks/study.py [--robots table3,phema,rabbit] [--out study] [--docs docs/study]
                                   [--speeds 0.1:2.5:0.1] [--workers 2] [--resolution 0.025] [--solvers optim]
+                                  [--portfolio-every 4]
 """
 
 import argparse
@@ -15,6 +16,7 @@ import shutil
 import time
 from pathlib import Path
 
+from biped_gaits.options import PORTFOLIO_EVERY
 from biped_gaits.sweep import Store, parse_speeds, sweep_robots
 from viz.report import write_report
 
@@ -25,6 +27,8 @@ parser.add_argument("--docs", type=Path, default=Path("docs/study"), help="the r
 parser.add_argument("--speeds", default="0.1:2.5:0.1")
 parser.add_argument("--workers", type=int, default=2)
 parser.add_argument("--resolution", type=float, default=0.025)
+parser.add_argument("--portfolio-every", type=int, default=PORTFOLIO_EVERY,
+                    help="the default starts at every K-th speed from the anchor (1: every speed, the slow settings)")
 parser.add_argument("--solvers", default="optim",
                     help="tried in turn at each speed and start until one ends optimal "
                          "(optim,slsqp: SciPy's SLSQP where optim fails)")
@@ -33,7 +37,7 @@ began = time.perf_counter()
 robots = arguments.robots.split(",")
 swept = sweep_robots({robot: arguments.out / robot for robot in robots}, range(1, 7), parse_speeds(arguments.speeds),
                      workers=arguments.workers, resolution=arguments.resolution,
-                     solvers=tuple(arguments.solvers.split(",")))
+                     solvers=tuple(arguments.solvers.split(",")), portfolio_every=arguments.portfolio_every)
 elapsed = time.perf_counter() - began
 for robot in robots:
     results = swept[robot]

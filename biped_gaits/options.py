@@ -14,6 +14,10 @@ JointRange = tuple[str, float | None, float | None]
 ``None`` end keeps the URDF's."""
 DEFAULT_STARTS = 2
 """How many starts ``optimize`` tries by default (the first of ``biped_gaits.starts.ordered``)."""
+PORTFOLIO_EVERY = 4
+"""A sweep (``biped_gaits.sweep.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
+every ``PORTFOLIO_EVERY``-th speed from there (1: at every speed; 0: at the anchor only), each start alone,
+beside the continuation of the optima it carries; and wherever none of those ends optimal."""
 PRESETS: dict[str, tuple[JointRange, ...]] = {"straight-knees": (("knee", 0.0, None),)}
 """Named ``joint_ranges``: ``straight-knees`` lets the knees stretch fully (the release before the 6° knee range
 of the paper robots)."""

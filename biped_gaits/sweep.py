@@ -1,14 +1,15 @@
-"""Gaits over walking speeds: continuation, the largest reachable speed, and a resumable store on disk.
+"""Gaits over walking speeds: continuation, carried basins, the largest speed, and a resumable store on disk.
 
-Continuation (DESIGN.md section 3): each speed starts from the parameters of its solved neighbour, and from
-the kinematic guess too (always on the upward pass, or only when the neighbour's start does not end optimal);
-the cheaper optimal result is kept. A speed counts
-as reachable by a gait when its optimization ends ``optimal`` (every constraint holds on the grid).
+Continuation (DESIGN.md section 3; ``sweep_gait``): a sweep solves its anchor speed from ``optimize``'s default
+starts, then goes up and down from there, solving each speed from the optima it carries from the last one (the
+cheapest and a runner-up of another basin), from the default starts too every ``PORTFOLIO_EVERY``-th speed and
+wherever continuation fails; a consistency pass then re-solves each speed from its neighbours' optima. A speed
+counts as reachable by a gait when its optimization ends ``optimal``.
 
 The store is a directory with one result file per (gait, speed), ``gait{G}_{SPEED}.json`` (``files.speed_label``:
-1.0, 1.2, 0.775), each written atomically, and ``index.json`` listing them with what the sweep was asked (robot,
-gaits, speeds, options: docs/result-file.md); a run killed at any point and resumed skips the files that exist,
-and a folder that holds another sweep, or no sweep, is refused.
+1.0, 1.2, 0.775), each written atomically, the runner-up basins in ``runner_up/``, and ``index.json`` listing the
+results with what the sweep was asked (robot, gaits, speeds, options: docs/result-file.md); a run killed at any
+point and resumed skips the files that exist, and a folder that holds another sweep, or no sweep, is refused.
 """
 
 from __future__ import annotations
@@ -33,14 +34,27 @@ from .errors import InvalidInput
 from .files import SPEED_DIGITS, speed_label, write_atomically
 from .gaits import check_gait
 from .optimize import optimize
-from .options import DEFAULT_STARTS
+from .options import DEFAULT_STARTS, PORTFOLIO_EVERY
+from .problem import GaitProblem
 from .result import GaitResult
+from .starts import ordered as ordered_starts
 
 GIVE_UP = 2
 """Failed speeds in a row, past an optimal one, after which a sweep stops going faster with a gait."""
 CONSISTENCY = 0.005
-"""A neighbour's optimum that lowers a speed's cost by more than this share replaces it (``_consistent``)."""
+"""A neighbour's optimum that lowers a speed's cost by more than this share replaces it (``_consistent``); two
+optima whose costs are closer than this share are taken for one basin (``_basins``)."""
+ANCHOR_FROUDE = 0.35
+"""A sweep starts at the speed nearest ``ANCHOR_FROUDE √(g l)`` (leg length l: 0.92 m/s on table3, 1.0 on phema
+and rabbit) and goes up and down from there. There every start of the portfolio ends optimal on the three
+robots' toe gaits, which at low speed crawl from the kinematic and flat-foot starts (table3's gait 6 at 0.3 m/s:
+both at their iteration limit, 111 s) and are reached by continuation downward."""
+BASINS = 2
+"""Optima a sweep carries from one speed to the next: the cheapest and the runner-up of another basin (costs
+more than ``CONSISTENCY`` apart), which may reach further (``_basins``)."""
 INDEX = "index.json"
+RUNNER_UP = "runner_up"
+"""The store's subfolder of the runner-up basins (``Store.save``), so that a resumed sweep carries them too."""
 SCHEDULER_ADDRESS = re.compile(r"^(tcp|tls|ws|wss|ucx)://[^\s/:]+:\d+/?$")
 """The form of a Dask scheduler's address."""
 
@@ -61,6 +75,17 @@ def _better(first: GaitResult | None, second: GaitResult) -> GaitResult:
     return first
 
 
+def _solved(robot: Biped, gait: int, speed: float, solvers: tuple[str, ...], **options: Any) -> GaitResult:
+    """``optimize`` with each solver in turn until one ends optimal; the better result."""
+    best: GaitResult | None = None
+    for solver in solvers:
+        best = _better(best, optimize(robot, gait, speed, solver=solver, **options))
+        if best.optimal:
+            break
+    assert best is not None
+    return best
+
+
 def solve_with_continuation(
     robot: Biped,
     gait: int,
@@ -68,42 +93,64 @@ def solve_with_continuation(
     neighbour: GaitResult | None,
     solvers: tuple[str, ...] = ("optim",),
     kinematic: bool = True,
-    compare: bool = False,
     **options: Any,
 ) -> GaitResult:
-    """Optimize from the neighbour's optimum and, where asked, from ``optimize``'s default starts.
-
-    The default starts (``DEFAULT_STARTS`` of ``biped_gaits.starts.ordered``) are tried when ``kinematic`` and
-    there is no optimal neighbour, or always with ``compare``; ``optimize`` keeps the cheapest optimum. Each
-    solver runs in turn until one ends optimal. (With the first start alone, table3's gait 6 at 0.8 m/s stayed
-    in the flat-foot embedding's basin, 1604 N² m s, where the kinematic guess reaches 1554.)
+    """Optimize from an optimal neighbour's parameters, or from ``optimize``'s default starts without one.
 
     Raises:
         ValueError: when there is no start to try (no optimal neighbour and ``kinematic`` false).
     """
-    start = np.asarray(neighbour.parameters) if neighbour and neighbour.optimal else None
-    portfolio = DEFAULT_STARTS if kinematic and (compare or start is None) else 0
-    if start is None and not portfolio:
+    if neighbour is not None and neighbour.optimal:
+        return _solved(robot, gait, speed, solvers, start=np.asarray(neighbour.parameters), **options)
+    if not kinematic:
         raise ValueError("no start to try: give an optimal neighbour or allow the kinematic guess")
+    return _solved(robot, gait, speed, solvers, **options)
+
+
+def _basins(found: list[GaitResult]) -> list[GaitResult]:
+    """The results of one speed as the basins a sweep carries, cheapest first (at most ``BASINS``).
+
+    The optimal ones, one per basin (an optimum within ``CONSISTENCY`` of a cheaper one is taken for the same);
+    without any, the best of the others alone.
+    """
+    optimal = sorted((r for r in found if r.optimal), key=lambda r: r.cost)
+    kept: list[GaitResult] = []
+    for result in optimal:
+        if all(result.cost > (1.0 + CONSISTENCY) * other.cost for other in kept):
+            kept.append(result)
+    if kept:
+        return kept[:BASINS]
     best: GaitResult | None = None
-    for solver in solvers:
-        result = optimize(robot, gait, speed, start=start, starts=portfolio + (start is not None), solver=solver,
-                          **options)
+    for result in found:
         best = _better(best, result)
-        if result.optimal:
-            break
     assert best is not None
-    return best
+    return [best]
+
+
+def _solved_speed(robot: Biped, gait: int, speed: float, carried: list[GaitResult], portfolio: bool,
+                  solvers: tuple[str, ...] = ("optim",), **options: Any) -> list[GaitResult]:
+    """One speed of a sweep's pass: from each carried basin's optimum, and from each default start alone.
+
+    The default starts run with ``portfolio``, and wherever no carried basin ends optimal.
+    Returns ``_basins`` of what was found.
+    """
+    found = [_solved(robot, gait, speed, solvers, start=np.asarray(basin.parameters), **options)
+             for basin in carried]
+    if portfolio or not any(r.optimal for r in found):
+        problem = GaitProblem(robot, gait, speed, options.get("options"))
+        found += [_solved(robot, gait, speed, solvers, starts=[name], **options)
+                  for name in ordered_starts(problem)[:DEFAULT_STARTS]]
+    return _basins(found)
 
 
 def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store: Store | None,
                 tried: set[tuple[float, float, float]], **options: Any) -> None:
     """Re-solve every speed from its neighbours' optima until none lowers a cost by more than ``CONSISTENCY``.
 
-    Continuation stays in the basin it started in, so an upward and a downward pass can leave a spike (table3's
-    gait 4 in the previous release: 1265, 2100 and 1409 N² m s at 0.8, 0.9 and 1.0 m/s). Each (speed,
-    neighbour optimum) pair is solved once (``tried``: those the passes solved already); a result that improves
-    is stored and its neighbours are tried again.
+    Continuation stays in the basin it started in, so passes up and down can leave a spike (table3's gait 4 in
+    an earlier release: 1265, 2100 and 1409 N² m s at 0.8, 0.9 and 1.0 m/s). Each (speed, neighbour optimum)
+    pair is solved once (``tried``: those the passes solved already); a result that improves (or the first
+    optimal one at a speed) is stored and its neighbours are tried again.
     """
     changed = True
     while changed:
@@ -118,7 +165,7 @@ def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store
                 current = results[speed]
                 retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
                 if retry.optimal and (not current.optimal or retry.cost < (1.0 - CONSISTENCY) * current.cost):
-                    results[speed] = _keep(store, retry)
+                    results[speed] = _keep(store, [retry])[0]
                     changed = True
 
 
@@ -145,11 +192,21 @@ class Store:
         path = self.path(gait, speed)
         return GaitResult.load(path) if path.is_file() else None
 
-    def save(self, result: GaitResult) -> Path:
-        """Store a result (atomically) and rewrite the index."""
+    def save(self, result: GaitResult, runner_up: GaitResult | None = None) -> Path:
+        """Store a result (atomically), its speed's runner-up basin first when given, and rewrite the index."""
+        if runner_up is not None:
+            runner_up.save(self.directory / RUNNER_UP / result_name(runner_up.gait, runner_up.speed))
         path = result.save(self.path(result.gait, result.speed))
         self.write_index()
         return path
+
+    def basins(self, gait: int, speed: float) -> list[GaitResult]:
+        """The stored result of (gait, speed) and its runner-up basin when one is stored; [] when none is."""
+        result = self.load(gait, speed)
+        runner_up = self.directory / RUNNER_UP / result_name(gait, speed)
+        if result is None:
+            return []
+        return [result, GaitResult.load(runner_up)] if runner_up.is_file() else [result]
 
     def results(self) -> list[GaitResult]:
         """Every stored result, by gait then speed."""
@@ -246,6 +303,12 @@ def _flat(options: dict[str, Any], prefix: str = "") -> dict[str, Any]:
     return out
 
 
+def anchor_index(robot: Biped, speeds: list[float]) -> int:
+    """Index of the speed of ``speeds`` (sorted) nearest ``ANCHOR_FROUDE √(g l)``, where a sweep starts."""
+    target = ANCHOR_FROUDE * math.sqrt(robot.gravity * robot.leg_length)
+    return min(range(len(speeds)), key=lambda i: abs(speeds[i] - target))
+
+
 def sweep_gait(
     robot: Biped | str,
     gait: int,
@@ -254,79 +317,78 @@ def sweep_gait(
     on_result: Callable[[GaitResult], None] | None = None,
     resolution: float | None = None,
     give_up: int | None = GIVE_UP,
-    compare_starts: bool = True,
+    portfolio_every: int = PORTFOLIO_EVERY,
     consistent: bool = True,
     **options: Any,
 ) -> list[GaitResult]:
-    """Solve one gait over speeds by continuation in both directions; stored results are reused (resume).
+    """Solve one gait over speeds by continuation up and down from an anchor; stored results are reused (resume).
 
-    Upward first, each speed started from its slower solved neighbour, until ``give_up`` speeds in a row past
-    an optimal one fail (the faster speeds are not tried: past its largest speed a gait's every start fails,
-    slowly); then downward, where a speed that did not end optimal is tried again from its faster solved
-    neighbour (the better result is kept); then the consistency pass (``consistent``). With
-    ``resolution``, the largest reachable speed is then refined by bisection between the fastest optimal speed
-    and the next one (``max_speed``); those results are stored and returned too.
+    The anchor (``anchor_index``) is solved from ``optimize``'s default starts, each alone; its optimum and the
+    runner-up of another basin (``BASINS``) are carried to the next speed up, each solved from there, and so on
+    until a speed past an optimal one is certified ``infeasible`` or ``give_up`` speeds in a row fail (past its
+    largest speed every start of a gait fails, slowly); then from the anchor down to the slowest speed. Every
+    ``portfolio_every``-th speed from the anchor, and every speed where no carried basin ends optimal, is solved
+    from the default starts too. Then the consistency pass (``consistent``). With ``resolution``, the largest
+    reachable speed is refined by bisection between the fastest optimal speed and the next one; those results
+    are stored and returned too.
 
     Args:
         robot: the biped or its name / URDF path.
         gait: 1..6.
-        speeds: m/s, solved in increasing order.
-        store: where results are written and read back; None keeps them in memory only.
+        speeds: m/s.
+        store: where results (and the runner-up basins) are written and read back; None keeps them in memory.
         on_result: called after each speed (e.g. to advance a progress bar).
         resolution: m/s, the bisection's resolution (None: no refinement).
         give_up: consecutive failures past an optimal speed that end the upward pass (None: try every speed).
-        compare_starts: on the upward pass, also solve each speed from the portfolio's first start when its
-            neighbour's start ended optimal, and keep the cheaper: continuation stays in the basin it started in
-            (table3's gait 4 at 1.2 m/s in an earlier release: 3625 N² m s from its neighbour, 1783 from the
-            kinematic guess).
+        portfolio_every: run the default starts at every this many speeds from the anchor besides the carried
+            basins (1: at every speed, the slowest and surest; 0: at the anchor only): continuation stays in
+            the basin it started in (table3's gait 4 at 1.2 m/s: 3441 N² m s from its neighbour, 2984 from
+            the flat-foot start).
         consistent: after both passes, re-solve each speed from its neighbours' optima until none lowers a cost
             by more than ``CONSISTENCY`` (``_consistent``): one curve, without spikes between basins.
-        options: passed to ``solve_with_continuation`` (``solvers``) and ``optimize`` (samples, ...).
+        options: passed to ``optimize`` (samples, ...), and ``solvers``: tried in turn until one ends optimal.
     """
     robot = robot if isinstance(robot, Biped) else load_robot(robot)
     ordered = sorted(round(float(s), SPEED_DIGITS) for s in speeds)
+    anchor = anchor_index(robot, ordered)
     results: dict[float, GaitResult] = {}
-    neighbour: GaitResult | None = None
     tried: set[tuple[float, float, float]] = set()  # (speed, neighbour's speed, its cost) solved from
-    failures = 0
-    for index, speed in enumerate(ordered):  # upward, each speed from its slower solved neighbour
-        stored = store.load(gait, speed) if store else None
-        results[speed] = stored or _keep(store, solve_with_continuation(robot, gait, speed, neighbour,
-                                                                        compare=compare_starts, **options))
-        if neighbour is not None and index and neighbour.speed == ordered[index - 1]:
-            tried.add((speed, neighbour.speed, neighbour.cost))
-        neighbour = results[speed] if results[speed].optimal else neighbour
-        failures = 0 if results[speed].optimal else failures + 1
-        if on_result:
-            on_result(results[speed])
-        # Past an optimal speed, a certified infeasible one (a converged violation minimization, ``optimize``)
-        # or ``give_up`` failures in a row end the way up: every start of a speed the gait cannot reach fails,
-        # slowly (10 to 35 s each for the toe gaits).
-        if give_up and neighbour is not None and (results[speed].status == "infeasible" or failures >= give_up):
-            break
-    neighbour = None
-    ordered = sorted(results)
-    for speed in reversed(ordered):  # downward over the failures, from the faster solved neighbour
-        if not results[speed].optimal and neighbour is not None:
-            retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
-            results[speed] = _keep(store, _better(results[speed], retry))
-            tried.add((speed, neighbour.speed, neighbour.cost))
-        neighbour = results[speed] if results[speed].optimal else neighbour
+    at_anchor: list[GaitResult] = []  # the anchor's optimal basins, where the way down starts too
+    for upward, way in ((True, ordered[anchor:]), (False, ordered[:anchor][::-1])):
+        carried, failures = at_anchor, 0
+        for distance, speed in enumerate(way, start=0 if upward else 1):
+            found = store.basins(gait, speed) if store else []
+            if not found:
+                portfolio = not carried or (portfolio_every > 0 and distance % portfolio_every == 0)
+                found = _keep(store, _solved_speed(robot, gait, speed, carried, portfolio, **options))
+                tried.update((speed, basin.speed, basin.cost) for basin in carried)
+            results[speed] = found[0]
+            optimal = [r for r in found if r.optimal]
+            at_anchor = at_anchor if distance or not upward else optimal
+            carried, failures = (optimal, 0) if optimal else (carried, failures + 1)
+            if on_result:
+                on_result(found[0])
+            # Past an optimal speed, a certified infeasible one (a converged violation minimization, ``optimize``)
+            # or ``give_up`` failures in a row end the way up: every start of a speed the gait cannot reach fails,
+            # slowly (10 to 35 s each for the toe gaits).
+            if (upward and give_up and carried
+                    and (found[0].status == "infeasible" or failures >= give_up)):
+                break
     if consistent:
         _consistent(robot, gait, results, store, tried, **options)
-    reached = [speed for speed in ordered if results[speed].optimal]
-    beyond = [speed for speed in ordered if reached and speed > reached[-1]]
+    reached = [speed for speed in sorted(results) if results[speed].optimal]
+    beyond = [speed for speed in sorted(results) if reached and speed > reached[-1]]
     if resolution and beyond:
         _, _, midpoints = _bisect(robot, gait, results[reached[-1]], beyond[0], resolution, store, **options)
         results.update(midpoints)
     return [results[speed] for speed in sorted(results)]
 
 
-def _keep(store: Store | None, result: GaitResult) -> GaitResult:
-    """Save a result in the store (when there is one) and return it."""
+def _keep(store: Store | None, basins: list[GaitResult]) -> list[GaitResult]:
+    """Save a speed's result, and its runner-up basin when there is one, in the store (when there is one)."""
     if store:
-        store.save(result)
-    return result
+        store.save(*basins[:2])
+    return basins
 
 
 def max_speed(
@@ -375,7 +437,7 @@ def _bisect(robot: Biped, gait: int, best: GaitResult, high: float, resolution: 
         if middle in (low, high):
             break
         stored = store.load(gait, middle) if store else None
-        result = stored or _keep(store, solve_with_continuation(robot, gait, middle, best, **options))
+        result = stored or _keep(store, [solve_with_continuation(robot, gait, middle, best, **options)])[0]
         tried[middle] = result
         if result.optimal:
             best, low = result, middle
@@ -461,6 +523,10 @@ def _check_sweep_arguments(gaits: list[int], speeds: list[float], workers: int, 
     if resolution is not None and not (math.isfinite(resolution) and resolution > 0):
         raise InvalidInput(f"resolution {resolution}: give a positive bisection resolution in m/s, e.g. 0.025 "
                            "(--resolution 0: no refinement)")
+    every = options.get("portfolio_every")
+    if isinstance(every, bool) or not isinstance(every, int) or every < 0:
+        raise InvalidInput(f"portfolio every {every!r} speeds: give a whole number >= 0 (--portfolio-every; 1: at "
+                           "every speed, 0: at the anchor only)")
     samples = options.get("output_samples", 2)
     if not isinstance(samples, int) or samples < 2:
         raise InvalidInput(f"output samples {samples}: give at least 2 output samples per phase (--samples)")
@@ -492,7 +558,8 @@ def sweep(
             ``done`` counts the refinement's results too, and a gait that gives up leaves fewer).
         scheduler: address of a running Dask distributed scheduler (``tcp://host:8786``) to run the gaits on
             its workers instead of local processes (needs ``pip install biped-gaits[dask]``).
-        options: passed to ``sweep_gait`` (``resolution``) and ``optimize`` (``output_samples``, ...).
+        options: passed to ``sweep_gait`` (``resolution``, ``portfolio_every``) and ``optimize`` (``output_samples``,
+            ...).
 
     Raises:
         InvalidInput: a bad gait, speed, worker count, resolution, output samples or scheduler address.
@@ -502,6 +569,7 @@ def sweep(
     same call continues from them.
     """
     speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
+    options = {"portfolio_every": PORTFOLIO_EVERY, **options}  # recorded: the API's default is the CLI's
     _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
     store, tasks = _claimed(robot, gaits, speeds, directory, options)
     total = len(speeds) * len(gaits)
@@ -529,6 +597,7 @@ def sweep_robots(
     Returns each robot's results.
     """
     speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
+    options = {"portfolio_every": PORTFOLIO_EVERY, **options}
     _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
     claimed = {robot: _claimed(robot, gaits, speeds, directory, options) for robot, directory in robots.items()}
     _run(_longest_first([task for _, tasks in claimed.values() for task in tasks]), workers, scheduler, lambda: None)

@@ -53,6 +53,7 @@ def places(tmp_path, monkeypatch):
     (["sweep", "--workers", "0"], "workers 0: give at least 1 worker process"),
     (["sweep", "--resolution", "-1"], "--resolution -1: give a positive resolution"),
     (["sweep", "--samples", "0"], "output samples 0: give at least 2 output samples per phase"),
+    (["sweep", "--portfolio-every", "-1"], "portfolio every -1 speeds: give a whole number >= 0"),
     (["sweep", "--speeds", "1.2:0.4:0.2"], "STOP 0.4 is below START 1.2; a range runs upward: 0.4:1.2:0.2"),
     (["sweep", "--speeds", "-0.4:1.2:0.2"], "speeds '-0.4:1.2:0.2': walking speeds are positive"),
     (["sweep", "--speeds", "0.4:1.2:0"], "STEP 0 is not positive"),

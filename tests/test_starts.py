@@ -8,7 +8,7 @@ import pytest
 from biped_gaits import optimize
 from biped_gaits.errors import InvalidInput
 from biped_gaits.problem import GaitProblem, KinematicShape
-from biped_gaits.starts import FLAT_FOOT_GAIT, VANISHING_ROTATION, embed_flat_foot, knee_homotopy
+from biped_gaits.starts import EMBEDDED_ROTATIONS, FLAT_FOOT_GAIT, embed_flat_foot, knee_homotopy
 
 WALL_TIME_TOLERANCE = 0.05
 """``solver.time_s`` against the wall time of the call (issue: within 5 %)."""
@@ -54,13 +54,18 @@ def test_the_knee_homotopy_ends_at_the_problem_itself(table3):
 
 @pytest.mark.parametrize("gait", [4, 5, 6])
 def test_a_flat_foot_optimum_embedded_has_a_time_law(table3, gait):
-    """At 0.4 m/s, where the kinematic guess of the default step has none (its s(t) does not exist)."""
+    """At 0.4 m/s, where the kinematic guess of the default step has none (its s(t) does not exist).
+
+    The embedded rotation starts at ``ṡ(0) = 1 / duration``; gravity then slows ``ṡ``, so it lasts a little
+    longer than its nominal 10 ms (11 to 12 ms here), and the half step as much longer than the flat-foot one.
+    """
     problem = GaitProblem(table3, gait, 0.4)
     flat = optimize(table3, FLAT_FOOT_GAIT[gait], 0.4, starts=["kinematic"], output_samples=5, max_iter=60)
     embedded = problem.evaluate(problem.scaled(embed_flat_foot(problem, np.array(flat.parameters))))
     assert embedded.regular
-    assert embedded.phases[1].duration == pytest.approx(VANISHING_ROTATION, rel=0.1)
-    assert embedded.duration == pytest.approx(flat.duration, rel=1e-3)
+    nominal = EMBEDDED_ROTATIONS[0][0]
+    assert nominal <= embedded.phases[1].duration <= 1.25 * nominal
+    assert 0.0 <= embedded.duration - flat.duration <= 0.25 * nominal
 
 
 @pytest.mark.parametrize("gait", [4, 5, 6])

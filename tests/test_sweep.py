@@ -61,7 +61,7 @@ def test_killed_sweep_resumes_to_the_uninterrupted_results(tmp_path):
     stored = sorted(p.name for p in killed.glob("gait*_*.json"))
     assert 1 <= len(stored) < len(SPEEDS), stored
 
-    resumed = sweep("table3", [1], SPEEDS, killed, resolution=0.025, compare_starts=True, **OPTIONS)  # the CLI's
+    resumed = sweep("table3", [1], SPEEDS, killed, resolution=0.025, **OPTIONS)
     assert [(r.speed, r.status) for r in resumed] == [(r.speed, r.status) for r in reference]
     for ours, theirs in zip(resumed, reference, strict=True):
         assert ours.cost == pytest.approx(theirs.cost, rel=1e-9)
@@ -212,27 +212,58 @@ def test_sweep_refines_the_largest_speed_past_the_fastest_optimal_one(tmp_path):
     assert sorted(r.speed for r in store.results()) == speeds
 
 
-def test_the_portfolio_is_compared_with_the_neighbour_on_the_way_up(monkeypatch):
-    """With ``compare`` one optimize call gets the neighbour's start and the default starts (it keeps the cheapest
-    optimum); without, the neighbour alone; without a neighbour, the default starts alone."""
+def _fake_sweep(monkeypatch, outcome):
+    """``biped_gaits.sweep`` with ``optimize`` replaced by ``outcome(speed, origin, source)``: the basin a start
+    lands in and its cost (None where it fails); ``origin``: the start's basin, or a portfolio start's name;
+    ``source``: the start's speed (None for a portfolio start). Returns the module and the ``(speed, origin)``
+    of every call."""
     import importlib
     from types import SimpleNamespace
-
-    from biped_gaits.options import DEFAULT_STARTS
 
     module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
     calls = []
 
     def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", **options):
-        calls.append((start is not None, starts))
-        return SimpleNamespace(optimal=True, cost=1.0, parameters=[0.0])
+        origin, source = (str(start[0]), float(start[1])) if start is not None else (starts[0], None)
+        calls.append((speed, origin))
+        basin, cost = outcome(speed, origin, source)
+        status = "optimal" if cost is not None else "failed"
+        return SimpleNamespace(optimal=cost is not None, status=status, cost=cost or 1e9, speed=speed, gait=gait,
+                               parameters=[basin, speed])
 
     monkeypatch.setattr(module, "optimize", fake_optimize)
-    neighbour = SimpleNamespace(optimal=True, parameters=[0.0])
-    module.solve_with_continuation(None, 4, 1.2, neighbour, compare=True)
-    module.solve_with_continuation(None, 4, 1.2, neighbour)
-    module.solve_with_continuation(None, 4, 1.2, None)
-    assert calls == [(True, 1 + DEFAULT_STARTS), (True, 1), (False, DEFAULT_STARTS)]
+    return module, calls
+
+
+def test_a_sweep_starts_at_its_anchor_and_runs_the_portfolio_every_k_speeds(monkeypatch, table3):
+    """From the anchor (0.9 m/s on table3) up, then down; the default starts alone at the anchor and at every
+    ``PORTFOLIO_EVERY``-th speed from it, continuation from the carried optimum everywhere else."""
+    from biped_gaits.options import DEFAULT_STARTS, PORTFOLIO_EVERY
+
+    module, calls = _fake_sweep(monkeypatch, lambda speed, origin, source: ("A", speed))
+    speeds = [round(0.1 * i, 1) for i in range(1, 16)]
+    assert speeds[module.anchor_index(table3, speeds)] == 0.9
+    module.sweep_gait(table3, 4, speeds, consistent=False)
+    portfolio = [speed for speed, origin in calls if origin != "A"]
+    assert PORTFOLIO_EVERY == 4 and DEFAULT_STARTS == 2
+    assert portfolio == [0.9, 0.9, 1.3, 1.3, 0.5, 0.5, 0.1, 0.1]
+    assert [speed for speed, _ in calls][:7] == [0.9, 0.9, 1.0, 1.1, 1.2, 1.3, 1.3]
+    assert calls.count((0.1, "A")) == 1 and len(calls) == len(speeds) - 1 + len(portfolio)
+
+
+def test_the_runner_up_basin_is_carried_where_it_reaches_further(monkeypatch, table3):
+    """At the anchor the flat-foot start lands in basin A (cheaper, up to 1.1 m/s), the kinematic one in B (up to
+    1.4 m/s): the sweep carries both, and B takes over where A fails."""
+    def outcome(speed, origin, source):
+        basin = {"flat_foot": "A", "kinematic": "B"}.get(origin, origin)
+        reach, cost = {"A": (1.1, 1.0), "B": (1.4, 2.0), "homotopy": (0.0, None)}.get(basin, (0.0, None))
+        return basin, cost * speed if speed <= reach + 1e-9 and cost else None
+
+    module, _ = _fake_sweep(monkeypatch, outcome)
+    results = module.sweep_gait(table3, 4, [0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6], portfolio_every=0)
+    assert [(r.speed, r.parameters[0]) for r in results if r.optimal] == [
+        (0.9, "A"), (1.0, "A"), (1.1, "A"), (1.2, "B"), (1.3, "B"), (1.4, "B")]
+    assert [r.optimal for r in results] == [True] * 6 + [False] * 2
 
 
 def test_the_bar_chart_marks_a_capped_largest_speed(monkeypatch):
@@ -253,27 +284,20 @@ def test_the_bar_chart_marks_a_capped_largest_speed(monkeypatch):
 def test_the_consistency_pass_removes_a_spike_between_basins(monkeypatch, table3):
     """At 2 m/s every start but the faster neighbour's lands in basin B (twice basin A's cost): the passes up and
     down leave that spike, and re-solving from the neighbours' optima removes it."""
-    import importlib
-    from types import SimpleNamespace
+    cost = {"A": 1.0, "B": 2.0}
 
-    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
-    cost = {0.0: 1.0, 1.0: 2.0}  # basin A, basin B
+    def outcome(speed, origin, source):
+        if source is not None:  # a neighbour's basin, except from the slower neighbour into 2 m/s
+            basin = "B" if speed == 2.0 and source < speed else origin
+        else:  # the portfolio
+            basin = "B" if speed == 2.0 else "A"
+        return basin, cost[basin] * speed
 
-    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", **options):
-        basins = []
-        if start is not None:  # a neighbour's basin, except from the slower neighbour into 2 m/s
-            basins.append(1.0 if speed == 2.0 and start[1] < speed else start[0])
-        if start is None or starts > 1:  # the portfolio
-            basins.append(1.0 if speed == 2.0 else 0.0)
-        basin = min(basins, key=cost.get)
-        return SimpleNamespace(optimal=True, status="optimal", cost=cost[basin] * speed, speed=speed, gait=gait,
-                               parameters=[basin, speed])
-
-    monkeypatch.setattr(module, "optimize", fake_optimize)
-    spiky = module.sweep_gait(table3, 4, [1.0, 2.0, 3.0], consistent=False)
-    assert [r.parameters[0] for r in spiky] == [0.0, 1.0, 0.0]
-    smooth = module.sweep_gait(table3, 4, [1.0, 2.0, 3.0])
-    assert [r.parameters[0] for r in smooth] == [0.0, 0.0, 0.0]
+    module, _ = _fake_sweep(monkeypatch, outcome)
+    spiky = module.sweep_gait(table3, 4, [1.0, 2.0, 3.0], consistent=False, portfolio_every=1)
+    assert [r.parameters[0] for r in spiky] == ["A", "B", "A"]
+    smooth = module.sweep_gait(table3, 4, [1.0, 2.0, 3.0], portfolio_every=1)
+    assert [r.parameters[0] for r in smooth] == ["A", "A", "A"]
 
 
 def test_the_way_up_ends_at_the_first_certified_infeasible_speed(monkeypatch, table3):

@@ -7,6 +7,7 @@ import shlex
 import sys
 
 from ..errors import InvalidInput
+from ..options import PORTFOLIO_EVERY
 from .common import (
     EXIT_INTERRUPTED,
     Commands,
@@ -36,9 +37,10 @@ def add(commands: Commands) -> None:
     command.add_argument("--resolution", type=float, default=0.025,
                          help="refine each gait's largest speed by bisection past the fastest optimal one to this "
                               "(m/s); 0: no refinement")
-    command.add_argument("--neighbour-only", action="store_true",
-                         help="solve each speed from its solved neighbour alone, the kinematic guess only when that "
-                              "fails (faster; by default both, the cheaper kept)")
+    command.add_argument("--portfolio-every", type=int, default=PORTFOLIO_EVERY, metavar="K",
+                         help="besides continuation from the carried optima, solve every K-th speed from the anchor "
+                              "speed from the default starts too (1: every speed, slowest and surest; 0: the anchor "
+                              "and the speeds where continuation fails only)")
     command.add_argument("--scheduler", metavar="ADDRESS",
                          help="run on an existing Dask cluster, e.g. tcp://host:8786 (its workers must see --out; "
                               "pip install 'biped-gaits[dask]')")
@@ -76,7 +78,7 @@ def run(arguments: argparse.Namespace) -> int:
         results = sweep(arguments.robot, gaits, speeds, out, workers=arguments.workers, progress=advance,
                         scheduler=arguments.scheduler, resolution=arguments.resolution or None,
                         output_samples=arguments.samples, solvers=(arguments.solver,),
-                        options=problem_options(arguments), compare_starts=not arguments.neighbour_only)
+                        options=problem_options(arguments), portfolio_every=arguments.portfolio_every)
     except KeyboardInterrupt:
         for bar in bars:
             bar.close()
