@@ -25,7 +25,7 @@ import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -144,18 +144,19 @@ def _solved_speed(robot: Biped, gait: int, speed: float, carried: list[GaitResul
 
 
 def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store: Store | None,
-                tried: set[tuple[float, float, float]], **options: Any) -> None:
-    """Re-solve every speed from its neighbours' optima until none lowers a cost by more than ``CONSISTENCY``.
+                tried: set[tuple[float, float, float]], grid: list[float], **options: Any) -> None:
+    """Re-solve every speed of ``grid`` from its neighbours' optima until none lowers a cost by ``CONSISTENCY``.
 
-    Continuation stays in the basin it started in, so passes up and down can leave a spike (table3's gait 4 in
-    an earlier release: 1265, 2100 and 1409 N² m s at 0.8, 0.9 and 1.0 m/s). Each (speed, neighbour optimum)
-    pair is solved once (``tried``: those the passes solved already); a result that improves (or the first
-    optimal one at a speed) is stored and its neighbours are tried again.
+    The grid: the sweep's speeds, not the bisection's midpoints. Continuation stays in the basin it started in,
+    so passes up and down can leave a spike (table3's gait 4 in an earlier release: 1265, 2100 and 1409 N² m s
+    at 0.8, 0.9 and 1.0 m/s). Each (speed, neighbour optimum) pair is solved once (``tried``: those the passes
+    solved already); a result that improves (or the first optimal one at a speed) is stored and its neighbours
+    are tried again.
     """
     changed = True
     while changed:
         changed = False
-        ordered = sorted(results)
+        ordered = [speed for speed in grid if speed in results]
         for index, speed in enumerate(ordered):
             for other in ordered[max(index - 1, 0): index] + ordered[index + 1: index + 2]:
                 neighbour = results[other]
@@ -309,6 +310,121 @@ def anchor_index(robot: Biped, speeds: list[float]) -> int:
     return min(range(len(speeds)), key=lambda i: abs(speeds[i] - target))
 
 
+STAGES = ("anchor", "up", "down", "consistent")
+"""A gait's sweep in the order its stages run (``GaitSweep``); "up" and "down" may run side by side."""
+
+
+@dataclass
+class GaitSweep:
+    """One gait's sweep over speeds, in ``STAGES`` that the store links (so that each may run in its own process).
+
+    ``anchor`` solves the anchor speed (``anchor_index``) from ``optimize``'s default starts, each alone. ``up``
+    goes from there to faster speeds, each solved from the optima carried from the last (the cheapest and the
+    runner-up of another basin, ``BASINS``), until a speed past an optimal one is certified ``infeasible`` or
+    ``give_up`` speeds in a row fail (past its largest speed every start of a gait fails, slowly); then, with
+    ``resolution``, it bisects between the fastest optimal speed and the next one. ``down`` goes from the anchor
+    to the slowest speed. On both ways, every ``portfolio_every``-th speed from the anchor, and every speed where
+    no carried basin ends optimal, is solved from the default starts too. ``consistent`` is the consistency pass
+    (``_consistent``). Results already in the store are reused (resume).
+
+    Attributes:
+        robot: the biped.
+        gait: 1..6.
+        speeds: m/s, sorted.
+        store: where results (and the runner-up basins) are written and read back; None keeps them in memory.
+        options: passed to ``optimize`` (samples, ...), and ``solvers``: tried in turn until one ends optimal.
+        resolution: m/s, the bisection's resolution (None: no refinement).
+        give_up: consecutive failures past an optimal speed that end the way up (None: try every speed).
+        portfolio_every: run the default starts at every this many speeds from the anchor besides the carried
+            basins (1: at every speed, the slowest and surest; 0: at the anchor only): continuation stays in
+            the basin it started in (table3's gait 4 at 1.2 m/s: 3441 N² m s from its neighbour, 2984 from
+            the flat-foot start).
+        consistent: whether the consistency pass runs.
+        on_result: called after each speed of the ways (e.g. to advance a progress bar).
+    """
+
+    robot: Biped
+    gait: int
+    speeds: list[float]
+    store: Store | None = None
+    options: dict[str, Any] = field(default_factory=dict)
+    resolution: float | None = None
+    give_up: int | None = GIVE_UP
+    portfolio_every: int = PORTFOLIO_EVERY
+    consistent: bool = True
+    on_result: Callable[[GaitResult], None] | None = None
+    results: dict[float, GaitResult] = field(default_factory=dict)
+    """What the stages found so far (or the store holds), by speed."""
+    basins: dict[float, list[GaitResult]] = field(default_factory=dict)
+    """The basins the ways found at each speed, cheapest first (``_basins``)."""
+
+    @property
+    def anchor(self) -> int:
+        """Index of the anchor speed in ``speeds``."""
+        return anchor_index(self.robot, self.speeds)
+
+    def run(self, stage: str) -> None:
+        """Run one of ``STAGES`` (the ones before it must have run, here or in another process on the store)."""
+        if self.store:
+            self.results |= {r.speed: r for r in self.store.results() if r.gait == self.gait}
+        if stage == "anchor":
+            self._anchor_basins()
+        elif stage in ("up", "down"):
+            self._way(stage == "up")
+        elif self.consistent:
+            _consistent(self.robot, self.gait, self.results, self.store, self._tried(), self.speeds, **self.options)
+
+    def _solved_at(self, speed: float, carried: list[GaitResult], portfolio: bool) -> list[GaitResult]:
+        """The basins at ``speed``: found before, stored, or solved from the carried ones (and the default starts)."""
+        found = self.basins.get(speed) or (self.store.basins(self.gait, speed) if self.store else [])
+        if not found:
+            found = _keep(self.store, _solved_speed(self.robot, self.gait, speed, carried,
+                                                    portfolio or not carried, **self.options))
+        self.results[speed], self.basins[speed] = found[0], found
+        return found
+
+    def _anchor_basins(self) -> list[GaitResult]:
+        """The optimal basins at the anchor (solved from the default starts, each alone, unless known)."""
+        return [r for r in self._solved_at(self.speeds[self.anchor], [], portfolio=True) if r.optimal]
+
+    def _way(self, upward: bool) -> None:
+        """From the anchor up to the faster speeds (then the bisection), or down to the slower ones."""
+        way = self.speeds[self.anchor + 1:] if upward else self.speeds[:self.anchor][::-1]
+        carried, failures = self._anchor_basins(), 0
+        for distance, speed in enumerate(way, start=1):
+            every = self.portfolio_every
+            found = self._solved_at(speed, carried, portfolio=every > 0 and distance % every == 0)
+            optimal = [r for r in found if r.optimal]
+            carried, failures = (optimal, 0) if optimal else (carried, failures + 1)
+            if self.on_result:
+                self.on_result(found[0])
+            # Past an optimal speed, a certified infeasible one (a converged violation minimization, ``optimize``)
+            # or ``give_up`` failures in a row end the way up: every start of a speed the gait cannot reach fails,
+            # slowly (10 to 35 s each for the toe gaits).
+            if upward and self.give_up and carried and (found[0].status == "infeasible"
+                                                         or failures >= self.give_up):
+                break
+        reached = [speed for speed in self.speeds if speed in self.results and self.results[speed].optimal]
+        beyond = [speed for speed in self.speeds if speed in self.results and reached and speed > reached[-1]]
+        if upward and self.resolution and beyond:
+            _, _, midpoints = _bisect(self.robot, self.gait, self.results[reached[-1]], beyond[0], self.resolution,
+                                      self.store, **self.options)
+            self.results.update(midpoints)
+
+    def _tried(self) -> set[tuple[float, float, float]]:
+        """The (speed, neighbour's speed, its cost) pairs the ways solved.
+
+        Each grid speed from the optimum of its neighbour on the anchor's side.
+        """
+        tried = set()
+        for index, speed in enumerate(self.speeds):
+            if index != self.anchor:
+                other = self.speeds[index - 1 if index > self.anchor else index + 1]
+                if other in self.results and self.results[other].optimal:
+                    tried.add((speed, other, self.results[other].cost))
+        return tried
+
+
 def sweep_gait(
     robot: Biped | str,
     gait: int,
@@ -321,67 +437,17 @@ def sweep_gait(
     consistent: bool = True,
     **options: Any,
 ) -> list[GaitResult]:
-    """Solve one gait over speeds by continuation up and down from an anchor; stored results are reused (resume).
+    """Solve one gait over speeds by continuation up and down from an anchor, in this process (``GaitSweep``).
 
-    The anchor (``anchor_index``) is solved from ``optimize``'s default starts, each alone; its optimum and the
-    runner-up of another basin (``BASINS``) are carried to the next speed up, each solved from there, and so on
-    until a speed past an optimal one is certified ``infeasible`` or ``give_up`` speeds in a row fail (past its
-    largest speed every start of a gait fails, slowly); then from the anchor down to the slowest speed. Every
-    ``portfolio_every``-th speed from the anchor, and every speed where no carried basin ends optimal, is solved
-    from the default starts too. Then the consistency pass (``consistent``). With ``resolution``, the largest
-    reachable speed is refined by bisection between the fastest optimal speed and the next one; those results
-    are stored and returned too.
-
-    Args:
-        robot: the biped or its name / URDF path.
-        gait: 1..6.
-        speeds: m/s.
-        store: where results (and the runner-up basins) are written and read back; None keeps them in memory.
-        on_result: called after each speed (e.g. to advance a progress bar).
-        resolution: m/s, the bisection's resolution (None: no refinement).
-        give_up: consecutive failures past an optimal speed that end the upward pass (None: try every speed).
-        portfolio_every: run the default starts at every this many speeds from the anchor besides the carried
-            basins (1: at every speed, the slowest and surest; 0: at the anchor only): continuation stays in
-            the basin it started in (table3's gait 4 at 1.2 m/s: 3441 N² m s from its neighbour, 2984 from
-            the flat-foot start).
-        consistent: after both passes, re-solve each speed from its neighbours' optima until none lowers a cost
-            by more than ``CONSISTENCY`` (``_consistent``): one curve, without spikes between basins.
-        options: passed to ``optimize`` (samples, ...), and ``solvers``: tried in turn until one ends optimal.
+    Returns every result, the bisection's midpoints too, by speed.
     """
-    robot = robot if isinstance(robot, Biped) else load_robot(robot)
+    biped = robot if isinstance(robot, Biped) else load_robot(robot)
     ordered = sorted(round(float(s), SPEED_DIGITS) for s in speeds)
-    anchor = anchor_index(robot, ordered)
-    results: dict[float, GaitResult] = {}
-    tried: set[tuple[float, float, float]] = set()  # (speed, neighbour's speed, its cost) solved from
-    at_anchor: list[GaitResult] = []  # the anchor's optimal basins, where the way down starts too
-    for upward, way in ((True, ordered[anchor:]), (False, ordered[:anchor][::-1])):
-        carried, failures = at_anchor, 0
-        for distance, speed in enumerate(way, start=0 if upward else 1):
-            found = store.basins(gait, speed) if store else []
-            if not found:
-                portfolio = not carried or (portfolio_every > 0 and distance % portfolio_every == 0)
-                found = _keep(store, _solved_speed(robot, gait, speed, carried, portfolio, **options))
-                tried.update((speed, basin.speed, basin.cost) for basin in carried)
-            results[speed] = found[0]
-            optimal = [r for r in found if r.optimal]
-            at_anchor = at_anchor if distance or not upward else optimal
-            carried, failures = (optimal, 0) if optimal else (carried, failures + 1)
-            if on_result:
-                on_result(found[0])
-            # Past an optimal speed, a certified infeasible one (a converged violation minimization, ``optimize``)
-            # or ``give_up`` failures in a row end the way up: every start of a speed the gait cannot reach fails,
-            # slowly (10 to 35 s each for the toe gaits).
-            if (upward and give_up and carried
-                    and (found[0].status == "infeasible" or failures >= give_up)):
-                break
-    if consistent:
-        _consistent(robot, gait, results, store, tried, **options)
-    reached = [speed for speed in sorted(results) if results[speed].optimal]
-    beyond = [speed for speed in sorted(results) if reached and speed > reached[-1]]
-    if resolution and beyond:
-        _, _, midpoints = _bisect(robot, gait, results[reached[-1]], beyond[0], resolution, store, **options)
-        results.update(midpoints)
-    return [results[speed] for speed in sorted(results)]
+    plan = GaitSweep(biped, gait, ordered, store, options, resolution, give_up, portfolio_every, consistent,
+                     on_result)
+    for stage in STAGES:
+        plan.run(stage)
+    return [plan.results[speed] for speed in sorted(plan.results)]
 
 
 def _keep(store: Store | None, basins: list[GaitResult]) -> list[GaitResult]:
@@ -498,9 +564,48 @@ Task = tuple[str, int, list[float], str, dict[str, Any], dict[str, Any]]
 """One gait's sweep: robot, gait, speeds, directory, sweep record, options."""
 
 
-def _sweep_worker(arguments: Task) -> int:
-    robot, gait, speeds, directory, record, options = arguments
-    return len(sweep_gait(robot, gait, speeds, Store(Path(directory), record), **options))
+SETTINGS = ("resolution", "give_up", "portfolio_every", "consistent")
+"""The options of a task that are ``GaitSweep``'s own; the others go to ``optimize``."""
+
+
+def _run_stage(task: Task, stage: str) -> None:
+    """Run one stage of a gait's sweep (in a worker process)."""
+    robot, gait, speeds, directory, record, options = task
+    settings = {key: options[key] for key in SETTINGS if key in options}
+    rest = {key: value for key, value in options.items() if key not in SETTINGS}
+    GaitSweep(load_robot(robot), gait, speeds, Store(Path(directory), record), rest, **settings).run(stage)
+
+
+class _Handle(Protocol):
+    """A stage running elsewhere: a ``multiprocessing`` AsyncResult, or a Dask future behind ``_DaskHandle``."""
+
+    def ready(self) -> bool: ...
+
+    def get(self) -> Any: ...
+
+
+def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], report: Callable[[], None]) -> None:
+    """Run every task's ``STAGES``: the anchor, then the ways up and down side by side, then the consistency pass.
+
+    Each stage is submitted as soon as the one it needs has ended, so that the workers share one gait's ways
+    (table3's gait 6 is half the study on one core) and start the next gait's anchor meanwhile.
+    """
+    pending = {submit(task, "anchor"): (index, "anchor") for index, task in enumerate(tasks)}
+    ways_done = [0] * len(tasks)
+    while pending:
+        finished = [handle for handle in pending if handle.ready()]
+        if not finished:
+            time.sleep(0.2)
+        for handle in finished:
+            index, stage = pending.pop(handle)
+            handle.get()  # raises a worker's error here
+            if stage == "anchor":
+                pending |= {submit(tasks[index], way): (index, way) for way in ("up", "down")}
+            elif stage != "consistent":
+                ways_done[index] += 1
+                if ways_done[index] == 2:
+                    pending[submit(tasks[index], "consistent")] = (index, "consistent")
+        report()
 
 
 def _ignore_interrupts() -> None:
@@ -544,7 +649,7 @@ def sweep(
     scheduler: str | None = None,
     **options: Any,
 ) -> list[GaitResult]:
-    """Sweep gaits over speeds into a store, one gait per worker; resumes what the store holds.
+    """Sweep gaits over speeds into a store, each gait's stages on the workers; resumes what the store holds.
 
     Args:
         robot: shipped robot name or URDF path (each worker loads it).
@@ -620,8 +725,8 @@ def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str |
 def _longest_first(tasks: list[Task]) -> list[Task]:
     """The tasks, the toe-rotation gaits first.
 
-    Their sweeps take the longest (table3: gait 6 105 s, 5 71 s, 4 46 s, 3 30 s, 1 and 2 5 s on one core), and a
-    pool then fills the workers' remaining time with the short ones.
+    Their sweeps take the longest (table3 over 0.3 to 1.8 m/s, one gait per worker of two: gait 6 490 s, 5 180 s,
+    4 156 s, 3 108 s, 1 23 s, 2 13 s), and a pool then fills the workers' remaining time with the short ones.
     """
     return sorted(tasks, key=lambda task: -task[1])
 
@@ -633,18 +738,26 @@ def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callabl
         _sweep_on_dask(scheduler, tasks, report)
     elif workers <= 1:
         for task in tasks:
-            _sweep_worker(task)
-            report()
+            for stage in STAGES:
+                _run_stage(task, stage)
+                report()
     else:
         # A pool whose exit terminates the workers: on Ctrl-C (or a worker's error) no solve runs on unseen.
-        with multiprocessing.Pool(min(workers, len(tasks)), initializer=_ignore_interrupts) as pool:
-            pending = [pool.apply_async(_sweep_worker, (task,)) for task in tasks]
-            while pending:
-                pending[0].wait(timeout=1.0)
-                for finished in [p for p in pending if p.ready()]:
-                    finished.get()  # raises a worker's error here
-                    pending.remove(finished)
-                report()
+        with multiprocessing.Pool(workers, initializer=_ignore_interrupts) as pool:
+            _run_stages(tasks, lambda task, stage: pool.apply_async(_run_stage, (task, stage)), report)
+
+
+@dataclass(eq=False)
+class _DaskHandle:
+    """A Dask future as a ``_Handle`` (hashed by identity, as the AsyncResults are)."""
+
+    future: Any
+
+    def ready(self) -> bool:
+        return bool(self.future.done())
+
+    def get(self) -> Any:
+        return self.future.result()
 
 
 def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]) -> None:
@@ -659,16 +772,17 @@ def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]
         raise InvalidInput(f"no Dask scheduler answers at '{scheduler}' ({error}): start one (dask scheduler) "
                            "or give its address, e.g. tcp://host:8786") from error
     with client:
-        futures = [client.submit(_sweep_worker, task, pure=False) for task in tasks]
+        submitted: list[Any] = []
+
+        def submit(task: Task, stage: str) -> _Handle:
+            submitted.append(client.submit(_run_stage, task, stage, pure=False))
+            return _DaskHandle(submitted[-1])
+
         try:
-            while not all(future.done() for future in futures):
-                time.sleep(1.0)
-                report()
+            _run_stages(tasks, submit, report)
         except KeyboardInterrupt:
-            client.cancel(futures)
+            client.cancel(submitted)
             raise
-        client.gather(futures)  # raises a worker's error here
-        report()
 
 
 DASK_CONNECT_TIMEOUT = "10s"

@@ -330,3 +330,13 @@ def test_several_robots_share_one_pool_and_keep_their_stores(tmp_path):
         "table3": [("table3", 0.5)], "phema": [("phema", 0.5)]}
     for robot, folder in folders.items():
         assert [r.robot["name"] for r in Store(folder).results()] == [robot]
+
+
+def test_the_stages_on_two_workers_give_the_results_of_one_process(tmp_path):
+    """Table3's anchor is 0.9 m/s: the ways up (1.0) and down (0.8) run on the two workers side by side."""
+    speeds = [0.8, 0.9, 1.0]
+    pooled = sweep("table3", [1], speeds, tmp_path / "pooled", workers=2, **OPTIONS)
+    alone = sweep_gait("table3", 1, speeds, **OPTIONS)
+    assert [(r.speed, r.status) for r in pooled] == [(r.speed, r.status) for r in alone]
+    for ours, theirs in zip(pooled, alone, strict=True):
+        assert ours.cost == pytest.approx(theirs.cost, rel=1e-9)
