@@ -245,9 +245,9 @@ def test_a_sweep_starts_at_its_anchor_and_runs_the_portfolio_every_k_speeds(monk
     assert speeds[module.anchor_index(table3, speeds)] == 0.9
     module.sweep_gait(table3, 4, speeds, consistent=False)
     portfolio = [speed for speed, origin in calls if origin != "A"]
-    assert PORTFOLIO_EVERY == 4 and DEFAULT_STARTS == 2
-    assert portfolio == [0.9, 0.9, 1.3, 1.3, 0.5, 0.5, 0.1, 0.1]
-    assert [speed for speed, _ in calls][:7] == [0.9, 0.9, 1.0, 1.1, 1.2, 1.3, 1.3]
+    assert PORTFOLIO_EVERY == 2 and DEFAULT_STARTS == 2
+    assert portfolio == [0.9] * 2 + [1.1] * 2 + [1.3] * 2 + [1.5] * 2 + [0.7] * 2 + [0.5] * 2 + [0.3] * 2 + [0.1] * 2
+    assert [speed for speed, _ in calls][:6] == [0.9, 0.9, 1.0, 1.1, 1.1, 1.1]
     assert calls.count((0.1, "A")) == 1 and len(calls) == len(speeds) - 1 + len(portfolio)
 
 

@@ -22,16 +22,19 @@ def add(commands: Commands) -> None:
     """Register the command and its options."""
     command = commands.add_parser(
         "sweep", help="optimize gaits over a range of speeds by continuation into a resumable directory",
-        description="Solve each gait at each speed, warm-starting every speed from its solved neighbour; one "
-                    "result file per (gait, speed) and an index.json (robot, gaits, speeds, options) in --out. A "
-                    "killed or interrupted run continues with --resume and the same options.",
+        description="Solve each gait at each speed: its anchor speed (0.35 sqrt(g l)) from the default starts, "
+                    "then up and down from there, warm-starting every speed from the optima carried from its "
+                    "solved neighbour; one result file per (gait, speed) and an index.json (robot, gaits, speeds, "
+                    "options) in --out. A killed or interrupted run continues with --resume and the same options.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     add_problem_options(command)
     command.add_argument("--gaits", default="1,2,3,4,5,6", help="comma-separated gaits of Table 1")
     command.add_argument("--speeds", default="0.1:1.5:0.1",
                          help="START:STOP:STEP (m/s, STOP included, START <= STOP) or a list")
     command.add_argument("--out", help="directory of the results (default sweep/ROBOT, where report looks)")
-    command.add_argument("--workers", type=int, default=2, help="worker processes (one gait each), at least 1")
+    command.add_argument("--workers", type=int, default=2,
+                         help="worker processes, at least 1 (each gait's anchor, ways up and down, and consistency "
+                              "pass are tasks of their own)")
     command.add_argument("--resume", action="store_true",
                          help="continue the sweep in --out (same robot, gaits, speeds and options)")
     command.add_argument("--resolution", type=float, default=0.025,
