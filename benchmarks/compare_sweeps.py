@@ -1,8 +1,11 @@
-"""Compare two sweep folders of one robot speed by speed: costs, statuses and time.
+"""Compare two sweep folders of one robot speed by speed: costs, statuses, and where the time went.
 
-Each folder is a store written by ``biped-gaits sweep`` or ``benchmarks/study.py`` (its ``index.json`` and result
-files). For every (gait, speed) that both hold, the costs of two optimal results are the same when within
-``--within`` (0.5 %); otherwise the row is listed, as is every speed optimal in one folder only.
+Each folder is a store written by ``biped-gaits sweep`` or ``benchmarks/study.py``, or a report folder of the
+study (``docs/study/ROBOT``: its ``index.json`` alone, without the times). For every (gait, speed) that both
+hold, the costs of two optimal results are the same when within ``--within`` (0.5 %); otherwise the row is
+listed, as is every speed optimal in one folder only. Then the time of the kept results' ``optimize`` calls
+(``solver.time_s``: every start, the refinement) per status and per gait, in each folder: a lower bound of the
+sweep's work, which also solved starts and neighbours it discarded.
 
     python benchmarks/compare_sweeps.py study_slow/table3 study/table3
 """
@@ -10,14 +13,37 @@ files). For every (gait, speed) that both hold, the costs of two optimal results
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
-from biped_gaits.result import GaitResult
-from biped_gaits.sweep import Store
+from biped_gaits.sweep import INDEX, Store
 
 
-def _shown(result: GaitResult | None) -> str:
+@dataclass(frozen=True)
+class Row:
+    """One (gait, speed) of a sweep: its status, cost and, from a result file, its optimize time (s)."""
+
+    status: str
+    cost: float
+    time_s: float | None
+
+    @property
+    def optimal(self) -> bool:
+        return self.status == "optimal"
+
+
+def _rows(folder: Path) -> dict[tuple[int, float], Row]:
+    """The folder's results by (gait, speed): from its result files, else from its ``index.json``."""
+    results = Store(folder).results()
+    if results:
+        return {(r.gait, r.speed): Row(r.status, r.cost, r.solver["time_s"]) for r in results}
+    index = json.loads((folder / INDEX).read_text())
+    return {(row["gait"], row["speed"]): Row(row["status"], row["cost"], None) for row in index["results"]}
+
+
+def _shown(result: Row | None) -> str:
     """A result's cost when optimal, else its status; ``-`` where there is none."""
     if result is None:
         return "-"
@@ -30,8 +56,7 @@ def main() -> int:
     parser.add_argument("candidate", type=Path, help="the sweep folder compared")
     parser.add_argument("--within", type=float, default=0.005, help="relative cost difference taken as the same")
     arguments = parser.parse_args()
-    reference = {(r.gait, r.speed): r for r in Store(arguments.reference).results()}
-    candidate = {(r.gait, r.speed): r for r in Store(arguments.candidate).results()}
+    reference, candidate = _rows(arguments.reference), _rows(arguments.candidate)
     same, rows, only = 0, [], {"reference": 0, "candidate": 0}
     for key in sorted(set(reference) | set(candidate)):
         old, new = reference.get(key), candidate.get(key)
@@ -52,7 +77,25 @@ def main() -> int:
     dearer = sum(1 for *_, change in rows if change.startswith("+"))
     print(f"candidate cheaper at {cheaper}, dearer at {dearer}; optimal in the reference only at "
           f"{only['reference']}, in the candidate only at {only['candidate']}")
+    for name, store in (("reference", reference), ("candidate", candidate)):
+        print(f"{name}: " + _time_spent(store))
     return 0
+
+
+def _time_spent(rows: dict[tuple[int, float], Row]) -> str:
+    """The kept results' optimize time, s, per status and per gait, in words."""
+    if any(row.time_s is None for row in rows.values()):
+        return "no result files, no times"
+
+    def total(selected: list[Row]) -> str:
+        return f"{sum(row.time_s or 0.0 for row in selected):.0f} s"
+
+    statuses = sorted({row.status for row in rows.values()})
+    gaits = sorted({gait for gait, _ in rows})
+    return (f"{total(list(rows.values()))} in {len(rows)} results; " + ", ".join(
+        f"{status} {total([r for r in rows.values() if r.status == status])} "
+        f"({sum(r.status == status for r in rows.values())})" for status in statuses)
+        + "; by gait " + ", ".join(f"{g}: {total([r for (h, _), r in rows.items() if h == g])}" for g in gaits))
 
 
 if __name__ == "__main__":

@@ -40,6 +40,8 @@ class GaitOptions:
         max_phase_duration: longest phase, s (a bound that keeps the search away from standing still).
         refinement_rounds: how many times at most the constraints are added where the dense check finds them
             violated between the grid points, and the gait solved again (``refinement``); 0 (or less) checks only.
+            10: table3's gait 4 at 0.9 m/s needs 7 (its dense violation 1.2e-2, 2.8e-4, 2.1e-3, 3.7e-4, 2.5e-5,
+            2.2e-3, 4.3e-4, then 9e-11), and ended ``failed`` with the 6 of the release before.
         clearance_profile: what the clearance sinusoid is a function of (the paper says only "a sinusoidal
             function" of maximum ``clearance``): ``"position"``, each swing point's horizontal progress from
             lift-off to touchdown, ``z ≥ h sin(π (x − x_lo) / (x_td − x_lo))`` (a point that does not move
@@ -55,7 +57,7 @@ class GaitOptions:
     torso_pitch_range: tuple[float, float] = (math.radians(-6.0), math.radians(20.0))
     min_double_support: float = 0.05
     max_phase_duration: float = 2.0
-    refinement_rounds: int = 6
+    refinement_rounds: int = 10
     clearance_profile: str = "position"
     joint_ranges: tuple[JointRange, ...] = ()
 

@@ -8,7 +8,13 @@ import pytest
 from biped_gaits import optimize
 from biped_gaits.errors import InvalidInput
 from biped_gaits.problem import GaitProblem, KinematicShape
-from biped_gaits.starts import EMBEDDED_ROTATIONS, FLAT_FOOT_GAIT, embed_flat_foot, knee_homotopy
+from biped_gaits.starts import (
+    EMBEDDED_ROTATIONS,
+    FLAT_FOOT_GAIT,
+    embed_flat_foot,
+    embedded_rotation,
+    knee_homotopy,
+)
 
 WALL_TIME_TOLERANCE = 0.05
 """``solver.time_s`` against the wall time of the call (issue: within 5 %)."""
@@ -66,6 +72,17 @@ def test_a_flat_foot_optimum_embedded_has_a_time_law(table3, gait):
     nominal = EMBEDDED_ROTATIONS[0][0]
     assert nominal <= embedded.phases[1].duration <= 1.25 * nominal
     assert 0.0 <= embedded.duration - flat.duration <= 0.25 * nominal
+
+
+def test_the_embedding_falls_back_to_a_shorter_rotation_without_a_time_law(table3, monkeypatch):
+    """A 0.2 s rotation pitching the foot 0.3 rad has no time law on table3's gait 4 at 0.4 m/s: the next one is
+    taken."""
+    problem = GaitProblem(table3, 4, 0.4)
+    flat = np.array(optimize(table3, 1, 0.4, starts=["kinematic"], output_samples=5, max_iter=60).parameters)
+    assert not problem.evaluate(problem.scaled(embedded_rotation(problem, flat, 0.2, 0.3))).regular
+    monkeypatch.setattr("biped_gaits.starts.EMBEDDED_ROTATIONS", ((0.2, 0.3), (0.003, 1e-4)))
+    embedded = problem.evaluate(problem.scaled(embed_flat_foot(problem, flat)))
+    assert embedded.regular and embedded.phases[1].duration == pytest.approx(0.003, rel=0.1)
 
 
 @pytest.mark.parametrize("gait", [4, 5, 6])
