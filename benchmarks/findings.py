@@ -14,7 +14,7 @@ import argparse
 from pathlib import Path
 
 from biped_gaits import optimize
-from biped_gaits.sweep import Store
+from biped_gaits.store import Store
 from viz.sweep_figures import best_gait_per_speed, optimal_by_gait
 
 PAPER_CASES = {  # gait: (speed m/s, cost N² m s, T s, d m)

@@ -7,7 +7,7 @@ and ``GaitProblem`` (the nonlinear program itself, for another solver).
 The names are imported when first used (Pinocchio, SciPy's optimizers and the URDF parser take most of a
 second), so ``import biped_gaits`` and the command line's ``--help`` start at once. ``biped_gaits.optimize``
 and ``biped_gaits.sweep`` are the functions; their modules are ``import biped_gaits.optimize`` /
-``from biped_gaits.sweep import Store`` as usual.
+``from biped_gaits.sweep import sweep_gait`` as usual.
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ import pytest
 
 from biped_gaits.cli import main
 from biped_gaits.result import GaitResult
-from biped_gaits.sweep import Store, result_name
+from biped_gaits.store import Store, result_name
 
 DATA = Path(__file__).parent / "data"
 REFERENCE = DATA / "table3_gait1_0.5.json"
@@ -123,7 +123,7 @@ def test_the_progress_bar_counts_results_and_ends_at_their_number(places, monkey
 
 def test_the_index_records_the_sweep(places):
     from biped_gaits import load_robot
-    from biped_gaits.sweep import sweep_record
+    from biped_gaits.store import sweep_record
 
     store = Store(places / "s", sweep_record(load_robot("table3"), [1, 4], [0.4, 0.8], {"output_samples": 5}))
     store.claim()

@@ -9,7 +9,7 @@ import pytest
 
 from biped_gaits.files import result_stem, speed_label, write_atomically
 from biped_gaits.result import GaitResult
-from biped_gaits.sweep import Store, result_name
+from biped_gaits.store import Store, result_name
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"

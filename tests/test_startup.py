@@ -28,7 +28,7 @@ def test_start_imports_no_heavy_module(code):
 
 def test_the_root_api_imports_on_first_use_and_keeps_its_functions():
     code = ("import biped_gaits, types\n"
-            "from biped_gaits.sweep import Store\n"  # the module behind biped_gaits.sweep, imported first
+            "from biped_gaits.sweep import sweep_gait\n"  # the module behind biped_gaits.sweep, imported first
             "import biped_gaits.optimize\n"
             "assert callable(biped_gaits.sweep) and not isinstance(biped_gaits.sweep, types.ModuleType)\n"
             "assert callable(biped_gaits.optimize) and not isinstance(biped_gaits.optimize, types.ModuleType)\n"

@@ -13,16 +13,8 @@ import pytest
 from biped_gaits import InvalidInput, load_robot
 from biped_gaits.options import GaitOptions
 from biped_gaits.result import GaitResult
-from biped_gaits.sweep import (
-    Store,
-    SweepFolderError,
-    largest_optimal_speeds,
-    parse_speeds,
-    result_name,
-    sweep,
-    sweep_gait,
-    sweep_record,
-)
+from biped_gaits.store import Store, SweepFolderError, result_name, sweep_record
+from biped_gaits.sweep import largest_optimal_speeds, parse_speeds, sweep, sweep_gait
 
 SPEEDS = [0.5, 0.55]
 GRID = 8

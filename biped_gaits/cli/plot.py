@@ -25,7 +25,7 @@ def run(arguments: argparse.Namespace) -> int:
     from viz.sweep_figures import sweep_figures
 
     from ..result import GaitResult
-    from ..sweep import Store
+    from ..store import Store
 
     source = Path(arguments.source)
     out = output_folder(arguments.out or (source if source.is_dir() else source.parent), "--out")

@@ -25,7 +25,7 @@ def run(arguments: argparse.Namespace) -> int:
     """Write the report."""
     from viz.report import write_report
 
-    from ..sweep import Store
+    from ..store import Store
 
     source = Path(arguments.source) if arguments.source else default_sweep_folder(arguments.robot)
     out = output_folder(arguments.out or source, "--out")

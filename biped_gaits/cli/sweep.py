@@ -54,7 +54,8 @@ def run(arguments: argparse.Namespace) -> int:
     """Run the sweep with a progress bar; print each gait's optimal speeds; 130 on Ctrl-C."""
     from tqdm import tqdm
 
-    from ..sweep import INDEX, Store, largest_optimal_speeds, parse_speeds, sweep
+    from ..store import INDEX, Store
+    from ..sweep import largest_optimal_speeds, parse_speeds, sweep
 
     speeds = parse_speeds(arguments.speeds)
     try:
