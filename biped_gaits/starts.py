@@ -48,9 +48,12 @@ FLAT_FOOT_GAIT = {4: 1, 5: 2, 6: 3}
 EMBEDDED_ROTATIONS = ((0.01, 1e-3), (0.003, 1e-4))
 """The toe rotations ``embed_flat_foot`` tries, in order, until one has a time law: (duration s, stance foot
 pitch at its end rad). The 3 ms, 1e-4 rad rotation leaves the flat-foot gait all but unchanged (the heel 0.02 mm
-up on table3; its rate at touchdown, ``2 ε ṡ``, 0.07 rad/s) and had a time law in every case tried; from the
-10 ms, 1e-3 rad one the SQP needs half the iterations on table3's headline cases (gait 4 at 1.2 m/s: 67
-against 127; gait 6: 70 against 177; gait 5: 123 against 165; the same optima)."""
+up on table3; its rate at touchdown, ``2 ε ṡ``, 0.07 rad/s). Which one the SQP converges from fastest depends
+on the case (``python benchmarks/embedding.py``, table3, iterations of the solve from each): gait 4 at 1.2 m/s
+189 from 3 ms, 177 from 10 ms, 64 from 30 ms; gait 5 at 1.2 89, 109, 36; gait 6 at 1.2 125, 107, 92; gait 4
+at 0.6 87, 81, 77; gait 4 at 0.3 30, 71, 97; gait 5 at 0.3 97, 138, 123; gait 6 at 0.4 the iteration limit
+from 3 and 30 ms, 148 from 10 ms. The 10 ms one is the only one that ends optimal in all seven, with the same
+optima."""
 
 
 def ordered(problem: GaitProblem) -> list[str]:

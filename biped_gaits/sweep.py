@@ -574,8 +574,9 @@ def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str |
 def _longest_first(tasks: list[Task]) -> list[Task]:
     """The tasks, the toe-rotation gaits first.
 
-    Their sweeps take the longest (table3 over 0.3 to 1.8 m/s, one gait per worker of two: gait 6 490 s, 5 180 s,
-    4 156 s, 3 108 s, 1 23 s, 2 13 s), and a pool then fills the workers' remaining time with the short ones.
+    Their sweeps take the longest (table3 over 0.3 to 1.8 m/s with one task per gait on two workers: gait 6
+    490 s, 5 180 s, 4 156 s, 3 108 s, 1 23 s, 2 13 s); their anchors first, their ways then queue first, and
+    the short gaits fill the workers' remaining time.
     """
     return sorted(tasks, key=lambda task: -task[1])
 
