@@ -413,6 +413,8 @@ Task = tuple[str, int, list[float], str, dict[str, Any], dict[str, Any]]
 """One gait's sweep: robot, gait, speeds, directory, sweep record, options."""
 
 
+REPORT_EVERY = 1.0
+"""Seconds between two progress reports while no stage ends (the results a stage stores meanwhile)."""
 SETTINGS = ("resolution", "give_up", "portfolio_every", "consistent")
 """The options of a task that are ``GaitSweep``'s own; the others go to ``optimize``."""
 
@@ -441,10 +443,13 @@ def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], repor
     """
     pending = {submit(task, "anchor"): (index, "anchor") for index, task in enumerate(tasks)}
     ways_done = [0] * len(tasks)
+    reported = time.monotonic()
     while pending:
         finished = [handle for handle in pending if handle.ready()]
         if not finished:
             time.sleep(0.2)
+            if time.monotonic() - reported < REPORT_EVERY:
+                continue
         for handle in finished:
             index, stage = pending.pop(handle)
             handle.get()  # raises a worker's error here
@@ -455,6 +460,7 @@ def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], repor
                 if ways_done[index] == 2:
                     pending[submit(tasks[index], "consistent")] = (index, "consistent")
         report()
+        reported = time.monotonic()
 
 
 def _ignore_interrupts() -> None:
