@@ -17,10 +17,10 @@ DEFAULT_STARTS = 2
 PORTFOLIO_EVERY = 2
 """A sweep (``biped_gaits.sweep.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
 every ``PORTFOLIO_EVERY``-th speed from there (1: at every speed; 0: at the anchor only), each start alone,
-beside the continuation of the optima it carries; and wherever none of those ends optimal. Measured on
-table3's gait 6 over 0.5 to 1.3 m/s: every 4th speed left the sweep in a basin 0.6 to 3.2 % dearer from 0.8 to
-1.1 m/s (the kinematic start finds the cheaper one at 0.7 m/s); every 2nd and every speed reach the same costs
-at all nine speeds, in 228 and 275 s."""
+beside the continuation of the optima it carries; and wherever none of those ends optimal. With every 4th
+speed, table3's study left gait 6 from 0.8 to 1.1 m/s in a basin 0.6 to 3.2 % dearer than with the starts at
+every speed (the kinematic start finds the cheaper one at 0.7 m/s); over 0.5 to 1.3 m/s, every 2nd speed and
+every speed reach the same nine costs of gait 6, in 228 and 275 s."""
 PRESETS: dict[str, tuple[JointRange, ...]] = {"straight-knees": (("knee", 0.0, None),)}
 """Named ``joint_ranges``: ``straight-knees`` lets the knees stretch fully (the release before the 6° knee range
 of the paper robots)."""
