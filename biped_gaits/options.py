@@ -19,8 +19,8 @@ PORTFOLIO_EVERY = 2
 every ``PORTFOLIO_EVERY``-th speed from there (1: at every speed; 0: at the anchor only), each start alone,
 beside the continuation of the optima it carries; and wherever none of those ends optimal. With every 4th
 speed, table3's study left gait 6 from 0.8 to 1.1 m/s in a basin 0.6 to 3.2 % dearer than with the starts at
-every speed (the kinematic start finds the cheaper one at 0.7 m/s); over 0.5 to 1.3 m/s, every 2nd speed and
-every speed reach the same nine costs of gait 6, in 228 and 275 s."""
+every speed; over 0.5 to 1.3 m/s, every 2nd speed and every speed reach the same nine costs of gait 6, in 228
+and 275 s."""
 PRESETS: dict[str, tuple[JointRange, ...]] = {"straight-knees": (("knee", 0.0, None),)}
 """Named ``joint_ranges``: ``straight-knees`` lets the knees stretch fully (the release before the 6° knee range
 of the paper robots)."""
