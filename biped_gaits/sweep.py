@@ -253,8 +253,10 @@ class GaitSweep:
             if upward and self.give_up and carried and (found[0].status == "infeasible"
                                                          or failures >= self.give_up):
                 break
-        reached = [speed for speed in self.speeds if speed in self.results and self.results[speed].optimal]
-        beyond = [speed for speed in self.speeds if speed in self.results and reached and speed > reached[-1]]
+        # The way up's own speeds only: the way down may be storing the slower ones meanwhile.
+        ours = [speed for speed in self.speeds[self.anchor:] if speed in self.results]
+        reached = [speed for speed in ours if self.results[speed].optimal]
+        beyond = [speed for speed in ours if reached and speed > reached[-1]]
         if upward and self.resolution and beyond:
             _, _, midpoints = _bisect(self.robot, self.gait, self.results[reached[-1]], beyond[0], self.resolution,
                                       self.store, **self.options)
