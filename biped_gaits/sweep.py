@@ -41,9 +41,9 @@ CONSISTENCY = 0.005
 optima whose costs are closer than this share are taken for one basin (``_basins``)."""
 ANCHOR_FROUDE = 0.35
 """A sweep starts at the speed nearest ``ANCHOR_FROUDE √(g l)`` (leg length l: 0.92 m/s on table3, 1.0 on phema
-and rabbit) and goes up and down from there. There every start of the portfolio ends optimal on the three
-robots' toe gaits, which at low speed crawl from the kinematic and flat-foot starts (table3's gait 6 at 0.3 m/s:
-both at their iteration limit, 111 s) and are reached by continuation downward."""
+and rabbit) and goes up and down from there: at low speed the toe gaits crawl from the kinematic and flat-foot
+starts (table3's gait 6 at 0.3 m/s: both at their iteration limit, 111 s) and are reached by continuation
+downward, as at high speed by continuation upward."""
 BASINS = 2
 """Optima a sweep carries from one speed to the next: the cheapest and the runner-up of another basin (costs
 more than ``CONSISTENCY`` apart), which may reach further (``_basins``)."""
