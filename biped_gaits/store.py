@@ -73,9 +73,9 @@ class Store:
             return []
         return [result, GaitResult.load(runner_up)] if runner_up.is_file() else [result]
 
-    def results(self) -> list[GaitResult]:
-        """Every stored result, by gait then speed."""
-        found = [GaitResult.load(p) for p in sorted(self.directory.glob("gait*_*.json"))]
+    def results(self, gait: int | None = None) -> list[GaitResult]:
+        """Every stored result (of ``gait`` alone when given), by gait then speed."""
+        found = [GaitResult.load(p) for p in sorted(self.directory.glob(f"gait{'*' if gait is None else gait}_*.json"))]
         return sorted(found, key=lambda r: (r.gait, r.speed))
 
     def recorded(self) -> dict[str, Any] | None:

@@ -213,15 +213,21 @@ class GaitSweep:
         return anchor_index(self.robot, self.speeds)
 
     def run(self, stage: str) -> None:
-        """Run one of ``STAGES`` (the ones before it must have run, here or in another process on the store)."""
-        if self.store:
-            self.results |= {r.speed: r for r in self.store.results() if r.gait == self.gait}
+        """Run one of ``STAGES`` (the ones before it must have run, here or in another process on the store).
+
+        The ways read the speeds they need from the store as they go; the consistency pass reads all of this
+        gait's results first (those of both ways, and of a run that was resumed).
+        """
         if stage == "anchor":
             self._anchor_basins()
         elif stage in ("up", "down"):
             self._way(stage == "up")
-        elif self.consistent:
-            _consistent(self.robot, self.gait, self.results, self.store, self._tried(), self.speeds, **self.options)
+        else:
+            if self.store:
+                self.results |= {r.speed: r for r in self.store.results(self.gait)}
+            if self.consistent:
+                _consistent(self.robot, self.gait, self.results, self.store, self._tried(), self.speeds,
+                            **self.options)
 
     def _solved_at(self, speed: float, carried: list[GaitResult], portfolio: bool) -> list[GaitResult]:
         """The basins at ``speed``: found before, stored, or solved from the carried ones (and the default starts)."""
@@ -470,9 +476,17 @@ def _ignore_interrupts() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _check_sweep_arguments(gaits: list[int], speeds: list[float], workers: int, scheduler: str | None,
-                           options: dict[str, Any]) -> None:
-    """Raise ``InvalidInput`` (or ``UnknownGait``) for a sweep that cannot run, before anything is written."""
+def _checked_arguments(gaits: Iterable[int], speeds: Iterable[float], workers: int, scheduler: str | None,
+                       options: dict[str, Any]) -> tuple[list[int], list[float], dict[str, Any]]:
+    """A sweep's gaits, its speeds (sorted, rounded), and its options with ``portfolio_every`` (recorded there).
+
+    The API's default of ``portfolio_every`` is then the CLI's, and both record the same sweep.
+
+    Raises:
+        InvalidInput: (or ``UnknownGait``) for a sweep that cannot run, before anything is written.
+    """
+    gaits, speeds = list(gaits), sorted(round(float(s), SPEED_DIGITS) for s in speeds)
+    options = {"portfolio_every": PORTFOLIO_EVERY, **options}
     if not gaits:
         raise InvalidInput("no gaits: give at least one gait of Table 1, e.g. 1,4")
     for gait in gaits:
@@ -494,6 +508,7 @@ def _check_sweep_arguments(gaits: list[int], speeds: list[float], workers: int, 
         raise InvalidInput(f"output samples {samples}: give at least 2 output samples per phase (--samples)")
     if scheduler is not None and not SCHEDULER_ADDRESS.match(scheduler):
         raise InvalidInput(f"scheduler '{scheduler}': give a Dask scheduler's address, e.g. tcp://host:8786")
+    return gaits, speeds, options
 
 
 def sweep(
@@ -530,9 +545,7 @@ def sweep(
     On Ctrl-C (``KeyboardInterrupt``) the worker processes are stopped; the results stored so far stay, and the
     same call continues from them.
     """
-    speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
-    options = {"portfolio_every": PORTFOLIO_EVERY, **options}  # recorded: the API's default is the CLI's
-    _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
+    gaits, speeds, options = _checked_arguments(gaits, speeds, workers, scheduler, options)
     store, tasks = _claimed(robot, gaits, speeds, directory, options)
     total = len(speeds) * len(gaits)
 
@@ -558,9 +571,7 @@ def sweep_robots(
     One pool keeps the workers busy where one robot's sweep would leave them idle behind its slowest gait.
     Returns each robot's results.
     """
-    speeds, gaits = sorted(round(float(s), SPEED_DIGITS) for s in speeds), list(gaits)
-    options = {"portfolio_every": PORTFOLIO_EVERY, **options}
-    _check_sweep_arguments(gaits, speeds, workers, scheduler, options)
+    gaits, speeds, options = _checked_arguments(gaits, speeds, workers, scheduler, options)
     claimed = {robot: _claimed(robot, gaits, speeds, directory, options) for robot, directory in robots.items()}
     _run(_longest_first([task for _, tasks in claimed.values() for task in tasks]), workers, scheduler, lambda: None)
     for store, _ in claimed.values():
