@@ -16,23 +16,24 @@ a moving point), ``computeRNEADerivatives`` for ``M a + h``, ``computeGeneralize
 derivative of ``Jᵀ λ`` at constant world force is the planar kinematic Hessian of the point
 (``force_hessian``).
 
-The per-sample Pinocchio outputs are **recorded** (``record_frame``, ``record_dynamics``, ``record_momentum``)
-while a phase is sampled, stacked (``stack``), and turned into tangents by batched linear algebra over the
-samples: every function below takes arrays with any leading (sample) dimensions.
+The Pinocchio outputs at a phase's samples are **recorded** in one pass over them (``record_motion``), and
+turned into tangents by batched linear algebra over the samples: every function below takes arrays with any
+leading (sample) dimensions.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple, TypeVar
+from typing import Any, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
-from . import dynamics
+from . import dynamics as dynamics_module
 from .biped import Biped
 from .charts import OMEGA
-from .contact import PLANAR_ROWS, PLANAR_SLICE, ZERO_ACCELERATION, Contact
+from .contact import PLANAR_SLICE, Contact
 
 LOCAL = pin.ReferenceFrame.LOCAL
 
@@ -83,11 +84,12 @@ class FrameRecord(NamedTuple):
 
 
 class DynamicsRecord(NamedTuple):
-    """``computeRNEADerivatives`` at one state: ``∂(M a + h)/∂q``, ``∂/∂v`` and the symmetric ``M`` (9, 9)."""
+    """``computeRNEADerivatives`` at one state: ``∂(M a + h)/∂q``, ``∂/∂v``, the symmetric ``M`` (9, 9), ``M a + h``."""
 
     by_q: np.ndarray
     by_v: np.ndarray
     mass: np.ndarray
+    rhs: np.ndarray
 
 
 class MomentumRecord(NamedTuple):
@@ -108,32 +110,97 @@ class MomentumRecord(NamedTuple):
     lever: np.ndarray
 
 
-Record = TypeVar("Record", FrameRecord, DynamicsRecord, MomentumRecord)
+@dataclass(frozen=True)
+class MotionRecords:
+    """Pinocchio's outputs at N states (``record_motion``): a leading sample axis, none for one state.
+
+    ``frames``: one record per frame asked for; ``dynamics`` and ``momentum`` when asked for.
+    """
+
+    frames: list[FrameRecord]
+    recorded_dynamics: DynamicsRecord | None
+    recorded_momentum: MomentumRecord | None
+
+    @property
+    def dynamics(self) -> DynamicsRecord:
+        """The dynamics' record (``record_motion(..., dynamics=True)``)."""
+        if self.recorded_dynamics is None:
+            raise ValueError("the dynamics were not recorded: call record_motion(..., dynamics=True)")
+        return self.recorded_dynamics
+
+    @property
+    def momentum(self) -> MomentumRecord:
+        """The momentum's record (``record_motion(..., momentum_point=point)``)."""
+        if self.recorded_momentum is None:
+            raise ValueError("the momentum was not recorded: call record_motion(..., momentum_point=point)")
+        return self.recorded_momentum
 
 
-def stack(records: list[Record]) -> Record:
-    """One record of arrays stacked over the samples (a leading axis)."""
-    return type(records[0])(*(np.array(field) for field in zip(*records, strict=True)))
+def record_motion(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | None = None, frames: Sequence[int] = (),
+                  dynamics: bool = False, momentum_point: np.ndarray | None = None) -> MotionRecords:
+    """Pinocchio's partial derivatives at the states ``(q, v, a)`` (N, 9), or at one state (9,); ``a = 0`` if omitted.
 
-
-def kinematics_derivatives(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | None = None) -> None:
-    """Pinocchio's forward-kinematics derivatives at ``(q, v, a)`` (``a = 0`` when omitted) and frame placements."""
+    One pass over the states: ``computeForwardKinematicsDerivatives`` for the ``frames`` (their velocities and
+    spatial accelerations follow from the derivatives, ``V = J v`` and ``A = J a + ½ (∂A/∂v) v``: ``J̇ v`` is
+    quadratic in ``v``), ``computeRNEADerivatives`` with ``dynamics`` (its ``rnea`` is ``rhs``), and
+    ``computeCentroidalDynamicsDerivatives`` with ``momentum_point`` (a fixed ground point (x, z)).
+    """
     model, data = biped.model, biped.data
-    pin.computeForwardKinematicsDerivatives(model, data, q, v, ZERO_ACCELERATION if a is None else a)
-    pin.updateFramePlacements(model, data)
+    single = np.ndim(q) == 1
+    q, v = np.atleast_2d(q), np.atleast_2d(v)
+    a = np.zeros_like(q) if a is None else np.atleast_2d(a)
+    n, nv = q.shape
+    partials, placements = np.empty((len(frames), n, 4, 3, nv)), np.empty((len(frames), n, 4, 4))
+    if dynamics:
+        by_q, by_v, mass, rhs = np.empty((n, nv, nv)), np.empty((n, nv, nv)), np.empty((n, nv, nv)), np.empty((n, nv))
+    if momentum_point is not None:
+        momentum_partials, momentum = np.empty((n, 4, 6, nv)), np.empty((n, 2, 6))
+        centroidal_map, com, lever = np.empty((n, 6, nv)), np.empty((n, 2, nv)), np.empty((n, 2))
+    for k in range(n):
+        if frames:
+            pin.computeForwardKinematicsDerivatives(model, data, q[k], v[k], a[k])
+            for i, frame in enumerate(frames):
+                for j, partial in enumerate(pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL)):
+                    partials[i, k, j] = partial[PLANAR_SLICE]
+                placements[i, k] = pin.updateFramePlacement(model, data, frame).homogeneous
+        if dynamics:
+            by_q[k], by_v[k], mass[k] = pin.computeRNEADerivatives(model, data, q[k], v[k], a[k])
+            rhs[k] = data.tau
+        if momentum_point is not None:
+            momentum_partials[k] = pin.computeCentroidalDynamicsDerivatives(model, data, q[k], v[k], a[k])
+            momentum[k, 0], momentum[k, 1] = data.hg.vector, data.dhg.vector
+            lever[k] = data.com[0][::2] - momentum_point
+            centroidal_map[k] = pin.computeCentroidalMap(model, data, q[k])
+            com[k] = pin.jacobianCenterOfMass(model, data, q[k])[::2]
+    records = [_frame_record(biped, frame, partials[i], placements[i], v, a) for i, frame in enumerate(frames)]
+    dynamics_record = DynamicsRecord(by_q, by_v, dynamics_module.symmetric(mass), rhs) if dynamics else None
+    momentum_record = None
+    if momentum_point is not None:
+        momentum_q, rate_q, rate_v, rate_a = np.moveaxis(momentum_partials, 1, 0)
+        momentum_record = MomentumRecord(momentum_q, rate_q, rate_v, rate_a, momentum[:, 0], momentum[:, 1],
+                                         centroidal_map, com, lever)
+    result = MotionRecords(records, dynamics_record, momentum_record)
+    return _first(result) if single else result
 
 
-def record_frame(biped: Biped, frame: int) -> FrameRecord:
-    """A frame's record; needs ``kinematics_derivatives`` first."""
-    model, data = biped.model, biped.data
-    # Pinocchio returns the derivatives as arrays of their own (views of them are safe); placements, velocities
-    # and accelerations refer to its memory (copied).
-    v_dq, a_dq, a_dv, a_da = (d[PLANAR_SLICE] for d in pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL))
+def _frame_record(biped: Biped, frame: int, partials: np.ndarray, placements: np.ndarray, v: np.ndarray,
+                  a: np.ndarray) -> FrameRecord:
+    """A frame's record at N states from its partial derivatives (N, 4, 3, 9) and placements (N, 4, 4)."""
+    v_dq, a_dq, a_dv, a_da = np.moveaxis(partials, 1, 0)
     _, index = biped.revolute_chain(frame)
-    placement = data.oMf[frame]
-    return FrameRecord(v_dq, a_dq, a_dv, a_da, pin.getFrameVelocity(model, data, frame, LOCAL).vector[PLANAR_ROWS],
-                       pin.getFrameAcceleration(model, data, frame, LOCAL).vector[PLANAR_ROWS],
-                       placement.rotation[::2, ::2].copy(), placement.translation[::2].copy(), a_da[:2, index])
+    velocity = (a_da @ v[..., None])[..., 0]
+    acceleration = (a_da @ a[..., None] + 0.5 * (a_dv @ v[..., None]))[..., 0]
+    return FrameRecord(v_dq, a_dq, a_dv, a_da, velocity, acceleration, placements[:, 0:3:2, 0:3:2],
+                       placements[:, 0:3:2, 3], a_da[:, :2, index])
+
+
+def _first(records: MotionRecords) -> MotionRecords:
+    """The records of the first state, without the sample axis."""
+    def first(record: Any) -> Any:
+        return None if record is None else type(record)(*(field[0] for field in record))
+
+    return MotionRecords([first(r) for r in records.frames], first(records.recorded_dynamics),
+                         first(records.recorded_momentum))
 
 
 def _outer(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -205,9 +272,10 @@ class HeldContacts:
                      for name in ("jacobian", "velocity_q", "acceleration_q", "acceleration_v")))
 
     @classmethod
-    def at(cls, biped: Biped, contacts: list[Contact]) -> HeldContacts:
-        """At the state of the last ``kinematics_derivatives``."""
-        return cls.of([record_frame(biped, c.frame) for c in contacts], contacts)
+    def at(cls, biped: Biped, contacts: list[Contact], q: np.ndarray, v: np.ndarray,
+           a: np.ndarray | None = None) -> HeldContacts:
+        """At the state ``(q, v, a)`` (``a = 0`` when omitted)."""
+        return cls.of(record_motion(biped, q, v, a, [c.frame for c in contacts]).frames, contacts)
 
 
 def _inverse(system: np.ndarray) -> np.ndarray:
@@ -254,12 +322,6 @@ def constrained_tangents(
     return dq, dv, da
 
 
-def record_dynamics(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> DynamicsRecord:
-    """The partial derivatives of ``M(q) a + h(q, v)`` (armature included)."""
-    by_q, by_v, mass = pin.computeRNEADerivatives(biped.model, biped.data, q, v, a)
-    return DynamicsRecord(np.array(by_q), np.array(by_v), dynamics.symmetric(mass))
-
-
 def inverse_dynamics_tangent(record: DynamicsRecord, dq: np.ndarray, dv: np.ndarray, da: np.ndarray) -> np.ndarray:
     """Tangent (..., 9, n) of ``M(q) a + h(q, v)``."""
     return record.by_q @ dq + record.by_v @ dv + record.mass @ da
@@ -294,18 +356,6 @@ def unknowns_tangent(dynamics: DynamicsRecord, tangents: tuple[np.ndarray, ...],
     if rows is not None:
         columns, rhs = columns[..., rows, :], rhs[..., rows, :]
     return np.linalg.solve(columns, rhs)
-
-
-def record_momentum(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> MomentumRecord:
-    """The centroidal derivatives at one state for the momentum about a fixed ground ``point`` (x, z)."""
-    model, data = biped.model, biped.data
-    # The derivatives and the centroidal map are arrays of their own (not views of ``data``): no copies.
-    momentum_q, rate_q, rate_v, rate_a = pin.computeCentroidalDynamicsDerivatives(model, data, q, v, a)
-    momentum, rate = data.hg.vector.copy(), data.dhg.vector.copy()
-    lever = data.com[0][::2] - point
-    centroidal_map = pin.computeCentroidalMap(model, data, q)
-    com = pin.jacobianCenterOfMass(model, data, q)[::2]
-    return MomentumRecord(momentum_q, rate_q, rate_v, rate_a, momentum, rate, centroidal_map, com, lever)
 
 
 def momentum_tangents(biped: Biped, record: MomentumRecord, dq: np.ndarray, dv: np.ndarray,

@@ -24,34 +24,37 @@ from functools import cache
 
 import numpy as np
 import pinocchio as pin
+from numpy.typing import ArrayLike
 
-from . import linear
 from .biped import Biped
 from .contact import Contact, frame_jacobian, frame_position
 
 
 @dataclass(frozen=True)
 class FlatFootDynamics:
-    """A flat stance foot's torques (6,), ground force (fx, fz), moment about the toe frame (N m) and ZMP x."""
+    """A flat stance foot's torques (..., 6), ground force (fx, fz), moment about the toe frame (N m) and ZMP x.
+
+    The leading dimensions are those of the states (none for one state).
+    """
 
     tau: np.ndarray
     force: np.ndarray
-    moment: float
-    cop: float
+    moment: np.ndarray
+    cop: np.ndarray
 
 
 @dataclass(frozen=True)
 class ToeDynamics:
-    """Torques (6,), toe force (fx, fz) and the residual of the under-actuated row (N m) of a toe rotation."""
+    """Torques (..., 6), toe force (fx, fz) and the residual of the under-actuated row (N m) of a toe rotation."""
 
     tau: np.ndarray
     force: np.ndarray
-    residual: float
+    residual: np.ndarray
 
 
 @dataclass(frozen=True)
 class DoubleSupportDynamics:
-    """Torques (6,) and the forces (fx, fz) on the back toe and on the front heel."""
+    """Torques (..., 6) and the forces (..., 2) (fx, fz) on the back toe and on the front heel."""
 
     tau: np.ndarray
     back_force: np.ndarray
@@ -78,55 +81,84 @@ def inverse_dynamics(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray) 
     return pin.rnea(biped.model, biped.data, q, v, a)
 
 
+def inverse_dynamics_at(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """``inverse_dynamics`` at each of N samples (N, 9)."""
+    model, data = biped.model, biped.data
+    return np.array([pin.rnea(model, data, *state) for state in zip(q, v, a, strict=True)])
+
+
 def flat_foot_dynamics(biped: Biped, side: str, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> FlatFootDynamics:
-    """Flat stance foot of leg ``side``: eq. (3), the reaction (5) and the ZMP (7).
+    """Flat stance foot of leg ``side`` at one state (``flat_foot_reactions``).
 
     Reads the Jacobians of ``biped.data``: call ``contact.update_kinematics(biped, q)`` first.
     """
     contact_frame = biped.legs[side].toe_frame
-    rhs = inverse_dynamics(biped, q, v, a)
-    jacobian = frame_jacobian(biped, contact_frame)
-    wrench = linear.solve(jacobian[:, :3].T, rhs[:3])
-    tau = rhs[3:] - jacobian[:, 3:].T @ wrench
-    toe = frame_position(biped, contact_frame)
+    return flat_foot_reactions(frame_jacobian(biped, contact_frame), inverse_dynamics(biped, q, v, a),
+                               float(frame_position(biped, contact_frame)[0]))
+
+
+def flat_foot_reactions(jacobian: np.ndarray, rhs: np.ndarray, toe_x: float) -> FlatFootDynamics:
+    """Flat stance foot: eq. (3), the reaction (5) and the ZMP (7), from ``M a + h`` (..., 9).
+
+    ``jacobian`` (..., 3, 9): the rows ``vx, vz, ωy`` of the stance toe frame, at world ``x = toe_x``; leading
+    (sample) dimensions broadcast.
+    """
+    wrench = np.linalg.solve(np.swapaxes(jacobian[..., :3], -1, -2), rhs[..., :3, None])[..., 0]
+    tau = rhs[..., 3:] - _transposed_product(jacobian[..., 3:], wrench)
     # The moment about the toe of a force fz at x_cop on the ground is -(x_cop - x_toe) fz.
-    cop = toe[0] - wrench[2] / wrench[1]
-    return FlatFootDynamics(tau=tau, force=wrench[:2], moment=float(wrench[2]), cop=float(cop))
+    cop = toe_x - wrench[..., 2] / wrench[..., 1]
+    return FlatFootDynamics(tau=tau, force=wrench[..., :2], moment=wrench[..., 2], cop=cop)
 
 
 def toe_dynamics(biped: Biped, side: str, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> ToeDynamics:
-    """Stance foot of leg ``side`` rotating about its toe.
+    """Stance foot of leg ``side`` rotating about its toe, at one state (``toe_reactions``)."""
+    return toe_reactions(frame_jacobian(biped, biped.legs[side].toe_frame)[:2], inverse_dynamics(biped, q, v, a))
+
+
+def toe_reactions(jacobian: np.ndarray, rhs: np.ndarray) -> ToeDynamics:
+    """Stance foot rotating about its toe, from ``M a + h`` (..., 9) and the toe's (x, z) rows (..., 2, 9).
 
     The base x, z rows give the toe force (5), the joint rows the torques (28); the base pitch row is left over
     as the residual of eq. (11).
     """
-    contact_frame = biped.legs[side].toe_frame
-    rhs = inverse_dynamics(biped, q, v, a)
-    jacobian = frame_jacobian(biped, contact_frame)[:2]
-    force = rhs[:2].copy()  # the x, z base columns of a point Jacobian are the identity
-    tau = rhs[3:] - jacobian[:, 3:].T @ force
-    residual = rhs[2] - jacobian[:, 2] @ force
-    return ToeDynamics(tau=tau, force=force, residual=float(residual))
+    force = rhs[..., :2].copy()  # the x, z base columns of a point Jacobian are the identity
+    tau = rhs[..., 3:] - _transposed_product(jacobian[..., 3:], force)
+    residual = rhs[..., 2] - np.sum(jacobian[..., 2] * force, axis=-1)
+    return ToeDynamics(tau=tau, force=force, residual=residual)
 
 
 def double_support_dynamics(
     biped: Biped, back: str, q: np.ndarray, v: np.ndarray, a: np.ndarray, front_fx: float
 ) -> DoubleSupportDynamics:
-    """Back toe of leg ``back`` and front heel of the other leg on the ground: eq. (14) and the reactions (16).
-
-    The front heel's horizontal force ``front_fx`` (N) is given (the paper's R2x, eq. (30)).
-    """
+    """Back toe of leg ``back`` and front heel of the other leg on the ground (``double_support_reactions``)."""
     front = "right" if back == "left" else "left"
-    rhs = inverse_dynamics(biped, q, v, a)
-    toe = frame_jacobian(biped, biped.legs[back].toe_frame)[:2]
-    heel = frame_jacobian(biped, biped.legs[front].heel_frame)[:2]
+    held = np.stack([frame_jacobian(biped, biped.legs[back].toe_frame)[:2],
+                     frame_jacobian(biped, biped.legs[front].heel_frame)[:2]]).reshape(4, -1)
+    return double_support_reactions(held, inverse_dynamics(biped, q, v, a), front_fx)
+
+
+def double_support_reactions(jacobian: np.ndarray, rhs: np.ndarray, front_fx: ArrayLike) -> DoubleSupportDynamics:
+    """Back toe and front heel on the ground: eq. (14) and the reactions (16), from ``M a + h`` (..., 9).
+
+    ``jacobian`` (..., 4, 9): the (x, z) rows of the back toe, then of the front heel, whose horizontal force
+    ``front_fx`` (...) (N) is given (the paper's R2x, eq. (30)); leading (sample) dimensions broadcast.
+    """
+    front_fx = np.asarray(front_fx, dtype=float)
+    toe, heel = jacobian[..., :2, :], jacobian[..., 2:, :]
     # Unknowns (R1x, R1z, R2z); R2x moves to the right-hand side.
-    base = np.empty((3, 3))
-    base[:, :2], base[:, 2] = toe[:, :3].T, heel[1, :3]
-    unknown = linear.solve(base, rhs[:3] - heel[0, :3] * front_fx)
-    back_force, front_force = unknown[:2], np.array([front_fx, unknown[2]])
-    tau = rhs[3:] - toe[:, 3:].T @ back_force - heel[:, 3:].T @ front_force
+    base = np.concatenate([toe[..., :3], heel[..., 1:2, :3]], axis=-2)
+    unknown = np.linalg.solve(np.swapaxes(base, -1, -2),
+                              (rhs[..., :3] - heel[..., 0, :3] * front_fx[..., None])[..., None])[..., 0]
+    back_force = unknown[..., :2]
+    front_force = np.stack([np.broadcast_to(front_fx, unknown.shape[:-1]), unknown[..., 2]], axis=-1)
+    tau = (rhs[..., 3:] - _transposed_product(toe[..., 3:], back_force)
+           - _transposed_product(heel[..., 3:], front_force))
     return DoubleSupportDynamics(tau=tau, back_force=back_force, front_force=front_force)
+
+
+def _transposed_product(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """``matrixᵀ vector`` for (..., r, c) and (..., r): (..., c)."""
+    return (np.swapaxes(matrix, -1, -2) @ vector[..., None])[..., 0]
 
 
 def mass_matrix(biped: Biped, q: np.ndarray) -> np.ndarray:
@@ -135,8 +167,8 @@ def mass_matrix(biped: Biped, q: np.ndarray) -> np.ndarray:
 
 
 def symmetric(upper: np.ndarray) -> np.ndarray:
-    """The symmetric matrix whose upper triangle is given (Pinocchio fills only the upper triangle of ``M``)."""
-    return np.where(_upper_triangle(len(upper)), upper, upper.T)
+    """The symmetric matrices (..., k, k) whose upper triangles are given (Pinocchio fills only that of ``M``)."""
+    return np.where(_upper_triangle(upper.shape[-1]), upper, np.swapaxes(upper, -1, -2))
 
 
 @cache
@@ -181,9 +213,15 @@ def angular_momentum_rate_about(biped: Biped, point: np.ndarray, q: np.ndarray, 
 
 def _about(momentum: pin.Force, com: np.ndarray, point: np.ndarray) -> float:
     """The y moment about a ground ``point`` (x, z) of a centroidal momentum (or rate) at the centre of mass."""
-    linear_x, _, linear_z, _, angular_y, _ = momentum.vector.tolist()
-    com_x, _, com_z = com.tolist()
-    return angular_y + (com_z - point[1]) * linear_x - (com_x - point[0]) * linear_z
+    return float(moment_about(momentum.vector, com[::2] - point))
+
+
+def moment_about(momentum: np.ndarray, lever: np.ndarray) -> np.ndarray:
+    """The y moment (...) of centroidal momenta (or rates) (..., 6) about points at ``lever`` = com − point (..., 2).
+
+    ``L_y + ((c − p) × h)_y`` with ``h`` the linear part: ``L_y + (c − p)_z h_x − (c − p)_x h_z``.
+    """
+    return momentum[..., 4] + lever[..., 1] * momentum[..., 0] - lever[..., 0] * momentum[..., 2]
 
 
 def gravity_moment_about(biped: Biped, point: np.ndarray, q: np.ndarray) -> float:

@@ -277,7 +277,8 @@ def _from_start(problem: GaitProblem, robot: Biped, name: str, settings: _Settin
         return _prepared(problem, robot, name, settings, given)
     except np.linalg.LinAlgError as error:
         return Attempt(name, settings.solver, "failed", f"the solve from the {name} start reached a point where the "
-                       f"half step cannot be evaluated ({error}: a degenerate contact geometry)",
+                       f"half step cannot be evaluated: a singular linear system ({error}), a degenerate contact "
+                       f"geometry",
                        np.clip(problem.initial_guess(), -1.0, 1.0), math.inf, time_s=time.perf_counter() - began,
                        violation=math.inf)
 

@@ -74,13 +74,12 @@ def flat_impact_tangent(robot: Biped, stance_side: str, q: np.ndarray, v_minus: 
     swing, stance = robot.legs[charts.other(stance_side)], robot.legs[stance_side]
     landing = contact.flat_contact(robot, charts.other(stance_side))
     v_plus = record.v_plus
-    derivatives.kinematics_derivatives(robot, q, v_minus)
-    approach = [derivatives.point_motion(derivatives.record_frame(robot, f))
-                for f in (swing.toe_frame, swing.heel_frame)]
-    derivatives.kinematics_derivatives(robot, q, v_plus)
-    leaving = [derivatives.point_motion(derivatives.record_frame(robot, f)) for f in
-               ([stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame])]
-    landing_record = derivatives.record_frame(robot, landing.frame)
+    approach = [derivatives.point_motion(r) for r in
+                derivatives.record_motion(robot, q, v_minus, frames=(swing.toe_frame, swing.heel_frame)).frames]
+    leaving_frames = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
+    *leaving_records, landing_record = derivatives.record_motion(robot, q, v_plus,
+                                                                 frames=(*leaving_frames, landing.frame)).frames
+    leaving = [derivatives.point_motion(r) for r in leaving_records]
     held = derivatives.HeldContacts.of([landing_record], [landing])
     impulse = record.impulses[0][2]
     mass = dynamics.mass_matrix(robot, q)
@@ -105,9 +104,8 @@ def double_contact_tangent(robot: Biped, back: str, q: np.ndarray, step_tangent:
 
     The chart coordinates are given, the back toe fixed and the front heel at ``x = step + const``.
     """
-    derivatives.kinematics_derivatives(robot, q, np.zeros(9))
-    held = derivatives.HeldContacts.at(robot, [contact.point_contact(robot, back, "toe"),
-                                               contact.point_contact(robot, charts.other(back), "heel")])
+    contacts = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
+    held = derivatives.HeldContacts.at(robot, contacts, q, np.zeros(9))
     position = np.zeros((4, len(step_tangent)))
     position[2] = step_tangent
     return derivatives.constrained_tangents(held, charts.coordinate_selectors(robot, back), chart_tangent,
@@ -117,6 +115,5 @@ def double_contact_tangent(robot: Biped, back: str, q: np.ndarray, step_tangent:
 def velocity_tangent(robot: Biped, q: np.ndarray, v: np.ndarray, contacts: list[contact.Contact],
                      selectors: np.ndarray, dq: np.ndarray, rates: np.ndarray) -> np.ndarray:
     """Tangent (9, n) of ``held_velocity`` from those of ``q`` (9, n) and of the rates (k, n)."""
-    derivatives.kinematics_derivatives(robot, q, v)
-    held = derivatives.HeldContacts.at(robot, contacts)
+    held = derivatives.HeldContacts.at(robot, contacts, q, v)
     return derivatives.constrained_tangents(held, selectors, None, rates, configuration=dq)[1]

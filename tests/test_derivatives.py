@@ -44,8 +44,8 @@ def frame_motion(q, v, a, frame):
 def test_point_motion_matches_differences_of_pinocchio_frame_motion(seed, frame_of):
     q, v, a = random_state(seed)
     frame = getattr(ROBOT.legs["right"], frame_of)
-    derivatives.kinematics_derivatives(ROBOT, q, v, a)
-    motion = derivatives.point_motion(derivatives.record_frame(ROBOT, frame))
+    (record,) = derivatives.record_motion(ROBOT, q, v, a, [frame]).frames
+    motion = derivatives.point_motion(record)
     velocity, acceleration = frame_motion(q, v, a, frame)
     np.testing.assert_allclose(motion.velocity, velocity, atol=1e-12)
     np.testing.assert_allclose(motion.acceleration, acceleration, atol=1e-11)
@@ -64,8 +64,7 @@ def test_force_hessian_is_the_derivative_of_the_generalized_force(seed):
         contact.update_kinematics(ROBOT, x)
         return contact.frame_jacobian(ROBOT, frame)[:2].T @ force
 
-    derivatives.kinematics_derivatives(ROBOT, q, np.zeros(9))
-    chain = derivatives.record_frame(ROBOT, frame).chain
+    chain = derivatives.record_motion(ROBOT, q, np.zeros(9), frames=[frame]).frames[0].chain
     np.testing.assert_allclose(derivatives.force_hessian(ROBOT, frame, chain, force), central(generalized_force, q),
                                atol=1e-6)
 
@@ -74,7 +73,8 @@ def test_rnea_derivatives_are_right_on_the_planar_base():
     """The base is three simple joints: Pinocchio's derivatives are wrong for a configuration-dependent composite."""
     q, v, a = random_state(4)
     dq = np.eye(9)
-    tangent = derivatives.inverse_dynamics_tangent(derivatives.record_dynamics(ROBOT, q, v, a), dq, 0 * dq, 0 * dq)
+    record = derivatives.record_motion(ROBOT, q, v, a, dynamics=True).dynamics
+    tangent = derivatives.inverse_dynamics_tangent(record, dq, 0 * dq, 0 * dq)
     np.testing.assert_allclose(tangent, central(lambda x: dynamics.inverse_dynamics(ROBOT, x, v, a), q), atol=1e-5)
     w = np.arange(9.0)
     np.testing.assert_allclose(derivatives.mass_product_q(ROBOT, q, w),
@@ -85,16 +85,15 @@ def stance_state(joints, rates, accelerations):
     """Flat stance foot: the constrained state from the joints and their rates and accelerations (18,) stacked."""
     held = [contact.flat_contact(ROBOT, "left")]
     q = charts.stance_configuration(ROBOT, "left", 0.0, joints, ROBOT.legs["left"].toe_length)
-    v, a = charts.constrained_motion(ROBOT, held, np.eye(9)[3:], q, rates, accelerations)
-    return q, v, a
+    motion = charts.held_motion(ROBOT, held, np.eye(9)[3:], q[None], rates[None], accelerations[None])
+    return q, motion.v[0], motion.a[0]
 
 
 def test_constrained_tangents_match_differences_of_the_flat_stance_chart():
     rng = np.random.default_rng(5)
     x = np.concatenate([0.3 * rng.standard_normal(6) + [0.2, 0.4, -0.3, -0.3, 0.5, 0.1], rng.standard_normal(12)])
     q, v, a = stance_state(x[:6], x[6:12], x[12:])
-    derivatives.kinematics_derivatives(ROBOT, q, v, a)
-    held = derivatives.HeldContacts.at(ROBOT, [contact.flat_contact(ROBOT, "left")])
+    held = derivatives.HeldContacts.at(ROBOT, [contact.flat_contact(ROBOT, "left")], q, v, a)
     seed = np.eye(18)
     dq, dv, da = derivatives.constrained_tangents(held, np.eye(9)[3:], seed[:6], seed[6:12], seed[12:])
     for tangent, index in ((dq, 0), (dv, 1), (da, 2)):
@@ -208,7 +207,7 @@ def test_momentum_tangents_match_differences_of_the_momentum_about_a_point():
                          dynamics.gravity_moment_about(ROBOT, point, y[:9])])
 
     seed = np.eye(27)
-    record = derivatives.record_momentum(ROBOT, point, q, v, a)
+    record = derivatives.record_motion(ROBOT, q, v, a, momentum_point=point).momentum
     tangents = derivatives.momentum_tangents(ROBOT, record, seed[:9], seed[9:18], seed[18:])
     np.testing.assert_allclose(np.vstack(tangents), central(values, x), atol=1e-6)
 

@@ -231,3 +231,28 @@ def test_frame_velocities_and_accelerations_match_finite_differences(table3, rng
     jacobian = contact.frame_jacobian(table3, frame)
     assert np.allclose(jacobian[:2] @ v, velocity[[0, 2]], atol=1e-12)
     assert np.allclose(jacobian[:2] @ a + contact.frame_drift(table3, frame)[:2], acceleration[[0, 2]], atol=1e-10)
+
+
+def test_the_batched_passes_over_samples_give_each_sample_alone(table3, rng):
+    """``held_motion`` and the reactions of a phase's samples agree with one state at a time."""
+    held = [contact.point_contact(table3, "left", "toe"), contact.point_contact(table3, "right", "heel")]
+    selectors = charts.coordinate_selectors(table3, "left")
+    charts_at = np.array([[0.15, -0.2, 0.2, 0.1, 0.05], [0.1, -0.1, 0.3, 0.05, 0.0], [0.2, -0.3, 0.25, 0.2, -0.05]])
+    q, _ = charts.double_contact_configuration(table3, "left", 0.45, charts_at)
+    rates, accelerations, front_fx = rng.normal(size=(3, 5)), 3 * rng.normal(size=(3, 5)), np.array([20.0, -5.0, 37.0])
+    motion = charts.held_motion(table3, held, selectors, q, rates, accelerations)
+    rhs = dynamics.inverse_dynamics_at(table3, q, motion.v, motion.a)
+    batched = dynamics.double_support_reactions(motion.jacobian, rhs, front_fx)
+    for k in range(3):
+        single_q, _ = charts.double_contact_configuration(table3, "left", 0.45, charts_at[k])
+        np.testing.assert_allclose(q[k], single_q, atol=1e-15)
+        contact.update_kinematics(table3, q[k])
+        v = charts.constrained_velocity(table3, held, selectors, rates[k])
+        contact.update_kinematics(table3, q[k], v)
+        a = charts.constrained_acceleration(table3, held, selectors, accelerations[k])
+        np.testing.assert_allclose(motion.v[k], v, atol=1e-12)
+        np.testing.assert_allclose(motion.a[k], a, atol=1e-10)
+        single = dynamics.double_support_dynamics(table3, "left", q[k], v, a, front_fx[k])
+        np.testing.assert_allclose(batched.tau[k], single.tau, atol=1e-9)
+        np.testing.assert_allclose(batched.back_force[k], single.back_force, atol=1e-9)
+        np.testing.assert_allclose(batched.front_force[k], single.front_force, atol=1e-9)

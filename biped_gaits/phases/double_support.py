@@ -61,9 +61,18 @@ def double_support(
     accelerations = basis.second @ data / duration**2
     fx_front = quadratic_in_time(tau, duration, front_force)
     n = len(tau)
-    q, v, a = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
-    torque, back_force, heel_force, margin = np.zeros((n, 6)), np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n)
     held = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
+    q, margin = charts.double_contact_configuration(robot, back, step, coordinates)
+    held_states = charts.held_motion(robot, held, selectors, q, rates, accelerations)
+    v, a = held_states.v, held_states.a
+    if tangents is None:
+        rhs = dynamics.inverse_dynamics_at(robot, q, v, a)
+    else:
+        records = derivatives.record_motion(robot, q, v, a, [c.frame for c in held], dynamics=True)
+        (toe_record, heel_record), dynamics_record = records.frames, records.dynamics
+        rhs = dynamics_record.rhs
+    result = dynamics.double_support_reactions(held_states.jacobian, rhs, fx_front)
+    torque, back_force, heel_force = result.tau, result.back_force, result.front_force
     if tangents is not None:
         width, d_duration = len(tangents["duration"]), tangents["duration"]
         d_data = np.stack([selectors @ tangents["start_q"],
@@ -78,23 +87,9 @@ def double_support(
         # fx(τ) = f0 (1 − 3τ + 2τ²) + f½ (4τ − 4τ²) + f1 (2τ² − τ) whatever the duration (eq. (30)).
         lagrange = np.column_stack([1 - 3 * tau + 2 * tau**2, 4 * tau - 4 * tau**2, 2 * tau**2 - tau])
         d_fx = lagrange @ tangents["front_force"]
-        records: list[list[derivatives.FrameRecord]] = [[], []]
-        dynamics_records: list[derivatives.DynamicsRecord] = []
-        d_margin = np.zeros((n, width))
-    for k in range(n):
-        q[k], margin[k] = charts.double_contact_configuration(robot, back, step, coordinates[k])
-        v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
-        result = dynamics.double_support_dynamics(robot, back, q[k], v[k], a[k], fx_front[k])
-        torque[k], back_force[k], heel_force[k] = result.tau, result.back_force, result.front_force
-        if tangents is not None:
-            derivatives.kinematics_derivatives(robot, q[k], v[k], a[k])
-            for frames, c in zip(records, held, strict=True):
-                frames.append(derivatives.record_frame(robot, c.frame))
-            dynamics_records.append(derivatives.record_dynamics(robot, q[k], v[k], a[k]))
-            d_margin[k] = (charts.reach_margin_gradient(robot, back, step, coordinates[k])
-                           @ np.vstack([tangents["step"], chart_tangents[0][k]]))
-    if tangents is not None:
-        toe_record, heel_record = derivatives.stack(records[0]), derivatives.stack(records[1])
+        reach_gradient = charts.reach_margin_gradient(robot, back, step, coordinates)
+        d_margin = (reach_gradient[:, :1] * tangents["step"]
+                    + np.einsum("kc,kcn->kn", reach_gradient[:, 1:], chart_tangents[0]))
         contacts = derivatives.HeldContacts.of([toe_record, heel_record], held)
         dq, dv, da = derivatives.constrained_tangents(contacts, selectors, *chart_tangents, held_position=heel_moves)
         jacobian_t = np.swapaxes(contacts.jacobian, -1, -2)
@@ -102,7 +97,7 @@ def double_support(
                                   jacobian_t[..., 3:]], axis=-1)
         bending = (derivatives.force_hessian(robot, held[0].frame, toe_record.chain, back_force)
                    + derivatives.force_hessian(robot, held[1].frame, heel_record.chain, heel_force))
-        unknowns = derivatives.unknowns_tangent(derivatives.stack(dynamics_records), (dq, dv, da), columns, bending,
+        unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending,
                                                 given=jacobian_t[..., 2:3] * d_fx[:, None, :])
         dtorque, d_back = unknowns[:, :6], unknowns[:, 6:8]
         d_heel = np.stack([d_fx, unknowns[:, 8]], axis=1)

@@ -53,11 +53,22 @@ def flat_foot(
     rates = basis.first @ data / duration
     accelerations = basis.second @ data / duration**2
     n = len(tau)
-    q, v, a = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
-    torque, force, cop, points = np.zeros((n, 6)), np.zeros((n, 2)), np.zeros(n), np.zeros((n, 2, 2))
     leg, swing = robot.legs[stance], robot.legs[charts.other(stance)]
     held = [contact.flat_contact(robot, stance)]
     selectors = np.eye(9)[3:]
+    q = charts.stance_configuration(robot, stance, 0.0, joints, leg.toe_length)
+    swing_frames = (swing.toe_frame, swing.heel_frame)
+    held_states = charts.held_motion(robot, held, selectors, q, rates, accelerations, swing_frames,
+                                     point_jacobians=tangents is not None)
+    v, a, points = held_states.v, held_states.a, held_states.points
+    if tangents is None:
+        rhs = dynamics.inverse_dynamics_at(robot, q, v, a)
+    else:
+        records = derivatives.record_motion(robot, q, v, a, [held[0].frame], dynamics=True)
+        (stance_record,), dynamics_record = records.frames, records.dynamics
+        rhs = dynamics_record.rhs
+    result = dynamics.flat_foot_reactions(held_states.jacobian, rhs, leg.toe_length)
+    torque, force, cop = result.tau, result.force, result.cop
     if tangents is not None:
         d_duration = tangents["duration"]
         d_data = np.stack([tangents["start_q"][3:],
@@ -65,33 +76,17 @@ def flat_foot(
                            tangents["middle"], tangents["end_q"],
                            times_duration_tangent(end[1], tangents["end_v"], duration, d_duration)])
         joint_tangents = timed_tangents(basis, data, d_data, duration, d_duration)
-        records: list[derivatives.FrameRecord] = []
-        dynamics_records: list[derivatives.DynamicsRecord] = []
-        swing_rows, moment = np.zeros((n, 2, 2, 9)), np.zeros(n)
-    for k in range(n):
-        q[k] = charts.stance_configuration(robot, stance, 0.0, joints[k], leg.toe_length)
-        v[k], a[k] = charts.constrained_motion(robot, held, selectors, q[k], rates[k], accelerations[k])
-        points[k] = contact.swing_points(robot, swing)
-        result = dynamics.flat_foot_dynamics(robot, stance, q[k], v[k], a[k])
-        torque[k], force[k], cop[k] = result.tau, result.force, result.cop
-        if tangents is not None:
-            moment[k] = result.moment
-            derivatives.kinematics_derivatives(robot, q[k], v[k], a[k])
-            records.append(derivatives.record_frame(robot, held[0].frame))
-            swing_rows[k] = contact.swing_point_jacobians(robot, swing)
-            dynamics_records.append(derivatives.record_dynamics(robot, q[k], v[k], a[k]))
-    if tangents is not None:
-        stance_record = derivatives.stack(records)
         contacts = derivatives.HeldContacts.of([stance_record], held)
         dq, dv, da = derivatives.constrained_tangents(contacts, selectors, *joint_tangents)
         columns = np.concatenate([np.broadcast_to(selectors.T, (n, 9, 6)), np.swapaxes(contacts.jacobian, -1, -2)],
                                  axis=-1)
         bending = derivatives.force_hessian(robot, held[0].frame, stance_record.chain, force)
-        unknowns = derivatives.unknowns_tangent(derivatives.stack(dynamics_records), (dq, dv, da), columns, bending)
+        unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending)
         dtorque, dforce = unknowns[:, :6], unknowns[:, 6:8]
         # cop = x_toe − m_y / f_z with the toe fixed.
+        moment = result.moment
         dcop = -(unknowns[:, 8] * force[:, 1, None] - moment[:, None] * unknowns[:, 7]) / force[:, 1, None] ** 2
-        d_points = np.einsum("kpcj,kjn->kpcn", swing_rows, dq)
+        d_points = np.einsum("kpcj,kjn->kpcn", held_states.point_jacobians, dq)
     t = t0 + tau * duration
     motion = PhaseMotion(
         kind="flat_foot", stance=stance, t=t, q=q, v=v, a=a, tau=torque,

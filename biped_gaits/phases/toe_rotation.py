@@ -18,6 +18,7 @@ The duration is ``∫₀¹ ds / ṡ``.
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from .. import charts, constraints, contact, derivatives, dynamics
 from ..biped import Biped
@@ -75,29 +76,25 @@ def toe_rotation(
     basis = cubic(grid.points)
     path, slope, curvature = basis.values @ data, basis.first @ data, basis.second @ data
     n, law, nodes = len(grid.points), grid.law, grid.nodes
-    q, v1, a1 = np.zeros((n, 9)), np.zeros((n, 9)), np.zeros((n, 9))
-    inertia, inertia_rate, gravity_moment, points = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n, 2, 2))
-    if tangents is not None:
+    q = charts.stance_configuration(robot, stance, path[:, 0], path[:, 1:], leg.toe_length)
+    swing_frames = (swing.toe_frame, swing.heel_frame)
+    held_states = charts.held_motion(robot, held, selectors, q, slope, curvature, swing_frames,
+                                     point_jacobians=tangents is not None)
+    v1, a1, points = held_states.v, held_states.a, held_states.points
+    if tangents is None:
+        momentum, momentum_rate, lever = _centroidal_momenta(robot, toe, q, v1, a1)
+    else:
         d_initial = tangents["initial_rate"]
         d_data = np.stack([selectors @ tangents["start_q"],
                            (selectors @ tangents["start_v"] - np.outer(selectors @ v0, d_initial) / initial_rate)
                            / initial_rate, tangents["end_path"], tangents["end_slope"]])
         path_tangents = tuple(np.einsum("kr,rjn->kjn", b, d_data) for b in (basis.values, basis.first, basis.second))
-        toe_records: list[derivatives.FrameRecord] = []
-        momentum_records: list[derivatives.MomentumRecord] = []
-        swing_rows = np.zeros((n, 2, 2, 9))
-    for k in range(n):
-        q[k] = charts.stance_configuration(robot, stance, path[k, 0], path[k, 1:], leg.toe_length)
-        v1[k], a1[k] = charts.constrained_motion(robot, held, selectors, q[k], slope[k], curvature[k])
-        points[k] = contact.swing_points(robot, swing)
-        inertia[k] = dynamics.angular_momentum_about(robot, toe, q[k], v1[k])
-        inertia_rate[k] = dynamics.angular_momentum_rate_about(robot, toe, q[k], v1[k], a1[k])
-        gravity_moment[k] = robot.mass * robot.gravity * (robot.data.com[0][0] - toe[0])
-        if tangents is not None:
-            derivatives.kinematics_derivatives(robot, q[k], v1[k], a1[k])
-            toe_records.append(derivatives.record_frame(robot, held[0].frame))
-            swing_rows[k] = contact.swing_point_jacobians(robot, swing)
-            momentum_records.append(derivatives.record_momentum(robot, toe, q[k], v1[k], a1[k]))
+        path_records = derivatives.record_motion(robot, q, v1, a1, [held[0].frame], momentum_point=toe)
+        (toe_record,), momentum_record = path_records.frames, path_records.momentum
+        momentum, momentum_rate, lever = momentum_record.momentum, momentum_record.rate, momentum_record.lever
+    inertia = dynamics.moment_about(momentum, lever)
+    inertia_rate = dynamics.moment_about(momentum_rate, lever)
+    gravity_moment = robot.mass * robot.gravity * lever[:, 0]
     integral = law @ (gravity_moment * inertia)[nodes]
     momentum_squared = (inertia[0] * initial_rate) ** 2 + 2.0 * integral
     rate = np.sqrt(np.maximum(momentum_squared, MIN_RATE_SQUARED)) / np.maximum(inertia, MIN_RATE_SQUARED)
@@ -106,13 +103,18 @@ def toe_rotation(
     duration = float(elapsed[-1])
     v = v1 * rate[:, None]
     a = a1 * rate[:, None] ** 2 + v1 * acceleration[:, None]
+    if tangents is None:
+        rhs = dynamics.inverse_dynamics_at(robot, q, v, a)
+    else:
+        dynamics_record = derivatives.record_motion(robot, q, v, a, dynamics=True).dynamics
+        rhs = dynamics_record.rhs
+    result = dynamics.toe_reactions(held_states.jacobian, rhs)
+    torque, force = result.tau, result.force
     if tangents is not None:
-        toe_record = derivatives.stack(toe_records)
         dq, dv1, da1 = derivatives.constrained_tangents(derivatives.HeldContacts.of([toe_record], held), selectors,
                                                         *path_tangents)
-        d_points = np.einsum("kpcj,kjn->kpcn", swing_rows, dq)
-        d_inertia, d_inertia_rate, d_gravity = derivatives.momentum_tangents(
-            robot, derivatives.stack(momentum_records), dq, dv1, da1)
+        d_points = np.einsum("kpcj,kjn->kpcn", held_states.point_jacobians, dq)
+        d_inertia, d_inertia_rate, d_gravity = derivatives.momentum_tangents(robot, momentum_record, dq, dv1, da1)
         time_law = _time_law_tangents(
             (inertia, inertia_rate, gravity_moment, momentum_squared, rate, acceleration, initial_rate),
             (d_inertia, d_inertia_rate, d_gravity, d_initial), grid)
@@ -120,20 +122,10 @@ def toe_rotation(
         dv = dv1 * rate[:, None, None] + v1[:, :, None] * d_rate[:, None, :]
         da = (da1 * rate[:, None, None] ** 2 + 2.0 * a1[:, :, None] * (rate[:, None] * d_rate)[:, None, :]
               + dv1 * acceleration[:, None, None] + v1[:, :, None] * d_acceleration[:, None, :])
-        dynamics_records: list[derivatives.DynamicsRecord] = []
-    torque, force = np.zeros((n, 6)), np.zeros((n, 2))
-    for k in range(n):
-        contact.update_kinematics(robot, q[k])
-        result = dynamics.toe_dynamics(robot, stance, q[k], v[k], a[k])
-        torque[k], force[k] = result.tau, result.force
-        if tangents is not None:
-            dynamics_records.append(derivatives.record_dynamics(robot, q[k], v[k], a[k]))
-    if tangents is not None:
         toe_jacobian_t = np.swapaxes(derivatives.point_motion(toe_record).jacobian[:, :2], -1, -2)
         columns = np.concatenate([np.broadcast_to(np.eye(9)[:, 3:], (n, 9, 6)), toe_jacobian_t], axis=-1)
         bending = derivatives.force_hessian(robot, held[0].frame, toe_record.chain, force)
-        unknowns = derivatives.unknowns_tangent(derivatives.stack(dynamics_records), (dq, dv, da), columns, bending,
-                                                rows=ACTUATED_ROWS)
+        unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending, rows=ACTUATED_ROWS)
         dtorque, dforce = unknowns[:, :6], unknowns[:, 6:]
     t = t0 + elapsed
     momentum_scale = robot.mass * robot.leg_length**2
@@ -163,6 +155,17 @@ def toe_rotation(
             "path_momentum": -d_momentum_squared / momentum_scale**2,
         }, times, d_points)
     return phase, duration
+
+
+def _centroidal_momenta(robot: Biped, toe: np.ndarray, q: np.ndarray, v: np.ndarray,
+                        a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Centroidal momenta and their rates (N, 6) at the states ``(q, v, a)``, and the levers (N, 2) com − toe."""
+    model, data = robot.model, robot.data
+    momentum, rate, lever = np.empty((len(q), 6)), np.empty((len(q), 6)), np.empty((len(q), 2))
+    for k in range(len(q)):
+        pin.computeCentroidalMomentumTimeVariation(model, data, q[k], v[k], a[k])
+        momentum[k], rate[k], lever[k] = data.hg.vector, data.dhg.vector, data.com[0][::2] - toe
+    return momentum, rate, lever
 
 
 ACTUATED_ROWS = np.array([0, 1, 3, 4, 5, 6, 7, 8])
