@@ -2,6 +2,7 @@
 
     python benchmarks/low_speeds.py                       # table3, gaits 4, 5, 6, 0.2 to 1.0 m/s
     python benchmarks/low_speeds.py --robot rabbit --speeds 0.2,0.6
+    python benchmarks/low_speeds.py --min-toe-rotation 0        # without the floor on the toe rotation
 
 Runs ``biped-gaits optimize --gait G --speed V`` for each case (a fresh process, as a user would) and prints
 its status, cost, the start that won, and the wall time of the call.
@@ -23,6 +24,7 @@ def main() -> None:
     parser.add_argument("--robot", default="table3")
     parser.add_argument("--gaits", default="4,5,6")
     parser.add_argument("--speeds", default="0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0")
+    parser.add_argument("--min-toe-rotation", help="passed to biped-gaits optimize, s (default: the CLI's)")
     arguments = parser.parse_args()
     optimal = total = 0
     print(f"{'gait':>4} {'speed':>5} {'status':>16} {'cost':>9} {'start':>10} {'optimal starts':>14} {'wall s':>7}")
@@ -32,7 +34,9 @@ def main() -> None:
                 out = Path(folder) / f"gait{gait}_{speed}.json"
                 began = time.perf_counter()
                 run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "optimize", "--robot", arguments.robot,
-                                      "--gait", str(gait), "--speed", str(speed), "--out", str(out)],
+                                      "--gait", str(gait), "--speed", str(speed), "--out", str(out),
+                                      *(["--min-toe-rotation", arguments.min_toe_rotation]
+                                        if arguments.min_toe_rotation else [])],
                                      capture_output=True, text=True)
                 wall = time.perf_counter() - began
                 result = json.loads(out.read_text()) if out.is_file() else None

@@ -429,11 +429,16 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         single_end = flat_duration + toe_duration
         flat_end = (p["heel_off"], p["heel_off_rates"])
         v_touch = toe.v[-1]  # the path slope times ṡ(1)
+        floor = options.min_toe_rotation
+        if floor > 0.0:
+            boundary["toe_rotation"] = np.array([(floor - toe_duration) / floor])
         if seed is not None:
             assert toe.jacobians is not None
             d_flat_end = seed["heel_off"], seed["heel_off_rates"]
             dv_touch = toe.jacobians.final_v
             d_single_end = d_flat_duration + toe.jacobians.duration
+            if floor > 0.0:
+                boundary_jacobians["toe_rotation"] = -toe.jacobians.duration[None, :] / floor
     else:
         single_end = flat_duration
         flat_end = (q_touch[3:], v_touch[3:])

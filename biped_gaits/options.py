@@ -37,6 +37,14 @@ class GaitOptions:
         torso_pitch_range: allowed torso pitch at the start of the half step, rad (−6° to 20°; positive leans
             forward).
         min_double_support: shortest finite double support, s.
+        min_toe_rotation: shortest toe rotation, s (0: none). The paper's existence conditions (24) are strict
+            inequalities; a rotation that vanishes (heel-off at touchdown) takes them to their limit, where
+            ``I(s) → 0`` and ``ṡ = σ / I`` grows without bound, and the derivatives with it: Gauss–Newton
+            entries of 1e17 at rabbit's gait 4 at 0.5 m/s, whose QPs then fail, and table3's gait 6 at 0.3 m/s
+            crawled to its iteration limit. With 3 ms, seven such cases (rabbit's gait 4 at 0.3, 0.5, 0.7 m/s,
+            table3's gait 4 at 0.4, 0.5 and gait 6 at 0.2, 0.3) all end ``optimal``, at costs 0 to 2 % above the
+            best of the runs without a floor where those were optimal; with 5 ms and 10 ms too, at up to 5 % and
+            13 % above (``benchmarks/low_speeds.py --min-toe-rotation``).
         max_phase_duration: longest phase, s (a bound that keeps the search away from standing still).
         refinement_rounds: how many times at most the constraints are added where the dense check finds them
             violated between the grid points, and the gait solved again (``refinement``); 0 (or less) checks only.
@@ -56,12 +64,16 @@ class GaitOptions:
     clearance: float = 0.03
     torso_pitch_range: tuple[float, float] = (math.radians(-6.0), math.radians(20.0))
     min_double_support: float = 0.05
+    min_toe_rotation: float = 0.003
     max_phase_duration: float = 2.0
     refinement_rounds: int = 10
     clearance_profile: str = "position"
     joint_ranges: tuple[JointRange, ...] = ()
 
     def __post_init__(self) -> None:
+        if not (math.isfinite(self.min_toe_rotation) and self.min_toe_rotation >= 0.0):
+            raise InvalidInput(f"min_toe_rotation {self.min_toe_rotation!r} s: give a finite duration >= 0 "
+                               f"(0: no floor)")
         if self.clearance_profile not in CLEARANCE_PROFILES:
             raise InvalidInput(f"clearance profile '{self.clearance_profile}': give one of "
                                f"{', '.join(CLEARANCE_PROFILES)}")

@@ -34,6 +34,9 @@ def add_problem_options(command: argparse.ArgumentParser) -> None:
     command.add_argument("--clearance-profile", choices=CLEARANCE_PROFILES, default=GaitOptions.clearance_profile,
                          help="the swing foot stays above 3 cm × sin(π p): p its horizontal progress from lift-off "
                               "to touchdown (position), or the time through the single support (time)")
+    command.add_argument("--min-toe-rotation", type=float, default=GaitOptions.min_toe_rotation, metavar="SECONDS",
+                         help="shortest toe rotation of gaits 4 to 6, s (0: none); a rotation that vanishes makes "
+                              "its time law singular (e.g. 0.01)")
     command.add_argument("--joint-range", action="append", default=[], metavar="JOINT=LOW:HIGH",
                          help="replace a joint's position range, degrees, JOINT a role (hip, knee, ankle: both legs) "
                               "or a URDF joint name; an empty end keeps the URDF's (knee=0: lets the knees "
@@ -97,7 +100,8 @@ def problem_options(arguments: argparse.Namespace) -> GaitOptions:
         raise InvalidInput(f"--grid {arguments.grid}: give at least 3 grid points per phase")
     ranges: tuple[JointRange, ...] = PRESETS[arguments.preset] if arguments.preset else ()
     ranges += tuple(parse_joint_range(text) for text in arguments.joint_range)
-    return GaitOptions(samples=arguments.grid, clearance_profile=arguments.clearance_profile, joint_ranges=ranges)
+    return GaitOptions(samples=arguments.grid, clearance_profile=arguments.clearance_profile, joint_ranges=ranges,
+                       min_toe_rotation=arguments.min_toe_rotation)
 
 
 def parse_joint_range(text: str) -> JointRange:
