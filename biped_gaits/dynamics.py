@@ -105,8 +105,10 @@ def flat_foot_reactions(jacobian: np.ndarray, rhs: np.ndarray, toe_x: float) -> 
     """
     wrench = np.linalg.solve(np.swapaxes(jacobian[..., :3], -1, -2), rhs[..., :3, None])[..., 0]
     tau = rhs[..., 3:] - _transposed_product(jacobian[..., 3:], wrench)
-    # The moment about the toe of a force fz at x_cop on the ground is -(x_cop - x_toe) fz.
-    cop = toe_x - wrench[..., 2] / wrench[..., 1]
+    # The moment about the toe of a force fz at x_cop on the ground is -(x_cop - x_toe) fz. Without a normal
+    # force there is no centre of pressure: ±inf or NaN, which the ZMP rows report (no warning).
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cop = toe_x - wrench[..., 2] / wrench[..., 1]
     return FlatFootDynamics(tau=tau, force=wrench[..., :2], moment=wrench[..., 2], cop=cop)
 
 

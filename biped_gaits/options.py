@@ -43,8 +43,9 @@ class GaitOptions:
             entries of 1e17 at rabbit's gait 4 at 0.5 m/s, whose QPs then fail, and table3's gait 6 at 0.3 m/s
             crawled to its iteration limit. With 3 ms, seven such cases (rabbit's gait 4 at 0.3, 0.5, 0.7 m/s,
             table3's gait 4 at 0.4, 0.5 and gait 6 at 0.2, 0.3) all end ``optimal``, at costs 0 to 2 % above the
-            best of the runs without a floor where those were optimal; with 5 ms and 10 ms too, at up to 5 % and
-            13 % above (``benchmarks/low_speeds.py --min-toe-rotation``).
+            runs without a floor where those were optimal; with 5 ms and 10 ms too, at up to 5 % and 13 % above.
+            ``benchmarks/low_speeds.py`` (table3, gaits 4 to 6 at 0.2 to 1.0 m/s): 27 of 27 optimal with 3 ms,
+            26 of 27 without, the floor's costs 0.5 to 3.3 % above where it binds.
         max_phase_duration: longest phase, s (a bound that keeps the search away from standing still).
         refinement_rounds: how many times at most the constraints are added where the dense check finds them
             violated between the grid points, and the gait solved again (``refinement``); 0 (or less) checks only.

@@ -163,6 +163,8 @@ class GaitResult:
             values["torso_pitch_range"] = tuple(values["torso_pitch_range"])
         # Files written before the clearance profile was an option used the time profile.
         values.setdefault("clearance_profile", "time")
+        # Files written before the toe rotation had a floor had none.
+        values.setdefault("min_toe_rotation", 0.0)
         values["joint_ranges"] = tuple(tuple(r) for r in values.get("joint_ranges", ()))
         return GaitOptions(**values)
 

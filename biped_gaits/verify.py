@@ -31,10 +31,11 @@ TOE_FIGURES = ("under_actuation", "toe_centre_of_pressure")
 CONSTRAINT_REFERENCES = {
     "torque": "the torque limit", "joint_velocity": "the velocity limit", "joint_range": "the joint's range",
     "normal_force": "the robot's weight", "friction": "the robot's weight", "zmp": "the foot's length",
-    "clearance": "the clearance height",
+    "clearance": "the clearance height", "toe_rotation": "the shortest toe rotation",
 }
 """What each constraint's value is a fraction of: the amount by which the limit is exceeded (> 0) or the margin
-left (< 0). ``normal_force`` is the minimum normal force minus the vertical force; ``friction`` is |fx| − μ fz."""
+left (< 0). ``normal_force`` is the minimum normal force minus the vertical force; ``friction`` is |fx| − μ fz;
+``toe_rotation`` the floor ``GaitOptions.min_toe_rotation`` minus the rotation's duration (where there is one)."""
 
 
 @dataclass
@@ -182,6 +183,8 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
             force = np.asarray(c["force"])
             worst("normal_force", (options.min_normal_force - force[:, 1]) / weight)
             worst("friction", (np.abs(force[:, 0]) - robot.friction * force[:, 1]) / weight)
+        if phase["kind"] == "toe_rotation" and options.min_toe_rotation > 0.0:
+            worst("toe_rotation", np.array([1.0 - (t[-1] - t[0]) / options.min_toe_rotation]))
         if phase["kind"] == "flat_foot":
             leg = robot.legs[phase["stance_leg"]]
             cop = np.asarray(phase["contacts"][0]["point"])[:, 0]

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from biped_gaits import check_result
 from biped_gaits.cli import main
+from biped_gaits.options import GaitOptions
 from biped_gaits.result import GaitResult
 from biped_gaits.verify import PHYSICS_TOLERANCES, Check
 
@@ -100,3 +101,14 @@ def test_an_earlier_layout_of_parameters_is_refused_when_resampling(capsys):
     assert main(["check", path, "--samples", "40"]) == 2
     assert "optimize it again" in capsys.readouterr().err
     assert main(["check", path]) == 0
+
+
+def test_the_floor_on_the_toe_rotation_is_checked_from_the_samples():
+    """Gait 4's rotation lasts 138 ms: within a floor of 0.1 s, 31 % short of one of 0.2 s; files written before
+    the floor existed had none."""
+    result = GaitResult.load(DATA / "table3_gait4_1.2.json")
+    assert result.gait_options().min_toe_rotation == 0.0
+    assert "toe_rotation" not in check_result(result).violations
+    assert check_result(result, options=GaitOptions(min_toe_rotation=0.1)).violations["toe_rotation"] < 0.0
+    short = check_result(result, options=GaitOptions(min_toe_rotation=0.2)).exceeded()
+    assert abs(short["toe_rotation"] - (1.0 - 0.1379 / 0.2)) < 1e-3

@@ -48,12 +48,13 @@ def run(arguments: argparse.Namespace) -> int:
     from ..optimize import optimize
 
     robot = load_robot(arguments.robot)
+    options = problem_options(arguments)
     out = output_file(arguments.out or f"{result_stem(robot.name, arguments.gait, arguments.speed)}.json", "--out")
     plots = output_folder(arguments.plots, "--plots") if arguments.plots else None
     html = output_file(arguments.html, "--html", ".html") if arguments.html else None
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}"):
         result = optimize(robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
-                          solver=arguments.solver, options=problem_options(arguments),
+                          solver=arguments.solver, options=options,
                           derivatives=arguments.derivatives, starts=arguments.starts)
     kept = not result.optimal and not arguments.force and _holds_an_optimal_result(out)
     starts = result.solver.get("starts")  # absent from the files of earlier releases

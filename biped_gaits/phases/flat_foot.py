@@ -85,7 +85,8 @@ def flat_foot(
         dtorque, dforce = unknowns[:, :6], unknowns[:, 6:8]
         # cop = x_toe − m_y / f_z with the toe fixed.
         moment = result.moment
-        dcop = -(unknowns[:, 8] * force[:, 1, None] - moment[:, None] * unknowns[:, 7]) / force[:, 1, None] ** 2
+        with np.errstate(divide="ignore", invalid="ignore"):  # no normal force: see flat_foot_reactions
+            dcop = -(unknowns[:, 8] * force[:, 1, None] - moment[:, None] * unknowns[:, 7]) / force[:, 1, None] ** 2
         d_points = np.einsum("kpcj,kjn->kpcn", held_states.point_jacobians, dq)
     t = t0 + tau * duration
     motion = PhaseMotion(
