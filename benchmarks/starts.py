@@ -67,6 +67,13 @@ def study(case: str) -> dict:
     return {"case": case, "rows": rows, "default": default, "best": best}
 
 
+def _cost(row: dict) -> str:
+    """An attempt's grid cost and, when not optimal, its status; an infeasible point's cost is no figure (–)."""
+    if row["status"] == "optimal":
+        return f"{row['grid_cost']:.0f}"
+    return f"{'–' if row['status'] == 'infeasible' else format(row['grid_cost'], '.0f')} ({row['status']})"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cases", nargs="+", default=HEADLINE + MORE, help="ROBOT:GAIT@SPEED ...")
@@ -79,8 +86,7 @@ def main() -> None:
         reports.append(report)
         default, best = report["default"], report["best"]
         within = default["status"] == "optimal" and default["grid_cost"] <= 1.01 * best
-        each = ", ".join(f"{k} {r['grid_cost']:.0f}{'' if r['status'] == 'optimal' else ' (' + r['status'] + ')'}"
-                         for k, r in report["rows"].items())
+        each = ", ".join(f"{k} {_cost(r)}" for k, r in report["rows"].items())
         print(f"{case:>16} {best:9.1f} {default['grid_cost']:9.1f} {default['status']:>10} {within!s:>9} "
               f"{default['wall_s']:7.2f}  {each}", flush=True)
         if arguments.out:

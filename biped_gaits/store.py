@@ -155,9 +155,17 @@ def _differences(recorded: dict[str, Any], asked: dict[str, Any]) -> list[str]:
         if recorded.get(key) != asked[key]:
             out.append(f"{key} {recorded.get(key)} there, {asked[key]} here")
     there, here = _flat(recorded.get("options", {})), _flat(asked["options"])
-    out += [f"{key} {there.get(key)} there, {here.get(key)} here" for key in sorted(set(there) | set(here))
-            if there.get(key) != here.get(key)]
+
+    def shown(options: dict[str, Any], key: str) -> str:
+        return str(options[key]) if key in options else "not recorded (an earlier release)"
+
+    out += [f"{key} {shown(there, key)} there, {shown(here, key)} here" for key in sorted(set(there) | set(here))
+            if there.get(key, _MISSING) != here.get(key, _MISSING)]
     return out
+
+
+_MISSING = object()
+"""A setting a record does not hold (written by an earlier release)."""
 
 
 def _flat(options: dict[str, Any], prefix: str = "") -> dict[str, Any]:

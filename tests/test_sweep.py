@@ -97,6 +97,16 @@ def test_a_folder_whose_urdf_path_alone_differs_is_the_same_sweep(tmp_path):
     Store(tmp_path, store.sweep).claim()
 
 
+def test_a_folder_of_an_earlier_release_is_refused_naming_the_setting_it_lacks(tmp_path):
+    store = recorded_sweep(tmp_path)
+    index = json.loads((tmp_path / "index.json").read_text())
+    del index["sweep"]["options"]["options"]["min_toe_rotation"]  # written before the floor existed
+    (tmp_path / "index.json").write_text(json.dumps(index))
+    with pytest.raises(SweepFolderError, match=r"options.min_toe_rotation not recorded \(an earlier release\) "
+                                               r"there, 0.003 here"):
+        Store(tmp_path, store.sweep).claim()
+
+
 def test_a_folder_with_a_changed_urdf_is_refused(tmp_path):
     store = recorded_sweep(tmp_path)
     index = json.loads((tmp_path / "index.json").read_text())
