@@ -103,12 +103,18 @@ def test_an_earlier_layout_of_parameters_is_refused_when_resampling(capsys):
     assert main(["check", path]) == 0
 
 
-def test_the_floor_on_the_toe_rotation_is_checked_from_the_samples():
-    """Gait 4's rotation lasts 138 ms: within a floor of 0.1 s, 31 % short of one of 0.2 s; files written before
-    the floor existed had none."""
+def test_the_floor_on_the_toe_rotation_is_checked_from_the_samples(tmp_path):
+    """Gait 4's rotation lasts 138 ms: within its file's floor of 3 ms and one of 0.1 s, 31 % short of one of
+    0.2 s; files written before the floor existed had none."""
     result = GaitResult.load(DATA / "table3_gait4_1.2.json")
-    assert result.gait_options().min_toe_rotation == 0.0
-    assert "toe_rotation" not in check_result(result).violations
+    assert result.gait_options().min_toe_rotation == 0.003
+    assert check_result(result).violations["toe_rotation"] < 0.0
+    document = json.loads((DATA / "table3_gait4_1.2.json").read_text())
+    del document["options"]["min_toe_rotation"]
+    (tmp_path / "earlier.json").write_text(json.dumps(document))
+    earlier = GaitResult.load(tmp_path / "earlier.json")
+    assert earlier.gait_options().min_toe_rotation == 0.0
+    assert "toe_rotation" not in check_result(earlier).violations
     assert check_result(result, options=GaitOptions(min_toe_rotation=0.1)).violations["toe_rotation"] < 0.0
     short = check_result(result, options=GaitOptions(min_toe_rotation=0.2)).exceeded()
     assert abs(short["toe_rotation"] - (1.0 - 0.1379 / 0.2)) < 1e-3
