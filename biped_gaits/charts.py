@@ -278,6 +278,8 @@ def held_motion(
     ``J̇ v`` at ``(q, v)``; each pass's constraint systems are solved at once. Leaves ``biped.data`` at the last
     sample.
     """
+    # The rows of ``contact.constraint_jacobian`` and ``constraint_drift``, written in place: calling them per
+    # sample (after ``update_kinematics``) made a gait-6 evaluation 7 % slower (6.8 → 7.3 ms).
     model, data = biped.model, biped.data
     n, rows = len(q), sum(c.rows for c in contacts)
     firsts = np.cumsum([0] + [c.rows for c in contacts])[:-1].tolist()

@@ -15,7 +15,7 @@ from functools import cache
 import numpy as np
 import pinocchio as pin
 
-from .biped import Biped, Leg
+from .biped import Biped
 
 PLANAR_ROWS = np.array([0, 2, 4])
 """Rows ``vx, vz, ωy`` of a 6-D spatial quantity."""
@@ -71,14 +71,6 @@ def update_kinematics(biped: Biped, q: np.ndarray, v: np.ndarray | None = None) 
     pin.updateFramePlacements(model, data)
 
 
-def update_drifts(biped: Biped, q: np.ndarray, v: np.ndarray) -> None:
-    """Velocities and zero-acceleration drifts of every joint for ``(q, v)``.
-
-    Keeps the Jacobians and frame placements of a previous ``update_kinematics(biped, q)`` at the same ``q``.
-    """
-    pin.forwardKinematics(biped.model, biped.data, q, v, ZERO_ACCELERATION)
-
-
 def frame_position(biped: Biped, frame: int) -> np.ndarray:
     """World (x, z) of a frame's origin, m."""
     return biped.data.oMf[frame].translation[::2].copy()
@@ -88,16 +80,6 @@ def frame_pitch(biped: Biped, frame: int) -> float:
     """World pitch of a frame (rotation about +y), rad."""
     rotation = biped.data.oMf[frame].rotation
     return float(np.arctan2(rotation[0, 2], rotation[0, 0]))
-
-
-def swing_points(biped: Biped, swing: Leg) -> np.ndarray:
-    """World x, z of a swing foot's toe and heel (2, 2), m."""
-    return np.array([biped.data.oMf[f].translation[::2] for f in (swing.toe_frame, swing.heel_frame)])
-
-
-def swing_point_jacobians(biped: Biped, swing: Leg) -> np.ndarray:
-    """Jacobians (2, 2, 9) of the x, z of a swing foot's toe and heel (the rows of ``swing_points``)."""
-    return np.array([frame_jacobian(biped, f)[:2] for f in (swing.toe_frame, swing.heel_frame)])
 
 
 def frame_jacobian(biped: Biped, frame: int) -> np.ndarray:

@@ -1,8 +1,8 @@
-"""Solves of the small dense systems met at every sample (9×9 and smaller), by LAPACK's ``dgesv`` directly.
+"""Solves of single small dense systems (9×9 and smaller), by LAPACK's ``dgesv`` directly.
 
-``numpy.linalg.solve`` and ``inv`` spend 5–12 µs on their machinery for a 9×9 system, ``dgesv`` 1.5–2.5 µs,
-and a half step solves a few hundred of them per evaluation. Batched systems (a leading sample axis) keep
-``numpy.linalg``, which loops in C.
+``numpy.linalg.solve`` and ``inv`` spend 5–12 µs on their machinery for a 9×9 system, ``dgesv`` 1.5–2.5 µs. The
+one-state constrained velocities of ``charts`` (the transitions) use it; the phases' samples are batched systems
+(a leading sample axis), which keep ``numpy.linalg``, looping in C.
 """
 
 from __future__ import annotations

@@ -111,8 +111,8 @@ def toe_rotation(
     result = dynamics.toe_reactions(held_states.jacobian, rhs)
     torque, force = result.tau, result.force
     if tangents is not None:
-        dq, dv1, da1 = derivatives.constrained_tangents(derivatives.HeldContacts.of([toe_record], held), selectors,
-                                                        *path_tangents)
+        toe_contact = derivatives.HeldContacts.of([toe_record], held)
+        dq, dv1, da1 = derivatives.constrained_tangents(toe_contact, selectors, *path_tangents)
         d_points = np.einsum("kpcj,kjn->kpcn", held_states.point_jacobians, dq)
         d_inertia, d_inertia_rate, d_gravity = derivatives.momentum_tangents(robot, momentum_record, dq, dv1, da1)
         time_law = _time_law_tangents(
@@ -122,7 +122,7 @@ def toe_rotation(
         dv = dv1 * rate[:, None, None] + v1[:, :, None] * d_rate[:, None, :]
         da = (da1 * rate[:, None, None] ** 2 + 2.0 * a1[:, :, None] * (rate[:, None] * d_rate)[:, None, :]
               + dv1 * acceleration[:, None, None] + v1[:, :, None] * d_acceleration[:, None, :])
-        toe_jacobian_t = np.swapaxes(derivatives.point_motion(toe_record).jacobian[:, :2], -1, -2)
+        toe_jacobian_t = np.swapaxes(toe_contact.jacobian, -1, -2)
         columns = np.concatenate([np.broadcast_to(np.eye(9)[:, 3:], (n, 9, 6)), toe_jacobian_t], axis=-1)
         bending = derivatives.force_hessian(robot, held[0].frame, toe_record.chain, force)
         unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending, rows=ACTUATED_ROWS)
