@@ -6,6 +6,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, replace
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -16,6 +17,7 @@ from threadpoolctl import threadpool_limits
 from . import starts as portfolio
 from .biped import Biped, load_robot
 from .errors import InvalidInput
+from .forks import checked_workers, default_workers, run_all
 from .gaits import check_gait, sampled_half_step
 from .options import DEFAULT_STARTS, GaitOptions
 from .problem import GaitProblem
@@ -344,6 +346,8 @@ def optimize(
     max_iter: int = 300,
     tol: float = 1e-6,
     derivatives: str = "exact",
+    workers: int | None = None,
+    refine_below: float | None = None,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
 
@@ -363,6 +367,13 @@ def optimize(
         tol: the solver's optimality tolerance.
         derivatives: ``"exact"`` (from Pinocchio's analytic derivatives, ``GaitProblem.differentiate``) or
             ``"finite_differences"`` (the solver's).
+        workers: processes the starts run on side by side (forked: ``biped_gaits.forks``); None: one per start
+            up to the free cores, 1 (in turn, in this process) inside a sweep's worker, off the main thread, or
+            where there is no ``fork``. The result does not depend on it.
+        refine_below: N² m s; a best start whose grid optimum costs at least this is not refined, only checked on
+            the dense grid (``optimal`` if it holds there too, else ``failed``, saying so). Refining adds
+            constraints, so it would cost at least as much: a sweep passes the cost a result must beat to be
+            kept (``sweep``).
 
     Returns:
         The result, ``status == "optimal"`` only when the solver converged and every constraint holds to
@@ -384,6 +395,9 @@ def optimize(
         raise InvalidInput(f"unknown solver '{solver}': give one of {', '.join(SOLVERS)}")
     if derivatives not in DERIVATIVES:
         raise InvalidInput(f"unknown derivatives '{derivatives}': give one of {', '.join(DERIVATIVES)}")
+    checked_workers(workers)
+    if refine_below is not None and not (isinstance(refine_below, int | float) and not math.isnan(refine_below)):
+        raise InvalidInput(f"refine_below {refine_below!r}: give a cost in N² m s, or None to refine every result")
     problem = GaitProblem(base, gait, float(speed), options)
     exact = derivatives == "exact"
     problem.differentiate_every_evaluation = exact and solver == "optim"
@@ -408,12 +422,17 @@ def optimize(
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     settings = _Settings(solver, exact, max_iter, tol)
     with threadpool_limits(limits=1, user_api="blas"):  # inside the timed call: its first use takes 0.1 s
-        attempts = [_from_start(problem, base, name, settings, start) for name in names]
+        attempts = run_all([partial(_from_start, problem, base, name, settings, start) for name in names],
+                           default_workers(len(names)) if workers is None else workers)
         best = _best(attempts)
+        unrefined = refine_below is not None and best.status == "optimal" and best.grid_cost >= refine_below
         run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
                                            "iterations": best.iterations, "evaluations": best.evaluations},
                                  lambda refined, y0: _solve(solver, refined, exact, y0, max_iter, tol),
-                                 FEASIBILITY_TOLERANCE)
+                                 FEASIBILITY_TOLERANCE, rounds=0 if unrefined else None)
+        if unrefined and run["status"] != "optimal":
+            run["message"] += (f" (not refined: its grid cost {best.grid_cost:.6g} N² m s is not below "
+                               f"refine_below {refine_below:.6g})")
         y = np.asarray(run["x"], dtype=float)
         grid, grid_cost = _violations(problem, y)
         dense, cost = _violations(problem, y, dense=True)
@@ -423,7 +442,7 @@ def optimize(
         "name": solver, "time_s": time.perf_counter() - began, "grid_cost": grid_cost,
         "derivatives": "exact" if exact else "finite_differences", "start": best.start,
         "iterations": run["iterations"], "evaluations": run["evaluations"],
-        "kkt_error": run.get("kkt_error", best.kkt_error), "refinement": refinement,
+        "kkt_error": run.get("kkt_error", best.kkt_error), "refinement": refinement, "refine_below": refine_below,
         "attempts": [a.record() for a in attempts],
         "starts": {"tried": len(attempts), "optimal": len(optimal_costs),
                    "within_1_percent": sum(c <= 1.01 * best.grid_cost for c in optimal_costs)},

@@ -97,8 +97,8 @@ def violated_instants(step: HalfStep, grid: PhaseGrid, tolerance: float, skip: f
     return found
 
 
-def refine(problem: GaitProblem, run: dict[str, Any], solve: Solve,
-           tolerance: float) -> tuple[dict[str, Any], dict[str, Any]]:
+def refine(problem: GaitProblem, run: dict[str, Any], solve: Solve, tolerance: float,
+           rounds: int | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
     """Add rows where the dense check finds violations and solve again, until it finds none.
 
     Args:
@@ -107,6 +107,7 @@ def refine(problem: GaitProblem, run: dict[str, Any], solve: Solve,
             one is refined.
         solve: re-runs the solver on the refined problem from a scaled start (warm, from the current point).
         tolerance: the feasibility tolerance (scaled units, ``constraints``).
+        rounds: at most this many rounds (default ``problem.options.refinement_rounds``; 0: the dense check only).
 
     Returns:
         The last run, its ``iterations`` and ``evaluations`` those of every solve; ``failed`` when the dense
@@ -124,6 +125,7 @@ def refine(problem: GaitProblem, run: dict[str, Any], solve: Solve,
         return run, record
     grid, rows = dense_grid(problem), len(problem.inequalities(run["x"]))
     totals = {key: run[key] for key in ("iterations", "evaluations")}
+    rounds = problem.options.refinement_rounds if rounds is None else rounds
     while True:
         y = np.asarray(run["x"], dtype=float)
         dense = dense_check(problem, y)
@@ -132,7 +134,7 @@ def refine(problem: GaitProblem, run: dict[str, Any], solve: Solve,
         found = violated_instants(dense, grid, tolerance, skip)
         if not any(len(instants) for instants in found):
             return {**run, **totals}, record
-        if record["rounds"] >= problem.options.refinement_rounds:
+        if record["rounds"] >= rounds:
             return {**run, **totals, "status": "failed", "message": (
                 f"{run['message']}; a constraint is violated by {record['violations'][-1]:.3g} between the grid "
                 f"points after {record['rounds']} refinement rounds")}, record

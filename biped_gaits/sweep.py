@@ -111,18 +111,26 @@ def _basins(found: list[GaitResult]) -> list[GaitResult]:
 
 
 def _solved_speed(robot: Biped, gait: int, speed: float, carried: list[GaitResult], portfolio: bool,
-                  solvers: tuple[str, ...] = ("optim",), **options: Any) -> list[GaitResult]:
+                  certify: bool = False, solvers: tuple[str, ...] = ("optim",), **options: Any) -> list[GaitResult]:
     """One speed of a sweep's pass: from each carried basin's optimum, and from each default start alone.
 
-    The default starts run with ``portfolio``, and wherever no carried basin ends optimal.
+    The default starts run with ``portfolio``, and wherever no carried basin ends optimal, except with
+    ``certify`` where every carried basin ended ``infeasible`` (a converged violation minimization from each):
+    past a gait's largest speed the default starts end infeasible too, and slowly (on table3, the twelve of the
+    six gaits' first speeds past their largest took 139 s of a 1048 s sweep on one core, and none found a gait).
+    A default start is refined only when its grid optimum is below the dearer of ``BASINS`` optima found already
+    (``optimize``'s ``refine_below``): refining would not make it cheaper, and ``_basins`` would drop it.
     Returns ``_basins`` of what was found.
     """
     found = [_solved(robot, gait, speed, solvers, start=np.asarray(basin.parameters), **options)
              for basin in carried]
-    if portfolio or not any(r.optimal for r in found):
+    certified = certify and bool(found) and all(r.status == "infeasible" for r in found)
+    if (portfolio or not any(r.optimal for r in found)) and not certified:
         problem = GaitProblem(robot, gait, speed, options.get("options"))
-        found += [_solved(robot, gait, speed, solvers, starts=[name], **options)
-                  for name in ordered_starts(problem)[:DEFAULT_STARTS]]
+        for name in ordered_starts(problem)[:DEFAULT_STARTS]:
+            kept = _basins(found) if found else []
+            bound = kept[-1].cost if len(kept) == BASINS and all(r.optimal for r in kept) else None
+            found.append(_solved(robot, gait, speed, solvers, starts=[name], refine_below=bound, **options))
     return _basins(found)
 
 
@@ -134,7 +142,8 @@ def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store
     so passes up and down can leave a spike (table3's gait 4 in an earlier release: 1265, 2100 and 1409 N² m s
     at 0.8, 0.9 and 1.0 m/s). Each (speed, neighbour optimum) pair is solved once (``tried``: those the passes
     solved already); a result that improves (or the first optimal one at a speed) is stored and its neighbours
-    are tried again.
+    are tried again. A re-solve whose grid optimum does not beat the current cost by ``CONSISTENCY`` is not
+    refined (``optimize``'s ``refine_below``): it would not replace the current one.
     """
     changed = True
     while changed:
@@ -147,7 +156,9 @@ def _consistent(robot: Biped, gait: int, results: dict[float, GaitResult], store
                     continue
                 tried.add((speed, other, neighbour.cost))
                 current = results[speed]
-                retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, **options)
+                bound = (1.0 - CONSISTENCY) * current.cost if current.optimal else None
+                retry = solve_with_continuation(robot, gait, speed, neighbour, kinematic=False, refine_below=bound,
+                                                **options)
                 if retry.optimal and (not current.optimal or retry.cost < (1.0 - CONSISTENCY) * current.cost):
                     results[speed] = _keep(store, [retry])[0]
                     changed = True
@@ -229,12 +240,16 @@ class GaitSweep:
                 _consistent(self.robot, self.gait, self.results, self.store, self._tried(), self.speeds,
                             **self.options)
 
-    def _solved_at(self, speed: float, carried: list[GaitResult], portfolio: bool) -> list[GaitResult]:
-        """The basins at ``speed``: found before, stored, or solved from the carried ones (and the default starts)."""
+    def _solved_at(self, speed: float, carried: list[GaitResult], portfolio: bool,
+                   upward: bool = False) -> list[GaitResult]:
+        """The basins at ``speed``: found before, stored, or solved from the carried ones and the default starts.
+
+        On the way ``upward``, no default starts where every carried basin is certified infeasible (``_solved_speed``).
+        """
         found = self.basins.get(speed) or (self.store.basins(self.gait, speed) if self.store else [])
         if not found:
             found = _keep(self.store, _solved_speed(self.robot, self.gait, speed, carried,
-                                                    portfolio or not carried, **self.options))
+                                                    portfolio or not carried, upward, **self.options))
         self.results[speed], self.basins[speed] = found[0], found
         return found
 
@@ -248,7 +263,7 @@ class GaitSweep:
         carried, failures = self._anchor_basins(), 0
         for distance, speed in enumerate(way, start=1):
             every = self.portfolio_every
-            found = self._solved_at(speed, carried, portfolio=every > 0 and distance % every == 0)
+            found = self._solved_at(speed, carried, portfolio=every > 0 and distance % every == 0, upward=upward)
             optimal = [r for r in found if r.optimal]
             carried, failures = (optimal, 0) if optimal else (carried, failures + 1)
             if self.on_result:

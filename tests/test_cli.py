@@ -54,6 +54,7 @@ def places(tmp_path, monkeypatch):
     (["sweep", "--resolution", "-1"], "--resolution -1: give a positive resolution"),
     (["sweep", "--samples", "0"], "output samples 0: give at least 2 output samples per phase"),
     (["sweep", "--portfolio-every", "-1"], "portfolio every -1 speeds: give a whole number >= 0"),
+    (["optimize", "--workers", "0"], "workers 0: give a positive number of processes"),
     (["optimize", "--min-toe-rotation", "-0.01"], "min_toe_rotation -0.01 s: give a finite duration >= 0"),
     (["sweep", "--min-toe-rotation", "nan"], "min_toe_rotation nan s: give a finite duration >= 0"),
     (["sweep", "--speeds", "1.2:0.4:0.2"], "STOP 0.4 is below START 1.2; a range runs upward: 0.4:1.2:0.2"),

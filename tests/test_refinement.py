@@ -5,6 +5,7 @@ import pytest
 
 from biped_gaits.biped import load_robot
 from biped_gaits.cli import main
+from biped_gaits.errors import InvalidInput
 from biped_gaits.gaits import half_step, sampled_half_step
 from biped_gaits.optimize import FEASIBILITY_TOLERANCE, optimize
 from biped_gaits.options import GaitOptions
@@ -45,6 +46,23 @@ def test_without_refinement_the_same_solve_is_not_called_optimal(unrefined):
     assert unrefined.status == "failed" and "between the grid points after 0 refinement rounds" in unrefined.message
     assert unrefined.solver["refinement"]["violations"][-1] > FEASIBILITY_TOLERANCE
     assert unrefined.violations["grid"] <= FEASIBILITY_TOLERANCE < unrefined.violations["between_grid_points"]
+
+
+def test_a_grid_optimum_not_below_refine_below_is_only_checked(refined, unrefined):
+    """``refine_below``: a sweep's bound on the cost a result must beat to be kept; refining only adds rows."""
+    grid_cost = unrefined.solver["grid_cost"]
+    skipped = optimize(*CASE, refine_below=grid_cost)
+    assert skipped.parameters == unrefined.parameters and skipped.solver["refinement"]["rounds"] == 0
+    assert skipped.status == "failed" and f"not refined: its grid cost {grid_cost:.6g}" in skipped.message
+    assert skipped.solver["refine_below"] == grid_cost
+    below = optimize(*CASE, refine_below=1.001 * grid_cost)
+    assert below.status == "optimal" and below.parameters == refined.parameters
+
+
+@pytest.mark.parametrize("bound", [float("nan"), "1e3"])
+def test_a_refine_below_that_is_no_cost_is_refused(bound):
+    with pytest.raises(InvalidInput, match="refine_below"):
+        optimize(*CASE, refine_below=bound)
 
 
 def test_check_with_the_dense_samples_sees_what_the_result_reports(unrefined, tmp_path, capsys):

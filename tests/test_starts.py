@@ -47,7 +47,21 @@ def test_every_start_is_recorded_and_the_cheapest_optimum_kept(gait1):
 def test_time_s_is_the_wall_time_of_the_whole_call(gait1):
     result, wall = gait1
     assert abs(result.solver["time_s"] - wall) <= WALL_TIME_TOLERANCE * wall
-    assert sum(a["time_s"] for a in result.solver["attempts"]) <= result.solver["time_s"]
+    assert all(a["time_s"] <= result.solver["time_s"] for a in result.solver["attempts"])
+
+
+def test_the_starts_side_by_side_give_the_result_of_the_starts_in_turn(gait1):
+    """The default runs the two starts on two processes where two cores are free; in turn, the same result, and
+    the attempts' times add up within the call's."""
+    side_by_side, _ = gait1
+    began = time.perf_counter()
+    in_turn = optimize("table3", 1, 0.5, starts=["homotopy", "kinematic"], output_samples=5, workers=1)
+    wall = time.perf_counter() - began
+    assert in_turn.parameters == side_by_side.parameters and in_turn.cost == side_by_side.cost
+    assert [(a["start"], a["cost"], a["iterations"]) for a in in_turn.solver["attempts"]] == [
+        (a["start"], a["cost"], a["iterations"]) for a in side_by_side.solver["attempts"]]
+    assert abs(in_turn.solver["time_s"] - wall) <= WALL_TIME_TOLERANCE * wall
+    assert sum(a["time_s"] for a in in_turn.solver["attempts"]) <= in_turn.solver["time_s"]
 
 
 def test_the_knee_homotopy_ends_at_the_problem_itself(table3):

@@ -309,9 +309,10 @@ def test_the_way_up_ends_at_the_first_certified_infeasible_speed(monkeypatch, ta
     from types import SimpleNamespace
 
     module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
-    verdict = {}
+    verdict, calls = {}, []
 
     def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", **options):
+        calls.append((speed, "carried" if starts is None else "default"))
         status = "optimal" if speed < 2.0 else verdict["past"]
         return SimpleNamespace(optimal=status == "optimal", status=status, cost=speed, speed=speed, gait=gait,
                                parameters=[speed])
@@ -319,8 +320,36 @@ def test_the_way_up_ends_at_the_first_certified_infeasible_speed(monkeypatch, ta
     monkeypatch.setattr(module, "optimize", fake_optimize)
     verdict["past"] = "infeasible"
     assert [r.speed for r in module.sweep_gait(table3, 4, [1.0, 2.0, 3.0, 4.0, 5.0])] == [1.0, 2.0]
-    verdict["past"] = "failed"
+    # Where every carried basin is certified infeasible, the default starts are not tried.
+    assert [call for call in calls if call[0] == 2.0] == [(2.0, "carried")]
+    verdict["past"], calls[:] = "failed", []
     assert [r.speed for r in module.sweep_gait(table3, 4, [1.0, 2.0, 3.0, 4.0, 5.0])] == [1.0, 2.0, 3.0]
+    assert calls.count((2.0, "default")) == calls.count((3.0, "default")) == 2
+
+
+def test_only_a_start_that_can_be_kept_is_refined(monkeypatch, table3):
+    """A default start's solve is refined only below the dearer of two basins found already, a consistency
+    re-solve only below the current cost less ``CONSISTENCY`` (``optimize``'s ``refine_below``)."""
+    import importlib
+    from types import SimpleNamespace
+
+    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
+    calls = []
+
+    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", refine_below=None, **options):
+        origin = starts[0] if starts else "given"
+        calls.append((speed, origin, refine_below))
+        cost = {"flat_foot": 2.0, "kinematic": 3.0}[origin] if starts else float(start[0]) + 3.0
+        return SimpleNamespace(optimal=True, status="optimal", cost=cost, speed=speed, gait=gait, parameters=[cost])
+
+    monkeypatch.setattr(module, "optimize", fake_optimize)
+    module.sweep_gait(table3, 4, [1.0, 2.0], portfolio_every=1)
+    # The anchor's two default starts, refined (fewer than two basins before them); at 2 m/s the two carried basins
+    # (5 and 6), the flat-foot start refined below 6, the kinematic one below 5 (the flat-foot optimum, 2, and 5
+    # are kept then); the consistency pass re-solves 1 m/s from 2 m/s's optimum, refined below 0.995 × 2.
+    assert calls[:2] == [(1.0, "flat_foot", None), (1.0, "kinematic", None)]
+    assert calls[2:6] == [(2.0, "given", None), (2.0, "given", None), (2.0, "flat_foot", 6.0), (2.0, "kinematic", 5.0)]
+    assert calls[6:] == [(1.0, "given", pytest.approx((1.0 - module.CONSISTENCY) * 2.0))]
 
 
 def test_several_robots_share_one_pool_and_keep_their_stores(tmp_path):

@@ -120,9 +120,13 @@ def parse_joint_range(text: str) -> JointRange:
 
 @contextmanager
 def progress(what: str) -> Iterator[None]:
-    """Show a spinner with the elapsed time on stderr while a solve runs."""
+    """Show a spinner with the elapsed time on stderr while a solve runs.
+
+    With no monitor thread: ``optimize`` forks its starts' processes meanwhile (``biped_gaits.forks``).
+    """
     from tqdm import tqdm
 
+    tqdm.monitor_interval = 0
     with tqdm(desc=f"optimizing {what}", bar_format="{desc}: {elapsed}", file=sys.stderr, leave=False) as bar:
         yield
         bar.update()

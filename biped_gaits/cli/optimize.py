@@ -32,6 +32,9 @@ def add(commands: Commands) -> None:
     command.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
                          help="try the first N starts of biped_gaits.starts.ordered (the knee homotopy, the flat-foot "
                               "embedding, kinematic guesses) and keep the cheapest optimum")
+    command.add_argument("--workers", type=int, metavar="N",
+                         help="processes the starts run on side by side (default: one per start, up to the cores; "
+                              "1: in turn)")
     command.add_argument("--force", action="store_true",
                          help="replace an optimal result in --out with one that is not (by default it is kept)")
     command.add_argument("--derivatives", choices=("exact", "finite_differences"), default="exact",
@@ -45,17 +48,19 @@ def run(arguments: argparse.Namespace) -> int:
     """Check the outputs, optimize, save, print the summary; 0 when optimal."""
     from ..biped import load_robot
     from ..files import result_stem
+    from ..forks import checked_workers
     from ..optimize import optimize
 
     robot = load_robot(arguments.robot)
     options = problem_options(arguments)
+    checked_workers(arguments.workers)
     out = output_file(arguments.out or f"{result_stem(robot.name, arguments.gait, arguments.speed)}.json", "--out")
     plots = output_folder(arguments.plots, "--plots") if arguments.plots else None
     html = output_file(arguments.html, "--html", ".html") if arguments.html else None
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}"):
         result = optimize(robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
                           solver=arguments.solver, options=options,
-                          derivatives=arguments.derivatives, starts=arguments.starts)
+                          derivatives=arguments.derivatives, starts=arguments.starts, workers=arguments.workers)
     kept = not result.optimal and not arguments.force and _holds_an_optimal_result(out)
     starts = result.solver.get("starts")  # absent from the files of earlier releases
     origin = (f"; from the {result.solver['start']} start of {starts['tried']} ({starts['optimal']} optimal, "
