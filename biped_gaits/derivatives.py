@@ -186,7 +186,7 @@ def record_motion(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | No
 def _frame_record(biped: Biped, frame: int, partials: np.ndarray, placements: np.ndarray, v: np.ndarray,
                   a: np.ndarray) -> FrameRecord:
     """A frame's record at N states from its partial derivatives (N, 4, 3, 9) and placements (N, 4, 4)."""
-    v_dq, a_dq, a_dv, a_da = np.moveaxis(partials, 1, 0)
+    v_dq, a_dq, a_dv, a_da = partials[:, 0], partials[:, 1], partials[:, 2], partials[:, 3]
     _, index = biped.revolute_chain(frame)
     velocity = (a_da @ v[..., None])[..., 0]
     acceleration = (a_da @ a[..., None] + 0.5 * (a_dv @ v[..., None]))[..., 0]
@@ -278,10 +278,14 @@ class HeldContacts:
         return cls.of(record_motion(biped, q, v, a, [c.frame for c in contacts]).frames, contacts)
 
 
-def _inverse(system: np.ndarray) -> np.ndarray:
+def inverse(system: np.ndarray) -> np.ndarray:
+    """The inverse of the square systems (..., k, k); the pseudo-inverse where one is singular.
+
+    Singular only at a degenerate chart (``charts._solve``): the tangents stay finite.
+    """
     try:
         return np.linalg.inv(system)
-    except np.linalg.LinAlgError:  # a degenerate chart (``charts._solve``): keep the tangents finite
+    except np.linalg.LinAlgError:
         return np.linalg.pinv(system)
 
 
@@ -306,19 +310,19 @@ def constrained_tangents(
         ``(dq, dv)`` or, with ``accelerations``, ``(dq, dv, da)``.
     """
     lead = held.jacobian.shape[:-2]
-    inverse = _inverse(np.concatenate([held.jacobian, np.broadcast_to(selectors, (*lead, *selectors.shape))],
-                                      axis=-2))
+    inverted = inverse(np.concatenate([held.jacobian, np.broadcast_to(selectors, (*lead, *selectors.shape))],
+                                       axis=-2))
     if configuration is None:
         assert coordinates is not None
         position = (np.zeros((*coordinates.shape[:-2], held.jacobian.shape[-2], coordinates.shape[-1]))
                     if held_position is None else np.broadcast_to(held_position, (*coordinates.shape[:-2],
                                                                                   *held_position.shape[-2:])))
-        configuration = inverse @ np.concatenate([position, coordinates], axis=-2)
+        configuration = inverted @ np.concatenate([position, coordinates], axis=-2)
     dq = configuration
-    dv = inverse @ np.concatenate([-held.velocity_q @ dq, rates], axis=-2)
+    dv = inverted @ np.concatenate([-held.velocity_q @ dq, rates], axis=-2)
     if accelerations is None:
         return dq, dv
-    da = inverse @ np.concatenate([-(held.acceleration_q @ dq + held.acceleration_v @ dv), accelerations], axis=-2)
+    da = inverted @ np.concatenate([-(held.acceleration_q @ dq + held.acceleration_v @ dv), accelerations], axis=-2)
     return dq, dv, da
 
 

@@ -18,7 +18,7 @@ from . import starts as portfolio
 from .biped import Biped, load_robot
 from .errors import InvalidInput
 from .forks import checked_workers, default_workers, run_all
-from .gaits import check_gait, sampled_half_step
+from .gaits import GAITS, check_gait, layout, sampled_half_step
 from .options import DEFAULT_STARTS, GaitOptions
 from .problem import GaitProblem
 from .refinement import dense_check, refine
@@ -268,15 +268,18 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
 
 
 def _from_start(problem: GaitProblem, robot: Biped, name: str, settings: _Settings,
-                given: np.ndarray | None = None) -> Attempt:
+                given: np.ndarray | None = None, flat_parameters: np.ndarray | None = None) -> Attempt:
     """The attempt from the start ``name`` of ``starts.PORTFOLIO`` (or ``"given"``: the parameters ``given``).
+
+    The ``flat_foot`` start embeds ``flat_parameters`` (parameters of the flat-foot gait at the same speed) when
+    given, else that gait's optimum from its own start first.
 
     A point where the half step's linear systems are singular (a double support whose heel and toe coincide,
     from a step shorter than the foot) ends the attempt ``failed`` with that reason, not with a traceback.
     """
     began = time.perf_counter()
     try:
-        return _prepared(problem, robot, name, settings, given)
+        return _prepared(problem, robot, name, settings, given, flat_parameters)
     except np.linalg.LinAlgError as error:
         return Attempt(name, settings.solver, "failed", f"the solve from the {name} start reached a point where the "
                        f"half step cannot be evaluated: a singular linear system ({error}), a degenerate contact "
@@ -286,7 +289,7 @@ def _from_start(problem: GaitProblem, robot: Biped, name: str, settings: _Settin
 
 
 def _prepared(problem: GaitProblem, robot: Biped, name: str, settings: _Settings,
-              given: np.ndarray | None) -> Attempt:
+              given: np.ndarray | None, flat_parameters: np.ndarray | None = None) -> Attempt:
     """``_from_start`` without its guard."""
     if name == "given":
         assert given is not None
@@ -298,6 +301,8 @@ def _prepared(problem: GaitProblem, robot: Biped, name: str, settings: _Settings
                   for options in portfolio.knee_homotopy(problem)]
         return _chain(stages, stages[0].initial_guess(), name, settings)
     assert name == "flat_foot"
+    if flat_parameters is not None:
+        return _attempt(problem, problem.scaled(portfolio.embed_flat_foot(problem, flat_parameters)), name, settings)
     flat_problem = GaitProblem(robot, portfolio.FLAT_FOOT_GAIT[problem.gait], problem.speed, problem.options)
     flat = _prepared(flat_problem, robot, "homotopy" if portfolio.applicable(flat_problem, "homotopy")
                      else "kinematic", settings, None)
@@ -348,6 +353,7 @@ def optimize(
     derivatives: str = "exact",
     workers: int | None = None,
     refine_below: float | None = None,
+    flat_foot_parameters: np.ndarray | None = None,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
 
@@ -374,6 +380,9 @@ def optimize(
             the dense grid (``optimal`` if it holds there too, else ``failed``, saying so). Refining adds
             constraints, so it would cost at least as much: a sweep passes the cost a result must beat to be
             kept (``sweep``).
+        flat_foot_parameters: parameters of the flat-foot gait (1, 2 or 3 for 4, 5 or 6) at ``speed`` for the
+            ``flat_foot`` start to embed, instead of solving that gait there first: a sweep passes its own result
+            (its optimum, or where its solves ended when none is optimal, as the start's own solve would).
 
     Returns:
         The result, ``status == "optimal"`` only when the solver converged and every constraint holds to
@@ -401,6 +410,15 @@ def optimize(
     problem = GaitProblem(base, gait, float(speed), options)
     exact = derivatives == "exact"
     problem.differentiate_every_evaluation = exact and solver == "optim"
+    flat = None
+    if flat_foot_parameters is not None:
+        if not GAITS[gait].toe_rotation:
+            raise InvalidInput(f"flat_foot_parameters: gait {gait} has no toe rotation, hence no flat-foot start")
+        flat = np.asarray(flat_foot_parameters, dtype=float)
+        size = layout(base, portfolio.FLAT_FOOT_GAIT[gait], problem.options).size
+        if flat.shape != (size,) or not np.all(np.isfinite(flat)):
+            raise InvalidInput(f"flat_foot_parameters must be {size} finite parameters of gait "
+                               f"{portfolio.FLAT_FOOT_GAIT[gait]}")
     names: list[str] = []
     if start is not None:
         start = np.asarray(start, dtype=float)
@@ -422,7 +440,7 @@ def optimize(
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     settings = _Settings(solver, exact, max_iter, tol)
     with threadpool_limits(limits=1, user_api="blas"):  # inside the timed call: its first use takes 0.1 s
-        attempts = run_all([partial(_from_start, problem, base, name, settings, start) for name in names],
+        attempts = run_all([partial(_from_start, problem, base, name, settings, start, flat) for name in names],
                            default_workers(len(names)) if workers is None else workers)
         best = _best(attempts)
         unrefined = refine_below is not None and best.status == "optimal" and best.grid_cost >= refine_below

@@ -31,6 +31,7 @@ from .optimize import optimize
 from .options import DEFAULT_STARTS, PORTFOLIO_EVERY
 from .problem import GaitProblem
 from .result import GaitResult
+from .starts import FLAT_FOOT_GAIT
 from .starts import ordered as ordered_starts
 from .store import Store, sweep_record
 
@@ -111,7 +112,8 @@ def _basins(found: list[GaitResult]) -> list[GaitResult]:
 
 
 def _solved_speed(robot: Biped, gait: int, speed: float, carried: list[GaitResult], portfolio: bool,
-                  certify: bool = False, solvers: tuple[str, ...] = ("optim",), **options: Any) -> list[GaitResult]:
+                  certify: bool = False, flat: GaitResult | None = None, solvers: tuple[str, ...] = ("optim",),
+                  **options: Any) -> list[GaitResult]:
     """One speed of a sweep's pass: from each carried basin's optimum, and from each default start alone.
 
     The default starts run with ``portfolio``, and wherever no carried basin ends optimal, except with
@@ -120,6 +122,8 @@ def _solved_speed(robot: Biped, gait: int, speed: float, carried: list[GaitResul
     six gaits' first speeds past their largest took 139 s of a 1048 s sweep on one core, and none found a gait).
     A default start is refined only when its grid optimum is below the dearer of ``BASINS`` optima found already
     (``optimize``'s ``refine_below``): refining would not make it cheaper, and ``_basins`` would drop it.
+    The flat-foot start embeds ``flat``, the sweep's result of the flat-foot gait at this speed, when there is
+    one (instead of solving that gait again from its own start: table3's gait 6 at 1.5 m/s, 1.7 s against 12.8).
     Returns ``_basins`` of what was found.
     """
     found = [_solved(robot, gait, speed, solvers, start=np.asarray(basin.parameters), **options)
@@ -130,7 +134,8 @@ def _solved_speed(robot: Biped, gait: int, speed: float, carried: list[GaitResul
         for name in ordered_starts(problem)[:DEFAULT_STARTS]:
             kept = _basins(found) if found else []
             bound = kept[-1].cost if len(kept) == BASINS and all(r.optimal for r in kept) else None
-            found.append(_solved(robot, gait, speed, solvers, starts=[name], refine_below=bound, **options))
+            given = {"flat_foot_parameters": np.asarray(flat.parameters)} if flat and name == "flat_foot" else {}
+            found.append(_solved(robot, gait, speed, solvers, starts=[name], refine_below=bound, **given, **options))
     return _basins(found)
 
 
@@ -248,8 +253,10 @@ class GaitSweep:
         """
         found = self.basins.get(speed) or (self.store.basins(self.gait, speed) if self.store else [])
         if not found:
+            flat = (self.store.load(FLAT_FOOT_GAIT[self.gait], speed)
+                    if self.store and self.gait in FLAT_FOOT_GAIT else None)
             found = _keep(self.store, _solved_speed(self.robot, self.gait, speed, carried,
-                                                    portfolio or not carried, upward, **self.options))
+                                                    portfolio or not carried, upward, flat, **self.options))
         self.results[speed], self.basins[speed] = found[0], found
         return found
 
@@ -462,9 +469,12 @@ def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], repor
     """Run every task's ``STAGES``: the anchor, then the ways up and down side by side, then the consistency pass.
 
     Each stage is submitted as soon as the one it needs has ended, so that the workers share one gait's ways
-    (table3's gait 6 is half the study on one core) and start the next gait's anchor meanwhile.
+    (table3's gait 6 is half the study on one core) and start the next gait's anchor meanwhile. A toe-rotation
+    gait starts once its flat-foot gait's sweep of the same store has ended (``_waits_for``): its flat-foot start
+    embeds that sweep's results.
     """
-    pending = {submit(task, "anchor"): (index, "anchor") for index, task in enumerate(tasks)}
+    waits = _waits_for(tasks)
+    pending = {submit(task, "anchor"): (index, "anchor") for index, task in enumerate(tasks) if waits[index] is None}
     ways_done = [0] * len(tasks)
     reported = time.monotonic()
     while pending:
@@ -482,8 +492,17 @@ def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], repor
                 ways_done[index] += 1
                 if ways_done[index] == 2:
                     pending[submit(tasks[index], "consistent")] = (index, "consistent")
+            else:
+                pending |= {submit(tasks[other], "anchor"): (other, "anchor")
+                            for other, needed in enumerate(waits) if needed == index}
         report()
         reported = time.monotonic()
+
+
+def _waits_for(tasks: list[Task]) -> list[int | None]:
+    """For each task, the index of the task whose sweep it waits for: its flat-foot gait's in the same store."""
+    where = {(task[3], task[1]): index for index, task in enumerate(tasks)}
+    return [where.get((task[3], FLAT_FOOT_GAIT.get(task[1], 0))) for task in tasks]
 
 
 def _ignore_interrupts() -> None:
@@ -568,7 +587,7 @@ def sweep(
         if progress:
             progress(len(list(store.directory.glob("gait*_*.json"))), total)
 
-    _run(_longest_first(tasks), workers, scheduler, report)
+    _run(_in_order(tasks), workers, scheduler, report)
     store.write_index()
     return store.results()
 
@@ -588,7 +607,7 @@ def sweep_robots(
     """
     gaits, speeds, options = _checked_arguments(gaits, speeds, workers, scheduler, options)
     claimed = {robot: _claimed(robot, gaits, speeds, directory, options) for robot, directory in robots.items()}
-    _run(_longest_first([task for _, tasks in claimed.values() for task in tasks]), workers, scheduler, lambda: None)
+    _run(_in_order([task for _, tasks in claimed.values() for task in tasks]), workers, scheduler, lambda: None)
     for store, _ in claimed.values():
         store.write_index()
     return {robot: store.results() for robot, (store, _) in claimed.items()}
@@ -605,14 +624,14 @@ def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str |
                    for gait in gaits]
 
 
-def _longest_first(tasks: list[Task]) -> list[Task]:
-    """The tasks, the toe-rotation gaits first.
+def _in_order(tasks: list[Task]) -> list[Task]:
+    """The tasks, the flat-foot gaits first (3, 2, 1), then the toe-rotation gaits (6, 5, 4).
 
-    Their sweeps take the longest (table3 over 0.3 to 1.8 m/s with one task per gait on two workers: gait 6
-    490 s, 5 180 s, 4 156 s, 3 108 s, 1 23 s, 2 13 s); their anchors first, their ways then queue first, and
-    the short gaits fill the workers' remaining time.
+    A toe gait's flat-foot start embeds its flat-foot gait's results (``_run_stages``); the longest sweeps' flat
+    gaits first (table3 over 0.3 to 1.8 m/s with one task per gait on two workers: gait 6 490 s, 5 180 s,
+    4 156 s, 3 108 s, 1 23 s, 2 13 s), and the short gaits fill the workers' remaining time.
     """
-    return sorted(tasks, key=lambda task: -task[1])
+    return sorted(tasks, key=lambda task: (task[1] in FLAT_FOOT_GAIT, -task[1]))
 
 
 def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callable[[], None]) -> None:

@@ -64,6 +64,23 @@ def test_the_starts_side_by_side_give_the_result_of_the_starts_in_turn(gait1):
     assert sum(a["time_s"] for a in in_turn.solver["attempts"]) <= in_turn.solver["time_s"]
 
 
+def test_the_flat_foot_start_embeds_given_flat_foot_parameters(table3):
+    """As a sweep passes its flat-foot gait's result: the start does not solve that gait again."""
+    flat = optimize(table3, 1, 0.5, starts=["homotopy"], output_samples=5)
+    fresh = optimize(table3, 4, 0.5, starts=["flat_foot"], output_samples=5)
+    given = optimize(table3, 4, 0.5, starts=["flat_foot"], output_samples=5, flat_foot_parameters=flat.parameters)
+    assert given.status == fresh.status == "optimal" and given.solver["start"] == "flat_foot"
+    assert given.cost == pytest.approx(fresh.cost, rel=0.01)
+    assert given.solver["attempts"][0]["iterations"] < fresh.solver["attempts"][0]["iterations"]
+
+
+@pytest.mark.parametrize(("gait", "size", "says"), [(1, 30, "gait 1 has no toe rotation"),
+                                                     (4, 3, "must be 17 finite parameters of gait 1")])
+def test_flat_foot_parameters_that_do_not_fit_are_refused(table3, gait, size, says):
+    with pytest.raises(InvalidInput, match=says):
+        optimize(table3, gait, 0.5, flat_foot_parameters=np.zeros(size))
+
+
 def test_the_knee_homotopy_ends_at_the_problem_itself(table3):
     problem = GaitProblem(table3, 1, 0.5)
     stages = knee_homotopy(problem)

@@ -352,6 +352,57 @@ def test_only_a_start_that_can_be_kept_is_refined(monkeypatch, table3):
     assert calls[6:] == [(1.0, "given", pytest.approx((1.0 - module.CONSISTENCY) * 2.0))]
 
 
+def test_a_toe_gait_starts_once_its_flat_foot_gait_of_the_same_store_has_ended():
+    """Tasks (robot, gait, speeds, directory, record, options): gait 4 waits for gait 1 of its own store."""
+    import importlib
+
+    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
+    tasks = module._in_order([("r", gait, [], store, {}, {}) for store in ("a", "b") for gait in (4, 1, 6)])
+    assert [(task[3], task[1]) for task in tasks] == [("a", 1), ("b", 1), ("a", 6), ("b", 6), ("a", 4), ("b", 4)]
+    assert module._waits_for(tasks) == [None, None, None, None, 0, 1]
+    submitted = []
+
+    class Done:
+        def ready(self):
+            return True
+
+        def get(self):
+            return None
+
+    def submit(task, stage):
+        submitted.append((task[3], task[1], stage))
+        return Done()
+
+    module._run_stages(tasks, submit, lambda: None)
+    assert len(submitted) == 4 * len(tasks)
+    for store in ("a", "b"):
+        assert submitted.index((store, 4, "anchor")) > submitted.index((store, 1, "consistent"))
+    assert submitted.index(("a", 6, "anchor")) < submitted.index(("a", 1, "consistent"))  # gait 3 is not swept
+
+
+def test_the_flat_foot_start_embeds_the_sweeps_flat_foot_result(monkeypatch, table3, tmp_path):
+    import importlib
+    from types import SimpleNamespace
+
+    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
+    calls = []
+
+    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", flat_foot_parameters=None,
+                      **options):
+        calls.append((gait, starts and starts[0], None if flat_foot_parameters is None else list(flat_foot_parameters)))
+        return SimpleNamespace(optimal=True, status="optimal", cost=float(gait), speed=speed, gait=gait,
+                               parameters=[float(gait), speed])
+
+    monkeypatch.setattr(module, "optimize", fake_optimize)
+    stored = {}
+    store = SimpleNamespace(load=lambda gait, speed: stored.get((gait, speed)), basins=lambda gait, speed: [],
+                            save=lambda *results: stored.update({(r.gait, r.speed): r for r in results}),
+                            results=lambda gait=None: [r for r in stored.values() if gait in (None, r.gait)])
+    module.sweep_gait(table3, 1, [1.0], store)
+    module.sweep_gait(table3, 4, [1.0], store)
+    assert (4, "flat_foot", [1.0, 1.0]) in calls and (4, "kinematic", None) in calls
+
+
 def test_several_robots_share_one_pool_and_keep_their_stores(tmp_path):
     from biped_gaits.sweep import sweep_robots
 
