@@ -2,14 +2,16 @@
 
 A forked child shares the parent's loaded robot and problem (nothing is pickled on the way in); only each
 call's return value comes back, pickled through a pipe. Forking is used only where it is safe and useful:
-the ``fork`` start method exists (Linux, macOS), this is the main thread of a process that is not itself a
-pool's daemonic worker (a sweep's workers already use every core), and more than one core is free to it.
+on Linux (macOS's system libraries are not safe to fork), in the main thread of a process that is not itself
+a pool's daemonic worker (a sweep's workers already use every core), when this process may run on more than
+one core.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import sys
 import threading
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
@@ -31,16 +33,13 @@ def checked_workers(workers: int | None) -> int | None:
 
 
 def available_cores() -> int:
-    """The cores this process may run on."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # macOS has no affinity
-        return os.cpu_count() or 1
+    """The cores this process may run on (its affinity)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
 def can_fork() -> bool:
-    """Whether this process may fork workers: the ``fork`` method, the main thread, not a daemonic worker."""
-    return ("fork" in multiprocessing.get_all_start_methods()
+    """Whether this process may fork workers: on Linux, in the main thread, not in a daemonic worker."""
+    return (sys.platform.startswith("linux")
             and threading.current_thread() is threading.main_thread()
             and not multiprocessing.current_process().daemon)
 

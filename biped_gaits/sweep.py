@@ -465,36 +465,43 @@ class _Handle(Protocol):
     def get(self) -> Any: ...
 
 
-def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], report: Callable[[], None]) -> None:
+def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], report: Callable[[], None],
+                capacity: int) -> None:
     """Run every task's ``STAGES``: the anchor, then the ways up and down side by side, then the consistency pass.
 
-    Each stage is submitted as soon as the one it needs has ended, so that the workers share one gait's ways
-    (table3's gait 6 is half the study on one core) and start the next gait's anchor meanwhile. A toe-rotation
-    gait starts once its flat-foot gait's sweep of the same store has ended (``_waits_for``): its flat-foot start
-    embeds that sweep's results.
+    Each stage is ready as soon as the one it needs has ended, and at most ``capacity`` stages (the workers) run
+    at once: the ready stage of the task first in ``tasks`` (``_in_order``: by priority) is submitted next, so
+    that the workers share one gait's ways (table3's gait 6 is half the study on one core), start the next
+    gait's anchor meanwhile, and never queue a long gait behind short ones. A toe-rotation gait is ready once its
+    flat-foot gait's sweep of the same store has ended (``_waits_for``): its flat-foot start embeds that sweep's
+    results.
     """
     waits = _waits_for(tasks)
-    pending = {submit(task, "anchor"): (index, "anchor") for index, task in enumerate(tasks) if waits[index] is None}
+    ready = [(index, "anchor") for index in range(len(tasks)) if waits[index] is None]
+    running: dict[_Handle, tuple[int, str]] = {}
     ways_done = [0] * len(tasks)
     reported = time.monotonic()
-    while pending:
-        finished = [handle for handle in pending if handle.ready()]
+    while ready or running:
+        ready.sort(key=lambda item: item[0])
+        while ready and len(running) < capacity:
+            index, stage = ready.pop(0)
+            running[submit(tasks[index], stage)] = (index, stage)
+        finished = [handle for handle in running if handle.ready()]
         if not finished:
             time.sleep(0.2)
             if time.monotonic() - reported < REPORT_EVERY:
                 continue
         for handle in finished:
-            index, stage = pending.pop(handle)
+            index, stage = running.pop(handle)
             handle.get()  # raises a worker's error here
             if stage == "anchor":
-                pending |= {submit(tasks[index], way): (index, way) for way in ("up", "down")}
+                ready += [(index, "up"), (index, "down")]
             elif stage != "consistent":
                 ways_done[index] += 1
                 if ways_done[index] == 2:
-                    pending[submit(tasks[index], "consistent")] = (index, "consistent")
+                    ready.append((index, "consistent"))
             else:
-                pending |= {submit(tasks[other], "anchor"): (other, "anchor")
-                            for other, needed in enumerate(waits) if needed == index}
+                ready += [(other, "anchor") for other, needed in enumerate(waits) if needed == index]
         report()
         reported = time.monotonic()
 
@@ -624,14 +631,15 @@ def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str |
                    for gait in gaits]
 
 
-def _in_order(tasks: list[Task]) -> list[Task]:
-    """The tasks, the flat-foot gaits first (3, 2, 1), then the toe-rotation gaits (6, 5, 4).
+PRIORITY = (3, 6, 1, 4, 2, 5)
+"""The order of the gaits' tasks (``_in_order``): each toe-rotation gait right after its flat-foot gait, whose
+sweep it waits for (``_run_stages``); the longest of those pairs first (this release's study, the kept results'
+time on table3, phema and rabbit: gait 6 95, 113, 82 s; gait 4 62, 41, 70 s; gait 5 37, 41, 28 s)."""
 
-    A toe gait's flat-foot start embeds its flat-foot gait's results (``_run_stages``); the longest sweeps' flat
-    gaits first (table3 over 0.3 to 1.8 m/s with one task per gait on two workers: gait 6 490 s, 5 180 s,
-    4 156 s, 3 108 s, 1 23 s, 2 13 s), and the short gaits fill the workers' remaining time.
-    """
-    return sorted(tasks, key=lambda task: (task[1] in FLAT_FOOT_GAIT, -task[1]))
+
+def _in_order(tasks: list[Task]) -> list[Task]:
+    """The tasks in ``PRIORITY`` order of their gaits, each gait for every store in turn."""
+    return sorted(tasks, key=lambda task: PRIORITY.index(task[1]))
 
 
 def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callable[[], None]) -> None:
@@ -647,7 +655,7 @@ def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callabl
     else:
         # A pool whose exit terminates the workers: on Ctrl-C (or a worker's error) no solve runs on unseen.
         with multiprocessing.Pool(workers, initializer=_ignore_interrupts) as pool:
-            _run_stages(tasks, lambda task, stage: pool.apply_async(_run_stage, (task, stage)), report)
+            _run_stages(tasks, lambda task, stage: pool.apply_async(_run_stage, (task, stage)), report, workers)
 
 
 @dataclass(eq=False)
@@ -682,7 +690,7 @@ def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]
             return _DaskHandle(submitted[-1])
 
         try:
-            _run_stages(tasks, submit, report)
+            _run_stages(tasks, submit, report, max(1, sum(client.nthreads().values())))
         except KeyboardInterrupt:
             client.cancel(submitted)
             raise

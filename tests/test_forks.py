@@ -8,7 +8,7 @@ import pytest
 from biped_gaits.errors import InvalidInput
 from biped_gaits.forks import can_fork, checked_workers, default_workers, run_all
 
-pytestmark = pytest.mark.skipif(not can_fork(), reason="needs the fork start method")
+pytestmark = pytest.mark.skipif(not can_fork(), reason="forks on Linux only")
 
 
 def test_the_calls_return_in_order_from_as_many_processes_as_asked():

@@ -358,8 +358,8 @@ def test_a_toe_gait_starts_once_its_flat_foot_gait_of_the_same_store_has_ended()
 
     module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
     tasks = module._in_order([("r", gait, [], store, {}, {}) for store in ("a", "b") for gait in (4, 1, 6)])
-    assert [(task[3], task[1]) for task in tasks] == [("a", 1), ("b", 1), ("a", 6), ("b", 6), ("a", 4), ("b", 4)]
-    assert module._waits_for(tasks) == [None, None, None, None, 0, 1]
+    assert [(task[3], task[1]) for task in tasks] == [("a", 6), ("b", 6), ("a", 1), ("b", 1), ("a", 4), ("b", 4)]
+    assert module._waits_for(tasks) == [None, None, None, None, 2, 3]
     submitted = []
 
     class Done:
@@ -373,11 +373,13 @@ def test_a_toe_gait_starts_once_its_flat_foot_gait_of_the_same_store_has_ended()
         submitted.append((task[3], task[1], stage))
         return Done()
 
-    module._run_stages(tasks, submit, lambda: None)
+    module._run_stages(tasks, submit, lambda: None, capacity=2)
     assert len(submitted) == 4 * len(tasks)
     for store in ("a", "b"):
         assert submitted.index((store, 4, "anchor")) > submitted.index((store, 1, "consistent"))
-    assert submitted.index(("a", 6, "anchor")) < submitted.index(("a", 1, "consistent"))  # gait 3 is not swept
+    assert submitted.index(("a", 6, "anchor")) < submitted.index(("a", 1, "anchor"))  # gait 3 is not swept
+    # Two at a time, the first task's ready stages first: gait 6's ways before gait 1's anchors.
+    assert submitted[:4] == [("a", 6, "anchor"), ("b", 6, "anchor"), ("a", 6, "up"), ("a", 6, "down")]
 
 
 def test_the_flat_foot_start_embeds_the_sweeps_flat_foot_result(monkeypatch, table3, tmp_path):
