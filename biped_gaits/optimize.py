@@ -374,8 +374,8 @@ def optimize(
         derivatives: ``"exact"`` (from Pinocchio's analytic derivatives, ``GaitProblem.differentiate``) or
             ``"finite_differences"`` (the solver's).
         workers: processes the starts run on side by side (forked: ``biped_gaits.forks``); None: one per start
-            up to the free cores, 1 (in turn, in this process) inside a sweep's worker, off the main thread, or
-            where there is no ``fork``. The result does not depend on it.
+            up to the cores on Linux, 1 (in turn, in this process) inside a sweep's worker, off the main thread,
+            and on other systems. The result does not depend on it.
         refine_below: N² m s; a best start whose grid optimum costs at least this is not refined, only checked on
             the dense grid (``optimal`` if it holds there too, else ``failed``, saying so). Refining adds
             constraints, so it would cost at least as much: a sweep passes the cost a result must beat to be

@@ -119,7 +119,7 @@ def _solved_speed(robot: Biped, gait: int, speed: float, carried: list[GaitResul
     The default starts run with ``portfolio``, and wherever no carried basin ends optimal, except with
     ``certify`` where every carried basin ended ``infeasible`` (a converged violation minimization from each):
     past a gait's largest speed the default starts end infeasible too, and slowly (on table3, the twelve of the
-    six gaits' first speeds past their largest took 139 s of a 1048 s sweep on one core, and none found a gait).
+    six gaits' first speeds past their largest took 138 s of a 1048 s sweep on one core, and none found a gait).
     A default start is refined only when its grid optimum is below the dearer of ``BASINS`` optima found already
     (``optimize``'s ``refine_below``): refining would not make it cheaper, and ``_basins`` would drop it.
     The flat-foot start embeds ``flat``, the sweep's result of the flat-foot gait at this speed, when there is
@@ -134,7 +134,8 @@ def _solved_speed(robot: Biped, gait: int, speed: float, carried: list[GaitResul
         for name in ordered_starts(problem)[:DEFAULT_STARTS]:
             kept = _basins(found) if found else []
             bound = kept[-1].cost if len(kept) == BASINS and all(r.optimal for r in kept) else None
-            given = {"flat_foot_parameters": np.asarray(flat.parameters)} if flat and name == "flat_foot" else {}
+            given = ({"flat_foot_parameters": np.asarray(flat.parameters)}
+                     if flat is not None and name == "flat_foot" else {})
             found.append(_solved(robot, gait, speed, solvers, starts=[name], refine_below=bound, **given, **options))
     return _basins(found)
 
