@@ -278,14 +278,10 @@ class HeldContacts:
         return cls.of(record_motion(biped, q, v, a, [c.frame for c in contacts]).frames, contacts)
 
 
-def inverse(system: np.ndarray) -> np.ndarray:
-    """The inverse of the square systems (..., k, k); the pseudo-inverse where one is singular.
-
-    Singular only at a degenerate chart (``charts._solve``): the tangents stay finite.
-    """
+def _inverse(system: np.ndarray) -> np.ndarray:
     try:
         return np.linalg.inv(system)
-    except np.linalg.LinAlgError:
+    except np.linalg.LinAlgError:  # a degenerate chart (``charts._solve``): keep the tangents finite
         return np.linalg.pinv(system)
 
 
@@ -310,19 +306,19 @@ def constrained_tangents(
         ``(dq, dv)`` or, with ``accelerations``, ``(dq, dv, da)``.
     """
     lead = held.jacobian.shape[:-2]
-    inverted = inverse(np.concatenate([held.jacobian, np.broadcast_to(selectors, (*lead, *selectors.shape))],
-                                       axis=-2))
+    inverse = _inverse(np.concatenate([held.jacobian, np.broadcast_to(selectors, (*lead, *selectors.shape))],
+                                      axis=-2))
     if configuration is None:
         assert coordinates is not None
         position = (np.zeros((*coordinates.shape[:-2], held.jacobian.shape[-2], coordinates.shape[-1]))
                     if held_position is None else np.broadcast_to(held_position, (*coordinates.shape[:-2],
                                                                                   *held_position.shape[-2:])))
-        configuration = inverted @ np.concatenate([position, coordinates], axis=-2)
+        configuration = inverse @ np.concatenate([position, coordinates], axis=-2)
     dq = configuration
-    dv = inverted @ np.concatenate([-held.velocity_q @ dq, rates], axis=-2)
+    dv = inverse @ np.concatenate([-held.velocity_q @ dq, rates], axis=-2)
     if accelerations is None:
         return dq, dv
-    da = inverted @ np.concatenate([-(held.acceleration_q @ dq + held.acceleration_v @ dv), accelerations], axis=-2)
+    da = inverse @ np.concatenate([-(held.acceleration_q @ dq + held.acceleration_v @ dv), accelerations], axis=-2)
     return dq, dv, da
 
 

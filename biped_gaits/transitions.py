@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pinocchio as pin
 
 from . import charts, contact, derivatives, dynamics
 from .biped import Biped
@@ -106,11 +105,11 @@ def double_contact_tangent(robot: Biped, back: str, q: np.ndarray, step_tangent:
     The chart coordinates are given, the back toe fixed and the front heel at ``x = step + const``.
     """
     contacts = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
-    pin.computeJointJacobians(robot.model, robot.data, q)
-    system = contact.constraint_jacobian(robot, contacts, below=charts.coordinate_selectors(robot, back))
+    held = derivatives.HeldContacts.at(robot, contacts, q, np.zeros(9))
     position = np.zeros((4, len(step_tangent)))
     position[2] = step_tangent
-    return derivatives.inverse(system) @ np.vstack([position, chart_tangent])
+    return derivatives.constrained_tangents(held, charts.coordinate_selectors(robot, back), chart_tangent,
+                                            np.zeros_like(chart_tangent), held_position=position)[0]
 
 
 def velocity_tangent(robot: Biped, q: np.ndarray, v: np.ndarray, contacts: list[contact.Contact],
