@@ -510,7 +510,7 @@ def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], repor
 def _waits_for(tasks: list[Task]) -> list[int | None]:
     """For each task, the index of the task whose sweep it waits for: its flat-foot gait's in the same store."""
     where = {(task[3], task[1]): index for index, task in enumerate(tasks)}
-    return [where.get((task[3], FLAT_FOOT_GAIT.get(task[1], 0))) for task in tasks]
+    return [where.get((task[3], FLAT_FOOT_GAIT[task[1]])) if task[1] in FLAT_FOOT_GAIT else None for task in tasks]
 
 
 def _ignore_interrupts() -> None:
@@ -635,7 +635,7 @@ def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str |
 PRIORITY = (3, 6, 1, 4, 2, 5)
 """The order of the gaits' tasks (``_in_order``): each toe-rotation gait right after its flat-foot gait, whose
 sweep it waits for (``_run_stages``); the longest of those pairs first (this release's study, the kept results'
-time on table3, phema and rabbit: gait 6 95, 113, 82 s; gait 4 62, 41, 70 s; gait 5 37, 41, 28 s)."""
+time on table3, phema and rabbit: gait 6 135, 137, 110 s; gait 4 67, 53, 74 s; gait 5 34, 39, 33 s)."""
 
 
 def _in_order(tasks: list[Task]) -> list[Task]:
