@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -38,19 +39,80 @@ from .contact import PLANAR_SLICE, Contact
 LOCAL = pin.ReferenceFrame.LOCAL
 
 
-@dataclass(frozen=True)
 class PointMotion:
     """Motion of a frame origin, rows (x, z, pitch) in world axes, and its partial derivatives (..., 3, 9).
 
-    ``acceleration`` is the classical acceleration (the second time derivative of the position and pitch).
+    ``acceleration`` is the classical acceleration (the second time derivative of the position and pitch). From
+    a frame's record (``point_motion``); each quantity is computed when first read: a transition reads only the
+    Jacobian or the velocity's rows.
     """
 
-    jacobian: np.ndarray
-    velocity: np.ndarray
-    velocity_q: np.ndarray
-    acceleration: np.ndarray
-    acceleration_q: np.ndarray
-    acceleration_v: np.ndarray
+    def __init__(self, record: FrameRecord):
+        self.record = record
+
+    @cached_property
+    def jacobian(self) -> np.ndarray:
+        """The (x, z, pitch) rows of ``J`` (..., 3, 9)."""
+        return _rows(self.record.rotation @ self.record.jacobian[..., :2, :], self._pitch)
+
+    @cached_property
+    def velocity(self) -> np.ndarray:
+        """(..., 3): world (x, z) velocity, m/s, and pitch rate, rad/s."""
+        return np.concatenate([self._world_velocity, self._rate[..., None]], axis=-1)
+
+    @cached_property
+    def velocity_q(self) -> np.ndarray:
+        """``∂velocity/∂q`` (..., 3, 9): ``∂(R x_l)/∂q = R ∂x_l/∂q + Ω x_w ⊗ ∂θ/∂q``."""
+        v_dq = self.record.velocity_q
+        return _rows(self.record.rotation @ v_dq[..., :2, :] + _outer(self._world_velocity @ OMEGA.T, self._pitch),
+                     v_dq[..., 2, :])
+
+    @cached_property
+    def acceleration(self) -> np.ndarray:
+        """(..., 3): the classical acceleration, world (x, z) m/s², and the pitch's, rad/s²."""
+        return np.concatenate([self._world_acceleration, self.record.acceleration[..., 2:]], axis=-1)
+
+    @cached_property
+    def acceleration_q(self) -> np.ndarray:
+        """``∂acceleration/∂q`` (..., 3, 9)."""
+        record = self.record
+        v_dq = record.velocity_q
+        classical_q = (record.acceleration_q[..., :2, :] + _outer(self._turned, v_dq[..., 2, :])
+                       + self._rate[..., None, None] * (OMEGA @ v_dq[..., :2, :]))
+        return _rows(record.rotation @ classical_q + _outer(self._world_acceleration @ OMEGA.T, self._pitch),
+                     record.acceleration_q[..., 2, :])
+
+    @cached_property
+    def acceleration_v(self) -> np.ndarray:
+        """``∂acceleration/∂v`` (..., 3, 9)."""
+        record = self.record
+        classical_v = (record.acceleration_v[..., :2, :] + _outer(self._turned, self._pitch)
+                       + self._rate[..., None, None] * (OMEGA @ record.jacobian[..., :2, :]))
+        return _rows(record.rotation @ classical_v, record.acceleration_v[..., 2, :])
+
+    @property
+    def _pitch(self) -> np.ndarray:
+        """The pitch's Jacobian row (..., 9): J's last row."""
+        return self.record.jacobian[..., 2, :]
+
+    @property
+    def _rate(self) -> np.ndarray:
+        return self.record.velocity[..., 2]
+
+    @cached_property
+    def _turned(self) -> np.ndarray:
+        """``Ω`` times the linear velocity in the frame's axes (..., 2)."""
+        return self.record.velocity[..., :2] @ OMEGA.T
+
+    @cached_property
+    def _world_velocity(self) -> np.ndarray:
+        return (self.record.rotation @ self.record.velocity[..., :2, None])[..., 0]
+
+    @cached_property
+    def _world_acceleration(self) -> np.ndarray:
+        """``R`` times the classical acceleration in the frame's axes: spatial linear part + ω × v = a + ω Ω v."""
+        classical = self.record.acceleration[..., :2] + self._rate[..., None] * self._turned
+        return (self.record.rotation @ classical[..., None])[..., 0]
 
 
 class FrameRecord(NamedTuple):
@@ -215,25 +277,7 @@ def _rows(top: np.ndarray, last: np.ndarray) -> np.ndarray:
 
 def point_motion(record: FrameRecord) -> PointMotion:
     """Motion of a frame origin in world axes and its derivatives from its record (batched)."""
-    v_dq, a_dq, a_dv, a_da, velocity, spatial, rotation = record[:7]
-    linear, rate, pitch = velocity[..., :2], velocity[..., 2], a_da[..., 2, :]
-    # Classical acceleration in the frame's axes: spatial linear part + ω × v = a + ω Ω v.
-    turned = linear @ OMEGA.T
-    classical = spatial[..., :2] + rate[..., None] * turned
-    classical_q = (a_dq[..., :2, :] + _outer(turned, v_dq[..., 2, :])
-                   + rate[..., None, None] * (OMEGA @ v_dq[..., :2, :]))
-    classical_v = a_dv[..., :2, :] + _outer(turned, pitch) + rate[..., None, None] * (OMEGA @ a_da[..., :2, :])
-    # World axes: x_w = R x_l, ∂(R x_l)/∂q = R ∂x_l/∂q + Ω x_w ⊗ ∂θ/∂q (the pitch's Jacobian is J's last row).
-    world_velocity = (rotation @ linear[..., None])[..., 0]
-    world_acceleration = (rotation @ classical[..., None])[..., 0]
-    return PointMotion(
-        jacobian=_rows(rotation @ a_da[..., :2, :], pitch),
-        velocity=np.concatenate([world_velocity, rate[..., None]], axis=-1),
-        velocity_q=_rows(rotation @ v_dq[..., :2, :] + _outer(world_velocity @ OMEGA.T, pitch), v_dq[..., 2, :]),
-        acceleration=np.concatenate([world_acceleration, spatial[..., 2:]], axis=-1),
-        acceleration_q=_rows(rotation @ classical_q + _outer(world_acceleration @ OMEGA.T, pitch), a_dq[..., 2, :]),
-        acceleration_v=_rows(rotation @ classical_v, a_dv[..., 2, :]),
-    )
+    return PointMotion(record)
 
 
 def force_hessian(biped: Biped, frame: int, chain: np.ndarray, force: np.ndarray) -> np.ndarray:
@@ -252,24 +296,42 @@ def force_hessian(biped: Biped, frame: int, chain: np.ndarray, force: np.ndarray
     return hessian
 
 
-@dataclass(frozen=True)
 class HeldContacts:
-    """The held contacts' stacked rows (..., m, 9).
+    """The held contacts' stacked rows (..., m, 9), each computed when first read.
 
     The Jacobian and the partial derivatives of the velocity and of the classical acceleration.
     """
 
-    jacobian: np.ndarray
-    velocity_q: np.ndarray
-    acceleration_q: np.ndarray
-    acceleration_v: np.ndarray
+    def __init__(self, motions: list[tuple[PointMotion, int]]):
+        self.motions = motions
+
+    def _stacked(self, name: str) -> np.ndarray:
+        return np.concatenate([getattr(m, name)[..., :rows, :] for m, rows in self.motions], axis=-2)
+
+    @cached_property
+    def jacobian(self) -> np.ndarray:
+        """``J`` (..., m, 9)."""
+        return self._stacked("jacobian")
+
+    @cached_property
+    def velocity_q(self) -> np.ndarray:
+        """``∂(J v)/∂q`` (..., m, 9)."""
+        return self._stacked("velocity_q")
+
+    @cached_property
+    def acceleration_q(self) -> np.ndarray:
+        """``∂(J a + J̇ v)/∂q`` (..., m, 9)."""
+        return self._stacked("acceleration_q")
+
+    @cached_property
+    def acceleration_v(self) -> np.ndarray:
+        """``∂(J a + J̇ v)/∂v`` (..., m, 9)."""
+        return self._stacked("acceleration_v")
 
     @classmethod
     def of(cls, records: list[FrameRecord], contacts: list[Contact]) -> HeldContacts:
         """Stack the rows of ``contacts`` from their frames' records (one record per contact, same order)."""
-        motions = [(point_motion(r), c.rows) for r, c in zip(records, contacts, strict=True)]
-        return cls(*(np.concatenate([getattr(m, name)[..., :rows, :] for m, rows in motions], axis=-2)
-                     for name in ("jacobian", "velocity_q", "acceleration_q", "acceleration_v")))
+        return cls([(point_motion(r), c.rows) for r, c in zip(records, contacts, strict=True)])
 
     @classmethod
     def at(cls, biped: Biped, contacts: list[Contact], q: np.ndarray, v: np.ndarray,
@@ -286,7 +348,7 @@ def _inverse(system: np.ndarray) -> np.ndarray:
 
 
 def constrained_tangents(
-    held: HeldContacts, selectors: np.ndarray, coordinates: np.ndarray | None, rates: np.ndarray,
+    held: HeldContacts, selectors: np.ndarray, coordinates: np.ndarray | None, rates: np.ndarray | None,
     accelerations: np.ndarray | None = None, held_position: np.ndarray | None = None,
     configuration: np.ndarray | None = None,
 ) -> tuple[np.ndarray, ...]:
@@ -296,14 +358,14 @@ def constrained_tangents(
         held: the held contacts at the states.
         selectors: (k, 9) rows, ``k`` + the contact rows = 9.
         coordinates: (..., k, n) tangent of ``S q``.
-        rates: (..., k, n) tangent of ``S v``.
-        accelerations: (..., k, n) tangent of ``S a``.
+        rates: (..., k, n) tangent of ``S v``; None for the configuration's alone.
+        accelerations: (..., k, n) tangent of ``S a`` (with ``rates``).
         held_position: (..., m, n) tangent of where the held points are (zero when they do not move with the
             parameters).
         configuration: the tangent of ``q`` (..., 9, n) when it is known (then ``coordinates`` is not used).
 
     Returns:
-        ``(dq, dv)`` or, with ``accelerations``, ``(dq, dv, da)``.
+        ``(dq, dv)``, ``(dq,)`` without ``rates`` or, with ``accelerations``, ``(dq, dv, da)``.
     """
     lead = held.jacobian.shape[:-2]
     inverse = _inverse(np.concatenate([held.jacobian, np.broadcast_to(selectors, (*lead, *selectors.shape))],
@@ -315,6 +377,8 @@ def constrained_tangents(
                                                                                   *held_position.shape[-2:])))
         configuration = inverse @ np.concatenate([position, coordinates], axis=-2)
     dq = configuration
+    if rates is None:
+        return (dq,)
     dv = inverse @ np.concatenate([-held.velocity_q @ dq, rates], axis=-2)
     if accelerations is None:
         return dq, dv

@@ -108,8 +108,8 @@ def double_contact_tangent(robot: Biped, back: str, q: np.ndarray, step_tangent:
     held = derivatives.HeldContacts.at(robot, contacts, q, np.zeros(9))
     position = np.zeros((4, len(step_tangent)))
     position[2] = step_tangent
-    return derivatives.constrained_tangents(held, charts.coordinate_selectors(robot, back), chart_tangent,
-                                            np.zeros_like(chart_tangent), held_position=position)[0]
+    return derivatives.constrained_tangents(held, charts.coordinate_selectors(robot, back), chart_tangent, None,
+                                            held_position=position)[0]
 
 
 def velocity_tangent(robot: Biped, q: np.ndarray, v: np.ndarray, contacts: list[contact.Contact],
