@@ -405,7 +405,8 @@ def optimize(
     if derivatives not in DERIVATIVES:
         raise InvalidInput(f"unknown derivatives '{derivatives}': give one of {', '.join(DERIVATIVES)}")
     checked_workers(workers)
-    if refine_below is not None and not (isinstance(refine_below, int | float) and not math.isnan(refine_below)):
+    if refine_below is not None and (isinstance(refine_below, bool) or not isinstance(refine_below, int | float)
+                                     or math.isnan(refine_below)):
         raise InvalidInput(f"refine_below {refine_below!r}: give a cost in N² m s, or None to refine every result")
     problem = GaitProblem(base, gait, float(speed), options)
     exact = derivatives == "exact"

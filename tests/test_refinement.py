@@ -59,7 +59,7 @@ def test_a_grid_optimum_not_below_refine_below_is_only_checked(refined, unrefine
     assert below.status == "optimal" and below.parameters == refined.parameters
 
 
-@pytest.mark.parametrize("bound", [float("nan"), "1e3"])
+@pytest.mark.parametrize("bound", [float("nan"), "1e3", True])
 def test_a_refine_below_that_is_no_cost_is_refused(bound):
     with pytest.raises(InvalidInput, match="refine_below"):
         optimize(*CASE, refine_below=bound)

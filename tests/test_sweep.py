@@ -7,6 +7,7 @@ import sys
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import NamedTuple
 
 import pytest
 
@@ -214,22 +215,35 @@ def test_sweep_refines_the_largest_speed_past_the_fastest_optimal_one(tmp_path):
     assert sorted(r.speed for r in store.results()) == speeds
 
 
+class Call(NamedTuple):
+    """One ``optimize`` call of a sweep under ``_fake_sweep``: its speed, where its start came from (a carried
+    basin or a default start's name) and the arguments a sweep chooses."""
+
+    speed: float
+    origin: str
+    gait: int
+    refine_below: float | None
+    flat_foot_parameters: list[float] | None
+
+
 def _fake_sweep(monkeypatch, outcome):
     """``biped_gaits.sweep`` with ``optimize`` replaced by ``outcome(speed, origin, source)``: the basin a start
-    lands in and its cost (None where it fails); ``origin``: the start's basin, or a portfolio start's name;
-    ``source``: the start's speed (None for a portfolio start). Returns the module and the ``(speed, origin)``
-    of every call."""
+    lands in and its cost (None where it fails), and optionally the status of a failure (default ``failed``);
+    ``origin``: the start's basin, or a default start's name; ``source``: the start's speed (None for a default
+    start). A result's parameters are ``[basin, speed]``. Returns the module and every call (``Call``)."""
     import importlib
     from types import SimpleNamespace
 
     module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
     calls = []
 
-    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", **options):
+    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", refine_below=None,
+                      flat_foot_parameters=None, **options):
         origin, source = (str(start[0]), float(start[1])) if start is not None else (starts[0], None)
-        calls.append((speed, origin))
-        basin, cost = outcome(speed, origin, source)
-        status = "optimal" if cost is not None else "failed"
+        calls.append(Call(speed, origin, gait, refine_below,
+                          None if flat_foot_parameters is None else list(flat_foot_parameters)))
+        basin, cost, *failure = outcome(speed, origin, source)
+        status = "optimal" if cost is not None else (failure or ["failed"])[0]
         return SimpleNamespace(optimal=cost is not None, status=status, cost=cost or 1e9, speed=speed, gait=gait,
                                parameters=[basin, speed])
 
@@ -246,11 +260,12 @@ def test_a_sweep_starts_at_its_anchor_and_runs_the_portfolio_every_k_speeds(monk
     speeds = [round(0.1 * i, 1) for i in range(1, 16)]
     assert speeds[module.anchor_index(table3, speeds)] == 0.9
     module.sweep_gait(table3, 4, speeds, consistent=False)
-    portfolio = [speed for speed, origin in calls if origin != "A"]
+    portfolio = [call.speed for call in calls if call.origin != "A"]
     assert PORTFOLIO_EVERY == 2 and DEFAULT_STARTS == 2
     assert portfolio == [0.9] * 2 + [1.1] * 2 + [1.3] * 2 + [1.5] * 2 + [0.7] * 2 + [0.5] * 2 + [0.3] * 2 + [0.1] * 2
-    assert [speed for speed, _ in calls][:6] == [0.9, 0.9, 1.0, 1.1, 1.1, 1.1]
-    assert calls.count((0.1, "A")) == 1 and len(calls) == len(speeds) - 1 + len(portfolio)
+    assert [call.speed for call in calls][:6] == [0.9, 0.9, 1.0, 1.1, 1.1, 1.1]
+    assert [call.speed for call in calls if call.origin == "A"].count(0.1) == 1
+    assert len(calls) == len(speeds) - 1 + len(portfolio)
 
 
 def test_the_runner_up_basin_is_carried_where_it_reaches_further(monkeypatch, table3):
@@ -305,51 +320,38 @@ def test_the_consistency_pass_removes_a_spike_between_basins(monkeypatch, table3
 def test_the_way_up_ends_at_the_first_certified_infeasible_speed(monkeypatch, table3):
     """Past an optimal speed, one ``infeasible`` result (a converged violation minimization) ends the way up;
     two failures that are not certified do too (``GIVE_UP``)."""
-    import importlib
-    from types import SimpleNamespace
+    verdict = {}
+    module, calls = _fake_sweep(monkeypatch, lambda speed, origin, source: (
+        "A", None, verdict["past"]) if speed >= 2.0 else ("A", speed))
 
-    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
-    verdict, calls = {}, []
+    def kinds(speed):
+        return [call.origin == "A" for call in calls if call.speed == speed]
 
-    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", **options):
-        calls.append((speed, "carried" if starts is None else "default"))
-        status = "optimal" if speed < 2.0 else verdict["past"]
-        return SimpleNamespace(optimal=status == "optimal", status=status, cost=speed, speed=speed, gait=gait,
-                               parameters=[speed])
-
-    monkeypatch.setattr(module, "optimize", fake_optimize)
     verdict["past"] = "infeasible"
     assert [r.speed for r in module.sweep_gait(table3, 4, [1.0, 2.0, 3.0, 4.0, 5.0])] == [1.0, 2.0]
     # Where every carried basin is certified infeasible, the default starts are not tried.
-    assert [call for call in calls if call[0] == 2.0] == [(2.0, "carried")]
+    assert kinds(2.0) == [True]
     verdict["past"], calls[:] = "failed", []
     assert [r.speed for r in module.sweep_gait(table3, 4, [1.0, 2.0, 3.0, 4.0, 5.0])] == [1.0, 2.0, 3.0]
-    assert calls.count((2.0, "default")) == calls.count((3.0, "default")) == 2
+    assert kinds(2.0).count(False) == kinds(3.0).count(False) == 2
 
 
 def test_only_a_start_that_can_be_kept_is_refined(monkeypatch, table3):
     """A default start's solve is refined only below the dearer of two basins found already, a consistency
     re-solve only below the current cost less ``CONSISTENCY`` (``optimize``'s ``refine_below``)."""
-    import importlib
-    from types import SimpleNamespace
+    def outcome(speed, origin, source):  # a basin is named by its cost; from a carried one, 3 more
+        cost = {"flat_foot": 2.0, "kinematic": 3.0}.get(origin) or float(origin) + 3.0
+        return str(cost), cost
 
-    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
-    calls = []
-
-    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", refine_below=None, **options):
-        origin = starts[0] if starts else "given"
-        calls.append((speed, origin, refine_below))
-        cost = {"flat_foot": 2.0, "kinematic": 3.0}[origin] if starts else float(start[0]) + 3.0
-        return SimpleNamespace(optimal=True, status="optimal", cost=cost, speed=speed, gait=gait, parameters=[cost])
-
-    monkeypatch.setattr(module, "optimize", fake_optimize)
+    module, calls = _fake_sweep(monkeypatch, outcome)
     module.sweep_gait(table3, 4, [1.0, 2.0], portfolio_every=1)
+    made = [(call.speed, call.origin, call.refine_below) for call in calls]
     # The anchor's two default starts, refined (fewer than two basins before them); at 2 m/s the two carried basins
     # (5 and 6), the flat-foot start refined below 6, the kinematic one below 5 (the flat-foot optimum, 2, and 5
     # are kept then); the consistency pass re-solves 1 m/s from 2 m/s's optimum, refined below 0.995 × 2.
-    assert calls[:2] == [(1.0, "flat_foot", None), (1.0, "kinematic", None)]
-    assert calls[2:6] == [(2.0, "given", None), (2.0, "given", None), (2.0, "flat_foot", 6.0), (2.0, "kinematic", 5.0)]
-    assert calls[6:] == [(1.0, "given", pytest.approx((1.0 - module.CONSISTENCY) * 2.0))]
+    assert made[:2] == [(1.0, "flat_foot", None), (1.0, "kinematic", None)]
+    assert made[2:6] == [(2.0, "2.0", None), (2.0, "3.0", None), (2.0, "flat_foot", 6.0), (2.0, "kinematic", 5.0)]
+    assert made[6:] == [(1.0, "2.0", pytest.approx((1.0 - module.CONSISTENCY) * 2.0))]
 
 
 def test_a_toe_gait_starts_once_its_flat_foot_gait_of_the_same_store_has_ended():
@@ -382,27 +384,18 @@ def test_a_toe_gait_starts_once_its_flat_foot_gait_of_the_same_store_has_ended()
     assert submitted[:4] == [("a", 6, "anchor"), ("b", 6, "anchor"), ("a", 6, "up"), ("a", 6, "down")]
 
 
-def test_the_flat_foot_start_embeds_the_sweeps_flat_foot_result(monkeypatch, table3, tmp_path):
-    import importlib
+def test_the_flat_foot_start_embeds_the_sweeps_flat_foot_result(monkeypatch, table3):
     from types import SimpleNamespace
 
-    module = importlib.import_module("biped_gaits.sweep")  # `biped_gaits.sweep` is the function
-    calls = []
-
-    def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", flat_foot_parameters=None,
-                      **options):
-        calls.append((gait, starts and starts[0], None if flat_foot_parameters is None else list(flat_foot_parameters)))
-        return SimpleNamespace(optimal=True, status="optimal", cost=float(gait), speed=speed, gait=gait,
-                               parameters=[float(gait), speed])
-
-    monkeypatch.setattr(module, "optimize", fake_optimize)
+    module, calls = _fake_sweep(monkeypatch, lambda speed, origin, source: (1.0, 1.0))
     stored = {}
     store = SimpleNamespace(load=lambda gait, speed: stored.get((gait, speed)), basins=lambda gait, speed: [],
                             save=lambda *results: stored.update({(r.gait, r.speed): r for r in results}),
                             results=lambda gait=None: [r for r in stored.values() if gait in (None, r.gait)])
     module.sweep_gait(table3, 1, [1.0], store)
     module.sweep_gait(table3, 4, [1.0], store)
-    assert (4, "flat_foot", [1.0, 1.0]) in calls and (4, "kinematic", None) in calls
+    made = [(call.gait, call.origin, call.flat_foot_parameters) for call in calls]
+    assert (4, "flat_foot", [1.0, 1.0]) in made and (4, "kinematic", None) in made
 
 
 def test_several_robots_share_one_pool_and_keep_their_stores(tmp_path):
