@@ -43,7 +43,7 @@ class PointMotion:
     """Motion of a frame origin, rows (x, z, pitch) in world axes, and its partial derivatives (..., 3, 9).
 
     ``acceleration`` is the classical acceleration (the second time derivative of the position and pitch). From
-    a frame's record (``point_motion``); each quantity is computed when first read: a transition reads only the
+    a frame's record (batched); each quantity is computed when first read: a transition reads only the
     Jacobian or the velocity's rows.
     """
 
@@ -275,11 +275,6 @@ def _rows(top: np.ndarray, last: np.ndarray) -> np.ndarray:
     return np.concatenate([top, last[..., None, :]], axis=-2)
 
 
-def point_motion(record: FrameRecord) -> PointMotion:
-    """Motion of a frame origin in world axes and its derivatives from its record (batched)."""
-    return PointMotion(record)
-
-
 def force_hessian(biped: Biped, frame: int, chain: np.ndarray, force: np.ndarray) -> np.ndarray:
     """``∂(Jᵀ f)/∂q`` (..., 9, 9) for a constant world force ``f`` (..., 2) at a frame origin ``p``: ``Σ f_k ∇² p_k``.
 
@@ -331,7 +326,7 @@ class HeldContacts:
     @classmethod
     def of(cls, records: list[FrameRecord], contacts: list[Contact]) -> HeldContacts:
         """Stack the rows of ``contacts`` from their frames' records (one record per contact, same order)."""
-        return cls([(point_motion(r), c.rows) for r, c in zip(records, contacts, strict=True)])
+        return cls([(PointMotion(r), c.rows) for r, c in zip(records, contacts, strict=True)])
 
     @classmethod
     def at(cls, biped: Biped, contacts: list[Contact], q: np.ndarray, v: np.ndarray,

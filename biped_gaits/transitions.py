@@ -74,12 +74,12 @@ def flat_impact_tangent(robot: Biped, stance_side: str, q: np.ndarray, v_minus: 
     swing, stance = robot.legs[charts.other(stance_side)], robot.legs[stance_side]
     landing = contact.flat_contact(robot, charts.other(stance_side))
     v_plus = record.v_plus
-    approach = [derivatives.point_motion(r) for r in
+    approach = [derivatives.PointMotion(r) for r in
                 derivatives.record_motion(robot, q, v_minus, frames=(swing.toe_frame, swing.heel_frame)).frames]
     leaving_frames = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
     *leaving_records, landing_record = derivatives.record_motion(robot, q, v_plus,
                                                                  frames=(*leaving_frames, landing.frame)).frames
-    leaving = [derivatives.point_motion(r) for r in leaving_records]
+    leaving = [derivatives.PointMotion(r) for r in leaving_records]
     held = derivatives.HeldContacts.of([landing_record], [landing])
     impulse = record.impulses[0][2]
     mass = dynamics.mass_matrix(robot, q)

@@ -45,7 +45,7 @@ def test_point_motion_matches_differences_of_pinocchio_frame_motion(seed, frame_
     q, v, a = random_state(seed)
     frame = getattr(ROBOT.legs["right"], frame_of)
     (record,) = derivatives.record_motion(ROBOT, q, v, a, [frame]).frames
-    motion = derivatives.point_motion(record)
+    motion = derivatives.PointMotion(record)
     velocity, acceleration = frame_motion(q, v, a, frame)
     np.testing.assert_allclose(motion.velocity, velocity, atol=1e-12)
     np.testing.assert_allclose(motion.acceleration, acceleration, atol=1e-11)
