@@ -13,9 +13,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from biped_gaits.viz.sweep_figures import best_gait_per_speed, optimal_by_gait
+
 from biped_gaits import optimize
 from biped_gaits.store import Store
-from viz.sweep_figures import best_gait_per_speed, optimal_by_gait
 
 PAPER_CASES = {  # gait: (speed m/s, cost N² m s, T s, d m)
     1: (0.5, 697.0, 0.46, 0.23), 2: (0.4, 1247.0, 0.48, 0.191), 3: (0.7, 1557.0, 0.563, 0.394),

@@ -23,7 +23,8 @@ from scipy.optimize import Bounds, minimize
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from optim import solve
+from biped_gaits.optim import solve
+
 from tests.optim.hs_problems import LIBRARY, HSProblem
 
 OBJECTIVE_RTOL = 1e-6

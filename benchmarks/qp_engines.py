@@ -29,11 +29,11 @@ from threadpoolctl import threadpool_limits
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import optim
-from biped_gaits import load_robot
+from biped_gaits.optim.options import QP_SOLVERS
+
+from biped_gaits import load_robot, optim
 from biped_gaits.optimize import FEASIBILITY_TOLERANCE, PHASE_ONE_ITERATIONS, _largest_violation, smallest_violation
 from biped_gaits.problem import GaitProblem
-from optim.options import QP_SOLVERS
 from tests.optim.hs_problems import LIBRARY
 
 CASES = ((1, 0.5), (2, 0.4), (3, 0.7), (4, 1.2), (5, 1.2), (6, 1.2))

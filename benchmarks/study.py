@@ -16,10 +16,11 @@ import shutil
 import time
 from pathlib import Path
 
+from biped_gaits.viz.report import write_report
+
 from biped_gaits.options import PORTFOLIO_EVERY
 from biped_gaits.store import Store
 from biped_gaits.sweep import parse_speeds, sweep_robots
-from viz.report import write_report
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--robots", default="table3,phema,rabbit")

@@ -26,12 +26,12 @@ from collections import defaultdict
 from collections.abc import Callable
 from typing import Any
 
+import biped_gaits.optim.sqp
+
 import biped_gaits.optimize  # the module, below (the package's ``optimize`` is the function)
 import biped_gaits.problem
 import biped_gaits.refinement
-import optim
-import optim.sqp
-from biped_gaits import optimize
+from biped_gaits import optim, optimize
 
 CASES = "1:0.5,2:0.4,3:0.7,4:1.2,5:1.2,6:1.2"
 LABELS = ("evaluations", "dense checks", "QPs", "phase 1", "SQP other", "other")

@@ -61,7 +61,7 @@ def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_i
     """
     nlp = problem.nlp(exact)
     if solver == "optim":
-        import optim  # this project's SQP; SciPy's SLSQP below needs no import of it
+        from biped_gaits import optim  # this project's SQP; SciPy's SLSQP below needs no import of it
 
         result = optim.solve(nlp, x0, tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2,
                              hessian_scaling=not exact)
@@ -91,8 +91,8 @@ def kkt_error(problem: GaitProblem, y: np.ndarray) -> float:
     Divided by ``max(1, ||∇f||∞)``: SLSQP stops on a small change of the objective, and at the optima optim
     reaches too its points have absolute errors of 1e-3 to 1e-2 with gradients of 10 to 200 (scaled units).
     """
-    from optim.kkt import kkt_error as error
-    from optim.kkt import least_squares_multipliers
+    from biped_gaits.optim.kkt import kkt_error as error
+    from biped_gaits.optim.kkt import least_squares_multipliers
 
     y = np.clip(np.asarray(y, dtype=float), -1.0, 1.0)
     lower, upper = -np.ones(len(y)), np.ones(len(y))

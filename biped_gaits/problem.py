@@ -18,10 +18,10 @@ from .biped import Biped
 from .errors import InvalidInput
 from .gaits import GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout, phase_kinds
 from .options import GaitOptions
+from .quadrature import PhaseGrid
 
 if TYPE_CHECKING:
-    import optim
-from .quadrature import PhaseGrid
+    from .optim import Problem
 
 
 class GaitProblem:
@@ -110,13 +110,13 @@ class GaitProblem:
         """All sampled and boundary inequalities, feasible where ``<= 0``."""
         return self.evaluate(y).inequalities()
 
-    def nlp(self, exact: bool = True) -> optim.Problem:
+    def nlp(self, exact: bool = True) -> Problem:
         """The program for ``optim``: ``min objective  s.t.  equalities = 0, inequalities ≤ 0, −1 ≤ y ≤ 1``.
 
         With ``exact``, the derivatives above and the criterion's Gauss–Newton matrix as the known part of the
         Hessian; else none of them (the solver's finite differences).
         """
-        import optim  # imported where it is used: the package root and the CLI stay light
+        from . import optim  # imported where it is used: the package root and the CLI stay light
 
         n = self.layout.size
         return optim.Problem(

@@ -131,7 +131,8 @@ class GaitResult:
         robot = dict(document["robot"])
         robot["urdf"] = _locate_urdf(robot, Path(path).parent)
         known = set(cls.__dataclass_fields__)
-        return cls(**{k: v for k, v in document.items() if k in known} | {"robot": robot})
+        fields: dict[str, Any] = {k: v for k, v in document.items() if k in known} | {"robot": robot}
+        return cls(**fields)
 
     def load_biped(self) -> Biped:
         """The robot of this result: its URDF (or shipped name) loaded with the recorded name mapping.

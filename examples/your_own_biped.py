@@ -6,9 +6,10 @@ usage: python examples/your_own_biped.py [OUT_DIR]      (default: out/your_own_b
 import sys
 from pathlib import Path
 
+from biped_gaits.viz import export_html
+
 from biped_gaits import load_robot
 from biped_gaits.optimize import optimize
-from viz import export_html
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/your_own_biped")
 out.mkdir(parents=True, exist_ok=True)

@@ -1,17 +1,17 @@
 """General-purpose SQP solver: QP subproblems by Lawson–Hanson least distance (NNLS) or ProxQP (proxsuite).
 
 Example:
-    >>> from optim import Problem, solve
+    >>> from biped_gaits.optim import Problem, solve
     >>> r = solve(Problem(objective=lambda x: float((x ** 2).sum()), lb=[1.0, -5.0]), [3.0, 2.0])
     >>> r.status
     'optimal'
 
 """
 
-from optim.errors import BoundsError, InvalidInputError, NonFiniteError, OptimError, OptionError, ShapeError
-from optim.problem import Problem
-from optim.result import IterationRecord, Multipliers, Result
-from optim.sqp import solve
+from .errors import BoundsError, InvalidInputError, NonFiniteError, OptimError, OptionError, ShapeError
+from .problem import Problem
+from .result import IterationRecord, Multipliers, Result
+from .sqp import solve
 
 __all__ = [
     "BoundsError",

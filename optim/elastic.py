@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from optim.qp import QPSolution, QPSolver, solve_qp
+from .qp import QPSolution, QPSolver, solve_qp
 
 FloatArray = NDArray[np.float64]
 

@@ -13,9 +13,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from optim.errors import BoundsError, NonFiniteError, ShapeError
-from optim.finite_diff import CENTRAL_REL_STEP, FORWARD_REL_STEP, central_fits, forward_steps
-from optim.problem import Problem
+from .errors import BoundsError, NonFiniteError, ShapeError
+from .finite_diff import CENTRAL_REL_STEP, FORWARD_REL_STEP, central_fits, forward_steps
+from .problem import Problem
 
 FloatArray = NDArray[np.float64]
 

@@ -7,7 +7,7 @@ from typing import Any
 
 from numpy.typing import ArrayLike
 
-from optim.errors import OptionError
+from .errors import OptionError
 
 QP_SOLVERS = ("nnls", "proxsuite")
 

@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 from proxsuite import proxqp
 
-from optim.qp import FEASIBILITY_TOL, RANK_TOL, QPSolution, violated
+from .qp import FEASIBILITY_TOL, RANK_TOL, QPSolution, violated
 
 FloatArray = NDArray[np.float64]
 

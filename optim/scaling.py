@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from optim.errors import OptionError
+from .errors import OptionError
 
 FloatArray = NDArray[np.float64]
 

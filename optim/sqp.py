@@ -10,17 +10,17 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from optim.bfgs import DampedBFGS
-from optim.elastic import solve_elastic
-from optim.evaluator import Evaluator, Point
-from optim.kkt import kkt_error, least_squares_multipliers, max_violation
-from optim.merit import Penalties, l1_violation
-from optim.options import Options
-from optim.problem import Problem
-from optim.qp import QPSolution, QPSolver, least_distance_qp, solve_qp
-from optim.result import IterationRecord, Multipliers, Result
-from optim.scaling import Scaling, compute_scaling
-from optim.structured import StructuredSR1
+from .bfgs import DampedBFGS
+from .elastic import solve_elastic
+from .evaluator import Evaluator, Point
+from .kkt import kkt_error, least_squares_multipliers, max_violation
+from .merit import Penalties, l1_violation
+from .options import Options
+from .problem import Problem
+from .qp import QPSolution, QPSolver, least_distance_qp, solve_qp
+from .result import IterationRecord, Multipliers, Result
+from .scaling import Scaling, compute_scaling
+from .structured import StructuredSR1
 
 FloatArray = NDArray[np.float64]
 Callback = Callable[[IterationRecord], bool | None]
@@ -158,7 +158,7 @@ def solve(problem: Problem, x0: ArrayLike, tol: float = 1e-8, max_iter: int = 50
 def _qp_engine(opts: Options) -> QPSolver:
     """The QP engine of ``opts.qp_solver``; ProxQP's accuracy is ``QP_ACCURACY`` times the SQP's tolerances."""
     if opts.qp_solver == "proxsuite":
-        from optim.proxqp import ProxQP
+        from .proxqp import ProxQP
 
         return ProxQP(eps_abs=QP_ACCURACY * min(opts.tol, opts.feasibility_tol), eps_infeasible=opts.infeasibility_tol)
     return least_distance_qp

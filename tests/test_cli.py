@@ -104,7 +104,8 @@ def test_sweep_and_report_share_one_default_folder(places, no_solve, monkeypatch
     assert main(["sweep"]) == 2  # it would write where the report reads
     assert "'sweep/table3' already holds results" in capsys.readouterr().err
     written = []
-    monkeypatch.setattr("viz.report.write_report", lambda results, out: written.append((len(results), out)) or out)
+    monkeypatch.setattr("biped_gaits.viz.report.write_report",
+                        lambda results, out: written.append((len(results), out)) or out)
     assert main(["report"]) == 0 and written == [(6, Path("sweep") / "table3")]
 
 

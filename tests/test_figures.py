@@ -6,12 +6,12 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from biped_gaits.viz.figures import FOOT_COLORS, time_history_figure
+from biped_gaits.viz.sweep_figures import cost_speed_figure
 from matplotlib.collections import PolyCollection
 from matplotlib.colors import to_rgba
 
 from biped_gaits.result import GaitResult
-from viz.figures import FOOT_COLORS, time_history_figure
-from viz.sweep_figures import cost_speed_figure
 
 DATA = Path(__file__).parent / "data"
 

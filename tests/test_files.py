@@ -34,7 +34,7 @@ def test_every_named_file_of_the_repository_follows_the_one_naming():
 
 
 def test_results_figures_and_sweep_files_name_a_speed_alike(tmp_path):
-    from viz.figures import result_figures
+    from biped_gaits.viz.figures import result_figures
 
     result = dataclasses.replace(GaitResult.load(DATA / "table3_gait4_1.2.json"), speed=1.0)
     assert result_stem("table3", 4, 1.0) == "table3_gait4_1.0" and result_name(4, 1.0) == "gait4_1.0.json"
@@ -43,7 +43,7 @@ def test_results_figures_and_sweep_files_name_a_speed_alike(tmp_path):
 
 
 def test_written_files_are_readable_by_all(tmp_path):
-    import viz
+    from biped_gaits import viz
 
     result = GaitResult.load(DATA / "table3_gait1_0.5.json")
     store = Store(tmp_path / "sweep")

@@ -3,7 +3,7 @@
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-import optim
+from biped_gaits import optim
 from biped_gaits.optimize import FEASIBILITY_TOLERANCE, PHASE_ONE_ITERATIONS, smallest_violation
 from biped_gaits.problem import GaitProblem
 

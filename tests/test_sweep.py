@@ -163,7 +163,7 @@ def test_a_largest_speed_at_the_end_of_what_was_tried_is_capped(tmp_path):
 
 
 def test_report_and_figures_of_a_store(tmp_path):
-    from viz.report import write_report
+    from biped_gaits.viz.report import write_report
 
     data = Path(__file__).parent / "data"
     for path in sorted(data.glob("table3_gait*.json")):
@@ -284,7 +284,7 @@ def test_the_runner_up_basin_is_carried_where_it_reaches_further(monkeypatch, ta
 
 
 def test_the_bar_chart_marks_a_capped_largest_speed(monkeypatch):
-    import viz.sweep_figures as figures
+    import biped_gaits.viz.sweep_figures as figures
 
     drawn = []
     monkeypatch.setattr(figures, "save_figure", lambda figure, path: drawn.append(figure) or [])

@@ -10,14 +10,13 @@ from pathlib import Path
 import matplotlib.image
 import numpy as np
 import pytest
+from biped_gaits.viz.animation import walk
+from biped_gaits.viz.meshcat_scene import MARK_SPACING
+from biped_gaits.viz.robot_geometry import stick_figure, visual_model
 
-import viz
-from biped_gaits import load_robot
+from biped_gaits import load_robot, viz
 from biped_gaits.cli import main
 from biped_gaits.result import GaitResult
-from viz.animation import walk
-from viz.meshcat_scene import MARK_SPACING
-from viz.robot_geometry import stick_figure, visual_model
 
 DATA = Path(__file__).parent / "data"
 GAIT1 = DATA / "table3_gait1_0.5.json"

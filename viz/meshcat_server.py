@@ -33,7 +33,7 @@ class LocalBridge(ZMQWebSocketBridge):
 
 def start() -> tuple[subprocess.Popen[bytes], str, str]:
     """Start the server in a subprocess; return it, its ZeroMQ URL and its web URL."""
-    process = subprocess.Popen([sys.executable, "-u", "-m", "viz.meshcat_server"], stdout=subprocess.PIPE,
+    process = subprocess.Popen([sys.executable, "-u", "-m", "biped_gaits.viz.meshcat_server"], stdout=subprocess.PIPE,
                                stderr=subprocess.DEVNULL, start_new_session=True)
     assert process.stdout is not None
     zmq_line, web_line = process.stdout.readline().decode(), process.stdout.readline().decode()

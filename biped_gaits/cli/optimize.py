@@ -77,12 +77,12 @@ def run(arguments: argparse.Namespace) -> int:
         return EXIT_NOT_OPTIMAL
     result.save(out)
     if plots:
-        from viz.figures import result_figures
+        from biped_gaits.viz.figures import result_figures
 
         for path in result_figures(result, plots):
             print(f"figure {path}")
     if html:
-        from viz import export_html
+        from biped_gaits.viz import export_html
 
         print(f"page {export_html(result, html)}")
     return 0 if result.optimal else EXIT_NOT_OPTIMAL

@@ -21,7 +21,7 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Write the page, or serve until Ctrl-C."""
-    import viz
+    from biped_gaits import viz
 
     from ..result import GaitResult
 

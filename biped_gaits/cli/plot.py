@@ -21,8 +21,8 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Draw and list the figures."""
-    from viz.figures import result_figures
-    from viz.sweep_figures import sweep_figures
+    from biped_gaits.viz.figures import result_figures
+    from biped_gaits.viz.sweep_figures import sweep_figures
 
     from ..result import GaitResult
     from ..store import Store

@@ -23,7 +23,7 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Write the report."""
-    from viz.report import write_report
+    from biped_gaits.viz.report import write_report
 
     from ..store import Store
 

@@ -11,9 +11,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from biped_gaits.optim import Problem
 from numpy.typing import NDArray
-
-from optim import Problem
 
 FloatArray = NDArray[np.float64]
 Fn = Callable[[FloatArray], FloatArray]

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from biped_gaits.optim import IterationRecord, solve
 
-from optim import IterationRecord, solve
 from tests.optim.hs_problems import HS035, HS071, LIBRARY, HSProblem
 
 OBJECTIVE_RTOL = 1e-6

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-
-from optim.proxqp import ProxQP
-from optim.qp import QPSolution, least_distance_qp, solve_qp
+from biped_gaits.optim.proxqp import ProxQP
+from biped_gaits.optim.qp import QPSolution, least_distance_qp, solve_qp
 
 ENGINE = ProxQP(eps_abs=1e-10, eps_infeasible=1e-9)
 

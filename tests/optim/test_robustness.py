@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from optim import BoundsError, NonFiniteError, OptimError, OptionError, Problem, ShapeError, solve
-from optim.options import QP_SOLVERS
+from biped_gaits.optim import BoundsError, NonFiniteError, OptimError, OptionError, Problem, ShapeError, solve
+from biped_gaits.optim.options import QP_SOLVERS
 
 FEASIBILITY_TOL = 1e-8
 OBJECTIVE_TOL = 1e-6

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+from biped_gaits.optim import Problem, solve
+from biped_gaits.optim.bfgs import DampedBFGS
+from biped_gaits.optim.kkt import kkt_error
 
-from optim import Problem, solve
-from optim.bfgs import DampedBFGS
-from optim.kkt import kkt_error
 from tests.optim.hs_problems import LIBRARY
 
 
@@ -35,7 +35,7 @@ def test_no_second_order_correction_with_linear_constraints() -> None:
 
 def test_constraint_generation_solves_the_whole_qp() -> None:
     """A QP with many more rows than variables: the working-set solution is the solution on all rows."""
-    from optim.qp import least_distance_qp, solve_qp
+    from biped_gaits.optim.qp import least_distance_qp, solve_qp
 
     rng = np.random.default_rng(7)
     n, m = 6, 400
@@ -78,7 +78,7 @@ def test_a_row_of_roundoff_is_a_constant_row() -> None:
     (The first sample of a quantity fixed at a phase start, such as gait 3's back-foot pitch, gives such rows;
     with a 1e15 multiplier they drove every merit penalty to its cap.)
     """
-    from optim.qp import solve_qp
+    from biped_gaits.optim.qp import solve_qp
 
     bmat, g = np.eye(2), np.array([-2.0, 1.0])
     gmat, u = np.array([[1e-17, -1e-17], [0.0, 1.0]]), np.array([0.0, 1.0])
@@ -90,7 +90,7 @@ def test_a_row_of_roundoff_is_a_constant_row() -> None:
 
 def test_a_wrong_nnls_solution_is_recomputed() -> None:
     """The least-distance solution is checked against its rows; a non-optimal NNLS point is replaced."""
-    from optim import qp
+    from biped_gaits.optim import qp
 
     e, f = np.array([[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]), np.array([1.0, 1.0, 3.0])
     assert not qp._solves_least_distance(e, f / 3.0, np.array([0.1, 0.0, 0.0]))
@@ -100,7 +100,7 @@ def test_a_wrong_nnls_solution_is_recomputed() -> None:
 
 def test_structured_sr1_survives_overflow_and_exact_secants() -> None:
     """A non-finite ``H`` falls back to the floor; ``r = 0`` (the secant already holds) skips the update."""
-    from optim.structured import EIGENVALUE_FLOOR, StructuredSR1
+    from biped_gaits.optim.structured import EIGENVALUE_FLOOR, StructuredSR1
 
     quasi_newton = StructuredSR1(2)
     hessian = np.diag([2.0, 3.0])
