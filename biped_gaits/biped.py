@@ -18,16 +18,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
+from . import urdf_tree
 from .errors import FrameNotFound, InvalidInput, RobotDescriptionError, RobotDescriptionWarning, UnknownRobot
 from .urdf_checks import check_urdf, leg_chains, mesh_path, warn_missing_meshes
-
-if TYPE_CHECKING:
-    import yourdfpy  # imported by parse_urdf only, where a URDF is read: it takes 0.5 s (trimesh)
 
 SIDES = ("left", "right")
 JOINT_ROLES = ("hip", "knee", "ankle")
@@ -290,7 +287,7 @@ def role_names(sidecar: dict, names: dict[str, str] | None, source: str) -> tupl
     return default_names() | {role: str(name) for role, name in explicit.items()}, set(explicit)
 
 
-def _check_roles(urdf: yourdfpy.URDF, mapping: dict[str, str]) -> None:
+def _check_roles(urdf: urdf_tree.URDF, mapping: dict[str, str]) -> None:
     """Check that each side's hip, knee and ankle name one leg chain in that order."""
     chains = leg_chains(urdf.robot, mapping["torso"])
     joints = [name for chain in chains for name in chain]
@@ -323,7 +320,7 @@ def _missing_limits(limit: ET.Element) -> list[str]:
 LIMIT_UNITS = {"effort": "N m", "velocity": "rad/s", "lower": "rad", "upper": "rad"}
 
 
-def planar_description(path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -> str:
+def planar_description(path: Path, urdf: urdf_tree.URDF, mapping: dict[str, str]) -> str:
     """The URDF text the model is built from: the leg joints limited (``fill_limits``), the meshes resolved.
 
     A mesh found by ``mesh_path`` gets its absolute path (so the text can be read from anywhere); the visual or
@@ -344,7 +341,7 @@ def planar_description(path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str])
     return ET.tostring(root, encoding="unicode")
 
 
-def fill_limits(root: ET.Element, path: Path, urdf: yourdfpy.URDF, mapping: dict[str, str]) -> None:
+def fill_limits(root: ET.Element, path: Path, urdf: urdf_tree.URDF, mapping: dict[str, str]) -> None:
     """Make every leg joint under ``root`` (a <robot> element) revolute and limited; warn once of the defaults.
 
     A ``continuous`` leg joint becomes ``revolute``; absent or zero ``effort``, ``velocity`` and range get
@@ -404,16 +401,16 @@ def sole_edges(corners: np.ndarray, tolerance: float = 1e-9) -> tuple[np.ndarray
     return toe, heel
 
 
-def _foot_boxes(link: yourdfpy.Link) -> np.ndarray | None:
+def _foot_boxes(link: urdf_tree.Link) -> np.ndarray | None:
     """Corners (8 k, 3) of the link's collision boxes, else of its visual boxes, in the link frame; None if none."""
     for shapes in (link.collisions, link.visuals):
-        boxes = [s for s in shapes if s.geometry is not None and s.geometry.box is not None]
+        boxes = [(s.origin, s.geometry.box) for s in shapes if s.geometry.box is not None]
         if boxes:
-            return np.vstack([box_corners(s.origin, s.geometry.box.size) for s in boxes])
+            return np.vstack([box_corners(origin, box.size) for origin, box in boxes])
     return None
 
 
-def _add_sole_frames(model: pin.Model, urdf: yourdfpy.URDF, mapping: dict[str, str], explicit: set[str]) -> None:
+def _add_sole_frames(model: pin.Model, urdf: urdf_tree.URDF, mapping: dict[str, str], explicit: set[str]) -> None:
     """Add toe and heel frames from the foot's box where the URDF has neither and the mapping names neither.
 
     The points are the box's front-bottom and back-bottom edges at q = 0 (``sole_edges``), in world axes.

@@ -11,7 +11,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
 from . import starts as portfolio
@@ -68,6 +67,8 @@ def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_i
         # JSON has no inf: a solve that never solved a QP has no KKT error (null).
         return {"x": result.x, "status": result.status, "message": result.message, "iterations": result.nit,
                 "evaluations": result.nfev, "kkt_error": result.kkt_error if math.isfinite(result.kkt_error) else None}
+    from scipy.optimize import minimize  # imported where SLSQP runs (``import scipy.optimize`` takes 0.3 s)
+
     scipy_result = minimize(
         problem.objective, x0, method="SLSQP", jac=nlp.gradient, bounds=[(-1.0, 1.0)] * problem.layout.size,
         constraints=[{"type": "eq", "fun": problem.equalities, **({"jac": nlp.eq_jacobian} if exact else {})},
@@ -113,6 +114,8 @@ def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
     times ``FEASIBILITY_TOLERANCE`` of the feasible set (reported as converged): phase 1 needs a feasible point,
     not the most feasible one.
     """
+    from scipy.optimize import minimize  # imported where SLSQP runs
+
     n = len(y0)
 
     def violations(z: np.ndarray) -> np.ndarray:

@@ -121,10 +121,10 @@ def _planar_segment(inertia: pin.Inertia, origin: np.ndarray) -> Body:
 def _sole(path: Path, data: pin.Data, model: pin.Model, side: str, ankle: np.ndarray) -> np.ndarray:
     """Toe and heel (2, 3) from the ankle, world axes, from the collision box of the Talos sole link."""
     link = parse_urdf(path).link_map[SOLE_LINK.format(side=side)]
-    boxes = [c for c in link.collisions if c.geometry.box is not None]
+    boxes = [(c.origin, c.geometry.box) for c in link.collisions if c.geometry.box is not None]
     if not boxes:
         raise RobotDescriptionError(f"{path}: link {link.name} has no collision box to take the sole from")
-    corners = np.vstack([box_corners(c.origin, c.geometry.box.size) for c in boxes])
+    corners = np.vstack([box_corners(origin, box.size) for origin, box in boxes])
     placement = data.oMf[model.getFrameId(link.name)]
     toe, heel = sole_edges(corners @ placement.rotation.T + placement.translation)
     return np.array([toe - ankle, heel - ankle])

@@ -1,4 +1,4 @@
-"""Validation of a planar-biped URDF before Pinocchio reads it (parsed with yourdfpy).
+"""Validation of a planar-biped URDF before Pinocchio reads it (its tree read by ``urdf_tree``).
 
 Each problem raises one exception whose message names the element and says how to fix it; what can be loaded
 anyway (a mesh file that is not there) is a warning.
@@ -15,27 +15,24 @@ import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from . import urdf_tree
 from .errors import InvalidInertia, NonPlanarJoint, NotABiped, RobotDescriptionError, RobotDescriptionWarning
-
-if TYPE_CHECKING:
-    import yourdfpy  # imported where a URDF is parsed: it takes 0.5 s (trimesh)
 
 PLANAR_TOLERANCE = 1e-9
 """Largest deviation accepted between a joint's axis (and its origin's y axis) and +y."""
 
 
-def parse_urdf(path: Path) -> yourdfpy.URDF:
+def parse_urdf(path: Path) -> urdf_tree.URDF:
     """Parse a URDF file without loading meshes.
 
-    The XML is read first by the standard library, so a malformed file gets one message naming its line (and
-    yourdfpy, whose parser would print its own recovery lines, never sees it).
+    Read by the standard library (``urdf_tree``), so a malformed file gets one message naming its line.
 
     Raises:
-        RobotDescriptionError: not well-formed XML, no ``<robot>`` root element, or not readable by yourdfpy.
+        RobotDescriptionError: not well-formed XML, no ``<robot>`` root element, or an element that cannot be read
+            (a number that is not one, a joint without its links).
 
     """
     try:
@@ -47,16 +44,14 @@ def parse_urdf(path: Path) -> yourdfpy.URDF:
                                     "fix the file (is it complete?)") from error
     if root.tag != "robot":
         raise RobotDescriptionError(f"{path}: the root element is <{root.tag}>, not <robot>: this is not a URDF")
-    import yourdfpy
-
     try:
-        return yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
-    except Exception as error:
+        return urdf_tree.read(root)
+    except ValueError as error:
         raise RobotDescriptionError(f"{path}: not a readable URDF ({error}); check its elements against the URDF "
                                     "specification") from error
 
 
-def _moving_below(robot: yourdfpy.Robot, link: str) -> list[yourdfpy.Joint]:
+def _moving_below(robot: urdf_tree.Robot, link: str) -> list[urdf_tree.Joint]:
     """The moving joints reached from ``link`` through fixed joints only (the next joints of a chain)."""
     found = []
     for joint in robot.joints:
@@ -66,7 +61,7 @@ def _moving_below(robot: yourdfpy.Robot, link: str) -> list[yourdfpy.Joint]:
     return found
 
 
-def _chain(robot: yourdfpy.Robot, start: yourdfpy.Joint) -> tuple[list[yourdfpy.Joint], list[yourdfpy.Joint]]:
+def _chain(robot: urdf_tree.Robot, start: urdf_tree.Joint) -> tuple[list[urdf_tree.Joint], list[urdf_tree.Joint]]:
     """The moving joints from ``start`` down while the chain does not branch, and the joints where it branches."""
     chain = [start]
     while len(below := _moving_below(robot, chain[-1].child)) == 1:
@@ -74,13 +69,13 @@ def _chain(robot: yourdfpy.Robot, start: yourdfpy.Joint) -> tuple[list[yourdfpy.
     return chain, below
 
 
-def _describe(chain: list[yourdfpy.Joint], branches: list[yourdfpy.Joint]) -> str:
+def _describe(chain: list[urdf_tree.Joint], branches: list[urdf_tree.Joint]) -> str:
     """``hip → knee → ankle``, with ``(branches into a, b)`` where the chain branches."""
     text = " → ".join(joint.name for joint in chain)
     return text + (f" (branches into {', '.join(j.name for j in branches)})" if branches else "")
 
 
-def leg_chains(robot: yourdfpy.Robot, root: str) -> list[list[str]]:
+def leg_chains(robot: urdf_tree.Robot, root: str) -> list[list[str]]:
     """The two legs as chains of moving joint names, from the torso ``root`` down.
 
     Raises:
@@ -129,7 +124,7 @@ def mesh_path(filename: str, urdf_path: Path) -> Path | None:
     return next((c for c in candidates if c.is_file()), None)
 
 
-def _meshes(robot: yourdfpy.Robot) -> Iterator[tuple[str, str, str]]:
+def _meshes(robot: urdf_tree.Robot) -> Iterator[tuple[str, str, str]]:
     """(link, "visual" or "collision", filename) of every mesh of the URDF."""
     for link in robot.links:
         for kind, shapes in (("visual", link.visuals), ("collision", link.collisions)):
@@ -138,7 +133,7 @@ def _meshes(robot: yourdfpy.Robot) -> Iterator[tuple[str, str, str]]:
                     yield link.name, kind, shape.geometry.mesh.filename
 
 
-def warn_missing_meshes(urdf: yourdfpy.URDF, path: Path) -> list[str]:
+def warn_missing_meshes(urdf: urdf_tree.URDF, path: Path) -> list[str]:
     """Warn once per mesh file that cannot be found (the model is loaded without it); return those files."""
     missing = []
     for link, kind, filename in _meshes(urdf.robot):
@@ -152,7 +147,7 @@ def warn_missing_meshes(urdf: yourdfpy.URDF, path: Path) -> list[str]:
     return missing
 
 
-def check_urdf(path: Path, root: str = "torso") -> yourdfpy.URDF:
+def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
     """Check that a URDF describes a planar biped: root link, two legs of three joints, axes, masses, inertias.
 
     Raises:
@@ -190,7 +185,7 @@ def check_urdf(path: Path, root: str = "torso") -> yourdfpy.URDF:
         inertial = link.inertial
         if inertial is None:
             continue
-        if inertial.mass is None or not inertial.mass > 0.0:
+        if not inertial.mass > 0.0:
             raise InvalidInertia(link.name, f"mass {inertial.mass} kg is not positive")
         eigenvalues = np.linalg.eigvalsh(np.asarray(inertial.inertia, dtype=float))
         if not np.all(eigenvalues > 0.0):
