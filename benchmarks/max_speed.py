@@ -14,7 +14,7 @@ from pathlib import Path
 
 from biped_gaits.optimize import optimize
 from biped_gaits.result import GaitResult
-from biped_gaits.sweep import max_speed
+from biped_gaits.sweeps import max_speed
 
 REFERENCE = Path(__file__).resolve().parents[1] / "tests" / "data"
 

@@ -4,10 +4,10 @@ The five calls of a session: ``load_robot``, ``optimize`` (one gait at one speed
 ``sweep`` (gaits over speeds into a resumable directory), ``check_result`` (re-check a result from its URDF),
 and ``GaitProblem`` (the nonlinear program itself, for another solver).
 
-The names are imported when first used (Pinocchio, SciPy's optimizers and the URDF parser take most of a
-second), so ``import biped_gaits`` and the command line's ``--help`` start at once. ``biped_gaits.optimize``
-and ``biped_gaits.sweep`` are the functions; their modules are ``import biped_gaits.optimize`` /
-``from biped_gaits.sweep import sweep_gait`` as usual.
+The names are imported when first used (Pinocchio and SciPy take most of a second), so ``import biped_gaits``
+and the command line's ``--help`` start at once. ``biped_gaits.optimize`` is the function, also after
+``import biped_gaits.optimize`` (its module); ``biped_gaits.sweep`` is defined in ``biped_gaits.sweeps``.
+``dir(biped_gaits)`` lists the API alone (``__all__``).
 """
 
 from __future__ import annotations
@@ -38,11 +38,11 @@ if TYPE_CHECKING:
     from .optimize import optimize
     from .problem import GaitProblem
     from .result import GaitResult
-    from .sweep import sweep
+    from .sweeps import sweep
     from .verify import check_result
 
 LAZY = {"Biped": "biped", "load_robot": "biped", "shipped_robots": "biped", "optimize": "optimize",
-        "GaitProblem": "problem", "GaitResult": "result", "sweep": "sweep", "check_result": "verify"}
+        "GaitProblem": "problem", "GaitResult": "result", "sweep": "sweeps", "check_result": "verify"}
 """The root API imported on first use: name to the module that defines it."""
 
 __all__ = [
@@ -80,14 +80,14 @@ def __getattr__(name: str) -> Any:
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+    return sorted(__all__)
 
 
 class _Package(types.ModuleType):
-    """The package, whose functions ``optimize`` and ``sweep`` stay themselves when their modules are imported.
+    """The package, whose function ``optimize`` stays itself when its module ``biped_gaits.optimize`` is imported.
 
-    Importing a submodule sets the package's attribute of that name to the module (``import biped_gaits.sweep``
-    would make ``biped_gaits.sweep`` the module); here it is set to the module's function of the same name.
+    Importing a submodule sets the package's attribute of that name to the module (``import biped_gaits.optimize``
+    would make ``biped_gaits.optimize`` the module); here it is set to the module's function of the same name.
     """
 
     def __setattr__(self, name: str, value: Any) -> None:

@@ -15,7 +15,7 @@ JointRange = tuple[str, float | None, float | None]
 DEFAULT_STARTS = 2
 """How many starts ``optimize`` tries by default (the first of ``biped_gaits.starts.ordered``)."""
 PORTFOLIO_EVERY = 2
-"""A sweep (``biped_gaits.sweep.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
+"""A sweep (``biped_gaits.sweeps.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
 every ``PORTFOLIO_EVERY``-th speed from there (1: at every speed; 0: at the anchor only), each start alone,
 beside the continuation of the optima it carries; and wherever none of those ends optimal. With every 4th
 speed, table3's study left gait 6 from 0.8 to 1.1 m/s in a basin 0.6 to 3.2 % dearer than with the starts at

@@ -24,7 +24,7 @@ def no_solve(monkeypatch):
         raise AssertionError("the work started before the bad input was refused")
 
     monkeypatch.setattr(importlib.import_module("biped_gaits.optimize"), "optimize", refuse)  # run() imports it
-    monkeypatch.setattr(importlib.import_module("biped_gaits.sweep"), "optimize", refuse)  # the package's `sweep`
+    monkeypatch.setattr(importlib.import_module("biped_gaits.sweeps"), "optimize", refuse)
     # attribute is the function
 
 
@@ -117,7 +117,7 @@ def test_the_progress_bar_counts_results_and_ends_at_their_number(places, monkey
         progress(4, 30)
         return results
 
-    monkeypatch.setattr(importlib.import_module("biped_gaits.sweep"), "sweep", fake_sweep)
+    monkeypatch.setattr(importlib.import_module("biped_gaits.sweeps"), "sweep", fake_sweep)
     assert main(["sweep", "--gaits", "1,2,3,4,5,6", "--speeds", "0.4:1.2:0.1"]) == 0
     captured = capsys.readouterr()
     last = captured.err.replace("\r", "\n").strip().splitlines()[-1]

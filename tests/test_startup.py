@@ -28,14 +28,14 @@ def test_start_imports_no_heavy_module(code):
 
 def test_the_root_api_imports_on_first_use_and_keeps_its_functions():
     code = ("import biped_gaits, types\n"
-            "from biped_gaits.sweep import sweep_gait\n"  # the module behind biped_gaits.sweep, imported first
+            "from biped_gaits.sweeps import sweep_gait\n"  # the module behind biped_gaits.sweep, imported first
             "import biped_gaits.optimize\n"
             "assert callable(biped_gaits.sweep) and not isinstance(biped_gaits.sweep, types.ModuleType)\n"
             "assert callable(biped_gaits.optimize) and not isinstance(biped_gaits.optimize, types.ModuleType)\n"
             "from biped_gaits import GaitResult, check_result, load_robot, optimize, sweep\n"
-            "assert sweep.__module__ == 'biped_gaits.sweep' and optimize.__module__ == 'biped_gaits.optimize'\n"
+            "assert sweep.__module__ == 'biped_gaits.sweeps' and optimize.__module__ == 'biped_gaits.optimize'\n"
             "assert load_robot('table3').name == 'table3'\n"
-            "assert set(biped_gaits.__all__) <= set(dir(biped_gaits))\n"
+            "assert dir(biped_gaits) == sorted(biped_gaits.__all__)\n"
             "print('ok')")
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert run.stdout.strip() == "ok", run.stderr

@@ -9,7 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from biped_gaits.result import GaitResult
-from biped_gaits.sweep import largest_optimal_speeds
+from biped_gaits.sweeps import largest_optimal_speeds
 
 from .figures import result_figures
 from .sweep_figures import GAIT_LABELS, best_gait_per_speed, optimal_by_gait, sweep_figures

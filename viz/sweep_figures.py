@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
 
 from biped_gaits.result import GaitResult
-from biped_gaits.sweep import largest_optimal_speeds
+from biped_gaits.sweeps import largest_optimal_speeds
 
 from .figures import save_figure
 

@@ -55,7 +55,7 @@ def run(arguments: argparse.Namespace) -> int:
     from tqdm import tqdm
 
     from ..store import INDEX, Store
-    from ..sweep import largest_optimal_speeds, parse_speeds, sweep
+    from ..sweeps import largest_optimal_speeds, parse_speeds, sweep
 
     speeds = parse_speeds(arguments.speeds)
     try:
