@@ -31,6 +31,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from . import compiled
 from . import dynamics as dynamics_module
 from .biped import Biped
 from .charts import OMEGA
@@ -207,12 +208,32 @@ def record_motion(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | No
     quadratic in ``v``), ``computeRNEADerivatives`` with ``dynamics`` (its ``rnea`` is ``rhs``), and
     ``computeCentroidalDynamicsDerivatives`` with ``momentum_point`` (a fixed ground point (x, z)).
     """
-    model, data = biped.model, biped.data
     single = np.ndim(q) == 1
     q, v = np.atleast_2d(q), np.atleast_2d(v)
     a = np.zeros_like(q) if a is None else np.atleast_2d(a)
+    core = compiled.core()
+    passes = (_compiled_pass(core, biped, q, v, a, frames, dynamics, momentum_point) if core is not None
+              else _pinocchio_pass(biped, q, v, a, frames, dynamics, momentum_point))
+    partials, placements, by_q, by_v, mass, rhs, momentum_partials, momentum, centroidal_map, com, lever = passes
+    records = [_frame_record(biped, frame, partials[i], placements[i], v, a) for i, frame in enumerate(frames)]
+    dynamics_record = DynamicsRecord(by_q, by_v, dynamics_module.symmetric(mass), rhs) if dynamics else None
+    momentum_record = None
+    if momentum_point is not None:
+        momentum_q, rate_q, rate_v, rate_a = np.moveaxis(momentum_partials, 1, 0)
+        momentum_record = MomentumRecord(momentum_q, rate_q, rate_v, rate_a, momentum[:, 0], momentum[:, 1],
+                                         centroidal_map, com, lever)
+    result = MotionRecords(records, dynamics_record, momentum_record)
+    return _first(result) if single else result
+
+
+def _pinocchio_pass(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray, frames: Sequence[int], dynamics: bool,
+                    momentum_point: np.ndarray | None) -> tuple[Any, ...]:
+    """The loop of ``record_motion`` over the states (N, 9): Pinocchio's outputs, ``None`` where not asked for."""
+    model, data = biped.model, biped.data
     n, nv = q.shape
     partials, placements = np.empty((len(frames), n, 4, 3, nv)), np.empty((len(frames), n, 4, 4))
+    by_q: Any = None
+    by_v = mass = rhs = momentum_partials = momentum = centroidal_map = com = lever = by_q
     if dynamics:
         by_q, by_v, mass, rhs = np.empty((n, nv, nv)), np.empty((n, nv, nv)), np.empty((n, nv, nv)), np.empty((n, nv))
     if momentum_point is not None:
@@ -225,7 +246,7 @@ def record_motion(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | No
                 for j, partial in enumerate(pin.getFrameAccelerationDerivatives(model, data, frame, LOCAL)):
                     partials[i, k, j] = partial[PLANAR_SLICE]
                 placements[i, k] = pin.updateFramePlacement(model, data, frame).homogeneous
-        if dynamics:
+        if by_q is not None:
             by_q[k], by_v[k], mass[k] = pin.computeRNEADerivatives(model, data, q[k], v[k], a[k])
             rhs[k] = data.tau
         if momentum_point is not None:
@@ -234,15 +255,19 @@ def record_motion(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | No
             lever[k] = data.com[0][::2] - momentum_point
             centroidal_map[k] = pin.computeCentroidalMap(model, data, q[k])
             com[k] = pin.jacobianCenterOfMass(model, data, q[k])[::2]
-    records = [_frame_record(biped, frame, partials[i], placements[i], v, a) for i, frame in enumerate(frames)]
-    dynamics_record = DynamicsRecord(by_q, by_v, dynamics_module.symmetric(mass), rhs) if dynamics else None
-    momentum_record = None
-    if momentum_point is not None:
-        momentum_q, rate_q, rate_v, rate_a = np.moveaxis(momentum_partials, 1, 0)
-        momentum_record = MomentumRecord(momentum_q, rate_q, rate_v, rate_a, momentum[:, 0], momentum[:, 1],
-                                         centroidal_map, com, lever)
-    result = MotionRecords(records, dynamics_record, momentum_record)
-    return _first(result) if single else result
+    return partials, placements, by_q, by_v, mass, rhs, momentum_partials, momentum, centroidal_map, com, lever
+
+
+def _compiled_pass(core: Any, biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray, frames: Sequence[int],
+                   dynamics: bool, momentum_point: np.ndarray | None) -> tuple[Any, ...]:
+    """``_pinocchio_pass`` by the compiled core (``core/src/passes.cpp``): one call for all the states."""
+    n, nv = q.shape
+    out = core.record_motion(biped.model, biped.data, q, v, a, list(frames), dynamics,
+                             None if momentum_point is None else np.asarray(momentum_point, dtype=float))
+    shapes: list[tuple[int, ...] | None] = [(len(frames), n, 4, 3, nv), (len(frames), n, 4, 4)]
+    shapes += [(n, nv, nv)] * 3 + [(n, nv)] if dynamics else [None] * 4
+    shapes += [(n, 4, 6, nv), (n, 2, 6), (n, 6, nv), (n, 2, nv), (n, 2)] if momentum_point is not None else [None] * 5
+    return tuple(None if shape is None else np.reshape(array, shape) for array, shape in zip(out, shapes, strict=True))
 
 
 def _frame_record(biped: Biped, frame: int, partials: np.ndarray, placements: np.ndarray, v: np.ndarray,

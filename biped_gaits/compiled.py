@@ -1,0 +1,44 @@
+"""The compiled evaluation core, ``biped_gaits._core`` (C++ against Pinocchio's C++ API, ``core/``), or the Python one.
+
+The core runs the per-sample Pinocchio passes of a phase (``derivatives.record_motion``, ``charts.held_motion``)
+over all of its samples in one call; the Python loops beside them are the readable reference that the tests
+hold the core to. Set the environment variable ``BIPED_GAITS_EVALUATION=python`` (or call ``use("python")``) to
+evaluate with the reference alone, for instance to compare the two.
+"""
+
+from __future__ import annotations
+
+import os
+from types import ModuleType
+
+from .errors import InvalidInput
+
+VARIABLE = "BIPED_GAITS_EVALUATION"
+"""The environment variable that selects the evaluation: ``compiled`` (the default) or ``python``."""
+CHOICES = ("compiled", "python")
+
+_choice = os.environ.get(VARIABLE, "compiled")
+
+
+def use(choice: str) -> None:
+    """Evaluate with ``"compiled"`` (the core) or ``"python"`` (the reference) from now on."""
+    global _choice
+    if choice not in CHOICES:
+        raise InvalidInput(f"evaluation {choice!r}: choose one of {', '.join(CHOICES)} (environment {VARIABLE})")
+    _choice = choice
+
+
+def evaluation() -> str:
+    """The evaluation in use: ``"compiled"`` or ``"python"``."""
+    return _choice
+
+
+def core() -> ModuleType | None:
+    """The compiled core when it is the evaluation in use, else ``None``."""
+    if _choice == "python":
+        return None
+    if _choice != "compiled":
+        use(_choice)  # raises, naming the variable
+    from . import _core  # type: ignore[attr-defined]
+
+    return _core

@@ -1,0 +1,64 @@
+"""The compiled core (``biped_gaits._core``) against the Python reference: every value and Jacobian entry.
+
+Three robots, six gaits, at a kinematic start, a perturbed start and (table3) the shipped optima, with both
+evaluations of the same ``GaitProblem``; to ``RELATIVE`` of each entry's magnitude (at least 1).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from biped_gaits import GaitProblem, compiled, load_robot
+from biped_gaits.errors import InvalidInput
+from biped_gaits.result import GaitResult
+
+RELATIVE = 1e-10
+"""Largest difference between the two evaluations, relative to max(1, |reference|)."""
+DATA = Path(__file__).parent / "data"
+ROBOTS = {name: load_robot(name) for name in ("table3", "phema", "rabbit")}
+
+
+def evaluations(problem: GaitProblem, y: np.ndarray, choice: str) -> list[np.ndarray]:
+    """Every output of one evaluation with derivatives at ``y``, with ``choice`` in use."""
+    compiled.use(choice)
+    try:
+        problem.use_grids(problem.grids)  # empties the caches
+        return [np.atleast_1d(problem.objective(y)), problem.equalities(y), problem.inequalities(y),
+                problem.objective_gradient(y), problem.objective_gauss_newton(y), problem.equality_jacobian(y),
+                problem.inequality_jacobian(y)]
+    finally:
+        compiled.use("compiled")
+
+
+def assert_same(problem: GaitProblem, y: np.ndarray) -> None:
+    reference, core = evaluations(problem, y, "python"), evaluations(problem, y, "compiled")
+    for expected, actual in zip(reference, core, strict=True):
+        assert actual.shape == expected.shape
+        np.testing.assert_array_less(np.abs(actual - expected), RELATIVE * np.maximum(1.0, np.abs(expected)))
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("gait", range(1, 7))
+def test_the_core_evaluates_as_the_reference_at_starts(name, gait):
+    problem = GaitProblem(ROBOTS[name], gait, 0.8)
+    start = problem.initial_guess()
+    assert_same(problem, start)
+    perturbed = np.clip(start + 0.05 * np.random.default_rng(gait).standard_normal(start.size), -1.0, 1.0)
+    assert_same(problem, perturbed)
+
+
+@pytest.mark.parametrize("path", sorted(DATA.glob("table3_gait*.json")), ids=lambda p: p.stem)
+def test_the_core_evaluates_as_the_reference_at_optima(path):
+    result = GaitResult.load(path)
+    problem = GaitProblem(ROBOTS["table3"], result.gait, result.speed, result.gait_options())
+    optimum = problem.scaled(np.array(result.parameters))
+    assert_same(problem, optimum)
+    assert_same(problem, np.clip(optimum + 0.02 * np.random.default_rng(result.gait).standard_normal(optimum.size),
+                                 -1.0, 1.0))
+
+
+def test_an_unknown_evaluation_is_refused():
+    with pytest.raises(InvalidInput, match="BIPED_GAITS_EVALUATION"):
+        compiled.use("fortran")
+    assert compiled.evaluation() == "compiled"
