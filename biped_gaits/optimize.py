@@ -16,8 +16,10 @@ from threadpoolctl import threadpool_limits
 from . import starts as portfolio
 from .biped import Biped, load_robot
 from .errors import InvalidInput
+from .explain import explain_problem
 from .forks import checked_workers, default_workers, run_all
 from .gaits import GAITS, check_gait, layout, sampled_half_step
+from .limits import binding_statement
 from .options import DEFAULT_STARTS, GaitOptions
 from .problem import GaitProblem
 from .refinement import dense_check, refine
@@ -236,7 +238,8 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
         max_violation = max(grid.values())
         status, message = run["status"], run["message"]
         if status == "optimal" and not max_violation <= FEASIBILITY_TOLERANCE:
-            status, message = "failed", f"the solver stopped at a point violating constraints by {max_violation:.3g}"
+            status, message = "failed", (f"the solver stopped at a point violating constraints by {max_violation:.3g}: "
+                                         + binding_statement(problem.robot, problem.options, problem.evaluate(y)))
         if status == "optimal" or max_violation <= FEASIBILITY_TOLERANCE:
             break
         # Is there a feasible point at all? Minimize the violation from where the solver stopped; the start's
@@ -263,8 +266,8 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
             message += (f"; minimizing the violation from there and from the start reached {violation:.3g}"
                         f"{'' if converged else ' without converging'}"
                         f"{'' if regular else ' where the toe rotation has no time law (no evidence either way)'}")
-        worst = sorted(grid.items(), key=lambda item: -item[1])[:3]
-        message = f"{message}; largest violations: " + ", ".join(f"{k} {v:.3g}" for k, v in worst)
+        message = (f"{message}; largest violations: "
+                   + binding_statement(problem.robot, problem.options, problem.evaluate(y)))
         break
     return Attempt(start, settings.solver, status, message, y, grid_cost, iterations, evaluations,
                    time.perf_counter() - began, run.get("kkt_error"), max_violation)
@@ -459,6 +462,8 @@ def optimize(
         grid, grid_cost = _violations(problem, y)
         dense, cost = _violations(problem, y, dense=True)
         output = sampled_half_step(problem.robot, gait, problem.parameters(y), problem.options, output_samples)
+        refinement["instants"] = [phase_grid.instants.tolist() for phase_grid in problem.grids]
+        binding = explain_problem(problem, y).record() if run["status"] == "optimal" else {}
     optimal_costs = [a.grid_cost for a in attempts if a.status == "optimal"]
     solver_record = {
         "name": solver, "time_s": time.perf_counter() - began, "grid_cost": grid_cost,
@@ -477,4 +482,5 @@ def optimize(
         options=asdict(problem.options),
         violations={"grid": max(grid.values()), "between_grid_points": max(dense.values()),
                     **{f"grid.{k}": v for k, v in grid.items()}},
+        limits=binding,
     )

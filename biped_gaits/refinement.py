@@ -31,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from .gaits import HalfStep, half_step
+from .limits import binding_statement
 from .options import GaitOptions
 from .problem import GaitProblem
 from .quadrature import PhaseGrid
@@ -137,7 +138,8 @@ def refine(problem: GaitProblem, run: dict[str, Any], solve: Solve, tolerance: f
         if record["rounds"] >= rounds:
             return {**run, **totals, "status": "failed", "message": (
                 f"{run['message']}; a constraint is violated by {record['violations'][-1]:.3g} between the grid "
-                f"points after {record['rounds']} refinement rounds")}, record
+                f"points after {record['rounds']} refinement rounds: "
+                f"{binding_statement(problem.robot, problem.options, dense)}")}, record
         previous = problem.grids
         problem.use_grids(tuple(PhaseGrid.build(problem.options.samples, np.union1d(old.instants, new))
                                 for old, new in zip(previous, found, strict=True)))

@@ -89,6 +89,8 @@ class GaitResult:
     violations: dict[str, float] = field(default_factory=dict)
     options: dict[str, Any] = field(default_factory=dict)
     parameter_names: list[str] = field(default_factory=list)
+    limits: dict[str, Any] = field(default_factory=dict)
+    """What binds at an optimum and what each limit costs (``explain.Explanation.record``); empty otherwise."""
     schema: str = SCHEMA
 
     @property
