@@ -172,7 +172,7 @@ def _where(rows: list[Row], bounds: list[Any]) -> list[str]:
         places.setdefault(place, {}).setdefault(row.what, []).append(row.t)
     out = []
     for place, whats in places.items():
-        parts = [f"{what} at t = {', '.join(f'{t:.3f}' for t in sorted(set(times)))} s"
+        parts = [f"{what} at t = {', '.join(dict.fromkeys(f'{t:.3f}' for t in sorted(times)))} s"
                  for what, times in whats.items()]
         out.append(f"{place}: " + "; ".join(parts))
     out += [f"parameter {bound.label} at its {bound.side} bound" for bound in bounds]
@@ -239,3 +239,24 @@ def resolve_with_limit(problem: GaitProblem, y: np.ndarray, key: str, value: flo
     start = np.clip(changed.scaled(problem.parameters(y)), -1.0, 1.0)
     run = solve(changed.nlp(), start, tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2)
     return run.status, float(changed.evaluate(run.x).cost)
+
+
+def format_explanation(explanation: Explanation) -> str:
+    """The binding limits in words, one per line with where they bind below, most expensive first."""
+    lines = [f"cost {explanation.cost:.6g} N² m s on the optimizer's grid; the multipliers certify the optimum to "
+             f"{explanation.stationarity:.1e} (stationarity relative to the gradient)"]
+    if not explanation.bindings:
+        lines.append("no limit binds: an unconstrained optimum")
+    for binding in explanation.bindings:
+        limit = binding.limit
+        joints = f" ({', '.join(limit.joints)})" if limit.joints else ""
+        if binding.sensitivity is None or binding.relative is None:
+            value = "" if limit.value is None else f" {limit.value:.4g} {limit.unit}"
+            lines.append(f"{limit.name}{value}{joints}: binds (multiplier {binding.multiplier:.3g}); no value to "
+                         "change")
+        else:
+            per = f"per {limit.unit}" if limit.unit else "per unit"
+            lines.append(f"{limit.name} {limit.value:.4g} {limit.unit}{joints}: {binding.sensitivity:+.4g} N² m s "
+                         f"{per} ({binding.relative:+.3g} % per +1 %)".replace("  ", " "))
+        lines += [f"    {where}" for where in binding.where]
+    return "\n".join(lines)

@@ -285,20 +285,20 @@ def _phase_row(robot: Biped, options: GaitOptions, stance: str, name: str, colum
         foot = {"support": f"{stance} foot", "back_support": f"{stance} toe", "front_support": f"{swing} heel"}[name]
         if column == 0:
             return "min_normal_force", f"normal force on the {foot}", weight, "N", "offset"
-        return "friction", f"tangential force on the {foot} (|fx| − μ fz)", weight, "N", None
+        return "friction", f"friction on the {foot} (|fx| − μ fz)", weight, "N", None
     if name == "zmp":
         end = "toe" if column == 0 else "heel"
         leg = robot.legs[stance]
-        return end, f"ZMP of the {stance} foot past its {end}", leg.toe_length + leg.heel_length, "m", "offset"
+        return end, f"{stance} foot's ZMP ({end} side)", leg.toe_length + leg.heel_length, "m", "offset"
     if name == "clearance":
         point = "toe" if column == 0 else "heel"
-        return "clearance", f"{swing} {point} below its clearance curve", options.clearance, "m", None
+        return "clearance", f"{swing} {point}'s clearance", options.clearance, "m", None
     if name == "heel_above_ground":
-        return "heel_above_ground", f"{stance} foot pitch below 0 in toe rotation", 1.0, "rad", None
+        return "heel_above_ground", f"{stance} heel's height in toe rotation", 1.0, "rad", None
     if name in ("path_inertia", "path_momentum"):
         return "time_law", f"toe rotation's {name.replace('_', ' ')} (eq. (24))", 1.0, "(scaled)", None
     if name == "feet_above_ground":
-        return "feet_above_ground", f"{'back heel' if column == 0 else 'front toe'} below the ground", 1.0, "rad", None
+        return "feet_above_ground", f"{'back heel' if column == 0 else 'front toe'} above the ground", 1.0, "rad", None
     if name == "reach":
         return "reach", "the legs' reach in double support", robot.leg_length**2, "m²", None
     return name, name, 1.0, "(scaled)", None
@@ -307,17 +307,17 @@ def _phase_row(robot: Biped, options: GaitOptions, stance: str, name: str, colum
 def _boundary_row(robot: Biped, options: GaitOptions, step: HalfStep, name: str, k: int) -> RowSpec:
     """The limit, description and scale of row ``k`` of a boundary constraint ``name``."""
     if name == "toe_rotation":
-        return "min_toe_rotation", "toe rotation shorter than its floor", options.min_toe_rotation, "s", None
+        return "min_toe_rotation", "toe rotation's duration", options.min_toe_rotation, "s", None
     if name == "reach":
         return "reach", ("the legs' reach at touchdown" if k == 0 else "the legs' reach at the double support's "
                          "end"), robot.leg_length**2, "m²", None
     if name == "impact":
         leaving = 1 if step.phases[-1].kind == "toe_rotation" else 2
-        labels = [("impulse_normal", "impact impulse downward"), ("friction", "impact impulse outside the cone"),
-                  ("friction", "impact impulse outside the cone"), ("toe", "impact centre of pressure past the toe"),
-                  ("heel", "impact centre of pressure past the heel")]
-        labels += [("take_off", f"old stance {point} not leaving upward") for point in ("toe", "heel")[:leaving]]
-        labels += [("landing", f"landing {point} not coming down") for point in ("toe", "heel")]
+        labels = [("impulse_normal", "impact impulse upward"), ("friction", "impact impulse in the friction cone"),
+                  ("friction", "impact impulse in the friction cone"), ("toe", "impact centre of pressure (toe side)"),
+                  ("heel", "impact centre of pressure (heel side)")]
+        labels += [("take_off", f"old stance {point} leaving upward") for point in ("toe", "heel")[:leaving]]
+        labels += [("landing", f"landing {point} coming down") for point in ("toe", "heel")]
         key, what = labels[k]
         return key, what, 1.0, "(scaled)", None
     return name, name, 1.0, "(scaled)", None

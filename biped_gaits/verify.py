@@ -59,6 +59,9 @@ class Check:
     ``CONSTRAINT_REFERENCES`` (≤ 0: it holds, with that margin)."""
     toe_rotation: bool = False
     """Whether the result has a toe rotation (the figures ``TOE_FIGURES`` are checked only then)."""
+    where: dict[str, str] = field(default_factory=dict)
+    """Per constraint, where its largest value is: the joint or contact, its value against the limit, the phase
+    and the instant, e.g. ``left_hip 2.31 rad/s (limit 2.09) in phase 0 (flat_foot) at t = 0.123 s``."""
 
     @property
     def ok(self) -> bool:
@@ -92,6 +95,7 @@ class Check:
         lines.append(f"{'constraint':24} {'over limit':>13}  verdict, relative to the limit")
         for name, value in self.violations.items():
             lines.append(f"{name:24} {100 * value:+12.3g}%  {_constraint_verdict(name, value)}")
+            lines += [f"{'':26}at {self.where[name]}"] if name in self.where else []
         exceeded = self.exceeded()
         if exceeded:
             name, worst = max(exceeded.items(), key=lambda item: item[1])
@@ -134,8 +138,23 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
     scale = float(robot.torque_limit.max())
     effort = 0.0
 
-    def worst(name: str, values: np.ndarray) -> None:
-        check.violations[name] = max(check.violations.get(name, -np.inf), float(np.max(values)))
+    def worst(name: str, values: np.ndarray, phase: int, t: np.ndarray) -> tuple[int, int] | None:
+        """Keep the largest of ``values`` (N,) or (N, k) of phase ``phase`` (one row: the phase as a whole).
+
+        Returns its sample and column where it is the largest so far (``where`` then names the phase and the
+        instant; the caller puts what is limited in front), else None.
+        """
+        rows = np.asarray(values, dtype=float).reshape(len(values), -1)
+        k, column = (int(i) for i in np.unravel_index(int(np.argmax(rows)), rows.shape))
+        if not float(rows[k, column]) > check.violations.get(name, -np.inf):
+            return None
+        check.violations[name] = float(rows[k, column])
+        instant = f" at t = {t[k]:.3f} s" if len(rows) == len(t) else ""
+        check.where[name] = f"in phase {phase} ({result.phases[phase]['kind']}){instant}"
+        return k, column
+
+    def name_it(name: str, text: str) -> None:
+        check.where[name] = f"{text} {check.where[name]}"
 
     single = [i for i, p in enumerate(result.phases) if p["kind"] != "double_support"]
     swing = robot.legs["right" if result.phases[0]["stance_leg"] == "left" else "left"]
@@ -175,21 +194,34 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
                 check.under_actuation = max(check.under_actuation, balance)
         weights = simpson(np.eye(len(t)), x=t, axis=0)
         effort += float(weights @ np.einsum("ij,ij->i", tau, tau))
-        worst("torque", np.abs(tau) / robot.torque_limit - 1.0)
-        worst("joint_velocity", np.abs(v[:, 3:]) / robot.velocity_limit - 1.0)
-        worst("joint_range", np.maximum(q[:, 3:] - robot.upper, robot.lower - q[:, 3:]) / (robot.upper - robot.lower))
+        names = robot.joint_names
+        if at := worst("torque", np.abs(tau) / robot.torque_limit - 1.0, index, t):
+            name_it("torque", f"{names[at[1]]} {abs(tau[at]):.6g} N m (limit {robot.torque_limit[at[1]]:.4g})")
+        if at := worst("joint_velocity", np.abs(v[:, 3:]) / robot.velocity_limit - 1.0, index, t):
+            k, j = at
+            name_it("joint_velocity", f"{names[j]} {abs(v[k, 3 + j]):.6g} rad/s (limit {robot.velocity_limit[j]:.4g})")
+        span = robot.upper - robot.lower
+        if at := worst("joint_range", np.maximum(q[:, 3:] - robot.upper, robot.lower - q[:, 3:]) / span, index, t):
+            k, j = at
+            name_it("joint_range", f"{names[j]} {q[k, 3 + j]:.4g} rad (range {robot.lower[j]:.4g} to "
+                                   f"{robot.upper[j]:.4g})")
         weight = robot.mass * robot.gravity
         for c in phase["contacts"]:
             force = np.asarray(c["force"])
-            worst("normal_force", (options.min_normal_force - force[:, 1]) / weight)
-            worst("friction", (np.abs(force[:, 0]) - robot.friction * force[:, 1]) / weight)
+            if at := worst("normal_force", (options.min_normal_force - force[:, 1]) / weight, index, t):
+                name_it("normal_force", f"{c['body']} {force[at[0], 1]:.4g} N (floor {options.min_normal_force:.4g})")
+            if at := worst("friction", (np.abs(force[:, 0]) - robot.friction * force[:, 1]) / weight, index, t):
+                fx, fz = force[at[0]]
+                name_it("friction", f"{c['body']} |fx| {abs(fx):.4g} N, μ fz {robot.friction * fz:.4g} N")
         if phase["kind"] == "toe_rotation" and options.min_toe_rotation > 0.0:
-            worst("toe_rotation", np.array([1.0 - (t[-1] - t[0]) / options.min_toe_rotation]))
+            if worst("toe_rotation", np.array([1.0 - (t[-1] - t[0]) / options.min_toe_rotation]), index, t):
+                name_it("toe_rotation", f"{t[-1] - t[0]:.4g} s (floor {options.min_toe_rotation:.4g})")
         if phase["kind"] == "flat_foot":
             leg = robot.legs[phase["stance_leg"]]
             cop = np.asarray(phase["contacts"][0]["point"])[:, 0]
             length = leg.toe_length + leg.heel_length
-            worst("zmp", np.maximum(cop - leg.toe_length, -leg.heel_length - cop) / length)
+            if at := worst("zmp", np.maximum(cop - leg.toe_length, -leg.heel_length - cop) / length, index, t):
+                name_it("zmp", f"ZMP at x = {cop[at[0]]:.4g} m (sole {-leg.heel_length:.4g} to {leg.toe_length:.4g} m)")
         if phase["kind"] != "double_support":
             for k in range(len(t)):
                 points = swing_points(q[k])
@@ -197,7 +229,10 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
                 span = window[1] - window[0]
                 fraction = np.clip((coordinate - window[0]) / np.where(span > 0, span, np.inf), 0.0, 1.0)
                 floor = options.clearance * np.sin(np.pi * fraction)
-                worst("clearance", (floor - points[:, 1]) / options.clearance)
+                if at := worst("clearance", ((floor - points[:, 1]) / options.clearance)[None, :], index, t[k:k + 1]):
+                    end = at[1]
+                    name_it("clearance", f"swing {('toe', 'heel')[end]} {1e3 * points[end, 1]:.4g} mm high "
+                                         f"(curve {1e3 * floor[end]:.4g} mm)")
     check.cost_relative_error = abs(effort / result.step_length - result.cost) / result.cost
     first = result.phase_arrays(0)
     last = result.phase_arrays(len(result.phases) - 1)

@@ -12,10 +12,10 @@ from contextlib import contextmanager
 from typing import Any
 
 from ..errors import BipedGaitsError, BipedGaitsWarning
-from . import check, optimize, play, plot, report, robots, sweep
+from . import check, explain, optimize, play, plot, report, robots, sweep
 from .common import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 
-COMMANDS = (robots, optimize, sweep, plot, report, play, check)
+COMMANDS = (robots, optimize, sweep, plot, report, play, check, explain)
 """The subcommands, in the order ``--help`` lists them."""
 
 EPILOG = """examples:
@@ -23,6 +23,7 @@ EPILOG = """examples:
   biped-gaits optimize --gait 1 --speed 0.5 --out g1.json --plots plots/
   biped-gaits optimize --robot my_biped.urdf --gait 4 --speed 1.0
   biped-gaits check g1.json                            re-check its physics from the URDF and the file alone
+  biped-gaits explain g1.json                          what limits it, and what each limit costs
   biped-gaits play g1.json                             watch it in the browser (meshcat, Ctrl-C to stop)
   biped-gaits play g1.json --html g1.html              the same as one self-contained HTML page
   biped-gaits sweep --gaits 1,4 --speeds 0.2:1.2:0.2 && biped-gaits report    both in sweep/table3
