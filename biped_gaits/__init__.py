@@ -1,12 +1,14 @@
 """biped_gaits: optimal cyclic walking gaits of planar bipeds with feet, on Pinocchio.
 
-The five calls of a session: ``load_robot``, ``optimize`` (one gait at one speed, a ``GaitResult``),
+The calls of a session: ``load_robot``, ``optimize`` (one gait at one speed, a ``GaitResult``),
 ``sweep`` (gaits over speeds into a resumable directory), ``check_result`` (re-check a result from its URDF),
-and ``GaitProblem`` (the nonlinear program itself, for another solver).
+``explain`` (what limits an optimal gait, and what each limit costs), and ``GaitProblem`` (the nonlinear program
+itself, for another solver).
 
 The names are imported when first used (Pinocchio and SciPy take most of a second), so ``import biped_gaits``
 and the command line's ``--help`` start at once. ``biped_gaits.optimize`` is the function, also after
-``import biped_gaits.optimize`` (its module); ``biped_gaits.sweep`` is defined in ``biped_gaits.sweeps``.
+``import biped_gaits.optimize`` (its module); ``biped_gaits.sweep`` is defined in ``biped_gaits.sweeps``,
+``biped_gaits.explain`` in ``biped_gaits.explanations``.
 ``dir(biped_gaits)`` lists the API alone (``__all__``).
 """
 
@@ -35,6 +37,7 @@ from .errors import (
 
 if TYPE_CHECKING:
     from .biped import Biped, load_robot, shipped_robots
+    from .explanations import explain
     from .optimize import optimize
     from .problem import GaitProblem
     from .result import GaitResult
@@ -42,7 +45,8 @@ if TYPE_CHECKING:
     from .verify import check_result
 
 LAZY = {"Biped": "biped", "load_robot": "biped", "shipped_robots": "biped", "optimize": "optimize",
-        "GaitProblem": "problem", "GaitResult": "result", "sweep": "sweeps", "check_result": "verify"}
+        "GaitProblem": "problem", "GaitResult": "result", "sweep": "sweeps", "check_result": "verify",
+        "explain": "explanations"}
 """The root API imported on first use: name to the module that defines it."""
 
 __all__ = [
@@ -63,6 +67,7 @@ __all__ = [
     "UnknownGait",
     "UnknownRobot",
     "check_result",
+    "explain",
     "load_robot",
     "optimize",
     "shipped_robots",

@@ -16,7 +16,7 @@ from threadpoolctl import threadpool_limits
 from . import starts as portfolio
 from .biped import Biped, load_robot
 from .errors import InvalidInput
-from .explain import explain_problem
+from .explanations import explain_problem
 from .forks import checked_workers, default_workers, run_all
 from .gaits import GAITS, check_gait, layout, sampled_half_step
 from .limits import binding_statement

@@ -28,7 +28,7 @@ def add(commands: Commands) -> None:
 def run(arguments: argparse.Namespace) -> int:
     """Print the binding limits and their costs."""
     from ..errors import InvalidInput
-    from ..explain import explain, format_explanation
+    from ..explanations import explain, format_explanation
     from ..result import GaitResult
     from .common import EXIT_NOT_OPTIMAL
 
