@@ -183,8 +183,9 @@ class Biped:
                     lower[index] = lower[index] if low is None else low
                     upper[index] = upper[index] if high is None else high
                     if not lower[index] < upper[index]:
-                        raise InvalidInput(f"joint range of '{joint}' on {self.name}: {lower[index]:g} to "
-                                           f"{upper[index]:g} rad is empty; give a lower end below the upper end")
+                        raise InvalidInput(f"joint range of '{joint}' on {self.name}: {math.degrees(lower[index]):g}° "
+                                           f"to {math.degrees(upper[index]):g}° is empty; give a lower end below "
+                                           "the upper end")
             self._variants[key] = replace(self, lower=lower, upper=upper)
         return self._variants[key]
 

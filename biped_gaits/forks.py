@@ -19,6 +19,8 @@ from typing import Any, TypeVar
 from .errors import InvalidInput
 
 Result = TypeVar("Result")
+INTERRUPTED_EXIT = 130
+"""A child's exit code on Ctrl-C: 128 + SIGINT, as the command line's."""
 
 
 def checked_workers(workers: int | None) -> int | None:
@@ -103,6 +105,13 @@ def _outcome(call: Callable[[], Result]) -> tuple[bool, Any]:
 
 
 def _serve(sender: Any, calls: list[Callable[[], Any]]) -> None:
-    """In a child: run ``calls`` in order and send their outcomes back."""
-    sender.send([_outcome(call) for call in calls])
-    sender.close()
+    """In a child: run ``calls`` in order and send their outcomes back.
+
+    Ctrl-C reaches the whole process group: the parent says so, and the child ends without a word (no
+    ``Process ForkProcess-1: Traceback``), with the shell's code for SIGINT.
+    """
+    try:
+        sender.send([_outcome(call) for call in calls])
+        sender.close()
+    except KeyboardInterrupt:
+        os._exit(INTERRUPTED_EXIT)

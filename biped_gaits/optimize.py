@@ -20,7 +20,7 @@ from .explanations import explain_problem
 from .forks import checked_workers, default_workers, run_all
 from .gaits import GAITS, check_gait, layout, sampled_half_step
 from .limits import binding_statement
-from .options import DEFAULT_STARTS, GaitOptions
+from .options import DEFAULT_STARTS, GaitOptions, check_output_samples
 from .problem import GaitProblem
 from .refinement import dense_check, refine
 from .result import GaitResult, phase_records, robot_record, transition_records
@@ -404,8 +404,7 @@ def optimize(
     gait = check_gait(gait)
     if not isinstance(speed, int | float) or not math.isfinite(speed) or speed <= 0:
         raise InvalidInput(f"speed {speed!r} m/s: give a finite positive walking speed, e.g. 0.5")
-    if output_samples < 2:
-        raise InvalidInput(f"output_samples {output_samples}: give at least 2 output samples per phase")
+    check_output_samples(output_samples)
     if solver not in SOLVERS:
         raise InvalidInput(f"unknown solver '{solver}': give one of {', '.join(SOLVERS)}")
     if derivatives not in DERIVATIVES:

@@ -14,16 +14,32 @@ JointRange = tuple[str, float | None, float | None]
 ``None`` end keeps the URDF's."""
 DEFAULT_STARTS = 2
 """How many starts ``optimize`` tries by default (the first of ``biped_gaits.starts.ordered``)."""
-PORTFOLIO_EVERY = 2
+PORTFOLIO_EVERY = 1
 """A sweep (``biped_gaits.sweeps.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
-every ``PORTFOLIO_EVERY``-th speed from there (1: at every speed; 0: at the anchor only), each start alone,
-beside the continuation of the optima it carries; and wherever none of those ends optimal. With every 4th
-speed, table3's study left gait 6 from 0.8 to 1.1 m/s in a basin 0.6 to 3.2 % dearer than with the starts at
-every speed; over 0.5 to 1.3 m/s, every 2nd speed and every speed reach the same nine costs of gait 6, in 228
-and 275 s."""
+every ``PORTFOLIO_EVERY``-th speed from there (1, the default: at every speed; 0: at the anchor only), each start
+alone, beside the continuation of the optima it carries; and wherever none of those ends optimal. With the default
+starts at every speed, a sweep's result at a speed is at most ``optimize``'s default cost there (with every 2nd
+speed, table3's gait 4 at 1.2 m/s had ended 16 % dearer); ``benchmarks/sweep_vs_optimize.py`` measures it."""
+OUTPUT_SAMPLES = (3, 1000)
+"""Fewest and most output samples per phase (``optimize(output_samples=)``, ``--samples``): below 3 the cost by
+Simpson's rule does not re-check; the dense check uses 200, and memory grows with the samples."""
 PRESETS: dict[str, tuple[JointRange, ...]] = {"straight-knees": (("knee", 0.0, None),)}
 """Named ``joint_ranges``: ``straight-knees`` lets the knees stretch fully (the release before the 6° knee range
 of the paper robots)."""
+
+
+def check_output_samples(samples: object, what: str = "output_samples") -> int:
+    """``samples`` when it is a whole number within ``OUTPUT_SAMPLES``.
+
+    Raises:
+        InvalidInput: not a whole number, or outside ``OUTPUT_SAMPLES``; the message starts with ``what``.
+
+    """
+    low, high = OUTPUT_SAMPLES
+    if isinstance(samples, bool) or not isinstance(samples, int) or not low <= samples <= high:
+        raise InvalidInput(f"{what} {samples!r}: give {low} to {high} output samples per phase (the dense check "
+                           "uses 200)")
+    return samples
 
 
 @dataclass(frozen=True)

@@ -122,7 +122,14 @@ class GaitResult:
                 message names the field).
         """
         try:
-            document = json.loads(Path(path).read_text())
+            text = Path(path).read_text()
+            document = json.loads(text)
+        except json.JSONDecodeError as error:
+            if error.pos >= len(text.rstrip()) - 1:
+                raise ResultFileError(f"result file '{path}' is not complete JSON: it ends before the JSON does "
+                                      "(truncated? write it again)") from error
+            raise ResultFileError(f"'{path}' is not a result file: not JSON ({error.msg} at line {error.lineno}, "
+                                  f"column {error.colno})") from error
         except (OSError, ValueError) as error:
             raise ResultFileError(f"cannot read result file '{path}': {error}") from error
         if not isinstance(document, dict) or document.get("schema") != SCHEMA:

@@ -28,7 +28,7 @@ from .errors import InvalidInput
 from .files import SPEED_DIGITS
 from .gaits import check_gait
 from .optimize import optimize
-from .options import DEFAULT_STARTS, PORTFOLIO_EVERY
+from .options import DEFAULT_STARTS, OUTPUT_SAMPLES, PORTFOLIO_EVERY, check_output_samples
 from .problem import GaitProblem
 from .result import GaitResult
 from .starts import FLAT_FOOT_GAIT
@@ -545,9 +545,7 @@ def _checked_arguments(gaits: Iterable[int], speeds: Iterable[float], workers: i
     if isinstance(every, bool) or not isinstance(every, int) or every < 0:
         raise InvalidInput(f"portfolio every {every!r} speeds: give a whole number >= 0 (--portfolio-every; 1: at "
                            "every speed, 0: at the anchor only)")
-    samples = options.get("output_samples", 2)
-    if not isinstance(samples, int) or samples < 2:
-        raise InvalidInput(f"output samples {samples}: give at least 2 output samples per phase (--samples)")
+    check_output_samples(options.get("output_samples", OUTPUT_SAMPLES[0]), "output samples (--samples)")
     if scheduler is not None and not SCHEDULER_ADDRESS.match(scheduler):
         raise InvalidInput(f"scheduler '{scheduler}': give a Dask scheduler's address, e.g. tcp://host:8786")
     return gaits, speeds, options

@@ -147,6 +147,42 @@ def warn_missing_meshes(urdf: urdf_tree.URDF, path: Path) -> list[str]:
     return missing
 
 
+def _check_axes(robot: urdf_tree.Robot, root: str) -> None:
+    """Check that every moving joint turns about +y of the root link at q = 0.
+
+    A fixed joint may roll or yaw (an arm's or a sensor's mounting): it only matters through the axes of the
+    moving joints below it, which are checked with every rotation above them.
+
+    Raises:
+        NonPlanarJoint: a moving joint that is not revolute, or whose axis is not +y in the root's frame.
+    """
+    rotations = {root: np.eye(3)}
+    pending = list(robot.joints)
+    while pending:
+        ready = [joint for joint in pending if joint.parent in rotations]
+        if not ready:
+            return  # links that the root does not reach: the tree's own check has said so
+        for joint in ready:
+            pending.remove(joint)
+            own = np.eye(3) if joint.origin is None else np.asarray(joint.origin)[:3, :3]
+            rotations[joint.child] = rotations[joint.parent] @ own
+            if joint.type == "fixed":
+                continue
+            axis = np.asarray(joint.axis if joint.axis is not None else (1.0, 0.0, 0.0), dtype=float)
+            if joint.type not in ("revolute", "continuous"):
+                raise NonPlanarJoint(joint.name, axis.tolist(), f"it is a {joint.type} joint with axis {axis.tolist()}")
+            turned = rotations[joint.child] @ axis
+            if np.linalg.norm(turned - (0.0, 1.0, 0.0)) > PLANAR_TOLERANCE:
+                if abs(own[1, 1] - 1.0) > PLANAR_TOLERANCE:
+                    detail = "its <origin rpy> has roll or yaw"
+                elif np.linalg.norm(axis - (0.0, 1.0, 0.0)) > PLANAR_TOLERANCE:
+                    detail = f"it is a {joint.type} joint with axis {axis.tolist()}"
+                else:
+                    detail = (f"the fixed joints above it turn its axis to {np.round(turned, 6).tolist()} in the "
+                              "root's frame")
+                raise NonPlanarJoint(joint.name, turned.tolist(), detail)
+
+
 def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
     """Check that a URDF describes a planar biped: root link, two legs of three joints, axes, masses, inertias.
 
@@ -154,8 +190,9 @@ def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
         RobotDescriptionError: unreadable file, not one root link, or the root link is not ``root`` (checked
             after the tree's shape, so that a robot that is no biped is told so first).
         NotABiped: not a torso with two legs of three moving joints (see ``leg_chains``).
-        NonPlanarJoint: a moving joint not about +y, or a joint origin with roll or yaw.
-        InvalidInertia: a link with a non-positive mass or a non-positive-definite inertia.
+        NonPlanarJoint: a moving joint not about +y of the root (``_check_axes``; fixed joints may roll or yaw).
+        InvalidInertia: a link with a non-positive mass or a non-positive-definite inertia (but for a massless
+            link on a fixed joint, merged into its parent).
 
     """
     urdf = parse_urdf(path)
@@ -170,21 +207,15 @@ def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
     if roots[0] != root:
         raise RobotDescriptionError(
             f"{path}: the root link is '{roots[0]}', expected '{root}': the torso must be the one link that is no "
-            "joint's child (or map the role 'torso' to your root link's name)"
+            f"joint's child. Map the role to your link's name in {path.with_suffix('.toml').name} beside the URDF, "
+            f"a table [names] with the line torso = \"{roots[0]}\" (docs/your_own_biped.md)"
         )
-    for joint in robot.joints:
-        rotation = np.eye(3) if joint.origin is None else np.asarray(joint.origin)[:3, :3]
-        if abs(rotation[1, 1] - 1.0) > PLANAR_TOLERANCE:
-            raise NonPlanarJoint(joint.name, rotation[:, 1].tolist(), "its <origin rpy> has roll or yaw")
-        if joint.type == "fixed":
-            continue
-        axis = np.asarray(joint.axis if joint.axis is not None else (1.0, 0.0, 0.0), dtype=float)
-        if joint.type not in ("revolute", "continuous") or np.linalg.norm(axis - (0.0, 1.0, 0.0)) > PLANAR_TOLERANCE:
-            raise NonPlanarJoint(joint.name, axis.tolist(), f"it is a {joint.type} joint with axis {axis.tolist()}")
+    _check_axes(robot, roots[0])
+    on_fixed = {joint.child for joint in robot.joints if joint.type == "fixed"}
     for link in robot.links:
         inertial = link.inertial
-        if inertial is None:
-            continue
+        if inertial is None or (link.name in on_fixed and inertial.mass == 0.0 and not np.any(inertial.inertia)):
+            continue  # a massless link on a fixed joint (a sensor frame): Pinocchio merges it into its parent
         if not inertial.mass > 0.0:
             raise InvalidInertia(link.name, f"mass {inertial.mass} kg is not positive")
         eigenvalues = np.linalg.eigvalsh(np.asarray(inertial.inertia, dtype=float))

@@ -49,7 +49,8 @@ def test_a_changed_torque_is_caught(tmp_path, capsys):
     assert main(["check", str(path)]) == 1
     out = capsys.readouterr().out
     assert re.search(r"^equations_of_motion .* FAILS: [0-9.e+]+ times the tolerance$", out, re.M)
-    assert out.strip().splitlines()[-1].startswith("inconsistent: equations_of_motion")
+    *_, inconsistent, verdict = out.strip().splitlines()
+    assert inconsistent.startswith("inconsistent: equations_of_motion") and "the physics FAILS" in verdict
     assert not check_result(GaitResult.load(path)).ok
 
 
@@ -60,7 +61,7 @@ def test_a_force_moved_off_the_toe_is_caught(tmp_path, capsys):
     path = tmp_path / "moved.json"
     path.write_text(json.dumps(document))
     assert main(["check", str(path)]) == 1
-    assert "toe_centre_of_pressure" in capsys.readouterr().out.splitlines()[-1]
+    assert "toe_centre_of_pressure" in capsys.readouterr().out.splitlines()[-2]  # above the verdict
 
 
 def test_a_denser_resampling_shows_the_violations_between_grid_points(capsys):

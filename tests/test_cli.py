@@ -4,6 +4,7 @@ arguments refused before a folder exists, one default sweep folder, and the prog
 import importlib
 import json
 import shutil
+import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -25,7 +26,6 @@ def no_solve(monkeypatch):
 
     monkeypatch.setattr(importlib.import_module("biped_gaits.optimize"), "optimize", refuse)  # run() imports it
     monkeypatch.setattr(importlib.import_module("biped_gaits.sweeps"), "optimize", refuse)
-    # attribute is the function
 
 
 @pytest.fixture
@@ -52,7 +52,7 @@ def places(tmp_path, monkeypatch):
     (["sweep", "--scheduler", "notaurl"], "scheduler 'notaurl': give a Dask scheduler's address"),
     (["sweep", "--workers", "0"], "workers 0: give at least 1 worker process"),
     (["sweep", "--resolution", "-1"], "--resolution -1: give a positive resolution"),
-    (["sweep", "--samples", "0"], "output samples 0: give at least 2 output samples per phase"),
+    (["sweep", "--samples", "0"], "--samples 0: give 3 to 1000 output samples per phase"),
     (["sweep", "--portfolio-every", "-1"], "portfolio every -1 speeds: give a whole number >= 0"),
     (["optimize", "--workers", "0"], "workers 0: give a positive number of processes"),
     (["optimize", "--min-toe-rotation", "-0.01"], "min_toe_rotation -0.01 s: give a finite duration >= 0"),
@@ -78,7 +78,7 @@ def test_an_optimal_result_is_not_replaced_by_one_that_is_not_without_force(plac
     shutil.copy(REFERENCE, places / "keep.json")
     monkeypatch.setattr(importlib.import_module("biped_gaits.optimize"), "optimize",
                         lambda *a, **k: not_optimal(REFERENCE))
-    assert main(["optimize", "--gait", "1", "--speed", "50", "--out", "keep.json"] + ["--force"] * force) == 1
+    assert main(["optimize", "--gait", "1", "--speed", "0.5", "--out", "keep.json"] + ["--force"] * force) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert GaitResult.load(places / "keep.json").status == ("infeasible" if force else "optimal")
     assert any("kept 'keep.json': it holds an optimal gait and this one is infeasible" in e for e in err) != force
@@ -88,7 +88,7 @@ def test_a_result_that_is_not_optimal_replaces_one_that_is_not_either(places, mo
     not_optimal(REFERENCE).save(places / "failed.json")
     monkeypatch.setattr(importlib.import_module("biped_gaits.optimize"), "optimize",
                         lambda *a, **k: not_optimal(REFERENCE))
-    assert main(["optimize", "--out", "failed.json"]) == 1
+    assert main(["optimize", "--gait", "1", "--speed", "0.5", "--out", "failed.json"]) == 1
     assert GaitResult.load(places / "failed.json").status == "infeasible"
 
 
@@ -118,6 +118,7 @@ def test_the_progress_bar_counts_results_and_ends_at_their_number(places, monkey
         return results
 
     monkeypatch.setattr(importlib.import_module("biped_gaits.sweeps"), "sweep", fake_sweep)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)  # the bar shows on a terminal only
     assert main(["sweep", "--gaits", "1,2,3,4,5,6", "--speeds", "0.4:1.2:0.1"]) == 0
     captured = capsys.readouterr()
     last = captured.err.replace("\r", "\n").strip().splitlines()[-1]

@@ -79,7 +79,6 @@ def test_stick_figure_when_the_urdf_has_no_visuals(tmp_path, table3):
 
 
 def _screenshot(page: Path, seconds: float, out: Path, profile: Path) -> np.ndarray:
-    assert CHROMIUM, "chromium is not installed: the browser test needs it (.ci/run installs it)"
     command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
                "--disable-background-networking", f"--user-data-dir={profile}", "--hide-scrollbars",
                f"--window-size={WINDOW[0]},{WINDOW[1]}", "--virtual-time-budget=3000", f"--screenshot={out}",
@@ -96,6 +95,8 @@ def _robot_pixels(image: np.ndarray) -> dict[str, np.ndarray]:
             for part, (low, high) in HUES.items()}
 
 
+@pytest.mark.skipif(not CHROMIUM, reason="needs a headless browser: install the package chromium "
+                    "(apt-get install chromium; .ci/run installs it)")
 def test_exported_page_shows_the_robot_walking(gait1, tmp_path):
     page = viz.export_html(gait1, tmp_path / "gait1.html")
     text = page.read_text()

@@ -12,14 +12,15 @@ from contextlib import contextmanager
 from typing import Any
 
 from ..errors import BipedGaitsError, BipedGaitsWarning
-from . import check, explain, optimize, play, plot, report, robots, sweep
+from . import check, explain, optimize, play, plot, reduce, report, robots, sweep
 from .common import EXIT_BAD_INPUT, EXIT_INTERRUPTED
 
-COMMANDS = (robots, optimize, sweep, plot, report, play, check, explain)
+COMMANDS = (robots, reduce, optimize, sweep, plot, report, play, check, explain)
 """The subcommands, in the order ``--help`` lists them."""
 
 EPILOG = """examples:
   biped-gaits robots                                   the shipped robots and their parameters
+  biped-gaits reduce romeo --out robots/               a humanoid of example-robot-data as a planar biped
   biped-gaits optimize --gait 1 --speed 0.5 --out g1.json --plots plots/
   biped-gaits optimize --robot my_biped.urdf --gait 4 --speed 1.0
   biped-gaits check g1.json                            re-check its physics from the URDF and the file alone
@@ -40,10 +41,21 @@ def parser() -> argparse.ArgumentParser:
     top = argparse.ArgumentParser(
         prog="biped-gaits", description="Optimal cyclic walking gaits of planar bipeds with feet.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    top.add_argument("--version", action=_Version, nargs=0, help="print the version and exit")
     commands = top.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in COMMANDS:
         command.add(commands)
     return top
+
+
+class _Version(argparse.Action):
+    """``--version``: the installed distribution's version, read only when asked."""
+
+    def __call__(self, parser: argparse.ArgumentParser, *args: Any) -> None:
+        from importlib.metadata import version
+
+        print(f"biped-gaits {version('biped-gaits')}")
+        parser.exit()
 
 
 @contextmanager
@@ -70,7 +82,7 @@ def one_line_warnings() -> Iterator[None]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit code."""
+    """Run the command line; return the exit code (as the program, ``argv`` None, end the process on Ctrl-C)."""
     words = list(sys.argv[1:] if argv is None else argv)
     arguments = parser().parse_args(_attach_negative_values(words))
     arguments.command_line = words
@@ -78,16 +90,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         with one_line_warnings():
             code = int(arguments.run(arguments))
         sys.stdout.flush()  # here, so that a reader that stopped early is met below
-        return code
     except BipedGaitsError as error:
         print(f"biped-gaits: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("biped-gaits: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        code = EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader of stdout stopped (`biped-gaits check FILE | head`): nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error when Python flushes it
         return 0
+    if code == EXIT_INTERRUPTED and argv is None:
+        # An interrupt that passed through a C extension's import (Pinocchio's, at about 0.5 s) leaves CPython
+        # marked to re-raise SIGINT at exit, which would replace 130 by a death by signal: end here.
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(EXIT_INTERRUPTED)
+    return code
 
 
 def _attach_negative_values(words: list[str]) -> list[str]:

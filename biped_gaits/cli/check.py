@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
-from ..errors import InvalidInput
-from .common import EXIT_NOT_OPTIMAL, Commands
+from .common import EXIT_NOT_OPTIMAL, Commands, checked_samples
+
+if TYPE_CHECKING:
+    from ..result import GaitResult
 
 
 def add(commands: Commands) -> None:
@@ -17,25 +20,37 @@ def add(commands: Commands) -> None:
                     "the leg exchange, the toe rotation's free pivot (the angular momentum about the toe changes "
                     "by the moment of gravity alone, the force acts at the toe), the cost by quadrature, and the "
                     "largest violation of every constraint on the samples. Exit 0 when the physics holds to "
-                    "roundoff, 1 when it does not.")
+                    "roundoff and the constraints hold (an optimal result, or none exceeded on the samples), 1 "
+                    "when either does not.")
     command.add_argument("result", metavar="RESULT.json", help="a result file (biped-gaits optimize --out)")
     command.add_argument("--samples", type=int, metavar="N",
                          help="first recompute the motion from the file's parameters with N samples per phase "
-                              "(the motion the optimizer saw), to see the constraints between its grid points "
-                              "(e.g. 200, its dense check)")
+                              "(3 to 1000; the motion the optimizer saw), to see the constraints between its grid "
+                              "points (e.g. 200, its dense check)")
+    command.add_argument("--engine", choices=ENGINES, default="pinocchio",
+                         help="pinocchio: the checks above; mujoco: a second engine's opinion, MuJoCo's inverse "
+                              "dynamics from the URDF alone (the planar base and the .toml's armature added) with "
+                              "the file's ground forces must give its torques, and the contact points must hold "
+                              '(pip install "biped-gaits[mujoco]")')
     command.set_defaults(run=run)
 
 
+ENGINES = ("pinocchio", "mujoco")
+"""The engines ``check --engine`` re-checks a result with."""
+
+
 def run(arguments: argparse.Namespace) -> int:
-    """Print the figures against their tolerances; 0 when the physics is consistent."""
+    """Print the figures against their tolerances and a verdict; 0 when the physics and the constraints hold."""
+    if arguments.samples is not None:
+        checked_samples(arguments.samples)
     from ..result import GaitResult
     from ..verify import check_result
 
     result = GaitResult.load(arguments.result)
     if arguments.samples is not None:
-        if arguments.samples < 3:
-            raise InvalidInput(f"--samples {arguments.samples}: give at least 3 samples per phase")
         result = result.resampled(arguments.samples)
+    if arguments.engine == "mujoco":
+        return _mujoco(result)
     check = check_result(result)
     counts = "/".join(str(len(p["t"])) for p in result.phases)
     grid = result.gait_options().samples
@@ -45,5 +60,22 @@ def run(arguments: argparse.Namespace) -> int:
         print(f"status optimal: every constraint holds on the optimizer's {grid}-point grid and on its dense check "
               "(solver.refinement in the file) but those it holds on the grid only (its grid_only); these samples "
               "are others between its points")
+    print(check)
+    feasible = result.optimal or not check.exceeded()
+    constraints = ("hold on the optimizer's grid and dense check (status optimal)" if result.optimal else
+                   f"hold on these samples (status {result.status})" if feasible else
+                   f"FAIL (status {result.status}): this is not a gait the robot can walk")
+    print(f"verdict: the physics {'holds' if check.ok else 'FAILS'}; the constraints {constraints}")
+    return 0 if check.ok and feasible else EXIT_NOT_OPTIMAL
+
+
+def _mujoco(result: GaitResult) -> int:
+    """MuJoCo's opinion of ``result``: the largest differences against their tolerances; 0 when it agrees."""
+    from ..mujoco_check import check_with_mujoco
+
+    check = check_with_mujoco(result)
+    counts = "/".join(str(len(p["t"])) for p in result.phases)
+    print(f"{result.robot['name']} gait {result.gait} at {result.speed:g} m/s: {result.status}; MuJoCo on its "
+          f"{counts} samples")
     print(check)
     return 0 if check.ok else EXIT_NOT_OPTIMAL

@@ -10,8 +10,11 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from ..errors import InvalidInput
-from ..options import CLEARANCE_PROFILES, PRESETS, GaitOptions, JointRange
+from ..errors import InvalidInput, UnknownGait
+from ..options import CLEARANCE_PROFILES, PRESETS, GaitOptions, JointRange, check_output_samples
+
+GAIT_NUMBERS = range(1, 7)
+"""The gaits of Table 1 (checked here, before the robot and the gaits' modules are loaded)."""
 
 EXIT_NOT_OPTIMAL = 1
 """A result that is not optimal (or, for ``check``, not consistent)."""
@@ -23,10 +26,44 @@ EXIT_INTERRUPTED = 130
 Commands = argparse._SubParsersAction  # the object ``add_subparsers`` returns
 
 
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """``--help`` with each default once: none shown where the help names it or where there is none."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        if "default" in text or action.default in (None, [], False) or action.default is argparse.SUPPRESS:
+            return text
+        return super()._get_help_string(action)
+
+
+def checked_gait(gait: int) -> int:
+    """``gait`` when it is one of Table 1's, else ``UnknownGait``."""
+    if gait not in GAIT_NUMBERS:
+        raise UnknownGait(gait)
+    return gait
+
+
+def checked_speed(speed: float, option: str = "--speed") -> float:
+    """``speed`` (m/s) when finite and positive, else ``InvalidInput``."""
+    if not (math.isfinite(speed) and speed > 0.0):
+        raise InvalidInput(f"{option} {speed:g}: give a finite positive walking speed in m/s, e.g. 0.5")
+    return speed
+
+
+def checked_samples(samples: int) -> int:
+    """``--samples`` within ``options.OUTPUT_SAMPLES``, checked before any work."""
+    return check_output_samples(samples, "--samples")
+
+
+def robot_stem(robot: str) -> str:
+    """The name a robot argument gives its files: a shipped name, or a URDF's file name without ``.urdf``."""
+    return Path(robot).stem if robot.endswith(".urdf") else robot
+
+
 def add_problem_options(command: argparse.ArgumentParser) -> None:
     """The options of every command that optimizes: robot, output samples, solver, constraint grid."""
     command.add_argument("--robot", default="table3", help="shipped robot name or path of a planar biped .urdf")
-    command.add_argument("--samples", type=int, default=50, help="evenly spaced output samples per phase")
+    command.add_argument("--samples", type=int, default=50, help="evenly spaced output samples per phase (3 to 1000)")
     command.add_argument("--solver", choices=("optim", "slsqp"), default="optim",
                          help="this project's SQP, or SciPy's SLSQP for comparison")
     command.add_argument("--grid", type=int, default=GaitOptions.samples,
@@ -47,7 +84,7 @@ def add_problem_options(command: argparse.ArgumentParser) -> None:
 
 def default_sweep_folder(robot: str) -> Path:
     """The folder ``sweep`` writes and ``report`` reads by default: ``sweep/NAME`` (a URDF's file name)."""
-    return Path("sweep") / (Path(robot).stem if robot.endswith(".urdf") else robot)
+    return Path("sweep") / robot_stem(robot)
 
 
 def output_file(path: str | Path, option: str, suffix: str = ".json") -> Path:
@@ -98,6 +135,7 @@ def problem_options(arguments: argparse.Namespace) -> GaitOptions:
     """The constraint settings of ``add_problem_options``'s arguments."""
     if arguments.grid < 3:
         raise InvalidInput(f"--grid {arguments.grid}: give at least 3 grid points per phase")
+    checked_samples(arguments.samples)
     ranges: tuple[JointRange, ...] = PRESETS[arguments.preset] if arguments.preset else ()
     ranges += tuple(parse_joint_range(text) for text in arguments.joint_range)
     return GaitOptions(samples=arguments.grid, clearance_profile=arguments.clearance_profile, joint_ranges=ranges,
@@ -111,22 +149,29 @@ def parse_joint_range(text: str) -> JointRange:
     try:
         if not joint or not colon:
             raise ValueError
-        values = [None if not end.strip() else math.radians(float(end)) for end in (low, high)]
+        degrees = [None if not end.strip() else float(end) for end in (low, high)]
     except ValueError:
         raise InvalidInput(f"--joint-range '{text}': write JOINT=LOW:HIGH in degrees, e.g. knee=6:140 or knee=0:"
                            ) from None
+    if any(end is not None and not math.isfinite(end) for end in degrees):
+        raise InvalidInput(f"--joint-range '{text}': give finite angles in degrees, e.g. knee=6:140")
+    if degrees[0] is not None and degrees[1] is not None and not degrees[0] < degrees[1]:
+        raise InvalidInput(f"--joint-range '{text}': the lower end {degrees[0]:g}° must be below the upper end "
+                           f"{degrees[1]:g}°")
+    values = [None if end is None else math.radians(end) for end in degrees]
     return joint.strip(), values[0], values[1]
 
 
 @contextmanager
 def progress(what: str) -> Iterator[None]:
-    """Show a spinner with the elapsed time on stderr while a solve runs.
+    """Show a spinner with the elapsed time on stderr while a solve runs (on a terminal only).
 
     With no monitor thread: ``optimize`` forks its starts' processes meanwhile (``biped_gaits.forks``).
     """
     from tqdm import tqdm
 
     tqdm.monitor_interval = 0
-    with tqdm(desc=f"optimizing {what}", bar_format="{desc}: {elapsed}", file=sys.stderr, leave=False) as bar:
+    with tqdm(desc=f"optimizing {what}", bar_format="{desc}: {elapsed}", file=sys.stderr, leave=False,
+              disable=not sys.stderr.isatty()) as bar:  # no "\r" updates in a redirected log
         yield
         bar.update()

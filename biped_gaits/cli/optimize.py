@@ -6,16 +6,24 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..errors import InvalidInput
 from ..options import DEFAULT_STARTS
 from .common import (
     EXIT_NOT_OPTIMAL,
     Commands,
+    HelpFormatter,
     add_problem_options,
+    checked_gait,
+    checked_speed,
     output_file,
     output_folder,
     problem_options,
     progress,
+    robot_stem,
 )
+
+SAME_SPEED = 1e-9
+"""Largest difference, m/s, between a file's speed and the one asked for the file to count as the same gait."""
 
 
 def add(commands: Commands) -> None:
@@ -24,7 +32,7 @@ def add(commands: Commands) -> None:
         "optimize", help="optimize one gait at one speed and write its result file",
         description="Optimize the cyclic gait GAIT of ROBOT at SPEED; write the result file (its fields: "
                     "docs/result-file.md).",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        formatter_class=HelpFormatter)
     add_problem_options(command)
     command.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
     command.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
@@ -36,7 +44,8 @@ def add(commands: Commands) -> None:
                          help="processes the starts run on side by side (default: one per start, up to the cores; "
                               "1: in turn)")
     command.add_argument("--force", action="store_true",
-                         help="replace an optimal result in --out with one that is not (by default it is kept)")
+                         help="replace what --out holds: a file that is not a result of this robot, gait and speed "
+                              "(refused by default), or an optimal result with one that is not (kept by default)")
     command.add_argument("--derivatives", choices=("exact", "finite_differences"), default="exact",
                          help="exact: chained from Pinocchio's analytic derivatives; finite_differences: the solver's")
     command.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
@@ -46,17 +55,26 @@ def add(commands: Commands) -> None:
 
 def run(arguments: argparse.Namespace) -> int:
     """Check the outputs, optimize, save, print the summary; 0 when optimal."""
-    from ..biped import load_robot
     from ..files import result_stem
     from ..forks import checked_workers
+
+    checked_gait(arguments.gait)
+    checked_speed(arguments.speed)
+    if arguments.starts < 1:
+        raise InvalidInput(f"--starts {arguments.starts}: give at least 1 start")
+    options = problem_options(arguments)
+    checked_workers(arguments.workers)
+    name = robot_stem(arguments.robot)
+    out = output_file(arguments.out or f"{result_stem(name, arguments.gait, arguments.speed)}.json", "--out")
+    plots = output_folder(arguments.plots, "--plots") if arguments.plots else None
+    html = output_file(arguments.html, "--html", ".html") if arguments.html else None
+    if not arguments.force:
+        _refuse_another_file(out, name, arguments.gait, arguments.speed)
+
+    from ..biped import load_robot
     from ..optimize import optimize
 
     robot = load_robot(arguments.robot)
-    options = problem_options(arguments)
-    checked_workers(arguments.workers)
-    out = output_file(arguments.out or f"{result_stem(robot.name, arguments.gait, arguments.speed)}.json", "--out")
-    plots = output_folder(arguments.plots, "--plots") if arguments.plots else None
-    html = output_file(arguments.html, "--html", ".html") if arguments.html else None
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}"):
         result = optimize(robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
                           solver=arguments.solver, options=options,
@@ -86,6 +104,26 @@ def run(arguments: argparse.Namespace) -> int:
 
         print(f"page {export_html(result, html)}")
     return 0 if result.optimal else EXIT_NOT_OPTIMAL
+
+
+def _refuse_another_file(out: Path, robot: str, gait: int, speed: float) -> None:
+    """Raise ``InvalidInput`` when ``out`` exists and is not a result file of ``robot``'s ``gait`` at ``speed``.
+
+    What it holds is named: not JSON or another kind of file, or the robot, gait and speed of another result.
+    """
+    if not out.is_file():
+        return
+    from ..errors import ResultFileError
+    from ..result import GaitResult
+
+    again = "give another --out, or --force to replace it"
+    try:
+        held = GaitResult.load(out)
+    except ResultFileError as error:
+        raise InvalidInput(f"--out {out} holds something that is not a result file ({error}); {again}") from None
+    if (held.robot.get("name"), held.gait) != (robot, gait) or abs(held.speed - speed) > SAME_SPEED:
+        raise InvalidInput(f"--out {out} holds the {held.status} gait {held.gait} of {held.robot.get('name')} at "
+                           f"{held.speed:g} m/s, not gait {gait} of {robot} at {speed:g} m/s; {again}")
 
 
 def _holds_an_optimal_result(path: Path) -> bool:

@@ -27,6 +27,10 @@ def run(arguments: argparse.Namespace) -> int:
 
     html = output_file(arguments.html, "--html", ".html") if arguments.html else None
     result = GaitResult.load(arguments.result)
+    if not result.optimal:
+        print(f"biped-gaits: warning: {arguments.result} is not an optimal gait (status {result.status}: "
+              f"{result.message}); the motion shown may break its constraints (biped-gaits check says which)",
+              file=sys.stderr)
     if html:
         print(f"page {viz.export_html(result, html)}")
         return 0

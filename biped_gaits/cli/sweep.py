@@ -11,6 +11,7 @@ from ..options import PORTFOLIO_EVERY
 from .common import (
     EXIT_INTERRUPTED,
     Commands,
+    HelpFormatter,
     add_problem_options,
     default_sweep_folder,
     output_folder,
@@ -26,7 +27,7 @@ def add(commands: Commands) -> None:
                     "then up and down from there, warm-starting every speed from the optima carried from its "
                     "solved neighbour; one result file per (gait, speed) and an index.json (robot, gaits, speeds, "
                     "options) in --out. A killed or interrupted run continues with --resume and the same options.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+        formatter_class=HelpFormatter)
     add_problem_options(command)
     command.add_argument("--gaits", default="1,2,3,4,5,6", help="comma-separated gaits of Table 1")
     command.add_argument("--speeds", default="0.1:1.5:0.1",
@@ -68,14 +69,21 @@ def run(arguments: argparse.Namespace) -> int:
     if not arguments.resume and ((out / INDEX).is_file() or any(out.glob("gait*_*.json"))):
         raise InvalidInput(f"'{out}' already holds results: pass --resume to continue that sweep, "
                            "or choose another --out")
+    if arguments.resume and not (out / INDEX).is_file():
+        raise InvalidInput(f"--resume: '{out}' holds no sweep to continue (no {INDEX}"
+                           f"{'' if out.is_dir() else '; the folder does not exist'}); run without --resume to start "
+                           "one, or give the folder of the interrupted sweep with --out")
     bars: list[tqdm] = []  # shown from the first report on: bad input is refused before, without a bar
 
     def advance(done: int, total: int) -> None:
         if not bars:
             bars.append(tqdm(total=total, initial=done, desc=f"sweep {arguments.robot}", unit="result",
-                             file=sys.stderr))
+                             file=sys.stderr, disable=not sys.stderr.isatty()))  # no "\r" in a redirected log
         bars[0].total = max(total, done)
         bars[0].n = done
+        if done >= total:  # the grid is full; the consistency pass and the bisection go on
+            bars[0].set_description(f"sweep {arguments.robot}: re-solving from neighbours, refining the largest "
+                                    "speeds", refresh=False)
         bars[0].refresh()
 
     try:
