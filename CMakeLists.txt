@@ -38,7 +38,8 @@ endif()
 find_path(PINOCCHIO_INCLUDE pinocchio/multibody.hpp PATHS ${CMEEL_PREFIXES} PATH_SUFFIXES include
           NO_DEFAULT_PATH REQUIRED)
 
-Python_add_library(_core MODULE WITH_SOABI core/bindings/module.cpp core/src/passes.cpp)
+file(GLOB CORE_SOURCES CONFIGURE_DEPENDS core/src/*.cpp)
+Python_add_library(_core MODULE WITH_SOABI core/bindings/module.cpp ${CORE_SOURCES})
 target_include_directories(_core PRIVATE core/include ${PINOCCHIO_INCLUDE} ${EIGEN_INCLUDE})
 target_compile_definitions(_core PRIVATE BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_LIMIT_VECTOR_SIZE=30
                            BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS BOOST_FUSION_INVOKE_MAX_ARITY=12

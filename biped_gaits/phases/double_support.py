@@ -10,9 +10,11 @@ reactions follow from eqs. (14), (16).
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
 
-from .. import charts, constraints, contact, derivatives, dynamics
+from .. import charts, compiled, constraints, contact, derivatives, dynamics
 from ..biped import Biped
 from ..options import GaitOptions
 from ..polynomials import cubic, quadratic_in_time, timed_tangents, times_duration_tangent
@@ -63,16 +65,7 @@ def double_support(
     n = len(tau)
     held = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
     q, margin = charts.double_contact_configuration(robot, back, step, coordinates)
-    held_states = charts.held_motion(robot, held, selectors, q, rates, accelerations)
-    v, a = held_states.v, held_states.a
-    if tangents is None:
-        rhs = dynamics.inverse_dynamics_at(robot, q, v, a)
-    else:
-        records = derivatives.record_motion(robot, q, v, a, [c.frame for c in held], dynamics=True)
-        (toe_record, heel_record), dynamics_record = records.frames, records.dynamics
-        rhs = dynamics_record.rhs
-    result = dynamics.double_support_reactions(held_states.jacobian, rhs, fx_front)
-    torque, back_force, heel_force = result.tau, result.back_force, result.front_force
+    given = None
     if tangents is not None:
         width, d_duration = len(tangents["duration"]), tangents["duration"]
         d_data = np.stack([selectors @ tangents["start_q"],
@@ -86,21 +79,16 @@ def double_support(
         heel_moves[2] = tangents["step"]
         # fx(τ) = f0 (1 − 3τ + 2τ²) + f½ (4τ − 4τ²) + f1 (2τ² − τ) whatever the duration (eq. (30)).
         lagrange = np.column_stack([1 - 3 * tau + 2 * tau**2, 4 * tau - 4 * tau**2, 2 * tau**2 - tau])
-        d_fx = lagrange @ tangents["front_force"]
+        given = DoubleSupportTangents(chart_tangents, heel_moves, lagrange @ tangents["front_force"])
         reach_gradient = charts.reach_margin_gradient(robot, back, step, coordinates)
         d_margin = (reach_gradient[:, :1] * tangents["step"]
                     + np.einsum("kc,kcn->kn", reach_gradient[:, 1:], chart_tangents[0]))
-        contacts = derivatives.HeldContacts.of([toe_record, heel_record], held)
-        dq, dv, da = derivatives.constrained_tangents(contacts, selectors, *chart_tangents, held_position=heel_moves)
-        jacobian_t = np.swapaxes(contacts.jacobian, -1, -2)
-        columns = np.concatenate([np.broadcast_to(np.eye(9)[:, 3:], (n, 9, 6)), jacobian_t[..., :2],
-                                  jacobian_t[..., 3:]], axis=-1)
-        bending = (derivatives.force_hessian(robot, held[0].frame, toe_record.chain, back_force)
-                   + derivatives.force_hessian(robot, held[1].frame, heel_record.chain, heel_force))
-        unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending,
-                                                given=jacobian_t[..., 2:3] * d_fx[:, None, :])
-        dtorque, d_back = unknowns[:, :6], unknowns[:, 6:8]
-        d_heel = np.stack([d_fx, unknowns[:, 8]], axis=1)
+    core = compiled.core()
+    samples = None if core is None else _compiled_dynamics(core, robot, held, selectors, q, rates, accelerations,
+                                                           fx_front, given)
+    if samples is None:
+        samples = _dynamics(robot, held, selectors, q, rates, accelerations, fx_front, given)
+    v, a, torque, back_force, heel_force = samples.v, samples.a, samples.tau, samples.back_force, samples.front_force
     rear, fore = robot.legs[back], robot.legs[charts.other(back)]
     toe_point = np.tile([rear.toe_length, 0.0], (n, 1))
     heel_point = np.tile([step - fore.heel_length, 0.0], (n, 1))
@@ -123,12 +111,99 @@ def double_support(
     if tangents is not None:
         coordinate_tangent = chart_tangents[0]
         d_weights = np.outer(weights, d_duration)
+        dq, dv, dtorque = samples.dq, samples.dv, samples.dtau
         motion.jacobians = PhaseJacobians.of(motion, dtorque, d_weights, d_duration, dq[-1], dv[-1], {
             "actuators": constraints.actuator_limits_tangent(robot, dtorque, dv),
             "joint_range": constraints.joint_limits_tangent(robot, dq),
-            "back_support": constraints.support_force_tangent(robot, d_back),
-            "front_support": constraints.support_force_tangent(robot, d_heel),
+            "back_support": constraints.support_force_tangent(robot, samples.d_back),
+            "front_support": constraints.support_force_tangent(robot, samples.d_front),
             "feet_above_ground": np.stack([-coordinate_tangent[:, 0], coordinate_tangent[:, 1]], axis=1),
             "reach": -d_margin / leg_scale,
         }, tangents["t0"][None, :] + np.outer(tau, d_duration))
     return motion
+
+
+class DoubleSupportTangents(NamedTuple):
+    """What the dynamics' tangents need (trailing n).
+
+    The chart coordinates', their rates' and accelerations' (N, 5, n) each; where the held points move, (4, n);
+    the front heel's horizontal force's, (N, n).
+    """
+
+    charts: tuple[np.ndarray, ...]
+    heel_moves: np.ndarray
+    front_fx: np.ndarray
+
+
+class DoubleSupportSamples(NamedTuple):
+    """The double-support dynamics at N samples.
+
+    The held motion, the torques (N, 6), the back toe's and the front heel's forces (N, 2); with tangents,
+    theirs (trailing n).
+    """
+
+    v: np.ndarray
+    a: np.ndarray
+    tau: np.ndarray
+    back_force: np.ndarray
+    front_force: np.ndarray
+    dq: Any = None
+    dv: Any = None
+    da: Any = None
+    dtau: Any = None
+    d_back: Any = None
+    d_front: Any = None
+
+
+def _dynamics(robot: Biped, held: list[contact.Contact], selectors: np.ndarray, q: np.ndarray, rates: np.ndarray,
+              accelerations: np.ndarray, fx_front: np.ndarray,
+              given: DoubleSupportTangents | None) -> DoubleSupportSamples:
+    """The held motion, eq. (14) and the reactions (16) at the samples: the reference of the core."""
+    held_states = charts.held_motion(robot, held, selectors, q, rates, accelerations)
+    v, a = held_states.v, held_states.a
+    if given is None:
+        result = dynamics.double_support_reactions(held_states.jacobian, dynamics.inverse_dynamics_at(robot, q, v, a),
+                                                   fx_front)
+        return DoubleSupportSamples(v, a, result.tau, result.back_force, result.front_force)
+    records = derivatives.record_motion(robot, q, v, a, [c.frame for c in held], dynamics=True)
+    (toe_record, heel_record), dynamics_record = records.frames, records.dynamics
+    result = dynamics.double_support_reactions(held_states.jacobian, dynamics_record.rhs, fx_front)
+    contacts = derivatives.HeldContacts.of([toe_record, heel_record], held)
+    chart, chart_rates, chart_accelerations = given.charts
+    dq, dv, da = derivatives.constrained_tangents(contacts, selectors, chart, chart_rates, chart_accelerations,
+                                                  held_position=given.heel_moves)
+    jacobian_t = np.swapaxes(contacts.jacobian, -1, -2)
+    columns = np.concatenate([np.broadcast_to(np.eye(9)[:, 3:], (len(q), 9, 6)), jacobian_t[..., :2],
+                              jacobian_t[..., 3:]], axis=-1)
+    bending = (derivatives.force_hessian(robot, held[0].frame, toe_record.chain, result.back_force)
+               + derivatives.force_hessian(robot, held[1].frame, heel_record.chain, result.front_force))
+    unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending,
+                                            given=jacobian_t[..., 2:3] * given.front_fx[:, None, :])
+    return DoubleSupportSamples(v, a, result.tau, result.back_force, result.front_force, dq, dv, da, unknowns[:, :6],
+                                unknowns[:, 6:8], np.stack([given.front_fx, unknowns[:, 8]], axis=1))
+
+
+def _compiled_dynamics(core: Any, robot: Biped, held: list[contact.Contact], selectors: np.ndarray, q: np.ndarray,
+                       rates: np.ndarray, accelerations: np.ndarray, fx_front: np.ndarray,
+                       given: DoubleSupportTangents | None) -> DoubleSupportSamples | None:
+    """``_dynamics`` by the compiled core (``core/src/double_support.cpp``); ``None`` where a system is singular."""
+    n = len(q)
+    toe, heel = held[0].frame, held[1].frame
+    tangents = None
+    if given is not None:
+        tangents = (np.concatenate([t.reshape(-1, t.shape[-1]) for t in given.charts]), given.heel_moves,
+                    given.front_fx)
+    out = core.double_support(robot.model, robot.data, toe, heel, robot.revolute_chain(toe)[1].tolist(),
+                              robot.revolute_chain(heel)[1].tolist(), selectors, q, rates, accelerations,
+                              np.broadcast_to(np.asarray(fx_front, dtype=float), (n,)).copy(), tangents)
+    if out is None:
+        return None
+    v, a, tau, back_force, front_force, dq, dv, da, dtau, d_back, d_front = out
+    head = DoubleSupportSamples(v.reshape(n, 9), a.reshape(n, 9), tau.reshape(n, 6), back_force.reshape(n, 2),
+                                front_force.reshape(n, 2))
+    if given is None:
+        return head
+    width = given.heel_moves.shape[-1]
+    return head._replace(dq=dq.reshape(n, 9, width), dv=dv.reshape(n, 9, width), da=da.reshape(n, 9, width),
+                         dtau=dtau.reshape(n, 6, width), d_back=d_back.reshape(n, 2, width),
+                         d_front=d_front.reshape(n, 2, width))

@@ -7,10 +7,12 @@ torques and the reaction from eq. (3), the ZMP from eq. (7).
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
 
-from .. import charts, constraints, contact, derivatives, dynamics
-from ..biped import Biped
+from .. import charts, compiled, constraints, contact, derivatives, dynamics
+from ..biped import Biped, Leg
 from ..options import GaitOptions
 from ..polynomials import quartic, timed_tangents, times_duration_tangent
 from .motion import ContactForce, PhaseJacobians, PhaseMotion
@@ -54,21 +56,8 @@ def flat_foot(
     accelerations = basis.second @ data / duration**2
     n = len(tau)
     leg, swing = robot.legs[stance], robot.legs[charts.other(stance)]
-    held = [contact.flat_contact(robot, stance)]
-    selectors = np.eye(9)[3:]
     q = charts.stance_configuration(robot, stance, 0.0, joints, leg.toe_length)
-    swing_frames = (swing.toe_frame, swing.heel_frame)
-    held_states = charts.held_motion(robot, held, selectors, q, rates, accelerations, swing_frames,
-                                     point_jacobians=tangents is not None)
-    v, a, points = held_states.v, held_states.a, held_states.points
-    if tangents is None:
-        rhs = dynamics.inverse_dynamics_at(robot, q, v, a)
-    else:
-        records = derivatives.record_motion(robot, q, v, a, [held[0].frame], dynamics=True)
-        (stance_record,), dynamics_record = records.frames, records.dynamics
-        rhs = dynamics_record.rhs
-    result = dynamics.flat_foot_reactions(held_states.jacobian, rhs, leg.toe_length)
-    torque, force, cop = result.tau, result.force, result.cop
+    joint_tangents = None
     if tangents is not None:
         d_duration = tangents["duration"]
         d_data = np.stack([tangents["start_q"][3:],
@@ -76,22 +65,16 @@ def flat_foot(
                            tangents["middle"], tangents["end_q"],
                            times_duration_tangent(end[1], tangents["end_v"], duration, d_duration)])
         joint_tangents = timed_tangents(basis, data, d_data, duration, d_duration)
-        contacts = derivatives.HeldContacts.of([stance_record], held)
-        dq, dv, da = derivatives.constrained_tangents(contacts, selectors, *joint_tangents)
-        columns = np.concatenate([np.broadcast_to(selectors.T, (n, 9, 6)), np.swapaxes(contacts.jacobian, -1, -2)],
-                                 axis=-1)
-        bending = derivatives.force_hessian(robot, held[0].frame, stance_record.chain, force)
-        unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending)
-        dtorque, dforce = unknowns[:, :6], unknowns[:, 6:8]
-        # cop = x_toe − m_y / f_z with the toe fixed.
-        moment = result.moment
-        with np.errstate(divide="ignore", invalid="ignore"):  # no normal force: see flat_foot_reactions
-            dcop = -(unknowns[:, 8] * force[:, 1, None] - moment[:, None] * unknowns[:, 7]) / force[:, 1, None] ** 2
-        d_points = np.einsum("kpcj,kjn->kpcn", held_states.point_jacobians, dq)
+    core = compiled.core()
+    samples = None if core is None else _compiled_dynamics(core, robot, leg, swing, q, rates, accelerations,
+                                                           joint_tangents)
+    if samples is None:
+        samples = _dynamics(robot, leg, swing, q, rates, accelerations, joint_tangents)
+    v, a, points, torque, force, cop = samples.v, samples.a, samples.points, samples.tau, samples.force, samples.cop
     t = t0 + tau * duration
     motion = PhaseMotion(
         kind="flat_foot", stance=stance, t=t, q=q, v=v, a=a, tau=torque,
-        contacts=[ContactForce(held[0].body, np.column_stack([cop, np.zeros(n)]), force)],
+        contacts=[ContactForce(contact.flat_contact(robot, stance).body, np.column_stack([cop, np.zeros(n)]), force)],
         duration=duration, weights=weights * duration,
         constraints={
             "actuators": constraints.actuator_limits(robot, torque, v),
@@ -102,12 +85,89 @@ def flat_foot(
         swing_points=points,
     )
     if tangents is not None:
+        dq, dv, dtorque, dforce = samples.dq, samples.dv, samples.dtau, samples.dforce
         times = tangents["t0"][None, :] + np.outer(tau, tangents["duration"])
         weights_tangent = np.outer(weights, tangents["duration"])
         motion.jacobians = PhaseJacobians.of(motion, dtorque, weights_tangent, tangents["duration"], dq[-1], dv[-1], {
             "actuators": constraints.actuator_limits_tangent(robot, dtorque, dv),
             "joint_range": constraints.joint_limits_tangent(robot, dq),
             "support": constraints.support_force_tangent(robot, dforce),
-            "zmp": constraints.centre_of_pressure_tangent(dcop, -leg.heel_length, leg.toe_length),
-        }, times, d_points)
+            "zmp": constraints.centre_of_pressure_tangent(samples.dcop, -leg.heel_length, leg.toe_length),
+        }, times, samples.d_points)
     return motion
+
+
+class FlatFootSamples(NamedTuple):
+    """The flat-foot dynamics at N samples.
+
+    The held motion, the swing toe and heel (N, 2, 2), the torques (N, 6), the reaction (N, 2), its moment about
+    the toe and the ZMP (N,); with tangents, theirs (trailing n).
+    """
+
+    v: np.ndarray
+    a: np.ndarray
+    points: np.ndarray
+    tau: np.ndarray
+    force: np.ndarray
+    moment: np.ndarray
+    cop: np.ndarray
+    dq: Any = None
+    dv: Any = None
+    da: Any = None
+    dtau: Any = None
+    dforce: Any = None
+    dcop: Any = None
+    d_points: Any = None
+
+
+def _dynamics(robot: Biped, leg: Leg, swing: Leg, q: np.ndarray, rates: np.ndarray, accelerations: np.ndarray,
+              joint_tangents: tuple[np.ndarray, ...] | None) -> FlatFootSamples:
+    """The held motion, eq. (3), the reaction (5) and the ZMP (7) at the samples: the reference of the core."""
+    held = [contact.flat_contact(robot, leg.side)]
+    selectors = np.eye(9)[3:]
+    held_states = charts.held_motion(robot, held, selectors, q, rates, accelerations,
+                                     (swing.toe_frame, swing.heel_frame), point_jacobians=joint_tangents is not None)
+    v, a, points = held_states.v, held_states.a, held_states.points
+    if joint_tangents is None:
+        result = dynamics.flat_foot_reactions(held_states.jacobian, dynamics.inverse_dynamics_at(robot, q, v, a),
+                                              leg.toe_length)
+        return FlatFootSamples(v, a, points, result.tau, result.force, result.moment, result.cop)
+    records = derivatives.record_motion(robot, q, v, a, [held[0].frame], dynamics=True)
+    (stance_record,), dynamics_record = records.frames, records.dynamics
+    result = dynamics.flat_foot_reactions(held_states.jacobian, dynamics_record.rhs, leg.toe_length)
+    force = result.force
+    contacts = derivatives.HeldContacts.of([stance_record], held)
+    dq, dv, da = derivatives.constrained_tangents(contacts, selectors, *joint_tangents)
+    columns = np.concatenate([np.broadcast_to(selectors.T, (len(q), 9, 6)), np.swapaxes(contacts.jacobian, -1, -2)],
+                             axis=-1)
+    bending = derivatives.force_hessian(robot, held[0].frame, stance_record.chain, force)
+    unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending)
+    # cop = x_toe − m_y / f_z with the toe fixed.
+    moment = result.moment
+    with np.errstate(divide="ignore", invalid="ignore"):  # no normal force: see flat_foot_reactions
+        dcop = -(unknowns[:, 8] * force[:, 1, None] - moment[:, None] * unknowns[:, 7]) / force[:, 1, None] ** 2
+    d_points = np.einsum("kpcj,kjn->kpcn", held_states.point_jacobians, dq)
+    return FlatFootSamples(v, a, points, result.tau, force, moment, result.cop, dq, dv, da, unknowns[:, :6],
+                           unknowns[:, 6:8], dcop, d_points)
+
+
+def _compiled_dynamics(core: Any, robot: Biped, leg: Leg, swing: Leg, q: np.ndarray, rates: np.ndarray,
+                       accelerations: np.ndarray,
+                       joint_tangents: tuple[np.ndarray, ...] | None) -> FlatFootSamples | None:
+    """``_dynamics`` by the compiled core (``core/src/flat_foot.cpp``); ``None`` where a sample's system is singular."""
+    n = len(q)
+    stacked = None if joint_tangents is None else np.concatenate([t.reshape(-1, t.shape[-1]) for t in joint_tangents])
+    _, chain = robot.revolute_chain(leg.toe_frame)
+    out = core.flat_foot(robot.model, robot.data, leg.toe_frame, chain.tolist(), leg.toe_length,
+                         [swing.toe_frame, swing.heel_frame], q, rates, accelerations, stacked)
+    if out is None:
+        return None
+    v, a, points, tau, force, moment, cop, dq, dv, da, dtau, dforce, dcop, d_points = out
+    head = FlatFootSamples(v.reshape(n, 9), a.reshape(n, 9), points.reshape(n, 2, 2), tau.reshape(n, 6),
+                           force.reshape(n, 2), moment.reshape(n), cop.reshape(n))
+    if joint_tangents is None:
+        return head
+    width = joint_tangents[0].shape[-1]
+    return head._replace(dq=dq.reshape(n, 9, width), dv=dv.reshape(n, 9, width), da=da.reshape(n, 9, width),
+                         dtau=dtau.reshape(n, 6, width), dforce=dforce.reshape(n, 2, width),
+                         dcop=dcop.reshape(n, width), d_points=d_points.reshape(n, 2, 2, width))

@@ -3,6 +3,8 @@
 #include <boost/python.hpp>
 #include <eigenpy/eigenpy.hpp>
 
+#include "biped_gaits/double_support.hpp"
+#include "biped_gaits/flat_foot.hpp"
 #include "biped_gaits/passes.hpp"
 
 namespace bp = boost::python;
@@ -38,6 +40,37 @@ bp::object held_motion_py(const Model &model, Data &data, const bp::object &fram
   return bp::make_tuple(out.v, out.a, out.jacobian, out.positions, out.position_jacobians);
 }
 
+bp::object flat_foot_py(const Model &model, Data &data, int toe, const bp::object &toe_chain, double toe_x,
+                        const bp::object &swing, const Matrix &q, const Matrix &rates, const Matrix &accelerations,
+                        const bp::object &joint_tangents) {
+  Matrix tangents;
+  const bool differentiate = !joint_tangents.is_none();
+  if (differentiate) tangents = bp::extract<Matrix>(joint_tangents);
+  const auto out = flat_foot(model, data, {toe, integers(toe_chain), toe_x, integers(swing)}, q, rates,
+                             accelerations, differentiate ? &tangents : nullptr);
+  if (!out) return bp::object();
+  return bp::make_tuple(out->v, out->a, out->points, out->tau, out->force, out->moment, out->cop, out->dq, out->dv,
+                        out->da, out->dtau, out->dforce, out->dcop, out->dpoints);
+}
+
+bp::object double_support_py(const Model &model, Data &data, int toe, int heel, const bp::object &toe_chain,
+                             const bp::object &heel_chain, const Matrix &selectors, const Matrix &q,
+                             const Matrix &rates, const Matrix &accelerations, const Vector &front_fx,
+                             const bp::object &tangents) {
+  DoubleSupportTangents given;
+  const bool differentiate = !tangents.is_none();
+  if (differentiate) {
+    given.charts = bp::extract<Matrix>(tangents[0]);
+    given.heel_moves = bp::extract<Matrix>(tangents[1]);
+    given.front_fx = bp::extract<Matrix>(tangents[2]);
+  }
+  const auto out = double_support(model, data, {toe, heel, integers(toe_chain), integers(heel_chain)}, selectors, q,
+                                  rates, accelerations, front_fx, differentiate ? &given : nullptr);
+  if (!out) return bp::object();
+  return bp::make_tuple(out->v, out->a, out->tau, out->back_force, out->front_force, out->dq, out->dv, out->da,
+                        out->dtau, out->dback, out->dfront);
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -52,4 +85,13 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"), bp::arg("points"),
            bp::arg("point_jacobians")),
           "The two passes of charts.held_motion; None where a sample's system is singular.");
+  bp::def("flat_foot", &flat_foot_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("toe_chain"), bp::arg("toe_x"),
+           bp::arg("swing"), bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"), bp::arg("joint_tangents")),
+          "The flat-foot dynamics of phases.flat_foot at its samples (flat arrays); None where singular.");
+  bp::def("double_support", &double_support_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("heel"), bp::arg("toe_chain"),
+           bp::arg("heel_chain"), bp::arg("selectors"), bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"),
+           bp::arg("front_fx"), bp::arg("tangents")),
+          "The double-support dynamics of phases.double_support at its samples; None where singular.");
 }

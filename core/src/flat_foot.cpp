@@ -1,0 +1,89 @@
+// The flat-foot dynamics (flat_foot.hpp), in the order of the reference `phases.flat_foot`.
+#include "biped_gaits/flat_foot.hpp"
+
+#include <Eigen/LU>
+#include <pinocchio/algorithm/rnea.hpp>
+
+#include "biped_gaits/point_motion.hpp"
+
+namespace biped_gaits {
+
+std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const FlatFootFrames &frames,
+                                        const Matrix &q, const Matrix &rates, const Matrix &accelerations,
+                                        const Matrix *joint_tangents) {
+  const Eigen::Index count = q.rows(), nv = model.nv, joints = nv - 3;
+  const Matrix selectors = Matrix::Identity(nv, nv).bottomRows(joints);
+  const bool tangents = joint_tangents != nullptr;
+  auto held = held_motion(model, data, {{frames.toe, 3}}, selectors, q, rates, accelerations, frames.swing,
+                          tangents);
+  if (held.singular) return std::nullopt;
+  FlatFootArrays out;
+  out.v = held.v;
+  out.a = held.a;
+  out.points = held.positions;
+  MotionRecordArrays records;
+  Matrix rhs(count, nv);
+  if (tangents) {
+    records = record_motion(model, data, q, held.v, held.a, {frames.toe}, true, nullptr);
+    rhs = records.rhs;
+  } else {
+    for (Eigen::Index k = 0; k < count; ++k)
+      rhs.row(k) = pinocchio::rnea(model, data, Vector(q.row(k).transpose()), Vector(held.v.row(k).transpose()),
+                                   Vector(held.a.row(k).transpose()))
+                       .transpose();
+  }
+  out.tau.resize(count, joints);
+  out.force.resize(count, 2);
+  out.moment.resize(count);
+  out.cop.resize(count);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const Matrix jacobian = held.jacobian.middleRows(k * 3, 3);
+    const Eigen::Vector3d wrench =
+        jacobian.leftCols(3).transpose().partialPivLu().solve(rhs.row(k).head(3).transpose());
+    out.tau.row(k) = rhs.row(k).tail(joints) - (jacobian.rightCols(joints).transpose() * wrench).transpose();
+    out.force.row(k) = wrench.head<2>().transpose();
+    out.moment[k] = wrench[2];
+    out.cop[k] = frames.toe_x - wrench[2] / wrench[1];
+  }
+  if (!tangents) return out;
+  const Eigen::Index n = joint_tangents->cols(), swing = static_cast<Eigen::Index>(frames.swing.size());
+  out.dq.resize(count * nv, n);
+  out.dv.resize(count * nv, n);
+  out.da.resize(count * nv, n);
+  out.dtau.resize(count * joints, n);
+  out.dforce.resize(count * 2, n);
+  out.dcop.resize(count, n);
+  out.dpoints.resize(count * swing * 2, n);
+  Matrix columns(nv, nv);
+  columns.leftCols(joints) = selectors.transpose();
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const Vector vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
+    const FrameRecord record = FrameRecord::of(records, 0, k, count, vk, ak);
+    const PointMotion toe(record);
+    const auto state = constrained_tangents(toe.jacobian, toe.velocity_q, toe.acceleration_q, toe.acceleration_v,
+                                            selectors, joint_tangents->middleRows(k * joints, joints),
+                                            joint_tangents->middleRows((count + k) * joints, joints),
+                                            joint_tangents->middleRows((2 * count + k) * joints, joints));
+    columns.rightCols(3) = toe.jacobian.transpose();
+    const Matrix bending =
+        force_hessian(joint_chain(record, frames.toe_chain), frames.toe_chain, out.force.row(k).transpose(), nv);
+    const Matrix dynamics = (records.by_q.middleRows(k * nv, nv) - bending) * state.dq +
+                            records.by_v.middleRows(k * nv, nv) * state.dv +
+                            records.mass.middleRows(k * nv, nv) * state.da;
+    const Matrix unknowns = columns.partialPivLu().solve(dynamics);
+    out.dq.middleRows(k * nv, nv) = state.dq;
+    out.dv.middleRows(k * nv, nv) = state.dv;
+    out.da.middleRows(k * nv, nv) = state.da;
+    out.dtau.middleRows(k * joints, joints) = unknowns.topRows(joints);
+    out.dforce.middleRows(k * 2, 2) = unknowns.middleRows(joints, 2);
+    // cop = x_toe - m_y / f_z with the toe fixed
+    const double fz = out.force(k, 1);
+    out.dcop.row(k) = -(unknowns.row(joints + 2) * fz - out.moment[k] * unknowns.row(joints + 1)) / (fz * fz);
+    for (Eigen::Index i = 0; i < swing; ++i)
+      out.dpoints.middleRows((k * swing + i) * 2, 2) =
+          held.position_jacobians.middleRows((k * swing + i) * 2, 2) * state.dq;
+  }
+  return out;
+}
+
+}  // namespace biped_gaits
