@@ -406,6 +406,25 @@ def constrained_tangents(
     return dq, dv, da
 
 
+def held_state_tangents(biped: Biped, contacts: list[Contact], q: np.ndarray, v: np.ndarray, selectors: np.ndarray,
+                        coordinates: np.ndarray | None = None, rates: np.ndarray | None = None,
+                        held_position: np.ndarray | None = None,
+                        configuration: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
+    """``constrained_tangents`` at one state ``(q, v)`` (9,) with ``contacts`` held (``HeldContacts.at``).
+
+    The compiled core (``compiled``) computes it in one call; ``(dq,)`` without ``rates``, else ``(dq, dv)``.
+    """
+    core = compiled.core()
+    if core is None:
+        return constrained_tangents(HeldContacts.at(biped, contacts, q, v), selectors, coordinates, rates,
+                                    held_position=held_position, configuration=configuration)
+    if configuration is None and held_position is None and coordinates is not None:
+        held_position = np.zeros((sum(c.rows for c in contacts), coordinates.shape[-1]))
+    return tuple(core.held_state_tangents(biped.model, biped.data, [c.frame for c in contacts],
+                                          [c.rows for c in contacts], q, v, selectors, coordinates, rates,
+                                          held_position, configuration))
+
+
 def inverse_dynamics_tangent(record: DynamicsRecord, dq: np.ndarray, dv: np.ndarray, da: np.ndarray) -> np.ndarray:
     """Tangent (..., 9, n) of ``M(q) a + h(q, v)``."""
     return record.by_q @ dq + record.by_v @ dv + record.mass @ da

@@ -416,9 +416,8 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         selectors = charts.joint_selectors(robot, STANCE)
         toe_tangents = None
         if seed is not None:
-            dq_heel_off, dv_heel_off = derivatives.constrained_tangents(
-                derivatives.HeldContacts.at(robot, flat_stance, heel_off_q, heel_off_v), np.eye(9)[3:],
-                seed["heel_off"], seed["heel_off_rates"])
+            dq_heel_off, dv_heel_off = derivatives.held_state_tangents(
+                robot, flat_stance, heel_off_q, heel_off_v, np.eye(9)[3:], seed["heel_off"], seed["heel_off_rates"])
             toe_tangents = {"start_q": dq_heel_off, "start_v": dv_heel_off, "end_path": selectors @ dq_touch,
                             "end_slope": selectors @ dv_touch,
                             "initial_rate": initial_rate * seed["log_initial_rate"][0],

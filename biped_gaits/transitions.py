@@ -105,15 +105,13 @@ def double_contact_tangent(robot: Biped, back: str, q: np.ndarray, step_tangent:
     The chart coordinates are given, the back toe fixed and the front heel at ``x = step + const``.
     """
     contacts = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
-    held = derivatives.HeldContacts.at(robot, contacts, q, np.zeros(9))
     position = np.zeros((4, len(step_tangent)))
     position[2] = step_tangent
-    return derivatives.constrained_tangents(held, charts.coordinate_selectors(robot, back), chart_tangent, None,
-                                            held_position=position)[0]
+    return derivatives.held_state_tangents(robot, contacts, q, np.zeros(9), charts.coordinate_selectors(robot, back),
+                                           chart_tangent, held_position=position)[0]
 
 
 def velocity_tangent(robot: Biped, q: np.ndarray, v: np.ndarray, contacts: list[contact.Contact],
                      selectors: np.ndarray, dq: np.ndarray, rates: np.ndarray) -> np.ndarray:
     """Tangent (9, n) of ``held_velocity`` from those of ``q`` (9, n) and of the rates (k, n)."""
-    held = derivatives.HeldContacts.at(robot, contacts, q, v)
-    return derivatives.constrained_tangents(held, selectors, None, rates, configuration=dq)[1]
+    return derivatives.held_state_tangents(robot, contacts, q, v, selectors, rates=rates, configuration=dq)[1]

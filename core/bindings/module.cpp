@@ -1,10 +1,13 @@
 // biped_gaits._core: the compiled passes (passes.hpp) for the Python package, through boost::python and
 // eigenpy, the stack of Pinocchio's own bindings, so that a `pinocchio.Model` and `Data` cross unchanged.
+#include <optional>
+
 #include <boost/python.hpp>
 #include <eigenpy/eigenpy.hpp>
 
 #include "biped_gaits/double_support.hpp"
 #include "biped_gaits/flat_foot.hpp"
+#include "biped_gaits/held_state.hpp"
 #include "biped_gaits/passes.hpp"
 
 namespace bp = boost::python;
@@ -71,6 +74,28 @@ bp::object double_support_py(const Model &model, Data &data, int toe, int heel, 
                         out->dtau, out->dback, out->dfront);
 }
 
+/// A matrix argument that may be None.
+std::optional<Matrix> optional_matrix(const bp::object &value) {
+  if (value.is_none()) return std::nullopt;
+  return Matrix(bp::extract<Matrix>(value));
+}
+
+bp::object held_state_tangents_py(const Model &model, Data &data, const bp::object &frames, const bp::object &rows,
+                                  const Vector &q, const Vector &v, const Matrix &selectors,
+                                  const bp::object &coordinates, const bp::object &rates,
+                                  const bp::object &held_position, const bp::object &configuration) {
+  std::vector<HeldRows> contacts;
+  const auto frame_ids = integers(frames), row_counts = integers(rows);
+  for (std::size_t i = 0; i < frame_ids.size(); ++i) contacts.push_back({frame_ids[i], row_counts[i]});
+  const auto given_coordinates = optional_matrix(coordinates), given_rates = optional_matrix(rates),
+             given_position = optional_matrix(held_position), given_configuration = optional_matrix(configuration);
+  const auto pointer = [](const std::optional<Matrix> &m) { return m ? &*m : nullptr; };
+  const auto out = held_state_tangents(model, data, contacts, q, v, selectors, pointer(given_coordinates),
+                                       pointer(given_rates), pointer(given_position), pointer(given_configuration));
+  if (!out.dv) return bp::make_tuple(out.dq);
+  return bp::make_tuple(out.dq, *out.dv);
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -94,4 +119,9 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("heel_chain"), bp::arg("selectors"), bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"),
            bp::arg("front_fx"), bp::arg("tangents")),
           "The double-support dynamics of phases.double_support at its samples; None where singular.");
+  bp::def("held_state_tangents", &held_state_tangents_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("frames"), bp::arg("rows"), bp::arg("q"), bp::arg("v"),
+           bp::arg("selectors"), bp::arg("coordinates"), bp::arg("rates"), bp::arg("held_position"),
+           bp::arg("configuration")),
+          "derivatives.held_state_tangents at one state: (dq,) or (dq, dv).");
 }

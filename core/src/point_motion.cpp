@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include <Eigen/LU>
-#include <Eigen/SVD>
+#include <Eigen/QR>
 
 namespace biped_gaits {
 namespace {
@@ -92,32 +92,44 @@ Matrix force_hessian(const Matrix &chain, const std::vector<int> &index, const E
   return hessian;
 }
 
+HeldSystem::HeldSystem(const Matrix &jacobian, const Matrix &selectors) : held_(jacobian.rows()) {
+  Matrix system(jacobian.cols(), jacobian.cols());
+  system << jacobian, selectors;
+  Eigen::PartialPivLU<Matrix> lu(system);
+  if ((lu.matrixLU().diagonal().array() == 0.0).any())
+    inverse_ = system.completeOrthogonalDecomposition().pseudoInverse();  // a degenerate chart: stay finite
+  else
+    inverse_ = lu.inverse();
+}
+
+Matrix HeldSystem::solved(const Matrix &held_rows, const Matrix &selected) const {
+  Matrix rhs(inverse_.cols(), selected.cols());
+  rhs.topRows(held_) = held_rows;
+  rhs.bottomRows(inverse_.cols() - held_) = selected;
+  return inverse_ * rhs;
+}
+
+Matrix HeldSystem::configuration(const Matrix &coordinates, const Matrix *held_position) const {
+  return solved(held_position != nullptr ? *held_position : Matrix::Zero(held_, coordinates.cols()), coordinates);
+}
+
+Matrix HeldSystem::velocity(const Matrix &velocity_q, const Matrix &dq, const Matrix &rates) const {
+  return solved(-velocity_q * dq, rates);
+}
+
+Matrix HeldSystem::acceleration(const Matrix &acceleration_q, const Matrix &acceleration_v, const Matrix &dq,
+                                const Matrix &dv, const Matrix &accelerations) const {
+  return solved(-(acceleration_q * dq + acceleration_v * dv), accelerations);
+}
+
 StateTangents constrained_tangents(const Matrix &jacobian, const Matrix &velocity_q, const Matrix &acceleration_q,
                                    const Matrix &acceleration_v, const Matrix &selectors, const Matrix &coordinates,
                                    const Matrix &rates, const Matrix &accelerations, const Matrix *held_position) {
-  const Eigen::Index held = jacobian.rows(), nv = jacobian.cols(), n = coordinates.cols();
-  Matrix system(nv, nv);
-  system << jacobian, selectors;
-  Eigen::PartialPivLU<Matrix> lu(system);
-  Matrix inverse;
-  if ((lu.matrixLU().diagonal().array() == 0.0).any())
-    inverse = system.completeOrthogonalDecomposition().pseudoInverse();  // a degenerate chart: stay finite
-  else
-    inverse = lu.inverse();
+  const HeldSystem system(jacobian, selectors);
   StateTangents out;
-  Matrix rhs(nv, n);
-  if (held_position != nullptr)
-    rhs.topRows(held) = *held_position;
-  else
-    rhs.topRows(held).setZero();
-  rhs.bottomRows(nv - held) = coordinates;
-  out.dq = inverse * rhs;
-  rhs.topRows(held) = -velocity_q * out.dq;
-  rhs.bottomRows(nv - held) = rates;
-  out.dv = inverse * rhs;
-  rhs.topRows(held) = -(acceleration_q * out.dq + acceleration_v * out.dv);
-  rhs.bottomRows(nv - held) = accelerations;
-  out.da = inverse * rhs;
+  out.dq = system.configuration(coordinates, held_position);
+  out.dv = system.velocity(velocity_q, out.dq, rates);
+  out.da = system.acceleration(acceleration_q, acceleration_v, out.dq, out.dv, accelerations);
   return out;
 }
 

@@ -34,6 +34,25 @@ Matrix joint_chain(const FrameRecord &record, const std::vector<int> &index);
 Matrix force_hessian(const Matrix &chain, const std::vector<int> &index, const Eigen::Vector2d &force,
                      Eigen::Index nv);
 
+/// The held rows and the selectors of a constrained state, inverted once: the tangents of q, v, a that hold the
+/// contacts (J dq = dp, d(J v) = 0, d(J a + Jdot v) = 0) and give the selected coordinates' tangents.
+class HeldSystem {
+ public:
+  HeldSystem(const Matrix &jacobian, const Matrix &selectors);
+  /// dq (nv, n) from the coordinates' tangent (k, n) and where the held points move (m, n) or fixed.
+  Matrix configuration(const Matrix &coordinates, const Matrix *held_position) const;
+  /// dv (nv, n) from dq and the rates' tangent (k, n).
+  Matrix velocity(const Matrix &velocity_q, const Matrix &dq, const Matrix &rates) const;
+  /// da (nv, n) from dq, dv and the accelerations' tangent (k, n).
+  Matrix acceleration(const Matrix &acceleration_q, const Matrix &acceleration_v, const Matrix &dq, const Matrix &dv,
+                      const Matrix &accelerations) const;
+
+ private:
+  Matrix solved(const Matrix &held_rows, const Matrix &selected) const;
+  Matrix inverse_;
+  Eigen::Index held_;
+};
+
 /// (dq, dv, da) of constrained states from the tangents of the selected coordinates (rows of `selectors`),
 /// their rates and accelerations (k, n), with the held rows (m + k = nv), the held points moving with the
 /// tangent `held_position` (m, n) or fixed (nullptr): `derivatives.constrained_tangents`.
