@@ -17,10 +17,12 @@ The duration is ``∫₀¹ ds / ṡ``.
 
 from __future__ import annotations
 
+from typing import Any, NamedTuple
+
 import numpy as np
 import pinocchio as pin
 
-from .. import charts, constraints, contact, derivatives, dynamics
+from .. import charts, compiled, constraints, contact, derivatives, dynamics
 from ..biped import Biped
 from ..options import GaitOptions
 from ..polynomials import cubic
@@ -77,23 +79,21 @@ def toe_rotation(
     path, slope, curvature = basis.values @ data, basis.first @ data, basis.second @ data
     n, law, nodes = len(grid.points), grid.law, grid.nodes
     q = charts.stance_configuration(robot, stance, path[:, 0], path[:, 1:], leg.toe_length)
-    swing_frames = (swing.toe_frame, swing.heel_frame)
-    held_states = charts.held_motion(robot, held, selectors, q, slope, curvature, swing_frames,
-                                     point_jacobians=tangents is not None)
-    v1, a1, points = held_states.v, held_states.a, held_states.points
-    if tangents is None:
-        momentum, momentum_rate, lever = _centroidal_momenta(robot, toe, q, v1, a1)
-    else:
+    path_tangents = None
+    if tangents is not None:
         d_initial = tangents["initial_rate"]
         d_data = np.stack([selectors @ tangents["start_q"],
                            (selectors @ tangents["start_v"] - np.outer(selectors @ v0, d_initial) / initial_rate)
                            / initial_rate, tangents["end_path"], tangents["end_slope"]])
         path_tangents = tuple(np.einsum("kr,rjn->kjn", b, d_data) for b in (basis.values, basis.first, basis.second))
-        path_records = derivatives.record_motion(robot, q, v1, a1, [held[0].frame], momentum_point=toe)
-        (toe_record,), momentum_record = path_records.frames, path_records.momentum
-        momentum, momentum_rate, lever = momentum_record.momentum, momentum_record.rate, momentum_record.lever
-    inertia = dynamics.moment_about(momentum, lever)
-    inertia_rate = dynamics.moment_about(momentum_rate, lever)
+    core = compiled.core()
+    frames = ToeFrames(held[0], toe, (swing.toe_frame, swing.heel_frame))
+    along = None if core is None else _compiled_path(core, robot, frames, selectors, q, slope, curvature, path_tangents)
+    if along is None:
+        along = _path(robot, frames, selectors, q, slope, curvature, path_tangents)
+    v1, a1, points, lever = along.v1, along.a1, along.points, along.lever
+    inertia = dynamics.moment_about(along.momentum, lever)
+    inertia_rate = dynamics.moment_about(along.momentum_rate, lever)
     gravity_moment = robot.mass * robot.gravity * lever[:, 0]
     integral = law @ (gravity_moment * inertia)[nodes]
     momentum_squared = (inertia[0] * initial_rate) ** 2 + 2.0 * integral
@@ -103,30 +103,21 @@ def toe_rotation(
     duration = float(elapsed[-1])
     v = v1 * rate[:, None]
     a = a1 * rate[:, None] ** 2 + v1 * acceleration[:, None]
-    if tangents is None:
-        rhs = dynamics.inverse_dynamics_at(robot, q, v, a)
-    else:
-        dynamics_record = derivatives.record_motion(robot, q, v, a, dynamics=True).dynamics
-        rhs = dynamics_record.rhs
-    result = dynamics.toe_reactions(held_states.jacobian, rhs)
-    torque, force = result.tau, result.force
+    state_tangents = None
     if tangents is not None:
-        toe_contact = derivatives.HeldContacts.of([toe_record], held)
-        dq, dv1, da1 = derivatives.constrained_tangents(toe_contact, selectors, *path_tangents)
-        d_points = np.einsum("kpcj,kjn->kpcn", held_states.point_jacobians, dq)
-        d_inertia, d_inertia_rate, d_gravity = derivatives.momentum_tangents(robot, momentum_record, dq, dv1, da1)
+        dq, dv1, da1 = along.dq, along.dv1, along.da1
         time_law = _time_law_tangents(
             (inertia, inertia_rate, gravity_moment, momentum_squared, rate, acceleration, initial_rate),
-            (d_inertia, d_inertia_rate, d_gravity, d_initial), grid)
+            (along.d_inertia, along.d_inertia_rate, along.d_gravity, d_initial), grid)
         d_momentum_squared, d_rate, d_acceleration, d_elapsed = time_law
         dv = dv1 * rate[:, None, None] + v1[:, :, None] * d_rate[:, None, :]
         da = (da1 * rate[:, None, None] ** 2 + 2.0 * a1[:, :, None] * (rate[:, None] * d_rate)[:, None, :]
               + dv1 * acceleration[:, None, None] + v1[:, :, None] * d_acceleration[:, None, :])
-        toe_jacobian_t = np.swapaxes(toe_contact.jacobian, -1, -2)
-        columns = np.concatenate([np.broadcast_to(np.eye(9)[:, 3:], (n, 9, 6)), toe_jacobian_t], axis=-1)
-        bending = derivatives.force_hessian(robot, held[0].frame, toe_record.chain, force)
-        unknowns = derivatives.unknowns_tangent(dynamics_record, (dq, dv, da), columns, bending, rows=ACTUATED_ROWS)
-        dtorque, dforce = unknowns[:, :6], unknowns[:, 6:]
+        state_tangents = (dq, dv, da)
+    result = None if core is None else _compiled_dynamics(core, robot, frames, q, v, a, along, state_tangents)
+    if result is None:
+        result = _dynamics(robot, frames, q, v, a, along, state_tangents)
+    torque, force, dtorque, dforce = result.tau, result.force, result.dtau, result.dforce
     t = t0 + elapsed
     momentum_scale = robot.mass * robot.leg_length**2
     phase_constraints = {
@@ -144,6 +135,7 @@ def toe_rotation(
         duration=duration, weights=grid.weights / rate, constraints=phase_constraints, swing_points=points,
     )
     if tangents is not None:
+        assert path_tangents is not None
         times = tangents["t0"][None, :] + d_elapsed
         phase.jacobians = PhaseJacobians.of(phase, dtorque, -grid.weights[:, None] * d_rate / rate[:, None] ** 2,
                                             d_elapsed[-1], dq[-1], dv[-1], {
@@ -151,21 +143,136 @@ def toe_rotation(
             "joint_range": constraints.joint_limits_tangent(robot, dq),
             "support": constraints.support_force_tangent(robot, dforce),
             "heel_above_ground": -path_tangents[0][:, 0],
-            "path_inertia": -d_inertia / momentum_scale,
+            "path_inertia": -along.d_inertia / momentum_scale,
             "path_momentum": -d_momentum_squared / momentum_scale**2,
-        }, times, d_points)
+        }, times, along.d_points)
     return phase, duration
 
 
-def _centroidal_momenta(robot: Biped, toe: np.ndarray, q: np.ndarray, v: np.ndarray,
-                        a: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Centroidal momenta and their rates (N, 6) at the states ``(q, v, a)``, and the levers (N, 2) com − toe."""
-    model, data = robot.model, robot.data
-    momentum, rate, lever = np.empty((len(q), 6)), np.empty((len(q), 6)), np.empty((len(q), 2))
-    for k in range(len(q)):
-        pin.computeCentroidalMomentumTimeVariation(model, data, q[k], v[k], a[k])
-        momentum[k], rate[k], lever[k] = data.hg.vector, data.dhg.vector, data.com[0][::2] - toe
-    return momentum, rate, lever
+class ToeFrames(NamedTuple):
+    """The stance toe (its contact and where it is held, (x, z) m) and the swing toe and heel frames."""
+
+    contact: contact.Contact
+    point: np.ndarray
+    swing: tuple[int, int]
+
+
+class ToePath(NamedTuple):
+    """The path pass at N samples.
+
+    The motion per unit path rate (``v1 = dq/ds``, ``a1`` at ``s̈ = 0``), the swing points (N, 2, 2), the centroidal
+    momentum and its rate (N, 6) and the levers com − toe (N, 2), the toe's rows of the held system (N, 2, 9); with
+    tangents, theirs (trailing n), those of ``I``, ``I′`` and ``G`` (N, n) and the toe's world rows (N, 2, 9) and
+    joint chain (N, J + 1, 2) for the dynamics pass.
+    """
+
+    v1: np.ndarray
+    a1: np.ndarray
+    points: np.ndarray
+    momentum: np.ndarray
+    momentum_rate: np.ndarray
+    lever: np.ndarray
+    held_jacobian: np.ndarray
+    dq: Any = None
+    dv1: Any = None
+    da1: Any = None
+    d_points: Any = None
+    d_inertia: Any = None
+    d_inertia_rate: Any = None
+    d_gravity: Any = None
+    toe_jacobian: Any = None
+    toe_chain: Any = None
+
+
+class ToeDynamics(NamedTuple):
+    """The dynamics pass at N samples: the torques (N, 6) and the toe force (N, 2), with tangents theirs."""
+
+    tau: np.ndarray
+    force: np.ndarray
+    dtau: Any = None
+    dforce: Any = None
+
+
+def _path(robot: Biped, frames: ToeFrames, selectors: np.ndarray, q: np.ndarray, slope: np.ndarray,
+          curvature: np.ndarray, path_tangents: tuple[np.ndarray, ...] | None) -> ToePath:
+    """The path pass: the reference of the core."""
+    held = [frames.contact]
+    held_states = charts.held_motion(robot, held, selectors, q, slope, curvature, frames.swing,
+                                     point_jacobians=path_tangents is not None)
+    v1, a1, points = held_states.v, held_states.a, held_states.points
+    if path_tangents is None:
+        model, data = robot.model, robot.data
+        momentum, rate, lever = np.empty((len(q), 6)), np.empty((len(q), 6)), np.empty((len(q), 2))
+        for k in range(len(q)):
+            pin.computeCentroidalMomentumTimeVariation(model, data, q[k], v1[k], a1[k])
+            momentum[k], rate[k], lever[k] = data.hg.vector, data.dhg.vector, data.com[0][::2] - frames.point
+        return ToePath(v1, a1, points, momentum, rate, lever, held_states.jacobian)
+    path_records = derivatives.record_motion(robot, q, v1, a1, [frames.contact.frame], momentum_point=frames.point)
+    (toe_record,), momentum_record = path_records.frames, path_records.momentum
+    toe_contact = derivatives.HeldContacts.of([toe_record], held)
+    dq, dv1, da1 = derivatives.constrained_tangents(toe_contact, selectors, *path_tangents)
+    d_points = np.einsum("kpcj,kjn->kpcn", held_states.point_jacobians, dq)
+    d_inertia, d_inertia_rate, d_gravity = derivatives.momentum_tangents(robot, momentum_record, dq, dv1, da1)
+    return ToePath(v1, a1, points, momentum_record.momentum, momentum_record.rate, momentum_record.lever,
+                   held_states.jacobian, dq, dv1, da1, d_points, d_inertia, d_inertia_rate, d_gravity,
+                   toe_contact.jacobian, toe_record.chain)
+
+
+def _dynamics(robot: Biped, frames: ToeFrames, q: np.ndarray, v: np.ndarray, a: np.ndarray, along: ToePath,
+              state_tangents: tuple[np.ndarray, ...] | None) -> ToeDynamics:
+    """The dynamics pass, eqs. (5) and (28): the reference of the core."""
+    if state_tangents is None:
+        result = dynamics.toe_reactions(along.held_jacobian, dynamics.inverse_dynamics_at(robot, q, v, a))
+        return ToeDynamics(result.tau, result.force)
+    dynamics_record = derivatives.record_motion(robot, q, v, a, dynamics=True).dynamics
+    result = dynamics.toe_reactions(along.held_jacobian, dynamics_record.rhs)
+    columns = np.concatenate([np.broadcast_to(np.eye(9)[:, 3:], (len(q), 9, 6)),
+                              np.swapaxes(along.toe_jacobian, -1, -2)], axis=-1)
+    bending = derivatives.force_hessian(robot, frames.contact.frame, along.toe_chain, result.force)
+    unknowns = derivatives.unknowns_tangent(dynamics_record, state_tangents, columns, bending, rows=ACTUATED_ROWS)
+    return ToeDynamics(result.tau, result.force, unknowns[:, :6], unknowns[:, 6:])
+
+
+def _compiled_path(core: Any, robot: Biped, frames: ToeFrames, selectors: np.ndarray, q: np.ndarray,
+                   slope: np.ndarray, curvature: np.ndarray,
+                   path_tangents: tuple[np.ndarray, ...] | None) -> ToePath | None:
+    """``_path`` by the compiled core (``core/src/toe_rotation.cpp``); ``None`` where a held system is singular."""
+    n = len(q)
+    stacked = None if path_tangents is None else np.concatenate([t.reshape(-1, t.shape[-1]) for t in path_tangents])
+    chain = robot.revolute_chain(frames.contact.frame)[1]
+    out = core.toe_path(robot.model, robot.data, frames.contact.frame, chain.tolist(), frames.point, list(frames.swing),
+                        robot.mass * robot.gravity, selectors, q, slope, curvature, stacked)
+    if out is None:
+        return None
+    (v1, a1, points, momentum, momentum_rate, lever, held_jacobian), derived = out
+    head = ToePath(v1.reshape(n, 9), a1.reshape(n, 9), points.reshape(n, 2, 2), momentum.reshape(n, 6),
+                   momentum_rate.reshape(n, 6), lever.reshape(n, 2), held_jacobian.reshape(n, 2, 9))
+    if stacked is None:
+        return head
+    width = stacked.shape[-1]
+    dq, dv1, da1, d_points, d_inertia, d_inertia_rate, d_gravity, toe_jacobian, toe_chain = derived
+    return head._replace(dq=dq.reshape(n, 9, width), dv1=dv1.reshape(n, 9, width), da1=da1.reshape(n, 9, width),
+                         d_points=d_points.reshape(n, 2, 2, width), d_inertia=d_inertia.reshape(n, width),
+                         d_inertia_rate=d_inertia_rate.reshape(n, width), d_gravity=d_gravity.reshape(n, width),
+                         toe_jacobian=toe_jacobian.reshape(n, 2, 9), toe_chain=toe_chain.reshape(n, len(chain) + 1, 2))
+
+
+def _compiled_dynamics(core: Any, robot: Biped, frames: ToeFrames, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                       along: ToePath, state_tangents: tuple[np.ndarray, ...] | None) -> ToeDynamics:
+    """``_dynamics`` by the compiled core (``core/src/toe_rotation.cpp``)."""
+    n = len(q)
+    chain = robot.revolute_chain(frames.contact.frame)[1]
+    stacked = toe_jacobian = toe_chain = None
+    if state_tangents is not None:
+        stacked = np.concatenate([t.reshape(-1, t.shape[-1]) for t in state_tangents])
+        toe_jacobian, toe_chain = along.toe_jacobian.reshape(-1, 9), along.toe_chain.reshape(-1, 2)
+    tau, force, dtau, dforce = core.toe_dynamics(robot.model, robot.data, frames.contact.frame, chain.tolist(),
+                                                 frames.point, robot.mass * robot.gravity, q, v, a,
+                                                 along.held_jacobian.reshape(-1, 9), stacked, toe_jacobian, toe_chain)
+    if stacked is None:
+        return ToeDynamics(tau.reshape(n, 6), force.reshape(n, 2))
+    width = stacked.shape[-1]
+    return ToeDynamics(tau.reshape(n, 6), force.reshape(n, 2), dtau.reshape(n, 6, width), dforce.reshape(n, 2, width))
 
 
 ACTUATED_ROWS = np.array([0, 1, 3, 4, 5, 6, 7, 8])

@@ -9,6 +9,7 @@
 #include "biped_gaits/flat_foot.hpp"
 #include "biped_gaits/held_state.hpp"
 #include "biped_gaits/passes.hpp"
+#include "biped_gaits/toe_rotation.hpp"
 
 namespace bp = boost::python;
 using namespace biped_gaits;
@@ -96,6 +97,36 @@ bp::object held_state_tangents_py(const Model &model, Data &data, const bp::obje
   return bp::make_tuple(out.dq, *out.dv);
 }
 
+ToeFrames toe_frames(int toe, const bp::object &toe_chain, const Vector &toe_point, const bp::object &swing,
+                     double weight) {
+  return {toe, integers(toe_chain), Eigen::Vector2d(toe_point[0], toe_point[1]), integers(swing), weight};
+}
+
+bp::object toe_path_py(const Model &model, Data &data, int toe, const bp::object &toe_chain, const Vector &toe_point,
+                       const bp::object &swing, double weight, const Matrix &selectors, const Matrix &q,
+                       const Matrix &slope, const Matrix &curvature, const bp::object &path_tangents) {
+  const auto tangents = optional_matrix(path_tangents);
+  const auto out = toe_path(model, data, toe_frames(toe, toe_chain, toe_point, swing, weight), selectors, q, slope,
+                            curvature, tangents ? &*tangents : nullptr);
+  if (!out) return bp::object();
+  return bp::make_tuple(bp::make_tuple(out->v1, out->a1, out->points, out->momentum, out->momentum_rate, out->lever,
+                                       out->held_jacobian),
+                        bp::make_tuple(out->dq, out->dv1, out->da1, out->dpoints, out->dinertia, out->dinertia_rate,
+                                       out->dgravity, out->toe_jacobian, out->toe_chains));
+}
+
+bp::tuple toe_dynamics_py(const Model &model, Data &data, int toe, const bp::object &toe_chain,
+                          const Vector &toe_point, double weight, const Matrix &q, const Matrix &v, const Matrix &a,
+                          const Matrix &held_jacobian, const bp::object &state_tangents,
+                          const bp::object &toe_jacobian, const bp::object &toe_chains) {
+  const auto tangents = optional_matrix(state_tangents), jacobian = optional_matrix(toe_jacobian),
+             chains = optional_matrix(toe_chains);
+  const auto out = toe_dynamics(model, data, toe_frames(toe, toe_chain, toe_point, bp::list(), weight), q, v, a,
+                                held_jacobian, tangents ? &*tangents : nullptr, jacobian ? &*jacobian : nullptr,
+                                chains ? &*chains : nullptr);
+  return bp::make_tuple(out.tau, out.force, out.dtau, out.dforce);
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -124,4 +155,14 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("selectors"), bp::arg("coordinates"), bp::arg("rates"), bp::arg("held_position"),
            bp::arg("configuration")),
           "derivatives.held_state_tangents at one state: (dq,) or (dq, dv).");
+  bp::def("toe_path", &toe_path_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("toe_chain"), bp::arg("toe_point"),
+           bp::arg("swing"), bp::arg("weight"), bp::arg("selectors"), bp::arg("q"), bp::arg("slope"),
+           bp::arg("curvature"), bp::arg("path_tangents")),
+          "The path pass of phases.toe_rotation: (values, tangents); None where singular.");
+  bp::def("toe_dynamics", &toe_dynamics_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("toe_chain"), bp::arg("toe_point"),
+           bp::arg("weight"), bp::arg("q"), bp::arg("v"), bp::arg("a"), bp::arg("held_jacobian"),
+           bp::arg("state_tangents"), bp::arg("toe_jacobian"), bp::arg("toe_chains")),
+          "The dynamics pass of phases.toe_rotation: torques, toe force and their tangents.");
 }
