@@ -75,6 +75,18 @@ class Impact:
     moment: float
     point: np.ndarray
 
+    @classmethod
+    def of(cls, v_plus: np.ndarray, impulse: np.ndarray, contact_point: np.ndarray, flat: bool) -> Impact:
+        """From the solution of eq. (17).
+
+        ``v⁺``, the impulse (its moment last for a flat landing) and the contact frame's world (x, z).
+        """
+        point = np.array(contact_point, dtype=float)
+        moment = float(impulse[2]) if flat else 0.0
+        if moment != 0.0:
+            point[0] -= moment / impulse[1]
+        return cls(v_plus=v_plus, impulse=impulse[:2], moment=moment, point=point)
+
 
 def inverse_dynamics(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
     """``M(q) a + h(q, v)`` (9,), armature included (an array of its own: Pinocchio's ``rnea`` returns a copy)."""
@@ -190,12 +202,7 @@ def impact(biped: Biped, landing: Contact, q: np.ndarray, v_minus: np.ndarray) -
     rows = landing.rows
     kkt = np.block([[mass, -jacobian.T], [jacobian, np.zeros((rows, rows))]])
     solution = np.linalg.solve(kkt, np.concatenate([mass @ v_minus, np.zeros(rows)]))
-    v_plus, impulse = solution[:9], solution[9:]
-    point = frame_position(biped, landing.frame).copy()
-    moment = float(impulse[2]) if landing.flat else 0.0
-    if moment != 0.0:
-        point[0] -= moment / impulse[1]
-    return Impact(v_plus=v_plus, impulse=impulse[:2], moment=moment, point=point)
+    return Impact.of(solution[:9], solution[9:], frame_position(biped, landing.frame), landing.flat)
 
 
 def angular_momentum_about(biped: Biped, point: np.ndarray, q: np.ndarray, v: np.ndarray) -> float:

@@ -8,10 +8,11 @@ Each value function has its tangent twin (``derivatives``): ``held_velocity`` / 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from . import charts, contact, derivatives, dynamics
+from . import charts, compiled, contact, derivatives, dynamics
 from .biped import Biped
 
 IMPULSE_SPEED_SCALE = 1.0
@@ -46,15 +47,23 @@ def flat_impact(robot: Biped, stance_side: str, q: np.ndarray, v_minus: np.ndarr
     """
     swing, stance = robot.legs[charts.other(stance_side)], robot.legs[stance_side]
     landing = contact.flat_contact(robot, charts.other(stance_side))
-    contact.update_kinematics(robot, q)
-    result = dynamics.impact(robot, landing, q, v_minus)
+    leaving = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
+    approaching = [swing.toe_frame, swing.heel_frame]
+    core = compiled.core()
+    if core is None:
+        contact.update_kinematics(robot, q)
+        result = dynamics.impact(robot, landing, q, v_minus)
+        take_off = [-(contact.point_jacobian(robot, f)[1] @ result.v_plus) for f in leaving]
+        approach = [contact.point_jacobian(robot, f)[1] @ v_minus for f in approaching]
+    else:
+        (v_plus, impulse, point, rising, sinking), _ = _compiled_impact(core, robot, landing, leaving, approaching, q,
+                                                                        v_minus)
+        result = dynamics.Impact.of(v_plus, impulse, point, landing.flat)
+        take_off, approach = list(-rising), list(sinking)
     momentum = robot.mass * IMPULSE_SPEED_SCALE
     ix, iz = result.impulse
     mu = robot.friction
     length = swing.toe_length + swing.heel_length
-    leaving = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
-    take_off = [-(contact.point_jacobian(robot, f)[1] @ result.v_plus) for f in leaving]
-    approach = [contact.point_jacobian(robot, f)[1] @ v_minus for f in (swing.toe_frame, swing.heel_frame)]
     values = np.array([
         -iz / momentum, (ix - mu * iz) / momentum, (-ix - mu * iz) / momentum,
         # The impulsive centre of pressure inside the sole, x_toe − M/Iz ∈ [x_heel, x_toe]: 0 ≤ M ≤ L Iz.
@@ -73,10 +82,39 @@ def flat_impact_tangent(robot: Biped, stance_side: str, q: np.ndarray, v_minus: 
     """
     swing, stance = robot.legs[charts.other(stance_side)], robot.legs[stance_side]
     landing = contact.flat_contact(robot, charts.other(stance_side))
-    v_plus = record.v_plus
-    approach = [derivatives.PointMotion(r) for r in
-                derivatives.record_motion(robot, q, v_minus, frames=(swing.toe_frame, swing.heel_frame)).frames]
     leaving_frames = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
+    approaching = [swing.toe_frame, swing.heel_frame]
+    core = compiled.core()
+    if core is not None:
+        _, (dv_plus, d_impulse, d_rising, d_sinking) = _compiled_impact(core, robot, landing, leaving_frames,
+                                                                        approaching, q, v_minus, dq, dv_minus)
+        dix, diz, dmoment = d_impulse
+        width = dq.shape[-1]
+        take_off = list(-np.reshape(d_rising, (len(leaving_frames), width)))
+        approach = list(np.reshape(d_sinking, (len(approaching), width)))
+    else:
+        dv_plus, (dix, diz, dmoment), take_off, approach = _impact_tangent(robot, landing, leaving_frames,
+                                                                          approaching, q, v_minus, record, dq,
+                                                                          dv_minus)
+    momentum, mu, length = robot.mass * IMPULSE_SPEED_SCALE, robot.friction, swing.toe_length + swing.heel_length
+    rows = [
+        -diz / momentum, (dix - mu * diz) / momentum, (-dix - mu * diz) / momentum,
+        -dmoment / (momentum * length), (dmoment - length * diz) / (momentum * length),
+        *take_off, *approach,
+    ]
+    return dv_plus, np.array(rows)
+
+
+def _impact_tangent(robot: Biped, landing: contact.Contact, leaving_frames: list[int], approaching: list[int],
+                    q: np.ndarray, v_minus: np.ndarray, record: Transition, dq: np.ndarray,
+                    dv_minus: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[np.ndarray], list[np.ndarray]]:
+    """``dv⁺`` (9, n), the impulse's (3, n) and the leaving and approaching points' vertical velocities' tangents.
+
+    The reference of the core: differentiating ``M (v⁺ − v⁻) = Jᵀ Λ``, ``J v⁺ = 0``.
+    """
+    v_plus = record.v_plus
+    approach = [derivatives.PointMotion(r) for r in derivatives.record_motion(robot, q, v_minus,
+                                                                               frames=approaching).frames]
     *leaving_records, landing_record = derivatives.record_motion(robot, q, v_plus,
                                                                  frames=(*leaving_frames, landing.frame)).frames
     leaving = [derivatives.PointMotion(r) for r in leaving_records]
@@ -87,15 +125,21 @@ def flat_impact_tangent(robot: Biped, stance_side: str, q: np.ndarray, v_minus: 
                - derivatives.force_hessian(robot, landing.frame, landing_record.chain, impulse))
     kkt = np.block([[mass, -held.jacobian.T], [held.jacobian, np.zeros((3, 3))]])
     solution = np.linalg.solve(kkt, np.vstack([mass @ dv_minus - bending @ dq, -held.velocity_q @ dq]))
-    dv_plus, (dix, diz, dmoment) = solution[:9], solution[9:]
-    momentum, mu, length = robot.mass * IMPULSE_SPEED_SCALE, robot.friction, swing.toe_length + swing.heel_length
-    rows = [
-        -diz / momentum, (dix - mu * diz) / momentum, (-dix - mu * diz) / momentum,
-        -dmoment / (momentum * length), (dmoment - length * diz) / (momentum * length),
-        *[-(m.velocity_q[1] @ dq + m.jacobian[1] @ dv_plus) for m in leaving],
-        *[m.velocity_q[1] @ dq + m.jacobian[1] @ dv_minus for m in approach],
-    ]
-    return dv_plus, np.array(rows)
+    dv_plus = solution[:9]
+    return (dv_plus, solution[9:], [-(m.velocity_q[1] @ dq + m.jacobian[1] @ dv_plus) for m in leaving],
+            [m.velocity_q[1] @ dq + m.jacobian[1] @ dv_minus for m in approach])
+
+
+def _compiled_impact(core: Any, robot: Biped, landing: contact.Contact, leaving: list[int], approaching: list[int],
+                     q: np.ndarray, v_minus: np.ndarray, dq: np.ndarray | None = None,
+                     dv_minus: np.ndarray | None = None) -> tuple[Any, Any]:
+    """The impact by the compiled core (``core/src/impact.cpp``).
+
+    Its values (``v⁺``, the impulse (3,), the landing frame's (x, z), the leaving and approaching points' vertical
+    velocities) and, with ``dq``, their tangents.
+    """
+    return core.impact(robot.model, robot.data, landing.frame, robot.revolute_chain(landing.frame)[1].tolist(),
+                       leaving, approaching, q, v_minus, dq, dv_minus)
 
 
 def double_contact_tangent(robot: Biped, back: str, q: np.ndarray, step_tangent: np.ndarray,

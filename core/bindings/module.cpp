@@ -8,6 +8,7 @@
 #include "biped_gaits/double_support.hpp"
 #include "biped_gaits/flat_foot.hpp"
 #include "biped_gaits/held_state.hpp"
+#include "biped_gaits/impact.hpp"
 #include "biped_gaits/passes.hpp"
 #include "biped_gaits/toe_rotation.hpp"
 
@@ -127,6 +128,19 @@ bp::tuple toe_dynamics_py(const Model &model, Data &data, int toe, const bp::obj
   return bp::make_tuple(out.tau, out.force, out.dtau, out.dforce);
 }
 
+bp::tuple impact_py(const Model &model, Data &data, int landing, const bp::object &landing_chain,
+                    const bp::object &leaving, const bp::object &approaching, const Vector &q, const Vector &v_minus,
+                    const bp::object &dq, const bp::object &dv_minus) {
+  const ImpactFrames frames{landing, integers(landing_chain), integers(leaving), integers(approaching)};
+  const auto at = impact(model, data, frames, q, v_minus);
+  const auto values = bp::make_tuple(at.v_plus, at.impulse, at.landing, at.take_off, at.approach);
+  if (dq.is_none()) return bp::make_tuple(values, bp::object());
+  const auto tangents = impact_tangents(model, data, frames, q, v_minus, at, bp::extract<Matrix>(dq),
+                                        bp::extract<Matrix>(dv_minus));
+  return bp::make_tuple(values, bp::make_tuple(tangents.dv_plus, tangents.dimpulse, tangents.dtake_off,
+                                               tangents.dapproach));
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -165,4 +179,8 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("weight"), bp::arg("q"), bp::arg("v"), bp::arg("a"), bp::arg("held_jacobian"),
            bp::arg("state_tangents"), bp::arg("toe_jacobian"), bp::arg("toe_chains")),
           "The dynamics pass of phases.toe_rotation: torques, toe force and their tangents.");
+  bp::def("impact", &impact_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("landing"), bp::arg("landing_chain"), bp::arg("leaving"),
+           bp::arg("approaching"), bp::arg("q"), bp::arg("v_minus"), bp::arg("dq"), bp::arg("dv_minus")),
+          "The flat-foot impact of transitions.flat_impact: (values, tangents or None).");
 }
