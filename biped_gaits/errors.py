@@ -44,6 +44,14 @@ class NotABiped(RobotDescriptionError):
     """A kinematic tree that is not a torso carrying two legs of three revolute joints each."""
 
 
+class ReductionError(RobotDescriptionError):
+    """A humanoid that cannot be reduced to a sagittal biped as asked (legs, joints, forward direction, sole).
+
+    The message names what was found and the option (``--legs``, ``--joints``, ``--forward``, ``--sole``) that fixes
+    it.
+    """
+
+
 class FrameNotFound(RobotDescriptionError):
     """A link or frame the biped needs is not in the URDF."""
 

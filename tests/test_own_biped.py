@@ -5,7 +5,6 @@ import re
 import subprocess
 import sys
 import warnings
-from importlib import resources
 from pathlib import Path
 
 import pytest
@@ -15,8 +14,6 @@ from biped_gaits.cli import main
 from biped_gaits.errors import NotABiped, RobotDescriptionWarning
 from biped_gaits.optimize import FEASIBILITY_TOLERANCE, optimize
 from biped_gaits.options import GaitOptions
-from biped_gaits.planar_urdf import sidecar_text, urdf_text
-from biped_gaits.reduction import parameters_table, planar, reduce_talos
 from biped_gaits.result import GaitResult
 from tests.recheck import assert_rechecked
 
@@ -294,33 +291,7 @@ def test_own_biped_walks_optimally(tmp_path, gait, speed):
     assert result.robot["joint_names"][0] == "l_hip_pitch"
 
 
-# --- the sagittal reduction of Talos ----------------------------------------------------------------------------
-
-@pytest.fixture(scope="module")
-def talos():
-    return reduce_talos()
-
-
-def test_committed_talos_sagittal_is_what_the_reduction_writes(talos):
-    shipped = resources.files("biped_gaits.urdf")
-    assert (shipped / "talos_sagittal.urdf").read_text() == urdf_text(planar(talos))
-    assert (shipped / "talos_sagittal.toml").read_text() == sidecar_text(planar(talos))
-
-
-def test_talos_reduction_keeps_the_mass_and_the_pitch_limits(talos):
-    assert talos.mass == pytest.approx(93.335724, abs=1e-6)  # the sum of every link of talos_full_v2_box.urdf
-    assert max(talos.asymmetry.values()) < 1e-9
-    assert (talos.thigh, talos.shank, *talos.toe, *talos.heel) == pytest.approx((0.38, 0.325, 0.105, -0.11, -0.105,
-                                                                                 -0.11))
-    assert [talos.limits[r].effort for r in ("hip", "knee", "ankle")] == [160.0, 300.0, 160.0]
-    robot = load_quietly(Path(str(resources.files("biped_gaits.urdf") / "talos_sagittal.urdf")))
-    assert robot.mass == pytest.approx(talos.mass, rel=1e-5)
-    assert robot.leg_length == pytest.approx(0.815)
-
-
-def test_docs_table_is_the_reductions(talos):
-    assert parameters_table(talos) in (DOCS / "your_own_biped.md").read_text()
-
+# --- the reduced Talos's gaits (its reduction: tests/test_reduction.py) --------------------------------------------
 
 @pytest.mark.parametrize("gait", [1, 4])
 def test_talos_gait_rechecked_from_its_file(gait):
