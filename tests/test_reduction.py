@@ -292,3 +292,11 @@ def test_talos_reduction_keeps_the_mass_and_the_pitch_limits(talos):
 
 def test_docs_table_is_talos_reduction(talos):
     assert parameters_table(talos.biped) in (DOCS / "your_own_biped.md").read_text()
+
+
+def test_robots_shows_the_parameters_of_any_urdf(tmp_path, capsys):
+    urdf = reduce(written(tmp_path, humanoid()), tmp_path / "out").files[0]
+    assert main(["robots", str(urdf), "table3"]) == 0
+    rows = capsys.readouterr().out.splitlines()
+    assert rows[2].split()[:3] == ["homemade_sagittal", "28.00", "0.70"]  # name, mass kg, leg m (0.3 + 0.35 + 0.05)
+    assert rows[3].split()[0] == "table3"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
 
 from .common import Commands
 
@@ -19,12 +20,15 @@ torque, speed: the joints' peak limits (URDF <limit effort velocity>); armature:
 
 def add(commands: Commands) -> None:
     """Register the command."""
-    commands.add_parser(
+    command = commands.add_parser(
         "robots", help="list the robots and their parameters",
-        description="List the shipped robots (give one to --robot by name): mass, leg length, foot geometry "
-                    "h_p/l_d/l_g, the hip, knee and ankle torque and speed limits, and the rotor inertias. "
-                    "Any other planar biped loads from its URDF (--robot PATH.urdf; docs/your_own_biped.md)."
-    ).set_defaults(run=run)
+        description="List the shipped robots (give one to --robot by name), or the robots given: mass, leg length, "
+                    "foot geometry h_p/l_d/l_g, the hip, knee and ankle torque and speed limits, and the rotor "
+                    "inertias. Any other planar biped loads from its URDF (--robot PATH.urdf; "
+                    "docs/your_own_biped.md); biped-gaits reduce makes one from a humanoid.")
+    command.add_argument("robots", nargs="*", metavar="NAME|PATH.urdf",
+                         help="shipped robot names or planar biped URDFs (default: every shipped robot)")
+    command.set_defaults(run=run)
 
 
 def aligned(rows: list[tuple[str, ...]]) -> list[str]:
@@ -34,15 +38,19 @@ def aligned(rows: list[tuple[str, ...]]) -> list[str]:
             for row in rows]
 
 
-def robots_table() -> str:
-    """A text table of the shipped robots: mass, leg length, foot, limits, armature; then what the columns mean."""
+def robots_table(robots: Sequence[str] = ()) -> str:
+    """A text table of robots: mass, leg length, foot, limits, armature; then what the columns mean.
+
+    Args:
+        robots: shipped names or URDF paths (default: every shipped robot).
+    """
     from ..biped import load_robot, shipped_robots
 
     rows: list[tuple[str, ...]] = [HEADERS]
-    for name in shipped_robots():
+    for name in robots or shipped_robots():
         robot = load_robot(name)
         leg = robot.legs["left"]
-        rows.append((name, f"{robot.mass:.2f}", f"{robot.leg_length:.2f}",
+        rows.append((robot.name, f"{robot.mass:.2f}", f"{robot.leg_length:.2f}",
                      f"{leg.ankle_height:.2f}/{leg.toe_length:.2f}/{leg.heel_length:.2f}",
                      "/".join(f"{x:g}" for x in robot.torque_limit[:3]),
                      "/".join(f"{x:g}" for x in robot.velocity_limit[:3]),
@@ -51,7 +59,7 @@ def robots_table() -> str:
     return "\n".join([header, "-" * len(header), *body, "", LEGEND])
 
 
-def run(_: argparse.Namespace) -> int:
+def run(arguments: argparse.Namespace) -> int:
     """Print the table."""
-    print(robots_table())
+    print(robots_table(arguments.robots))
     return 0
