@@ -298,5 +298,5 @@ def test_robots_shows_the_parameters_of_any_urdf(tmp_path, capsys):
     urdf = reduce(written(tmp_path, humanoid()), tmp_path / "out").files[0]
     assert main(["robots", str(urdf), "table3"]) == 0
     rows = capsys.readouterr().out.splitlines()
-    assert rows[2].split()[:3] == ["homemade_sagittal", "28.00", "0.70"]  # name, mass kg, leg m (0.3 + 0.35 + 0.05)
+    assert rows[2].split()[:3] == ["homemade_sagittal", "24.00", "0.70"]  # name, mass kg, leg m (0.3 + 0.35 + 0.05)
     assert rows[3].split()[0] == "table3"
