@@ -222,9 +222,11 @@ def explain(result: GaitResult) -> Explanation:
     return explain_problem(*problem_of(result))
 
 
-def resolve_with_limit(problem: GaitProblem, y: np.ndarray, key: str, value: float, tol: float = 1e-8,
-                       max_iter: int = 200) -> tuple[str, float]:
+def resolve_with_limit(problem: GaitProblem, y: np.ndarray, key: str, value: float, tol: float = 1e-6,
+                       max_iter: int = 300) -> tuple[str, float]:
     """Solve ``problem`` again with the limit ``key`` at ``value``, from its optimum ``y``, on the same grids.
+
+    ``tol`` and ``max_iter`` are ``optimize``'s defaults.
 
     Returns the solver's status and the criterion at its end on those grids, N² m s: what the sensitivities
     predict to first order (``explain_problem``).
