@@ -8,23 +8,20 @@ its own module:
 * ``reduction_soles``: each sole from the foot's geometry (collision first, then visual), unless ``--sole``.
 * ``reduction_lumping``: every other joint locked at the posture (the URDF's zeros, or ``--posture``) and every
   link merged into the torso, a femur, a tibia or a foot.
-* ``planar_urdf``: ``NAME_sagittal.urdf`` and ``.toml`` written into the directory (never into the package).
+* ``reduction_symmetry``: the two legs made one (averaged; the stricter limits; a warning where they differ).
+* ``reduction_files``: ``NAME_sagittal.urdf`` and ``.toml`` written into the directory (never into the package),
+  and the summary the command prints.
 
 A kept joint's planar angle is ``offset + sign × its angle`` (rad): ``sign`` is −1 where the joint turns about
-the lateral axis the other way, ``offset`` straightens a leg that is bent at the posture. The left and right legs
-become one: lengths, masses, mass centres, inertias and soles are averaged, and of the limits the stricter is
-taken (the higher lower end, the lower upper end, the smaller torque and speed), since a periodic gait with leg
-exchange moves both legs alike; where the legs differ, a warning gives both values and the value used. The
-URDF has no rotor inertia (armature 0) and no friction (μ = 2/3, the paper's).
+the lateral axis the other way, ``offset`` straightens a leg that is bent at the posture. The URDF has no rotor
+inertia (armature 0) and no friction (μ = 2/3, the paper's).
 """
 
 from __future__ import annotations
 
 import math
-import os
 import re
 import sys
-import tempfile
 import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
@@ -36,7 +33,8 @@ import pinocchio as pin
 
 from .biped import DEFAULT_FRICTION, SIDES
 from .errors import ReductionError, RobotDescriptionError, RobotDescriptionWarning
-from .planar_urdf import Body, Box, JointLimits, PlanarBiped, sidecar_text, urdf_text
+from .planar_urdf import Body, Box, JointLimits, PlanarBiped
+from .reduction_files import source_text, write_files
 from .reduction_legs import (
     AXES,
     ROLES,
@@ -55,13 +53,8 @@ from .reduction_legs import (
 from .reduction_lumping import Frame, angle, lumped, planar_body, segment_of
 from .reduction_soles import Sole, shape_points, sole_from_points
 from .reduction_source import Source, resolve_source
+from .reduction_symmetry import SEGMENTS, differences, mean_body, merge_limits
 
-SEGMENTS = ("femur", "tibia", "foot")
-"""The leg segments, below the hip, the knee and the ankle."""
-ASYMMETRY_TOLERANCE = 0.01
-"""Largest relative left/right difference of a length, mass, mass centre, inertia or sole accepted silently."""
-LIMIT_TOLERANCE = 1e-9
-"""Largest relative left/right difference of a joint limit accepted silently."""
 STRAIGHT_TOLERANCE = 1e-3
 """A thigh or shank within this angle of straight down at the posture is taken as straight, rad (its joints then
 keep the URDF's zero: no offsets of a few µrad from the rounding of a URDF's numbers)."""
@@ -284,22 +277,22 @@ def reduced(source: Source, *, name: str | None = None, legs: Sequence[str] | No
     inertias = lumped(model, data, segments)
     sides = {side: _side(model, data, pair[i], inertias, (side, f"leg{i}"), frame, soles[i], posture)
              for side, i in zip(SIDES, order, strict=True)}
-    differences, biped_limits = _merge_limits(sides)
-    differences = _differences(sides) + differences
+    limit_texts, biped_limits = merge_limits(sides)
+    named = differences(sides) + limit_texts
     robot = root.get("name") or path.stem
     hip_mid = 0.5 * (hips[0] + hips[1])
     biped = _planar(name or f"{_file_name(robot)}_sagittal", robot, source, sides, biped_limits,
                     planar_body(inertias["torso"], hip_mid, frame),
                     0.5 * abs(float((hips[0] - hips[1]) @ frame.lateral)), command)
-    if differences:
-        warnings.warn(f"{biped.name}: the legs differ in " + "; ".join(differences) + ". The planar biped has one "
+    if named:
+        warnings.warn(f"{biped.name}: the legs differ in " + "; ".join(named) + ". The planar biped has one "
                       "leg for both (the periodic gait exchanges them): averaged, and the stricter limit used",
                       RobotDescriptionWarning, stacklevel=3)
     moving = sum(1 for j in range(2, model.njoints) if model.joints[j].nv >= 1)
     return Reduction(
         biped=biped, source=source, robot=robot, forward=why, joints=[j for s in SIDES for j in sides[s]["joints"]],
         soles={side: sides[side]["sole"] for side in SIDES}, locked=moving - 6,
-        posture={k: v for k, v in posture.items() if v != 0.0}, differences=differences)
+        posture={k: v for k, v in posture.items() if v != 0.0}, differences=named)
 
 
 def _file_name(robot: str) -> str:
@@ -336,64 +329,6 @@ def _side(model: pin.Model, data: pin.Data, leg: Leg, inertias: dict[str, pin.In
             "sole": sole, "limits": limits, "joints": joints}
 
 
-def _limits_text(limits: np.ndarray) -> str:
-    """``-0.35..1.57 rad, 100 N m, 3.87 rad/s`` of (lower, upper, effort, velocity)."""
-    return f"{limits[0]:.4g}..{limits[1]:.4g} rad, {limits[2]:.4g} N m, {limits[3]:.4g} rad/s"
-
-
-def _merge_limits(sides: dict[str, dict]) -> tuple[list[str], dict[str, JointLimits]]:
-    """The stricter of the two legs' limits by role, and a text for each limit that differs."""
-    differences, merged = [], {}
-    for role in ROLES:
-        left, right = sides["left"]["limits"][role], sides["right"]["limits"][role]
-        used = np.array([max(left[0], right[0]), min(left[1], right[1]), min(left[2], right[2]),
-                         min(left[3], right[3])])
-        if max(_relative(a, b) for a, b in zip(left, right, strict=True)) > LIMIT_TOLERANCE:
-            differences.append(f"{role} limits: left {_limits_text(left)}, right {_limits_text(right)}, using "
-                               f"{_limits_text(used)}")
-        if not used[0] < used[1]:
-            raise ReductionError(f"the {role}s' ranges do not overlap (left {left[0]:.3g} to {left[1]:.3g} rad, right "
-                                 f"{right[0]:.3g} to {right[1]:.3g} rad in the planar convention): fix the limits in "
-                                 "the URDF, or name other joints with --joints")
-        merged[role] = JointLimits(*(float(x) for x in used))
-    if not merged["knee"].upper > 0.0:
-        raise ReductionError(f"the knee bends the wrong way: its range {merged['knee'].lower:.3g} to "
-                             f"{merged['knee'].upper:.3g} rad bends the shank forward only; a planar knee bends "
-                             "with the shank swinging backward: check --forward and the knee limits in the URDF")
-    return differences, merged
-
-
-def _relative(a: float, b: float) -> float:
-    scale = max(abs(a), abs(b))
-    return 0.0 if scale == 0.0 or a == b else abs(a - b) / scale
-
-
-def _differences(sides: dict[str, dict]) -> list[str]:
-    """A text for each length, mass, mass centre, inertia or sole that differs between the legs."""
-    left, right = sides["left"], sides["right"]
-    pairs: list[tuple[str, float, float, str]] = [("thigh length", left["thigh"], right["thigh"], "m"),
-                                                  ("shank length", left["shank"], right["shank"], "m")]
-    for segment in SEGMENTS:
-        a, b = left["bodies"][segment], right["bodies"][segment]
-        pairs += [(f"{segment} mass", a.mass, b.mass, "kg"), (f"{segment} inertia", a.inertia, b.inertia, "kg m²")]
-    for what in ("toe_x", "heel_x", "height"):
-        pairs.append((f"sole {what}", getattr(left["sole"], what), getattr(right["sole"], what), "m"))
-    texts = [f"{what}: left {a:.4g} {unit}, right {b:.4g} {unit}" for what, a, b, unit in pairs
-             if _relative(a, b) > ASYMMETRY_TOLERANCE]
-    for segment in SEGMENTS:
-        a, b = left["bodies"][segment], right["bodies"][segment]
-        scale = max(left["thigh"], right["thigh"])
-        if math.hypot(a.com_x - b.com_x, a.com_z - b.com_z) > ASYMMETRY_TOLERANCE * scale:
-            texts.append(f"{segment} mass centre: left ({a.com_x:.4g}, {a.com_z:.4g}) m, right ({b.com_x:.4g}, "
-                         f"{b.com_z:.4g}) m")
-    return texts
-
-
-def _mean_body(a: Body, b: Body) -> Body:
-    return Body(*(0.5 * (x + y) for x, y in zip((a.mass, a.com_x, a.com_z, a.inertia),
-                                                  (b.mass, b.com_x, b.com_z, b.inertia), strict=True)))
-
-
 def _planar(name: str, robot: str, source: Source, sides: dict[str, dict], limits: dict[str, JointLimits],
             torso: Body, hip_half_width: float, command: str) -> PlanarBiped:
     """The averaged planar biped, with display sizes from its own proportions."""
@@ -406,8 +341,9 @@ def _planar(name: str, robot: str, source: Source, sides: dict[str, dict], limit
     leg_width = 0.6 * foot_width
     torso_height = max(2.0 * torso.com_z, 0.2 * (thigh + shank))
     return PlanarBiped(
-        name=name, generator="biped_gaits.reduction", origin=f"the sagittal reduction of {robot} ({_origin(source)})",
-        bodies={"torso": torso, **{s: _mean_body(left["bodies"][s], right["bodies"][s]) for s in SEGMENTS}},
+        name=name, generator="biped_gaits.reduction",
+        origin=f"the sagittal reduction of {robot} ({source_text(source)})",
+        bodies={"torso": torso, **{s: mean_body(left["bodies"][s], right["bodies"][s]) for s in SEGMENTS}},
         thigh=thigh, shank=shank, toe=(toe_x, -height), heel=(heel_x, -height), limits=limits,
         friction=DEFAULT_FRICTION, hip_half_width=hip_half_width,
         torso_box=Box((toe_x - heel_x, 2.0 * hip_half_width + leg_width, torso_height),
@@ -417,91 +353,6 @@ def _planar(name: str, robot: str, source: Source, sides: dict[str, dict], limit
                "armature": ": the source URDF gives none"},
         command=command,
     )
-
-
-def _origin(source: Source) -> str:
-    """The source file as the header names it: example-robot-data's relative to its robots folder."""
-    text = source.path.as_posix()
-    marker = "share/example-robot-data/"
-    return f"example-robot-data {text.split(marker, 1)[1]}" if marker in text else source.given
-
-
-def mapping_text(reduction: Reduction) -> str:
-    """The sidecar's ``[reduction]`` table: where each joint and sole comes from, the posture, the facing."""
-    lines = ["", "# Where the planar biped comes from (read by no loader: a record). A joint's planar angle is",
-             "# offset + sign × the source joint's angle, rad; every other joint is locked at the posture.",
-             "[reduction]", f'source = "{_origin(reduction.source)}"', f'forward = "{reduction.forward}"',
-             f"locked_joints = {reduction.locked}",
-             "posture = {" + ", ".join(f'"{k}" = {v:.6g}' for k, v in reduction.posture.items()) + "}", "",
-             "[reduction.joints]"]
-    lines += [f'{j.name} = {{ source = "{j.source}", sign = {j.sign:+.0f}, offset = {j.offset:.6g} }}'
-              for j in reduction.joints]
-    lines += ["", "[reduction.soles]"]
-    lines += [f'{side} = "{sole.source}"' for side, sole in reduction.soles.items()]
-    return "\n".join(lines) + "\n"
-
-
-def write_files(directory: Path, reduction: Reduction) -> list[Path]:
-    """Write ``NAME.urdf`` and ``NAME.toml`` into ``directory`` (created), each whole or not at all."""
-    directory.mkdir(parents=True, exist_ok=True)
-    biped = reduction.biped
-    written = []
-    for path, text in ((directory / f"{biped.name}.urdf", urdf_text(biped)),
-                       (directory / f"{biped.name}.toml", sidecar_text(biped) + mapping_text(reduction))):
-        handle, temporary = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.")
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-        written.append(path)
-    return written
-
-
-def summary(reduction: Reduction) -> str:
-    """What the reduction found, for the terminal: source, facing, joints, soles, mass and lengths."""
-    biped, source = reduction.biped, reduction.source
-    also = f" (its other URDFs: {', '.join(source.alternatives)})" if source.alternatives else ""
-    lines = [f"{biped.name}: {reduction.robot} from {source.path}{also}", f"  forward: {reduction.forward}"]
-    for side in SIDES:
-        joints = [j for j in reduction.joints if j.name.startswith(side)]
-        lines.append(f"  {side} leg: " + ", ".join(
-            f"{j.name.split('_')[1]} {j.source} (sign {j.sign:+.0f}" + (f", offset {j.offset:+.4g} rad)" if j.offset
-                                                                          else ")") for j in joints))
-    for side, sole in reduction.soles.items():
-        lines.append(f"  {side} sole: toe {sole.toe_x:+.4f} m, heel {sole.heel_x:+.4f} m from the ankle, ankle "
-                     f"{sole.height:.4f} m above it, from the {sole.source}")
-    posture = ", ".join(f"{k} = {v:g}" for k, v in reduction.posture.items()) or "the URDF's zeros"
-    lines.append(f"  locked: {reduction.locked} joints at {posture}, merged into the torso and the segments")
-    bodies = biped.bodies
-    lines.append(f"  mass {biped.mass:.2f} kg: torso {bodies['torso'].mass:.2f}, femur {bodies['femur'].mass:.3g}, "
-                 f"tibia {bodies['tibia'].mass:.3g}, foot {bodies['foot'].mass:.3g} per leg")
-    lines.append(f"  thigh {biped.thigh:.4f} m, shank {biped.shank:.4f} m, leg {reduction.leg_length:.4f} m "
-                 "(hip to sole, straight)")
-    for role in ROLES:
-        lim = biped.limits[role]
-        lines.append(f"  {role}: {lim.effort:.4g} N m, {lim.velocity:.4g} rad/s, {lim.lower:.4g} to {lim.upper:.4g} "
-                     "rad")
-    return "\n".join(lines)
-
-
-def parameters_table(biped: PlanarBiped) -> str:
-    """A markdown table of the planar parameters (SI units)."""
-    rows = ["| segment | mass (kg) | mass centre x, z (m) | inertia about y at the mass centre (kg m²) | from |",
-            "|---|---|---|---|---|"]
-    origin = {"torso": "hips", "femur": "hip", "tibia": "knee", "foot": "ankle"}
-    for name in ("torso", *SEGMENTS):
-        s = biped.bodies[name]
-        rows.append(f"| {name} | {s.mass:.4g} | {s.com_x:+.4f}, {s.com_z:+.4f} | {s.inertia:.4g} | {origin[name]} |")
-    rows += ["", "| joint | torque limit (N m) | velocity limit (rad/s) | range (rad) |", "|---|---|---|---|"]
-    for role in ROLES:
-        lim = biped.limits[role]
-        rows.append(f"| {role} | {lim.effort:.4g} | {lim.velocity:.4g} | {lim.lower:.4g} to {lim.upper:.4g} |")
-    rows += ["", "| geometry | value (m) |", "|---|---|",
-             f"| thigh (hip to knee) | {biped.thigh:.4g} |", f"| shank (knee to ankle) | {biped.shank:.4g} |",
-             f"| ankle height above the sole h_p | {-biped.toe[1]:.4g} |",
-             f"| toe ahead of the ankle l_d | {biped.toe[0]:.4g} |",
-             f"| heel behind the ankle l_g | {-biped.heel[0]:.4g} |",
-             f"| total mass (kg) | {biped.mass:.4g} |"]
-    return "\n".join(rows) + "\n"
 
 
 if __name__ == "__main__":

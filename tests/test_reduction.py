@@ -15,7 +15,8 @@ from biped_gaits import load_robot
 from biped_gaits.cli import main
 from biped_gaits.errors import ReductionError, RobotDescriptionWarning
 from biped_gaits.planar_urdf import sidecar_text, urdf_text
-from biped_gaits.reduction import command_line, mapping_text, parameters_table, reduce, reduced
+from biped_gaits.reduction import command_line, reduce, reduced
+from biped_gaits.reduction_files import mapping_text, parameters_table
 from biped_gaits.reduction_source import resolve_source
 
 DOCS = Path(__file__).parents[1] / "docs"
@@ -60,7 +61,7 @@ def leg(side: str, foot: str, femur_mass: float = 3.0, knee: str = '<limit lower
 
 
 def humanoid(foot: str = shapes("collision", [BOX]), right: str | None = None, turned: bool = False) -> str:
-    """A 20.6 kg humanoid: pelvis, a chest on a fixed joint that rolls and yaws, a massless gaze frame, an arm on a
+    """A 24 kg humanoid: pelvis, a chest on a fixed joint that rolls and yaws, a massless gaze frame, an arm on a
     revolute joint, two legs; ``turned``: all of it below a root turned 180° about z (facing −x)."""
     body = (f'<link name="pelvis">{inertial(6.0, "0 0 0.05", 0.1)}</link>'
             f'<link name="chest">{inertial(4.0, "0 0 0.2", 0.1)}</link>'

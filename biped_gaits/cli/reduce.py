@@ -81,7 +81,8 @@ def _posture(words: Sequence[str]) -> dict[str, float]:
 
 def run(arguments: argparse.Namespace) -> int:
     """Reduce, write, and print what was found."""
-    from ..reduction import reduce, summary
+    from ..reduction import reduce
+    from ..reduction_files import summary
 
     output_folder(arguments.out, "--out")
     reduction = reduce(arguments.source, arguments.out, name=arguments.name, legs=_names(arguments.legs),
