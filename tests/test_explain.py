@@ -2,6 +2,8 @@
 
 import json
 import re
+import subprocess
+import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -126,3 +128,14 @@ def test_check_names_the_joint_where_a_limit_is_at_its_worst(capsys):
     out = capsys.readouterr().out
     assert re.search(r"^joint_velocity .*\n +at (left|right)_knee 4\.000[0-9]* rad/s \(limit 4\) in phase 0 "
                      r"\(flat_foot\) at t = [0-9.]+ s$", out, re.M), out
+
+
+def test_the_stronger_knee_example_predicts_the_upgrade_to_first_order():
+    """A 5 % raise is beyond first order: within a fifth of the prediction, the same sign."""
+    example = Path(__file__).parents[1] / "examples" / "stronger_knee.py"
+    out = subprocess.run([sys.executable, str(example)], check=True, capture_output=True, text=True).stdout
+    assert "worth raising: knee speed limit of left_knee, right_knee, 4 -> 4.2 rad/s" in out
+    assert "re-solved: optimal" in out
+    found = re.search(r"predicted ([-+0-9.]+) N² m s .*, obtained ([-+0-9.]+) N² m s", out)
+    predicted, obtained = float(found[1]), float(found[2])
+    assert predicted < 0 and obtained < 0 and abs(obtained - predicted) <= 0.2 * abs(predicted)
