@@ -150,8 +150,13 @@ def double_contact_configuration(
 
     """
     chart = np.asarray(chart, dtype=float)
-    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.moveaxis(chart, -1, 0)
     rear, fore = biped.legs[back], biped.legs[other(back)]
+    core = compiled.core()
+    if core is not None:
+        q, margin = core.double_contact_configuration(leg_geometry(rear), leg_geometry(fore), biped.model.nq,
+                                                      float(step), chart.reshape(-1, 5))
+        return q.reshape(*chart.shape[:-1], biped.model.nq), margin.reshape(chart.shape[:-1])
+    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.moveaxis(chart, -1, 0)
     back_ankle, front_ankle, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)
     between_x, between_z = c2[0] - c1[0], c2[1] - c1[1]
     distance = np.hypot(between_x, between_z)
@@ -169,6 +174,12 @@ def double_contact_configuration(
         q[..., leg.hip], q[..., leg.knee], q[..., leg.ankle] = _leg_joints(leg, torso_pitch, hip_to_ankle, knee,
                                                                            pitch)
     return q, margin
+
+
+def leg_geometry(leg: Leg) -> tuple:
+    """A leg's indices and zero-pose geometry as the compiled core reads them (``core/include/.../charts.hpp``)."""
+    return (leg.hip, leg.knee, leg.ankle, leg.hip_point, leg.thigh, leg.shank, leg.thigh_angle0, leg.shank_angle0,
+            leg.toe_from_ankle, leg.heel_from_ankle)
 
 
 def _hip_circles(biped: Biped, back: str, step: float, chart: np.ndarray) -> tuple:
@@ -193,8 +204,12 @@ def _hip_circles(biped: Biped, back: str, step: float, chart: np.ndarray) -> tup
 def reach_margin_gradient(biped: Biped, back: str, step: float, chart: np.ndarray) -> np.ndarray:
     """Gradient (..., 6) of the margin ``h²`` of ``double_contact_configuration`` with respect to (step, chart)."""
     chart = np.asarray(chart, dtype=float)
-    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.moveaxis(chart, -1, 0)
     rear, fore = biped.legs[back], biped.legs[other(back)]
+    core = compiled.core()
+    if core is not None:
+        gradient = core.reach_margin_gradient(leg_geometry(rear), leg_geometry(fore), float(step), chart.reshape(-1, 5))
+        return gradient.reshape(*chart.shape[:-1], 6)
+    back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.moveaxis(chart, -1, 0)
     _, _, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)
     between_x, between_z = c2[0] - c1[0], c2[1] - c1[1]
     # ∂(c2 − c1) per variable, of which (step, chart) moves which centre: ∂rotate(θ, r)/∂θ = Ω rotate(θ, r), and

@@ -15,6 +15,8 @@ from biped_gaits.problem import GaitProblem
 from biped_gaits.quadrature import PhaseGrid, simpson_weights
 from biped_gaits.result import GaitResult
 
+pytestmark = pytest.mark.usefixtures("both_evaluations")  # the finite differences hold for both
+
 ROBOT = load_robot("table3")
 DATA = Path(__file__).parent / "data"
 STEP = 1e-6

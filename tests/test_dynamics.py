@@ -8,6 +8,8 @@ from biped_gaits import charts, contact, dynamics, load_robot
 from biped_gaits.paper_robots import PAPER_ROBOTS
 from tests.toe_chain import ToeChain
 
+pytestmark = pytest.mark.usefixtures("both_evaluations")  # the finite differences hold for both
+
 MODEL_TOLERANCE = 1e-9
 """Relative agreement of two exact formulations of the same model (rounding only)."""
 FIXED_TOLERANCE = 1e-10

@@ -5,6 +5,7 @@
 #include <boost/python.hpp>
 #include <eigenpy/eigenpy.hpp>
 
+#include "biped_gaits/charts.hpp"
 #include "biped_gaits/double_support.hpp"
 #include "biped_gaits/flat_foot.hpp"
 #include "biped_gaits/held_state.hpp"
@@ -141,6 +142,28 @@ bp::tuple impact_py(const Model &model, Data &data, int landing, const bp::objec
                                                tangents.dapproach));
 }
 
+/// A leg from the Python side's tuple (hip, knee, ankle, hip_point, thigh, shank, thigh_angle0, shank_angle0,
+/// toe_from_ankle, heel_from_ankle): `charts.leg_geometry`.
+LegGeometry leg_geometry(const bp::object &leg) {
+  const auto point = [&](int i) {
+    const Vector value = bp::extract<Vector>(leg[i]);
+    return Eigen::Vector2d(value[0], value[1]);
+  };
+  return {bp::extract<int>(leg[0]), bp::extract<int>(leg[1]), bp::extract<int>(leg[2]), point(3),
+          bp::extract<double>(leg[4]), bp::extract<double>(leg[5]), bp::extract<double>(leg[6]),
+          bp::extract<double>(leg[7]), point(8), point(9)};
+}
+
+bp::tuple double_contact_configuration_py(const bp::object &rear, const bp::object &fore, int nq, double step,
+                                          const Matrix &chart) {
+  const auto out = double_contact_configuration(leg_geometry(rear), leg_geometry(fore), nq, step, chart);
+  return bp::make_tuple(out.q, out.margin);
+}
+
+Matrix reach_margin_gradient_py(const bp::object &rear, const bp::object &fore, double step, const Matrix &chart) {
+  return reach_margin_gradient(leg_geometry(rear), leg_geometry(fore), step, chart);
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -183,4 +206,10 @@ BOOST_PYTHON_MODULE(_core) {
           (bp::arg("model"), bp::arg("data"), bp::arg("landing"), bp::arg("landing_chain"), bp::arg("leaving"),
            bp::arg("approaching"), bp::arg("q"), bp::arg("v_minus"), bp::arg("dq"), bp::arg("dv_minus")),
           "The flat-foot impact of transitions.flat_impact: (values, tangents or None).");
+  bp::def("double_contact_configuration", &double_contact_configuration_py,
+          (bp::arg("rear"), bp::arg("fore"), bp::arg("nq"), bp::arg("step"), bp::arg("chart")),
+          "charts.double_contact_configuration for charts (N, 5): (q (N, nq), margin (N)).");
+  bp::def("reach_margin_gradient", &reach_margin_gradient_py,
+          (bp::arg("rear"), bp::arg("fore"), bp::arg("step"), bp::arg("chart")),
+          "charts.reach_margin_gradient for charts (N, 5): (N, 6).");
 }
