@@ -148,10 +148,11 @@ def refine(problem: GaitProblem, run: dict[str, Any], solve: Solve, tolerance: f
         record["iterations"] += attempt["iterations"]
         totals = {key: totals[key] + attempt[key] for key in totals}
         if attempt["status"] != "optimal":
+            worst = binding_statement(problem.robot, problem.options, problem.evaluate(attempt["x"]))
             problem.use_grids(previous)
             return {**run, **totals, "status": "failed", "message": (
                 f"{run['message']}; refinement round {record['rounds']} ended {attempt['status']} "
-                f"({attempt['message']})")}, record
+                f"({attempt['message']}; largest violations: {worst})")}, record
         record["rows_added"] = len(problem.inequalities(attempt["x"])) - rows
         record["instants_added"] = [len(g.instants) for g in problem.grids]
         run = attempt

@@ -1,7 +1,7 @@
 """A one-page Markdown report of a sweep.
 
-Figures, the best gait per speed band, the maximum speed per gait, and what the toe-rotation sub-phase buys
-(gait 4 against 1, 5 against 2, 6 against 3).
+Figures, the best gait per speed band, the maximum speed per gait, what stops it and what each limit costs
+(``limit_tables``), and what the toe-rotation sub-phase buys (gait 4 against 1, 5 against 2, 6 against 3).
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from biped_gaits.result import GaitResult
 from biped_gaits.sweeps import largest_optimal_speeds
 
 from .figures import result_figures
+from .limit_tables import headline_cost_lines, max_speed_lines
 from .sweep_figures import GAIT_LABELS, best_gait_per_speed, optimal_by_gait, sweep_figures
 
 DETAIL_SPEED = 1.0
@@ -99,6 +100,14 @@ def write_report(results: list[GaitResult], directory: str | Path) -> Path:
     for gait, (fastest, capped) in largest_optimal_speeds(results).items():
         reach = f"≥ {fastest.speed:g} (capped)" if capped else f"{fastest.speed:g}"
         lines.append(f"| {GAIT_LABELS[gait]} | {reach} | {fastest.cost:.4g} |")
+    lines += ["", "## What stops each gait's largest speed", "",
+              "The limits that bind at each gait's fastest optimum, ranked by what 1 % more of each would change the "
+              "cost (`biped-gaits explain`: the sensitivities from the multipliers at the optimum).", "",
+              *max_speed_lines(results)]
+    lines += ["", "## What each limit costs at the headline speeds", "",
+              "The derivative of the cost with respect to each binding limit, in the limit's own units and in % of the "
+              "cost per +1 % of the limit (negative: raising the limit makes the gait cheaper).", "",
+              *headline_cost_lines(results)]
     lines += ["", "## What the toe rotation buys", "",
               "| gaits | common speeds (m/s) | cost ratio with/without | at the fastest common speed | extra max speed "
               f"(m/s) | speeds where the toe rotation vanishes (< {VANISHING_TOE_ROTATION * 1e3:g} ms) |",
