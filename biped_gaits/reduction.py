@@ -25,7 +25,7 @@ import sys
 import warnings
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +41,7 @@ from .reduction_legs import (
     Leg,
     facing,
     foot_cue,
+    is_pitch,
     joint_id,
     knee_cue,
     lateral_axis,
@@ -130,8 +131,7 @@ def reduce(source: str | Path, directory: str | Path, *, name: str | None = None
     reduction = reduced(resolve_source(source), name=name, legs=legs, joints=joints, sole=sole, forward=forward,
                         posture=posture, command=command_line(source, directory, name, legs, joints, sole,
                                                               forward, posture))
-    written = write_files(Path(directory), reduction)
-    return Reduction(**{**reduction.__dict__, "files": written})
+    return replace(reduction, files=write_files(Path(directory), reduction))
 
 
 def command_line(source: str | Path, directory: str | Path, name: str | None, legs: Sequence[str] | None,
@@ -172,7 +172,7 @@ def _model(path: Path, posture: Mapping[str, float]) -> tuple[pin.Model, pin.Dat
 
 def _legs(model: pin.Model, data: pin.Data, legs: Sequence[str] | None,
           joints: Sequence[str] | None) -> tuple[tuple[Leg, Leg], str]:
-    """The two legs (not yet told left from right) and the lateral root axis (``x`` or ``y``)."""
+    """The two legs (not yet told left from right) and the forward root axis (``x`` or ``y``, its sign unknown)."""
     if legs is not None and len(legs) != 2:
         raise ReductionError(f"--legs {','.join(legs)}: give two feet, LEFT,RIGHT (a link or joint at each leg's end)")
     if joints is not None and len(joints) != 6:
@@ -195,9 +195,9 @@ def _legs(model: pin.Model, data: pin.Data, legs: Sequence[str] | None,
             kept = {role: joint_id(model, name, "--joints")
                     for role, name in zip(ROLES, joints[3 * index:3 * index + 3], strict=True)}
             for role, joint in kept.items():
-                if world_axis(model, data, joint) is None or joint not in model.supports[ends[index]]:
-                    raise ReductionError(f"--joints: '{model.names[joint]}' ({role}) is not a revolute joint of the "
-                                         f"leg that ends at {model.names[ends[index]]}")
+                if not is_pitch(model, data, joint, lateral) or joint not in model.supports[ends[index]]:
+                    raise ReductionError(f"--joints: '{model.names[joint]}' ({role}) is not a joint about the lateral "
+                                         f"axis {axis} on the leg that ends at {model.names[ends[index]]}")
         found.append(Leg(chain, kept))
     return (found[0], found[1]), ("y" if axis == "x" else "x")
 

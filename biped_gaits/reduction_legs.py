@@ -108,17 +108,19 @@ def lateral_axis(data: pin.Data, ends: tuple[int, int]) -> str:
     return "x" if abs(apart[0]) > abs(apart[1]) else "y"
 
 
+def is_pitch(model: pin.Model, data: pin.Data, joint: int, lateral: np.ndarray) -> bool:
+    """Whether a joint is revolute about ``lateral`` (± ``PITCH_TOLERANCE``)."""
+    axis = world_axis(model, data, joint)
+    return axis is not None and abs(float(axis @ lateral)) >= math.cos(PITCH_TOLERANCE)
+
+
 def pitch_joints(model: pin.Model, data: pin.Data, chain: list[int], lateral: np.ndarray) -> dict[str, int]:
     """The first three joints of ``chain`` that turn about ``lateral`` (± ``PITCH_TOLERANCE``), by role.
 
     Raises:
         ReductionError: fewer than three such joints (the message lists the leg's joints and axes).
     """
-    found = []
-    for joint in chain:
-        axis = world_axis(model, data, joint)
-        if axis is not None and abs(float(axis @ lateral)) >= math.cos(PITCH_TOLERANCE):
-            found.append(joint)
+    found = [joint for joint in chain if is_pitch(model, data, joint, lateral)]
     if len(found) < 3:
         described = ", ".join(f"{model.names[j]} {_axis_text(world_axis(model, data, j))}" for j in chain)
         raise ReductionError(f"the leg {model.names[chain[0]]} → {model.names[chain[-1]]} has {len(found)} pitch "

@@ -111,6 +111,15 @@ def test_legs_joints_and_segments_of_a_humanoid(tmp_path):
     assert "+x" in reduction.forward
 
 
+def test_legs_and_joints_given_by_name_give_the_same_biped_and_a_wrong_joint_is_named(tmp_path):
+    path = written(tmp_path, humanoid())
+    joints = ["l_hip_pitch", "l_knee", "l_ankle_pitch", "r_hip_pitch", "r_knee", "r_ankle_pitch"]
+    given = quiet_reduction(path, legs=["l_foot", "r_foot"], joints=joints)
+    assert given.biped == quiet_reduction(path).biped
+    with pytest.raises(ReductionError, match="'l_hip_yaw' .hip. is not a joint about the lateral axis y"):
+        reduced(resolve_source(path), joints=["l_hip_yaw", *joints[1:]])
+
+
 def test_a_urdf_turned_180_degrees_about_z_is_detected_and_reduces_to_the_same_biped(tmp_path):
     straight = quiet_reduction(written(tmp_path, humanoid()))
     turned = quiet_reduction(written(tmp_path, humanoid(turned=True), "turned"))
