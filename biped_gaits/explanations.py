@@ -121,10 +121,11 @@ def explain_problem(problem: GaitProblem, y: np.ndarray) -> Explanation:
     step = problem.differentiate(y)
     mu, lam, nu, stationarity = multipliers(problem, y)
     values = step.inequalities()
-    rows = inequality_rows(problem.robot, problem.options, step)
+    largest = max(float(np.max(lam, initial=0.0)), float(np.max(np.abs(nu), initial=0.0)), 1e-300)
+    rows = inequality_rows(problem.robot, problem.options, step,
+                           only=np.flatnonzero((lam > BINDING * largest) & (values >= -ACTIVE)))
     table = limits(problem.robot, problem.options)
     bounds = bound_limits(problem.robot, problem.gait, problem.options)
-    largest = max(float(np.max(lam, initial=0.0)), float(np.max(np.abs(nu), initial=0.0)), 1e-300)
     groups: dict[str, dict[str, Any]] = {}
 
     def group(key: str) -> dict[str, Any]:

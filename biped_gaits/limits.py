@@ -14,7 +14,7 @@ limit's own unit; ``Row.statement`` says it in words, e.g. ``left_hip speed 2.31
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -239,28 +239,44 @@ def with_sole(robot: Biped, end: str, length: float) -> Biped:
     return replace(robot, model=model, legs=legs)
 
 
-def inequality_rows(robot: Biped, options: GaitOptions, step: HalfStep) -> list[Row]:
-    """One ``Row`` per value of ``step.inequalities()``, in its order (``robot`` the problem's robot)."""
+def inequality_rows(robot: Biped, options: GaitOptions, step: HalfStep,
+                    only: Iterable[int] | None = None) -> list[Row]:
+    """One ``Row`` per value of ``step.inequalities()``, in its order (``robot`` the problem's robot).
+
+    With ``only``, the rows of those indices alone (in increasing order).
+    """
     robot = robot.with_joint_ranges(options.joint_ranges)
+    wanted = None if only is None else np.unique(np.asarray(list(only), dtype=int))
     rows: list[Row] = []
+    start = 0
     for phase_index, phase in enumerate(step.phases):
         for name, values in phase.constraints.items():
             group = f"phase{phase_index}.{phase.kind}.{name}"
             array = np.asarray(values)
             width = 1 if array.ndim == 1 else array.shape[1]
             samples = phase.constraint_samples(name)
-            for flat in range(array.size):
+            for flat in _positions(wanted, start, array.size):
                 sample = int(samples[flat // width])
                 key, what, scale, unit, magnitude = _phase_row(robot, options, phase.stance, name, flat % width)
-                rows.append(Row(len(rows), key, group, what, phase_index, phase.kind, sample, float(phase.t[sample]),
-                                scale, unit, magnitude))
+                rows.append(Row(start + flat, key, group, what, phase_index, phase.kind, sample,
+                                float(phase.t[sample]), scale, unit, magnitude))
+            start += array.size
     end = float(step.duration)
     for name, values in step.boundary.items():
-        for k in range(np.size(values)):
+        for k in _positions(wanted, start, np.size(values)):
             key, what, scale, unit, magnitude = _boundary_row(robot, options, step, name, k)
-            rows.append(Row(len(rows), key, f"boundary.{name}", what, None, "boundary", None, end, scale, unit,
+            rows.append(Row(start + k, key, f"boundary.{name}", what, None, "boundary", None, end, scale, unit,
                             magnitude))
+        start += np.size(values)
     return rows
+
+
+def _positions(wanted: np.ndarray | None, start: int, size: int) -> Iterable[int]:
+    """The positions in a block of ``size`` rows from ``start`` that ``wanted`` (indices, sorted) holds; all if None."""
+    if wanted is None:
+        return range(size)
+    inside = wanted[(wanted >= start) & (wanted < start + size)]
+    return (int(i) - start for i in inside)
 
 
 RowSpec = tuple[str, str, float, str, str | None]
@@ -355,12 +371,17 @@ def bound_limit(key: str, label: str) -> Limit:
     return Limit(key, "bound", f"search bound of {label}", (), None, "", 0)
 
 
+RANKED_ROWS = 2000
+"""The most violated rows among which ``worst_rows`` looks for its limits."""
+
+
 def worst_rows(robot: Biped, options: GaitOptions, step: HalfStep, count: int = 3) -> Iterator[tuple[Row, float]]:
     """The ``count`` most violated rows of ``step``, each of another limit, with their values (largest first)."""
     values = step.inequalities()
-    rows = inequality_rows(robot, options, step)
+    order = np.argsort(-np.where(np.isfinite(values), values, np.inf), kind="stable")
+    rows = {row.index: row for row in inequality_rows(robot, options, step, only=order[:RANKED_ROWS])}
     seen: set[str] = set()
-    for index in np.argsort(-np.where(np.isfinite(values), values, np.inf), kind="stable"):
+    for index in order[:RANKED_ROWS]:
         row = rows[int(index)]
         if row.limit in seen:
             continue

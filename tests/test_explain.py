@@ -38,6 +38,8 @@ def test_every_row_and_bound_has_a_known_limit_in_the_order_of_the_inequalities(
     table = limits(problem.robot, problem.options)
     assert [row.group for row in rows] == step.inequality_names()
     assert [row.index for row in rows] == list(range(len(step.inequalities())))
+    some = [5, 700, len(rows) - 1]
+    assert inequality_rows(problem.robot, problem.options, step, only=some) == [rows[i] for i in some]
     assert {table[row.limit].kind for row in rows} <= set(KINDS)
     actuators = [row for row in rows if row.group == "phase0.flat_foot.actuators"][:24]
     assert [row.what for row in actuators[:6]] == [f"{name} torque" for name in problem.robot.joint_names]
