@@ -441,7 +441,8 @@ def _frame(model: pin.Model, name: str, role: str, hint: str = "") -> int:
     return int(model.getFrameId(name))
 
 
-SOLE_HINT = "; or, with neither toe nor heel in the URDF nor in the mapping, give the foot link a <box> collision"
+SOLE_HINT = ("; or, with neither toe nor heel in the URDF nor in the mapping, give the foot link a <box> collision; "
+             "or reduce a 3D humanoid with biped-gaits reduce, which reads soles from any geometry")
 """How else a missing toe or heel can be given (``FrameNotFound``'s hint)."""
 
 

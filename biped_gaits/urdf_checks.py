@@ -192,7 +192,7 @@ def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
         NotABiped: not a torso with two legs of three moving joints (see ``leg_chains``).
         NonPlanarJoint: a moving joint not about +y of the root (``_check_axes``; fixed joints may roll or yaw).
         InvalidInertia: a link with a non-positive mass or a non-positive-definite inertia (but for a massless
-            link on a fixed joint, merged into its parent).
+            root or a massless link on a fixed joint, merged with the links fixed to it).
 
     """
     urdf = parse_urdf(path)
@@ -211,11 +211,11 @@ def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
             f"a table [names] with the line torso = \"{roots[0]}\" (docs/your_own_biped.md)"
         )
     _check_axes(robot, roots[0])
-    on_fixed = {joint.child for joint in robot.joints if joint.type == "fixed"}
+    merged = {joint.child for joint in robot.joints if joint.type == "fixed"} | {roots[0]}
     for link in robot.links:
         inertial = link.inertial
-        if inertial is None or (link.name in on_fixed and inertial.mass == 0.0 and not np.any(inertial.inertia)):
-            continue  # a massless link on a fixed joint (a sensor frame): Pinocchio merges it into its parent
+        if inertial is None or (link.name in merged and inertial.mass == 0.0 and not np.any(inertial.inertia)):
+            continue  # massless on a fixed joint (a sensor frame) or the root: merged with the links fixed to it
         if not inertial.mass > 0.0:
             raise InvalidInertia(link.name, f"mass {inertial.mass} kg is not positive")
         eigenvalues = np.linalg.eigvalsh(np.asarray(inertial.inertia, dtype=float))

@@ -262,6 +262,17 @@ def test_fixed_joints_that_roll_and_yaw_and_a_massless_link_load(tmp_path):
     assert load_robot(path).mass == pytest.approx(load_robot("table3").mass + 0.5)
 
 
+def test_a_massless_root_with_its_mass_on_a_fixed_link_loads(tmp_path):
+    text = (resources.files("biped_gaits.urdf") / "table3.urdf").read_text()
+    text = text.replace('<mass value="44"/>\n      <inertia ixx="2.53" ixy="0" ixz="0" iyy="2.53" iyz="0" izz="2.53"/>',
+                        '<mass value="0"/>\n      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>', 1)
+    trunk = f'<link name="trunk">{inertial(44.0, "0 0 0.31", 2.53)}</link>' + joint("trunk_joint", "torso", "trunk",
+                                                                                      axis=None)
+    path = tmp_path / "table3_trunk.urdf"
+    path.write_text(text.replace("</robot>", trunk + "</robot>"))
+    assert load_robot(path).mass == pytest.approx(load_robot("table3").mass)
+
+
 def test_a_revolute_joint_below_a_yawed_fixed_joint_is_not_planar(tmp_path):
     text = (resources.files("biped_gaits.urdf") / "table3.urdf").read_text()
     extra = (f'<link name="mount">{inertial(0.5)}</link><link name="arm">{inertial(0.5)}</link>'
