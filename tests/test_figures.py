@@ -1,6 +1,7 @@
 """The figures say what they show: phases named, each foot its colour, the limits and the sole drawn, gaits apart."""
 
 import dataclasses
+import re
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -87,3 +88,44 @@ def test_cost_speed_lines_differ_in_colour_and_in_marker():
     assert len(lines) == 6
     assert len({to_rgba(line.get_color()) for line in lines}) == 6
     assert len({line.get_marker() for line in lines}) == 6
+
+
+def _outside(figure, axes) -> bool:
+    """Whether the axes' legend lies right of the axes (it covers no curve and no limit line)."""
+    figure.canvas.draw()
+    return axes.get_legend().get_window_extent().x0 >= axes.get_window_extent().x1
+
+
+def test_legends_cover_no_curve_and_no_limit_line(gait6):
+    """Issue 28 point 17: the torque, speed, force and centre-of-pressure legends sit beside their panels."""
+    figure = time_history_figure(gait6)
+    assert all(_outside(figure, axes) for axes in figure.axes)
+    plt.close(figure)
+
+
+def test_the_cost_axis_speaks_words_and_plain_numbers():
+    """Issue 28 point 17: 'cost (torque² per metre)', ticks such as 500 and 1000 instead of 5×10²."""
+    base = GaitResult.load(DATA / "table3_gait1_0.5.json")
+    results = [dataclasses.replace(base, gait=gait, speed=speed, cost=300.0 * gait * (1 + speed))
+               for gait in (1, 4) for speed in (0.4, 0.8, 1.2)]
+    figure = cost_speed_figure(results)
+    axes = figure.axes[0]
+    figure.canvas.draw()
+    labels = [tick.get_text() for tick in axes.get_yticklabels() if tick.get_text()]
+    assert axes.get_ylabel() == "cost (torque² per metre), N² m s" and _outside(figure, axes)
+    assert labels and all(re.fullmatch(r"\d+", label) for label in labels), labels
+    plt.close(figure)
+
+
+def test_the_best_gait_figure_lists_the_swept_gaits_only(tmp_path, monkeypatch):
+    """Issue 28 point 17: two gaits swept, two rows."""
+    from biped_gaits.viz import sweep_figures
+
+    base = GaitResult.load(DATA / "table3_gait1_0.5.json")
+    results = [dataclasses.replace(base, gait=gait, speed=speed, cost=1000.0 * gait + speed)
+               for gait in (1, 4) for speed in (0.4, 0.8)]
+    shown = []
+    monkeypatch.setattr(sweep_figures, "save_figure",
+                        lambda figure, path: shown.append([t.get_text() for t in figure.axes[0].get_yticklabels()]))
+    sweep_figures.best_gait(results, tmp_path / "best")
+    assert shown == [[sweep_figures.GAIT_LABELS[1], sweep_figures.GAIT_LABELS[4]]]

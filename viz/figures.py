@@ -25,12 +25,16 @@ def _robot_for(result: GaitResult) -> Biped:
     return result.load_biped()
 
 
-def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8) -> list[Path]:
-    """Draw the robot's links at evenly spaced instants of every phase (one colour per phase)."""
+def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8, size: tuple[float, float] = (9, 4.5),
+                  words: bool = True) -> list[Path]:
+    """Draw the robot's links at evenly spaced instants of every phase (one colour per phase).
+
+    ``size`` is the figure's, inches; without ``words`` there is no title, legend or axis label (a thumbnail).
+    """
     robot = _robot_for(result)
     model, data = robot.model, robot.data
 
-    figure, axes = plt.subplots(figsize=(9, 4.5))
+    figure, axes = plt.subplots(figsize=size)
     colors = plt.cm.viridis(np.linspace(0.1, 0.9, len(result.phases)))
     for phase, color in zip(result.phases, colors, strict=True):
         q_all = np.asarray(phase["q"])
@@ -52,12 +56,22 @@ def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8) -> 
         axes.plot([], [], color=color, label=phase["kind"].replace("_", " "))
     axes.axhline(0.0, color="0.3", lw=0.8)
     axes.set_aspect("equal")
+    if not words:
+        axes.set_axis_off()
+        figure.tight_layout(pad=0.1)
+        return save_figure(figure, path)
     axes.set_xlabel("x (m)")
     axes.set_ylabel("z (m)")
     axes.set_title(f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s: half step "
                    f"(left leg solid, right dashed)")
-    axes.legend(loc="upper right", fontsize=8)
+    outside_legend(axes)
+    figure.tight_layout()
     return save_figure(figure, path)
+
+
+def outside_legend(axes: Axes) -> None:
+    """The legend to the right of the axes, where it covers no curve and no limit line."""
+    axes.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
 
 
 def time_histories(result: GaitResult, path: Path) -> list[Path]:
@@ -74,7 +88,7 @@ def time_history_figure(result: GaitResult) -> Figure:
     stance ankle at the start of the half step (the world origin of the result file).
     """
     robot = _robot_for(result)
-    figure, (torque_axes, speed_axes, force_axes, cop_axes) = plt.subplots(4, 1, figsize=(9, 12), sharex=True)
+    figure, (torque_axes, speed_axes, force_axes, cop_axes) = plt.subplots(4, 1, figsize=(12, 12), sharex=True)
     names = result.robot["joint_names"]
     joints = _joint_roles(robot)
     legend = _FirstLabel()
@@ -108,8 +122,8 @@ def time_history_figure(result: GaitResult) -> Figure:
     force_axes.set_ylabel("ground force on the foot (N)")
     cop_axes.set_ylabel("centre of pressure x (m)\nfrom the stance ankle at t = 0")
     cop_axes.set_xlabel("time (s)")
-    for axes, columns in ((torque_axes, 3), (speed_axes, 3), (force_axes, 2), (cop_axes, 2)):
-        axes.legend(fontsize=7, ncol=columns, loc="best", framealpha=0.85)
+    for axes in (torque_axes, speed_axes, force_axes, cop_axes):
+        outside_legend(axes)
         axes.grid(True, alpha=0.25)
     figure.suptitle(f"{result.robot['name']}, gait {result.gait}, {result.speed:g} m/s, cost {result.cost:.4g} N² m s "
                     f"(left leg solid, right dashed; limits grey)", y=0.995)

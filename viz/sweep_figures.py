@@ -12,12 +12,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from biped_gaits.result import GaitResult
 from biped_gaits.sweeps import largest_optimal_speeds
 
-from .figures import save_figure
+from .figures import outside_legend, save_figure
 
+COST_LABEL = "cost (torque² per metre), N² m s"
+"""The cost axis: the paper's criterion (32) in words."""
 GAIT_LABELS = {1: "1 flat, impact", 2: "2 flat, impactless", 3: "3 flat, double support",
                4: "4 toe, impact", 5: "5 toe, impactless", 6: "6 toe, double support"}
 GAIT_STYLES = {1: ("tab:blue", "-"), 2: ("tab:orange", "-"), 3: ("tab:green", "-"),
@@ -59,18 +62,26 @@ def cost_against_speed(results: list[GaitResult], path: Path) -> list[Path]:
 
 
 def cost_speed_figure(results: list[GaitResult]) -> Figure:
-    """The criterion (32) of every optimal gait against the walking speed, one line a gait (colour and marker)."""
-    figure, axes = plt.subplots(figsize=(8, 5))
+    """The cost of every optimal gait against the walking speed, one line a gait (colour and marker).
+
+    The cost is the paper's criterion (32), the integral of the squared torques over a half step per metre walked;
+    the log axis is labelled in plain numbers (200, 500, 1000), not powers of ten.
+    """
+    figure, axes = plt.subplots(figsize=(9, 5))
     for gait, rows in optimal_by_gait(results).items():
         color, style = GAIT_STYLES[gait]
         axes.plot([r.speed for r in rows], [r.cost for r in rows], style, marker=GAIT_MARKERS[gait], ms=5,
                   color=color, label=GAIT_LABELS[gait])
     axes.set_xlabel("walking speed (m/s)")
-    axes.set_ylabel("criterion (32), N² m s")
+    axes.set_ylabel(COST_LABEL)
     axes.set_yscale("log")
+    axes.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    axes.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    axes.yaxis.set_minor_formatter(NullFormatter())
     axes.grid(True, which="both", alpha=0.3)
-    axes.legend(fontsize=8)
+    outside_legend(axes)
     axes.set_title(f"{_robot_name(results)}: cost of the optimal gaits")
+    figure.tight_layout()
     return figure
 
 
@@ -81,7 +92,9 @@ def best_gait(results: list[GaitResult], path: Path) -> list[Path]:
     for gait in sorted({r.gait for r in best.values()}):
         speeds = [speed for speed, r in best.items() if r.gait == gait]
         axes.scatter(speeds, [gait] * len(speeds), color=GAIT_STYLES[gait][0], marker=GAIT_MARKERS[gait])
-    axes.set_yticks(range(1, 7), [GAIT_LABELS[g] for g in range(1, 7)], fontsize=8)
+    swept = sorted({r.gait for r in results})  # only the gaits of the sweep, each on its own row
+    axes.set_yticks(swept, [GAIT_LABELS[g] for g in swept], fontsize=8)
+    axes.set_ylim(min(swept, default=1) - 0.5, max(swept, default=1) + 0.5)
     axes.set_xlabel("walking speed (m/s)")
     axes.set_title(f"{_robot_name(results)}: the cheapest gait at each speed")
     axes.grid(True, alpha=0.3)
