@@ -74,10 +74,11 @@ std::optional<DoubleSupportArrays> double_support(const Model &model, Data &data
                       out.back_force.row(k).transpose(), nv) +
         force_hessian(joint_chain(heel_record, frames.heel_chain), frames.heel_chain,
                       out.front_force.row(k).transpose(), nv);
-    const Matrix dynamics = (records.by_q.middleRows(k * nv, nv) - bending) * state.dq +
-                            records.by_v.middleRows(k * nv, nv) * state.dv +
-                            records.mass.middleRows(k * nv, nv) * state.da -
-                            transposed.col(2) * tangents->front_fx.row(k);
+    Matrix dynamics(nv, n);
+    dynamics.noalias() = (records.by_q.middleRows(k * nv, nv) - bending) * state.dq;
+    dynamics.noalias() += records.by_v.middleRows(k * nv, nv) * state.dv;
+    dynamics.noalias() += records.mass.middleRows(k * nv, nv) * state.da;
+    dynamics.noalias() -= transposed.col(2) * tangents->front_fx.row(k);
     const Matrix unknowns = columns.partialPivLu().solve(dynamics);
     out.dq.middleRows(k * nv, nv) = state.dq;
     out.dv.middleRows(k * nv, nv) = state.dv;

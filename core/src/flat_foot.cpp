@@ -67,9 +67,10 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
     columns.rightCols(3) = toe.jacobian.transpose();
     const Matrix bending =
         force_hessian(joint_chain(record, frames.toe_chain), frames.toe_chain, out.force.row(k).transpose(), nv);
-    const Matrix dynamics = (records.by_q.middleRows(k * nv, nv) - bending) * state.dq +
-                            records.by_v.middleRows(k * nv, nv) * state.dv +
-                            records.mass.middleRows(k * nv, nv) * state.da;
+    Matrix dynamics(nv, n);
+    dynamics.noalias() = (records.by_q.middleRows(k * nv, nv) - bending) * state.dq;
+    dynamics.noalias() += records.by_v.middleRows(k * nv, nv) * state.dv;
+    dynamics.noalias() += records.mass.middleRows(k * nv, nv) * state.da;
     const Matrix unknowns = columns.partialPivLu().solve(dynamics);
     out.dq.middleRows(k * nv, nv) = state.dq;
     out.dv.middleRows(k * nv, nv) = state.dv;

@@ -103,14 +103,18 @@ HeldSystem::HeldSystem(const Matrix &jacobian, const Matrix &selectors) : held_(
 }
 
 Matrix HeldSystem::solved(const Matrix &held_rows, const Matrix &selected) const {
-  Matrix rhs(inverse_.cols(), selected.cols());
-  rhs.topRows(held_) = held_rows;
-  rhs.bottomRows(inverse_.cols() - held_) = selected;
-  return inverse_ * rhs;
+  // inverse [held_rows; selected] without stacking them
+  Matrix out(inverse_.rows(), selected.cols());
+  out.noalias() = inverse_.leftCols(held_) * held_rows;
+  out.noalias() += inverse_.rightCols(inverse_.cols() - held_) * selected;
+  return out;
 }
 
 Matrix HeldSystem::configuration(const Matrix &coordinates, const Matrix *held_position) const {
-  return solved(held_position != nullptr ? *held_position : Matrix::Zero(held_, coordinates.cols()), coordinates);
+  if (held_position != nullptr) return solved(*held_position, coordinates);
+  Matrix out(inverse_.rows(), coordinates.cols());
+  out.noalias() = inverse_.rightCols(inverse_.cols() - held_) * coordinates;
+  return out;
 }
 
 Matrix HeldSystem::velocity(const Matrix &velocity_q, const Matrix &dq, const Matrix &rates) const {
@@ -119,7 +123,10 @@ Matrix HeldSystem::velocity(const Matrix &velocity_q, const Matrix &dq, const Ma
 
 Matrix HeldSystem::acceleration(const Matrix &acceleration_q, const Matrix &acceleration_v, const Matrix &dq,
                                 const Matrix &dv, const Matrix &accelerations) const {
-  return solved(-(acceleration_q * dq + acceleration_v * dv), accelerations);
+  Matrix drift(acceleration_q.rows(), dq.cols());
+  drift.noalias() = -acceleration_q * dq;
+  drift.noalias() -= acceleration_v * dv;
+  return solved(drift, accelerations);
 }
 
 StateTangents constrained_tangents(const Matrix &jacobian, const Matrix &velocity_q, const Matrix &acceleration_q,

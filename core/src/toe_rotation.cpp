@@ -135,8 +135,10 @@ ToeDynamicsArrays toe_dynamics(const Model &model, Data &data, const ToeFrames &
     columns.rightCols(2) = toe_jacobian->middleRows(k * 2, 2).transpose();
     const Matrix bending = force_hessian(toe_chains->middleRows(k * chain_rows, chain_rows), frames.toe_chain,
                                          out.force.row(k).transpose(), nv);
-    const Matrix dynamics = (records.by_q.middleRows(k * nv, nv) - bending) * dq +
-                            records.by_v.middleRows(k * nv, nv) * dv + records.mass.middleRows(k * nv, nv) * da;
+    Matrix dynamics(nv, n);
+    dynamics.noalias() = (records.by_q.middleRows(k * nv, nv) - bending) * dq;
+    dynamics.noalias() += records.by_v.middleRows(k * nv, nv) * dv;
+    dynamics.noalias() += records.mass.middleRows(k * nv, nv) * da;
     for (int r = 0; r < 8; ++r) {
       system.row(r) = columns.row(actuated[r]);
       right.row(r) = dynamics.row(actuated[r]);
