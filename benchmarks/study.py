@@ -8,7 +8,7 @@ beside it. Prints the time and each robot's counts.
 
 usage: python benchmarks/study.py [--robots table3,phema,rabbit] [--out study] [--docs docs/study]
                                   [--speeds 0.1:2.5:0.1] [--workers 2] [--resolution 0.025] [--solvers optim]
-                                  [--portfolio-every 4]
+                                  [--portfolio-every K]
 """
 
 import argparse

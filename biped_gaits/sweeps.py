@@ -15,6 +15,7 @@ import multiprocessing
 import os
 import re
 import signal
+import sys
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -557,7 +558,7 @@ def sweep(
     speeds: Iterable[float],
     directory: str | Path,
     workers: int = 1,
-    progress: Callable[[int, int], None] | None = None,
+    progress: Callable[[int, int], None] | bool | None = None,
     scheduler: str | None = None,
     **options: Any,
 ) -> list[GaitResult]:
@@ -572,7 +573,8 @@ def sweep(
             LocalCluster, or a shared filesystem).
         workers: local processes (1 runs in this process); not used with ``scheduler``.
         progress: called as ``progress(done, total)`` while the sweep runs (``total``: the grid's results;
-            ``done`` counts the refinement's results too, and a gait that gives up leaves fewer).
+            ``done`` counts the refinement's results too, and a gait that gives up leaves fewer); ``True``: a bar
+            on stderr; ``None`` (the default): a bar when stderr is a terminal; ``False``: nothing.
         scheduler: address of a running Dask distributed scheduler (``tcp://host:8786``) to run the gaits on
             its workers instead of local processes (needs ``pip install biped-gaits[dask]``).
         options: passed to ``sweep_gait`` (``resolution``, ``portfolio_every``) and ``optimize`` (``output_samples``,
@@ -588,14 +590,32 @@ def sweep(
     gaits, speeds, options = _checked_arguments(gaits, speeds, workers, scheduler, options)
     store, tasks = _claimed(robot, gaits, speeds, directory, options)
     total = len(speeds) * len(gaits)
+    bar = _bar(f"sweep {store.directory}", total) if progress is True or (
+        progress is None and sys.stderr.isatty()) else None
+    call = progress if callable(progress) else None
 
     def report() -> None:
-        if progress:
-            progress(len(list(store.directory.glob("gait*_*.json"))), total)
+        done = len(list(store.directory.glob("gait*_*.json")))
+        if call:
+            call(done, total)
+        if bar is not None:
+            bar.total, bar.n = max(total, done), done
+            bar.refresh()
 
-    _run(_in_order(tasks), workers, scheduler, report)
+    try:
+        _run(_in_order(tasks), workers, scheduler, report)
+    finally:
+        if bar is not None:
+            bar.close()
     store.write_index()
     return store.results()
+
+
+def _bar(what: str, total: int) -> Any:
+    """A progress bar on stderr counting a sweep's results (tqdm, imported when a bar is shown)."""
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=what, unit="result", file=sys.stderr)
 
 
 def sweep_robots(

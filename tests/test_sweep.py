@@ -253,19 +253,38 @@ def _fake_sweep(monkeypatch, outcome):
 
 def test_a_sweep_starts_at_its_anchor_and_runs_the_portfolio_every_k_speeds(monkeypatch, table3):
     """From the anchor (0.9 m/s on table3) up, then down; the default starts alone at the anchor and at every
-    ``PORTFOLIO_EVERY``-th speed from it, continuation from the carried optimum everywhere else."""
-    from biped_gaits.options import DEFAULT_STARTS, PORTFOLIO_EVERY
+    2nd speed from it (``portfolio_every=2``), continuation from the carried optimum everywhere else."""
+    from biped_gaits.options import DEFAULT_STARTS
 
     module, calls = _fake_sweep(monkeypatch, lambda speed, origin, source: ("A", speed))
     speeds = [round(0.1 * i, 1) for i in range(1, 16)]
     assert speeds[module.anchor_index(table3, speeds)] == 0.9
-    module.sweep_gait(table3, 4, speeds, consistent=False)
+    module.sweep_gait(table3, 4, speeds, consistent=False, portfolio_every=2)
     portfolio = [call.speed for call in calls if call.origin != "A"]
-    assert PORTFOLIO_EVERY == 2 and DEFAULT_STARTS == 2
+    assert DEFAULT_STARTS == 2
     assert portfolio == [0.9] * 2 + [1.1] * 2 + [1.3] * 2 + [1.5] * 2 + [0.7] * 2 + [0.5] * 2 + [0.3] * 2 + [0.1] * 2
     assert [call.speed for call in calls][:6] == [0.9, 0.9, 1.0, 1.1, 1.1, 1.1]
     assert [call.speed for call in calls if call.origin == "A"].count(0.1) == 1
     assert len(calls) == len(speeds) - 1 + len(portfolio)
+
+
+def test_by_default_a_sweep_is_never_dearer_than_the_default_starts_at_any_speed(monkeypatch, table3):
+    """Issue 26 point 5: the default starts run at every speed (``PORTFOLIO_EVERY`` 1), so where continuation
+    from the carried optimum lands in a dearer basin (B) than the default starts (A), the sweep keeps A's cost at
+    every speed, as ``optimize`` alone would. (``benchmarks/sweep_vs_optimize.py`` and ``tests/test_readme.py``
+    compare it with ``optimize`` itself.)"""
+    from biped_gaits.options import DEFAULT_STARTS, PORTFOLIO_EVERY
+
+    def outcome(speed, origin, source):
+        return ("B", 1100.0 * speed) if source is not None else ("A", 1000.0 * speed)
+
+    module, calls = _fake_sweep(monkeypatch, outcome)
+    speeds = [round(0.1 * i, 1) for i in range(1, 16)]
+    results = module.sweep_gait(table3, 4, speeds)
+    assert PORTFOLIO_EVERY == 1
+    assert all(sum(c.speed == speed and c.origin in ("flat_foot", "kinematic") for c in calls) >= DEFAULT_STARTS
+               for speed in speeds)
+    assert [(r.speed, r.cost) for r in results] == [(speed, 1000.0 * speed) for speed in speeds]
 
 
 def test_the_runner_up_basin_is_carried_where_it_reaches_further(monkeypatch, table3):
