@@ -153,8 +153,8 @@ def double_contact_configuration(
     rear, fore = biped.legs[back], biped.legs[other(back)]
     core = compiled.core()
     if core is not None:
-        q, margin = core.double_contact_configuration(leg_geometry(rear), leg_geometry(fore), biped.model.nq,
-                                                      float(step), chart.reshape(-1, 5))
+        q, margin = core.double_contact_configuration(compiled.leg_geometry(rear), compiled.leg_geometry(fore),
+                                                      biped.model.nq, float(step), chart.reshape(-1, 5))
         return q.reshape(*chart.shape[:-1], biped.model.nq), margin.reshape(chart.shape[:-1])
     back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.moveaxis(chart, -1, 0)
     back_ankle, front_ankle, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)
@@ -174,12 +174,6 @@ def double_contact_configuration(
         q[..., leg.hip], q[..., leg.knee], q[..., leg.ankle] = _leg_joints(leg, torso_pitch, hip_to_ankle, knee,
                                                                            pitch)
     return q, margin
-
-
-def leg_geometry(leg: Leg) -> tuple:
-    """A leg's indices and zero-pose geometry as the compiled core reads them (``core/include/.../charts.hpp``)."""
-    return (leg.hip, leg.knee, leg.ankle, leg.hip_point, leg.thigh, leg.shank, leg.thigh_angle0, leg.shank_angle0,
-            leg.toe_from_ankle, leg.heel_from_ankle)
 
 
 def _hip_circles(biped: Biped, back: str, step: float, chart: np.ndarray) -> tuple:
@@ -207,7 +201,8 @@ def reach_margin_gradient(biped: Biped, back: str, step: float, chart: np.ndarra
     rear, fore = biped.legs[back], biped.legs[other(back)]
     core = compiled.core()
     if core is not None:
-        gradient = core.reach_margin_gradient(leg_geometry(rear), leg_geometry(fore), float(step), chart.reshape(-1, 5))
+        gradient = core.reach_margin_gradient(compiled.leg_geometry(rear), compiled.leg_geometry(fore), float(step),
+                                              chart.reshape(-1, 5))
         return gradient.reshape(*chart.shape[:-1], 6)
     back_pitch, front_pitch, back_knee, front_knee, torso_pitch = np.moveaxis(chart, -1, 0)
     _, _, c1, c2, r1, r2 = _hip_circles(biped, back, step, chart)

@@ -10,8 +10,12 @@ from __future__ import annotations
 
 import os
 from types import ModuleType
+from typing import TYPE_CHECKING
 
 from .errors import InvalidInput
+
+if TYPE_CHECKING:
+    from .biped import Biped, Leg
 
 VARIABLE = "BIPED_GAITS_EVALUATION"
 """The environment variable that selects the evaluation: ``compiled`` (the default) or ``python``."""
@@ -42,3 +46,15 @@ def core() -> ModuleType | None:
     from . import _core  # type: ignore[attr-defined]
 
     return _core
+
+
+def leg_geometry(leg: Leg) -> tuple:
+    """A leg's indices and zero-pose geometry as the core reads them (``LegGeometry``, ``core/.../charts.hpp``)."""
+    return (leg.hip, leg.knee, leg.ankle, leg.hip_point, leg.thigh, leg.shank, leg.thigh_angle0, leg.shank_angle0,
+            leg.toe_from_ankle, leg.heel_from_ankle)
+
+
+def limits(robot: Biped) -> tuple:
+    """The robot's limits as the core's constraints read them (``Limits``, ``core/.../phase_constraints.hpp``)."""
+    return (robot.torque_limit, robot.velocity_limit, robot.lower, robot.upper, robot.mass * robot.gravity,
+            robot.friction)

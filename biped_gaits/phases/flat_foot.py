@@ -48,6 +48,12 @@ def flat_foot(
             (9, n), ``middle``, ``end_q``, ``end_v`` (6, n), ``duration``, ``t0`` (n,).
             The result then carries ``jacobians``.
     """
+    core = compiled.core()
+    if core is not None:
+        motion = _compiled_phase(core, robot, stance, start, middle, end, duration, tau, weights, t0, options,
+                                 tangents)
+        if motion is not None:  # else a singular sample: the reference below solves it in least squares
+            return motion
     basis = quartic(tau)
     q0, v0 = start
     data = np.vstack([q0[3:], v0[3:] * duration, middle, end[0], end[1] * duration])
@@ -65,11 +71,7 @@ def flat_foot(
                            tangents["middle"], tangents["end_q"],
                            times_duration_tangent(end[1], tangents["end_v"], duration, d_duration)])
         joint_tangents = timed_tangents(basis, data, d_data, duration, d_duration)
-    core = compiled.core()
-    samples = None if core is None else _compiled_dynamics(core, robot, leg, swing, q, rates, accelerations,
-                                                           joint_tangents)
-    if samples is None:
-        samples = _dynamics(robot, leg, swing, q, rates, accelerations, joint_tangents)
+    samples = _dynamics(robot, leg, swing, q, rates, accelerations, joint_tangents)
     v, a, points, torque, force, cop = samples.v, samples.a, samples.points, samples.tau, samples.force, samples.cop
     t = t0 + tau * duration
     motion = PhaseMotion(
@@ -151,23 +153,36 @@ def _dynamics(robot: Biped, leg: Leg, swing: Leg, q: np.ndarray, rates: np.ndarr
                            unknowns[:, 6:8], dcop, d_points)
 
 
-def _compiled_dynamics(core: Any, robot: Biped, leg: Leg, swing: Leg, q: np.ndarray, rates: np.ndarray,
-                       accelerations: np.ndarray,
-                       joint_tangents: tuple[np.ndarray, ...] | None) -> FlatFootSamples | None:
-    """``_dynamics`` by the compiled core (``core/src/flat_foot.cpp``); ``None`` where a sample's system is singular."""
-    n = len(q)
-    stacked = None if joint_tangents is None else np.concatenate([t.reshape(-1, t.shape[-1]) for t in joint_tangents])
-    _, chain = robot.revolute_chain(leg.toe_frame)
-    out = core.flat_foot(robot.model, robot.data, leg.toe_frame, chain.tolist(), leg.toe_length,
-                         [swing.toe_frame, swing.heel_frame], q, rates, accelerations, stacked)
+def _compiled_phase(core: Any, robot: Biped, stance: str, start: tuple[np.ndarray, np.ndarray], middle: np.ndarray,
+                    end: tuple[np.ndarray, np.ndarray], duration: float, tau: np.ndarray, weights: np.ndarray,
+                    t0: float, options: GaitOptions, tangents: dict[str, np.ndarray] | None) -> PhaseMotion | None:
+    """``flat_foot`` by the compiled core (``core/src/flat_foot.cpp``); ``None`` where a held system is singular."""
+    basis = quartic(tau)
+    leg, swing = robot.legs[stance], robot.legs[charts.other(stance)]
+    seeds = None if tangents is None else tuple(tangents[name] for name in ("start_q", "start_v", "middle", "end_q",
+                                                                           "end_v", "duration", "t0"))
+    out = core.flat_foot_phase(robot.model, robot.data, compiled.leg_geometry(leg), leg.toe_frame,
+                               robot.revolute_chain(leg.toe_frame)[1].tolist(), leg.toe_length, leg.heel_length,
+                               [swing.toe_frame, swing.heel_frame], compiled.limits(robot), options.min_normal_force,
+                               (basis.values, basis.first, basis.second), tau, weights,
+                               (start[0], start[1], middle, end[0], end[1], float(duration), float(t0)), seeds)
     if out is None:
         return None
-    v, a, points, tau, force, moment, cop, dq, dv, da, dtau, dforce, dcop, d_points = out
-    head = FlatFootSamples(v.reshape(n, 9), a.reshape(n, 9), points.reshape(n, 2, 2), tau.reshape(n, 6),
-                           force.reshape(n, 2), moment.reshape(n), cop.reshape(n))
-    if joint_tangents is None:
-        return head
-    width = joint_tangents[0].shape[-1]
-    return head._replace(dq=dq.reshape(n, 9, width), dv=dv.reshape(n, 9, width), da=da.reshape(n, 9, width),
-                         dtau=dtau.reshape(n, 6, width), dforce=dforce.reshape(n, 2, width),
-                         dcop=dcop.reshape(n, width), d_points=d_points.reshape(n, 2, 2, width))
+    n = len(tau)
+    cop, force = out["cop"].reshape(n), out["force"].reshape(n, 2)
+    v = out["v"].reshape(n, 9)
+    motion = PhaseMotion(
+        kind="flat_foot", stance=stance, t=out["t"].reshape(n), q=out["q"].reshape(n, 9), v=v,
+        a=out["a"].reshape(n, 9), tau=out["tau"].reshape(n, 6),
+        contacts=[ContactForce(contact.flat_contact(robot, stance).body, np.column_stack([cop, np.zeros(n)]), force)],
+        duration=duration, weights=out["weights"].reshape(n),
+        constraints={name: out[name].reshape(n, -1) for name in ("actuators", "joint_range", "support", "zmp")},
+        swing_points=out["points"].reshape(n, 2, 2))
+    if tangents is not None:
+        width = len(tangents["duration"])
+        dq, dv = out["dq"].reshape(n, 9, width), out["dv"].reshape(n, 9, width)
+        motion.jacobians = PhaseJacobians(
+            {name: out[f"d_{name}"].reshape(n, -1, width) for name in ("actuators", "joint_range", "support", "zmp")},
+            out["effort"].reshape(width), tangents["duration"], dq[-1], dv[-1], out["dtau"].reshape(n, 6, width),
+            out["d_weights"].reshape(n, width), out["times"].reshape(n, width), out["d_points"].reshape(n, 2, 2, width))
+    return motion

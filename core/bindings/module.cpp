@@ -46,19 +46,6 @@ bp::object held_motion_py(const Model &model, Data &data, const bp::object &fram
   return bp::make_tuple(out.v, out.a, out.jacobian, out.positions, out.position_jacobians);
 }
 
-bp::object flat_foot_py(const Model &model, Data &data, int toe, const bp::object &toe_chain, double toe_x,
-                        const bp::object &swing, const Matrix &q, const Matrix &rates, const Matrix &accelerations,
-                        const bp::object &joint_tangents) {
-  Matrix tangents;
-  const bool differentiate = !joint_tangents.is_none();
-  if (differentiate) tangents = bp::extract<Matrix>(joint_tangents);
-  const auto out = flat_foot(model, data, {toe, integers(toe_chain), toe_x, integers(swing)}, q, rates,
-                             accelerations, differentiate ? &tangents : nullptr);
-  if (!out) return bp::object();
-  return bp::make_tuple(out->v, out->a, out->points, out->tau, out->force, out->moment, out->cop, out->dq, out->dv,
-                        out->da, out->dtau, out->dforce, out->dcop, out->dpoints);
-}
-
 bp::object double_support_py(const Model &model, Data &data, int toe, int heel, const bp::object &toe_chain,
                              const bp::object &heel_chain, const Matrix &selectors, const Matrix &q,
                              const Matrix &rates, const Matrix &accelerations, const Vector &front_fx,
@@ -164,6 +151,75 @@ Matrix reach_margin_gradient_py(const bp::object &rear, const bp::object &fore, 
   return reach_margin_gradient(leg_geometry(rear), leg_geometry(fore), step, chart);
 }
 
+Limits limits_of(const bp::object &limits) {
+  return {bp::extract<Vector>(limits[0]), bp::extract<Vector>(limits[1]), bp::extract<Vector>(limits[2]),
+          bp::extract<Vector>(limits[3]), bp::extract<double>(limits[4]), bp::extract<double>(limits[5])};
+}
+
+Basis basis_of(const bp::object &basis) {
+  return {bp::extract<Matrix>(basis[0]), bp::extract<Matrix>(basis[1]), bp::extract<Matrix>(basis[2])};
+}
+
+bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &stance, int toe,
+                              const bp::object &toe_chain, double toe_x, double heel_length, const bp::object &swing,
+                              const bp::object &limits, double min_normal, const bp::object &basis, const Vector &tau,
+                              const Vector &weights, const bp::tuple &boundary, const bp::object &tangents) {
+  FlatFootBoundary given{bp::extract<Vector>(boundary[0]), bp::extract<Vector>(boundary[1]),
+                         bp::extract<Vector>(boundary[2]), bp::extract<Vector>(boundary[3]),
+                         bp::extract<Vector>(boundary[4]), bp::extract<double>(boundary[5]),
+                         bp::extract<double>(boundary[6])};
+  Matrix d_start_q, d_start_v, d_middle, d_end_q, d_end_v;
+  Vector d_duration, d_t0;
+  if (!tangents.is_none()) {
+    d_start_q = bp::extract<Matrix>(tangents[0]);
+    d_start_v = bp::extract<Matrix>(tangents[1]);
+    d_middle = bp::extract<Matrix>(tangents[2]);
+    d_end_q = bp::extract<Matrix>(tangents[3]);
+    d_end_v = bp::extract<Matrix>(tangents[4]);
+    d_duration = bp::extract<Vector>(tangents[5]);
+    d_t0 = bp::extract<Vector>(tangents[6]);
+    given.d_start_q = &d_start_q;
+    given.d_start_v = &d_start_v;
+    given.d_middle = &d_middle;
+    given.d_end_q = &d_end_q;
+    given.d_end_v = &d_end_v;
+    given.d_duration = &d_duration;
+    given.d_t0 = &d_t0;
+  }
+  const auto phase = flat_foot_phase(model, data, leg_geometry(stance),
+                                     {toe, integers(toe_chain), toe_x, integers(swing)}, heel_length,
+                                     limits_of(limits), min_normal, basis_of(basis), tau, weights, given);
+  if (!phase) return bp::object();
+  const auto &s = phase->samples;
+  bp::dict out;
+  out["t"] = phase->t;
+  out["weights"] = phase->weights;
+  out["q"] = phase->q;
+  out["v"] = s.v;
+  out["a"] = s.a;
+  out["tau"] = s.tau;
+  out["force"] = s.force;
+  out["cop"] = s.cop;
+  out["points"] = s.points;
+  out["actuators"] = phase->actuators;
+  out["joint_range"] = phase->joint_range;
+  out["support"] = phase->support;
+  out["zmp"] = phase->zmp;
+  if (tangents.is_none()) return out;
+  out["d_actuators"] = phase->d_actuators;
+  out["d_joint_range"] = phase->d_joint_range;
+  out["d_support"] = phase->d_support;
+  out["d_zmp"] = phase->d_zmp;
+  out["effort"] = phase->effort;
+  out["d_weights"] = phase->d_weights;
+  out["times"] = phase->times;
+  out["dq"] = s.dq;
+  out["dv"] = s.dv;
+  out["dtau"] = s.dtau;
+  out["d_points"] = s.dpoints;
+  return out;
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -178,10 +234,6 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"), bp::arg("points"),
            bp::arg("point_jacobians")),
           "The two passes of charts.held_motion; None where a sample's system is singular.");
-  bp::def("flat_foot", &flat_foot_py,
-          (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("toe_chain"), bp::arg("toe_x"),
-           bp::arg("swing"), bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"), bp::arg("joint_tangents")),
-          "The flat-foot dynamics of phases.flat_foot at its samples (flat arrays); None where singular.");
   bp::def("double_support", &double_support_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("heel"), bp::arg("toe_chain"),
            bp::arg("heel_chain"), bp::arg("selectors"), bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"),
@@ -212,4 +264,9 @@ BOOST_PYTHON_MODULE(_core) {
   bp::def("reach_margin_gradient", &reach_margin_gradient_py,
           (bp::arg("rear"), bp::arg("fore"), bp::arg("step"), bp::arg("chart")),
           "charts.reach_margin_gradient for charts (N, 5): (N, 6).");
+  bp::def("flat_foot_phase", &flat_foot_phase_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("stance"), bp::arg("toe"), bp::arg("toe_chain"), bp::arg("toe_x"),
+           bp::arg("heel_length"), bp::arg("swing"), bp::arg("limits"), bp::arg("min_normal"), bp::arg("basis"),
+           bp::arg("tau"), bp::arg("weights"), bp::arg("boundary"), bp::arg("tangents")),
+          "phases.flat_foot as a dict of arrays; None where a sample's held system is singular.");
 }

@@ -47,7 +47,32 @@ HipCircles hip_circles(const LegGeometry &rear, const LegGeometry &fore, double 
   return out;
 }
 
+/// Hip-to-ankle vector (x, z) for an absolute thigh angle and a knee angle: `charts.leg_vector`.
+Eigen::Vector2d leg_vector(const LegGeometry &leg, double thigh_angle, double knee) {
+  const double shank_angle = thigh_angle + knee + (leg.shank_angle0 - leg.thigh_angle0);
+  return {-leg.thigh * std::sin(thigh_angle) - leg.shank * std::sin(shank_angle),
+          -leg.thigh * std::cos(thigh_angle) - leg.shank * std::cos(shank_angle)};
+}
+
 }  // namespace
+
+Matrix stance_configuration(const LegGeometry &leg, Eigen::Index nq, const Vector &foot_pitch, const Matrix &joints,
+                            double toe_x) {
+  const Eigen::Index count = joints.rows();
+  Matrix q(count, nq);
+  q.rightCols(joints.cols()) = joints;
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const double hip = q(k, leg.hip), knee = q(k, leg.knee);
+    const double base_pitch = foot_pitch[k] - (hip + knee + q(k, leg.ankle));
+    const Eigen::Vector2d toe = rotate(foot_pitch[k], leg.toe_from_ankle);
+    const Eigen::Vector2d thigh = leg_vector(leg, base_pitch + hip + leg.thigh_angle0, knee);
+    const Eigen::Vector2d hip_point = rotate(base_pitch, leg.hip_point);
+    q(k, 0) = toe_x - toe[0] - thigh[0] - hip_point[0];
+    q(k, 1) = 0.0 - toe[1] - thigh[1] - hip_point[1];
+    q(k, 2) = base_pitch;
+  }
+  return q;
+}
 
 DoubleContact double_contact_configuration(const LegGeometry &rear, const LegGeometry &fore, Eigen::Index nq,
                                            double step, const Matrix &chart) {

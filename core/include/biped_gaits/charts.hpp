@@ -15,6 +15,11 @@ struct LegGeometry {
   Eigen::Vector2d toe_from_ankle, heel_from_ankle;
 };
 
+/// Configurations (N, nq) of a single support on `leg`, its toe at (toe_x, 0), its foot at the pitches (N), the
+/// joints (N, 6) given: `charts.stance_configuration`.
+Matrix stance_configuration(const LegGeometry &leg, Eigen::Index nq, const Vector &foot_pitch, const Matrix &joints,
+                            double toe_x);
+
 /// Configurations (N, nq) and margins h^2 (N) of `charts.double_contact_configuration` for the charts (N, 5).
 struct DoubleContact {
   Matrix q;

@@ -5,7 +5,9 @@
 
 #include <optional>
 
+#include "biped_gaits/charts.hpp"
 #include "biped_gaits/passes.hpp"
+#include "biped_gaits/phase_constraints.hpp"
 
 namespace biped_gaits {
 
@@ -38,5 +40,38 @@ struct FlatFootArrays {
 std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const FlatFootFrames &frames,
                                         const Matrix &q, const Matrix &rates, const Matrix &accelerations,
                                         const Matrix *joint_tangents);
+
+/// A quartic (or cubic) basis on the phase's grid (`polynomials.Basis`): (N, conditions) each.
+struct Basis {
+  Matrix values, first, second;
+};
+
+/// The boundary data of a flat-foot phase (eq. (19)) and, with tangents, theirs (rows, n).
+struct FlatFootBoundary {
+  Vector start_q, start_v;  ///< (nv)
+  Vector middle, end_q, end_v;  ///< (6)
+  double duration, t0;
+  const Matrix *d_start_q = nullptr, *d_start_v = nullptr;             ///< (nv, n)
+  const Matrix *d_middle = nullptr, *d_end_q = nullptr, *d_end_v = nullptr;  ///< (6, n)
+  const Vector *d_duration = nullptr, *d_t0 = nullptr;                 ///< (n)
+};
+
+/// Everything a `PhaseMotion` of a flat foot holds, with its `PhaseJacobians` when the boundary has tangents.
+struct FlatFootPhase {
+  Vector t, weights;                    ///< (N): times from the start of the half step, quadrature weights, s
+  Matrix q;                             ///< (N, nq)
+  FlatFootArrays samples;               ///< the dynamics (flat_foot)
+  Matrix actuators, joint_range, support, zmp;  ///< constraint values (N, k)
+  Matrix d_actuators, d_joint_range, d_support, d_zmp;  ///< their tangents (N k, n)
+  Vector effort, d_duration;            ///< (n)
+  Matrix d_weights, times;              ///< (N, n)
+};
+
+/// A flat-foot phase (`phases.flat_foot.flat_foot`) on the normalized grid `tau` (N) with quadrature weights
+/// for the integral over [0, 1]; empty where a sample's held system is singular.
+std::optional<FlatFootPhase> flat_foot_phase(const Model &model, Data &data, const LegGeometry &stance,
+                                             const FlatFootFrames &frames, double heel_length, const Limits &limits,
+                                             double min_normal, const Basis &basis, const Vector &tau,
+                                             const Vector &weights, const FlatFootBoundary &boundary);
 
 }  // namespace biped_gaits
