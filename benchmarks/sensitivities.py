@@ -63,7 +63,9 @@ def main() -> None:
             ok = status == "optimal" and abs(obtained - predicted) <= tolerance
             within, total = within + ok, total + 1
             error = abs(obtained - predicted) / max(abs(obtained), 1e-12)
-            verdict = "within" if ok else f"OUTSIDE (re-solve {status})" if status != "optimal" else "OUTSIDE"
+            tiny = abs(obtained - predicted) > RELATIVE_TOLERANCE * abs(obtained)
+            verdict = (("within 0.05 % of the cost (a tiny change)" if tiny else "within") if ok
+                       else f"OUTSIDE (re-solve {status})" if status != "optimal" else "OUTSIDE")
             if not ok and status == "optimal":  # is the derivative right, and the 1 % beyond an active-set change?
                 closer = change * LOCAL
                 _, nearer = resolve_with_limit(problem, y, limit.key, limit.value + closer)
