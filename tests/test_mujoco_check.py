@@ -5,14 +5,18 @@ MuJoCo is a test dependency (the ``mujoco`` extra, which CI installs): these tes
 
 import json
 import sys
+import warnings
 from pathlib import Path
 
 import pytest
 
-from biped_gaits import mujoco_check
+from biped_gaits import load_robot, mujoco_check
 from biped_gaits.cli import main
+from biped_gaits.errors import RobotDescriptionWarning
+from biped_gaits.gaits import sampled_half_step
 from biped_gaits.mujoco_check import TOLERANCES, check_with_mujoco
-from biped_gaits.result import GaitResult
+from biped_gaits.problem import GaitProblem
+from biped_gaits.result import GaitResult, phase_records, robot_record, transition_records
 
 DATA = Path(__file__).parent / "data"
 RESULTS = sorted(DATA.glob("*.json"))
@@ -77,3 +81,27 @@ def test_without_mujoco_one_line_says_how_to_install_it(monkeypatch, capsys):
     captured = capsys.readouterr()
     assert captured.err.strip() == ('biped-gaits: error: the MuJoCo check needs MuJoCo: pip install '
                                     '"biped-gaits[mujoco]" (or pip install mujoco)')
+
+
+ROBOTS = ["table3", "phema", "rabbit", "talos_sagittal", str(DATA / "strider.urdf")]
+"""The shipped robots and a user URDF (other names, its soles from the foot boxes)."""
+
+
+@pytest.mark.parametrize("gait", range(1, 7))
+@pytest.mark.parametrize("robot", ROBOTS, ids=lambda r: Path(r).stem)
+def test_mujoco_agrees_with_the_motion_of_every_gait_of_every_robot_at_its_kinematic_start(robot, gait):
+    """The physics holds for any candidate motion (the torques and forces solve its dynamics), optimal or not: the
+    kinematic start of each gait at 0.8 m/s (a toe rotation whose time law exists) as a result file holds it."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RobotDescriptionWarning)
+        problem = GaitProblem(load_robot(robot), gait, 0.8)
+    y = problem.initial_guess()
+    assert problem.evaluate(y).regular
+    x = problem.parameters(y)
+    step = sampled_half_step(problem.robot, gait, x, problem.options, 10)
+    result = GaitResult(robot=robot_record(problem.robot), gait=gait, speed=0.8, status="failed",
+                        message="the kinematic start", cost=step.cost, step_length=step.step, duration=step.duration,
+                        max_violation=0.0, solver={}, parameters=x.tolist(), phases=phase_records(step),
+                        transitions=transition_records(step))
+    check = check_with_mujoco(result)
+    assert check.ok, str(check)
