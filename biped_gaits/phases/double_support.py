@@ -54,6 +54,12 @@ def double_support(
             ``front_force`` (3, n), that of the front heel's force at τ = 0, 1/2, 1. The result then carries
             ``jacobians``.
     """
+    core = compiled.core()
+    if core is not None:
+        motion = _compiled_phase(core, robot, back, step, start, end, duration, front_force, tau, weights, t0, options,
+                                 tangents)
+        if motion is not None:  # else a singular sample: the reference below solves it in least squares
+            return motion
     basis = cubic(tau)
     selectors = charts.coordinate_selectors(robot, back)
     q0, v0 = start
@@ -83,11 +89,7 @@ def double_support(
         reach_gradient = charts.reach_margin_gradient(robot, back, step, coordinates)
         d_margin = (reach_gradient[:, :1] * tangents["step"]
                     + np.einsum("kc,kcn->kn", reach_gradient[:, 1:], chart_tangents[0]))
-    core = compiled.core()
-    samples = None if core is None else _compiled_dynamics(core, robot, held, selectors, q, rates, accelerations,
-                                                           fx_front, given)
-    if samples is None:
-        samples = _dynamics(robot, held, selectors, q, rates, accelerations, fx_front, given)
+    samples = _dynamics(robot, held, selectors, q, rates, accelerations, fx_front, given)
     v, a, torque, back_force, heel_force = samples.v, samples.a, samples.tau, samples.back_force, samples.front_force
     rear, fore = robot.legs[back], robot.legs[charts.other(back)]
     toe_point = np.tile([rear.toe_length, 0.0], (n, 1))
@@ -183,27 +185,42 @@ def _dynamics(robot: Biped, held: list[contact.Contact], selectors: np.ndarray, 
                                 unknowns[:, 6:8], np.stack([given.front_fx, unknowns[:, 8]], axis=1))
 
 
-def _compiled_dynamics(core: Any, robot: Biped, held: list[contact.Contact], selectors: np.ndarray, q: np.ndarray,
-                       rates: np.ndarray, accelerations: np.ndarray, fx_front: np.ndarray,
-                       given: DoubleSupportTangents | None) -> DoubleSupportSamples | None:
-    """``_dynamics`` by the compiled core (``core/src/double_support.cpp``); ``None`` where a system is singular."""
-    n = len(q)
+def _compiled_phase(core: Any, robot: Biped, back: str, step: float, start: tuple[np.ndarray, np.ndarray],
+                    end: tuple[np.ndarray, np.ndarray], duration: float, front_force: np.ndarray, tau: np.ndarray,
+                    weights: np.ndarray, t0: float, options: GaitOptions,
+                    tangents: dict[str, np.ndarray] | None) -> PhaseMotion | None:
+    """``double_support`` by the compiled core (``core/src/double_support.cpp``); ``None`` where singular."""
+    basis = cubic(tau)
+    rear, fore = robot.legs[back], robot.legs[charts.other(back)]
+    held = [contact.point_contact(robot, back, "toe"), contact.point_contact(robot, charts.other(back), "heel")]
     toe, heel = held[0].frame, held[1].frame
-    tangents = None
-    if given is not None:
-        tangents = (np.concatenate([t.reshape(-1, t.shape[-1]) for t in given.charts]), given.heel_moves,
-                    given.front_fx)
-    out = core.double_support(robot.model, robot.data, toe, heel, robot.revolute_chain(toe)[1].tolist(),
-                              robot.revolute_chain(heel)[1].tolist(), selectors, q, rates, accelerations,
-                              np.broadcast_to(np.asarray(fx_front, dtype=float), (n,)).copy(), tangents)
+    seeds = None if tangents is None else tuple(tangents[name] for name in (
+        "start_q", "start_v", "end_chart", "end_rates", "duration", "t0", "step", "front_force"))
+    out = core.double_support_phase(
+        robot.model, robot.data, (compiled.leg_geometry(rear), compiled.leg_geometry(fore)),
+        (toe, heel, robot.revolute_chain(toe)[1].tolist(), robot.revolute_chain(heel)[1].tolist()),
+        charts.coordinate_selectors(robot, back), compiled.limits(robot), options.min_normal_force,
+        robot.leg_length**2, (basis.values, basis.first, basis.second), tau, weights,
+        (start[0], start[1], end[0], end[1], float(duration), float(t0), float(step), np.asarray(front_force, float)),
+        seeds)
     if out is None:
         return None
-    v, a, tau, back_force, front_force, dq, dv, da, dtau, d_back, d_front = out
-    head = DoubleSupportSamples(v.reshape(n, 9), a.reshape(n, 9), tau.reshape(n, 6), back_force.reshape(n, 2),
-                                front_force.reshape(n, 2))
-    if given is None:
-        return head
-    width = given.heel_moves.shape[-1]
-    return head._replace(dq=dq.reshape(n, 9, width), dv=dv.reshape(n, 9, width), da=da.reshape(n, 9, width),
-                         dtau=dtau.reshape(n, 6, width), d_back=d_back.reshape(n, 2, width),
-                         d_front=d_front.reshape(n, 2, width))
+    n = len(tau)
+    names = ("actuators", "joint_range", "back_support", "front_support", "feet_above_ground", "reach")
+    motion = PhaseMotion(
+        kind="double_support", stance=back, t=out["t"].reshape(n), q=out["q"].reshape(n, 9),
+        v=out["v"].reshape(n, 9), a=out["a"].reshape(n, 9), tau=out["tau"].reshape(n, 6),
+        contacts=[ContactForce(held[0].body, np.tile([rear.toe_length, 0.0], (n, 1)), out["back_force"].reshape(n, 2)),
+                  ContactForce(held[1].body, np.tile([step - fore.heel_length, 0.0], (n, 1)),
+                               out["front_force"].reshape(n, 2))],
+        duration=duration, weights=out["weights"].reshape(n),
+        constraints={name: out[name].reshape(n, -1) if name != "reach" else out[name].reshape(n) for name in names})
+    if tangents is not None:
+        width = len(tangents["duration"])
+        dq, dv = out["dq"].reshape(n, 9, width), out["dv"].reshape(n, 9, width)
+        motion.jacobians = PhaseJacobians(
+            {name: out[f"d_{name}"].reshape(n, -1, width) if name != "reach" else out["d_reach"].reshape(n, width)
+             for name in names},
+            out["effort"].reshape(width), tangents["duration"], dq[-1], dv[-1], out["dtau"].reshape(n, 6, width),
+            out["d_weights"].reshape(n, width), out["times"].reshape(n, width))
+    return motion

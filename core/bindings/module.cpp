@@ -46,24 +46,6 @@ bp::object held_motion_py(const Model &model, Data &data, const bp::object &fram
   return bp::make_tuple(out.v, out.a, out.jacobian, out.positions, out.position_jacobians);
 }
 
-bp::object double_support_py(const Model &model, Data &data, int toe, int heel, const bp::object &toe_chain,
-                             const bp::object &heel_chain, const Matrix &selectors, const Matrix &q,
-                             const Matrix &rates, const Matrix &accelerations, const Vector &front_fx,
-                             const bp::object &tangents) {
-  DoubleSupportTangents given;
-  const bool differentiate = !tangents.is_none();
-  if (differentiate) {
-    given.charts = bp::extract<Matrix>(tangents[0]);
-    given.heel_moves = bp::extract<Matrix>(tangents[1]);
-    given.front_fx = bp::extract<Matrix>(tangents[2]);
-  }
-  const auto out = double_support(model, data, {toe, heel, integers(toe_chain), integers(heel_chain)}, selectors, q,
-                                  rates, accelerations, front_fx, differentiate ? &given : nullptr);
-  if (!out) return bp::object();
-  return bp::make_tuple(out->v, out->a, out->tau, out->back_force, out->front_force, out->dq, out->dv, out->da,
-                        out->dtau, out->dback, out->dfront);
-}
-
 /// A matrix argument that may be None.
 std::optional<Matrix> optional_matrix(const bp::object &value) {
   if (value.is_none()) return std::nullopt;
@@ -220,6 +202,73 @@ bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &
   return out;
 }
 
+bp::object double_support_phase_py(const Model &model, Data &data, const bp::tuple &legs, const bp::tuple &contacts,
+                                   const Matrix &selectors, const bp::object &limits, double min_normal,
+                                   double leg_scale, const bp::object &basis, const Vector &tau, const Vector &weights,
+                                   const bp::tuple &boundary, const bp::object &tangents) {
+  const DoubleSupportFrames frames{bp::extract<int>(contacts[0]), bp::extract<int>(contacts[1]),
+                                   integers(contacts[2]), integers(contacts[3])};
+  const Vector front = bp::extract<Vector>(boundary[7]);
+  DoubleSupportBoundary given{bp::extract<Vector>(boundary[0]), bp::extract<Vector>(boundary[1]),
+                              bp::extract<Vector>(boundary[2]), bp::extract<Vector>(boundary[3]),
+                              bp::extract<double>(boundary[4]), bp::extract<double>(boundary[5]),
+                              bp::extract<double>(boundary[6]), Eigen::Vector3d(front[0], front[1], front[2])};
+  Matrix d_start_q, d_start_v, d_end_chart, d_end_rates, d_front_force;
+  Vector d_duration, d_t0, d_step;
+  if (!tangents.is_none()) {
+    d_start_q = bp::extract<Matrix>(tangents[0]);
+    d_start_v = bp::extract<Matrix>(tangents[1]);
+    d_end_chart = bp::extract<Matrix>(tangents[2]);
+    d_end_rates = bp::extract<Matrix>(tangents[3]);
+    d_duration = bp::extract<Vector>(tangents[4]);
+    d_t0 = bp::extract<Vector>(tangents[5]);
+    d_step = bp::extract<Vector>(tangents[6]);
+    d_front_force = bp::extract<Matrix>(tangents[7]);
+    given.d_start_q = &d_start_q;
+    given.d_start_v = &d_start_v;
+    given.d_end_chart = &d_end_chart;
+    given.d_end_rates = &d_end_rates;
+    given.d_duration = &d_duration;
+    given.d_t0 = &d_t0;
+    given.d_step = &d_step;
+    given.d_front_force = &d_front_force;
+  }
+  const auto phase = double_support_phase(model, data, leg_geometry(legs[0]), leg_geometry(legs[1]), frames,
+                                          selectors, limits_of(limits), min_normal, leg_scale, basis_of(basis), tau,
+                                          weights, given);
+  if (!phase) return bp::object();
+  const auto &s = phase->samples;
+  bp::dict out;
+  out["t"] = phase->t;
+  out["weights"] = phase->weights;
+  out["q"] = phase->q;
+  out["v"] = s.v;
+  out["a"] = s.a;
+  out["tau"] = s.tau;
+  out["back_force"] = s.back_force;
+  out["front_force"] = s.front_force;
+  out["actuators"] = phase->actuators;
+  out["joint_range"] = phase->joint_range;
+  out["back_support"] = phase->back_support;
+  out["front_support"] = phase->front_support;
+  out["feet_above_ground"] = phase->feet_above_ground;
+  out["reach"] = phase->reach;
+  if (tangents.is_none()) return out;
+  out["d_actuators"] = phase->d_actuators;
+  out["d_joint_range"] = phase->d_joint_range;
+  out["d_back_support"] = phase->d_back_support;
+  out["d_front_support"] = phase->d_front_support;
+  out["d_feet_above_ground"] = phase->d_feet_above_ground;
+  out["d_reach"] = phase->d_reach;
+  out["effort"] = phase->effort;
+  out["d_weights"] = phase->d_weights;
+  out["times"] = phase->times;
+  out["dq"] = s.dq;
+  out["dv"] = s.dv;
+  out["dtau"] = s.dtau;
+  return out;
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -234,11 +283,6 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"), bp::arg("points"),
            bp::arg("point_jacobians")),
           "The two passes of charts.held_motion; None where a sample's system is singular.");
-  bp::def("double_support", &double_support_py,
-          (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("heel"), bp::arg("toe_chain"),
-           bp::arg("heel_chain"), bp::arg("selectors"), bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"),
-           bp::arg("front_fx"), bp::arg("tangents")),
-          "The double-support dynamics of phases.double_support at its samples; None where singular.");
   bp::def("held_state_tangents", &held_state_tangents_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("frames"), bp::arg("rows"), bp::arg("q"), bp::arg("v"),
            bp::arg("selectors"), bp::arg("coordinates"), bp::arg("rates"), bp::arg("held_position"),
@@ -269,4 +313,9 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("heel_length"), bp::arg("swing"), bp::arg("limits"), bp::arg("min_normal"), bp::arg("basis"),
            bp::arg("tau"), bp::arg("weights"), bp::arg("boundary"), bp::arg("tangents")),
           "phases.flat_foot as a dict of arrays; None where a sample's held system is singular.");
+  bp::def("double_support_phase", &double_support_phase_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("legs"), bp::arg("contacts"), bp::arg("selectors"),
+           bp::arg("limits"), bp::arg("min_normal"), bp::arg("leg_scale"), bp::arg("basis"), bp::arg("tau"),
+           bp::arg("weights"), bp::arg("boundary"), bp::arg("tangents")),
+          "phases.double_support as a dict of arrays; None where a sample's held system is singular.");
 }

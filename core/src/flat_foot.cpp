@@ -96,38 +96,24 @@ std::optional<FlatFootPhase> flat_foot_phase(const Model &model, Data &data, con
   Matrix conditions(5, joints);  // eq. (19): q(0), q'(0) T, q(T/2), q(T), q'(T) T
   conditions << boundary.start_q.tail(joints).transpose(), boundary.start_v.tail(joints).transpose() * duration,
       boundary.middle.transpose(), boundary.end_q.transpose(), boundary.end_v.transpose() * duration;
-  const Matrix positions = basis.values * conditions;
-  const Matrix rates = basis.first * conditions / duration;
-  const Matrix accelerations = basis.second * conditions / (duration * duration);
+  const auto motion = timed_motion(basis, conditions, duration);
   FlatFootPhase out;
-  out.q = stance_configuration(stance, model.nq, Vector::Zero(count), positions, frames.toe_x);
+  out.q = stance_configuration(stance, model.nq, Vector::Zero(count), motion.values, frames.toe_x);
   const bool tangents = boundary.d_duration != nullptr;
   Matrix joint_tangents;
   if (tangents) {
     const Vector &d_duration = *boundary.d_duration;
-    const Eigen::Index n = d_duration.size();
-    // The conditions' tangents, velocities times T: `polynomials.times_duration_tangent`.
-    const Matrix d_conditions[5] = {
-        boundary.d_start_q->bottomRows(joints),
-        boundary.d_start_v->bottomRows(joints) * duration + boundary.start_v.tail(joints) * d_duration.transpose(),
-        *boundary.d_middle, *boundary.d_end_q,
-        *boundary.d_end_v * duration + boundary.end_v * d_duration.transpose()};
-    const Eigen::RowVectorXd ratio = d_duration.transpose() / duration;
-    joint_tangents = Matrix::Zero(3 * count * joints, n);  // `polynomials.timed_tangents`
-    for (Eigen::Index k = 0; k < count; ++k) {
-      auto value = joint_tangents.middleRows(k * joints, joints);
-      auto rate = joint_tangents.middleRows((count + k) * joints, joints);
-      auto acceleration = joint_tangents.middleRows((2 * count + k) * joints, joints);
-      for (int r = 0; r < 5; ++r) {
-        value += basis.values(k, r) * d_conditions[r];
-        rate += basis.first(k, r) * d_conditions[r];
-        acceleration += basis.second(k, r) * d_conditions[r];
-      }
-      rate = rate / duration - rates.row(k).transpose() * ratio;
-      acceleration = acceleration / (duration * duration) - 2.0 * accelerations.row(k).transpose() * ratio;
-    }
+    joint_tangents = timed_tangents(
+        basis, motion,
+        {boundary.d_start_q->bottomRows(joints),
+         times_duration_tangent(boundary.start_v.tail(joints), boundary.d_start_v->bottomRows(joints), duration,
+                                d_duration),
+         *boundary.d_middle, *boundary.d_end_q,
+         times_duration_tangent(boundary.end_v, *boundary.d_end_v, duration, d_duration)},
+        duration, d_duration);
   }
-  auto samples = flat_foot(model, data, frames, out.q, rates, accelerations, tangents ? &joint_tangents : nullptr);
+  auto samples = flat_foot(model, data, frames, out.q, motion.rates, motion.accelerations,
+                           tangents ? &joint_tangents : nullptr);
   if (!samples) return std::nullopt;
   out.samples = std::move(*samples);
   const auto &s = out.samples;

@@ -8,6 +8,7 @@
 #include "biped_gaits/charts.hpp"
 #include "biped_gaits/passes.hpp"
 #include "biped_gaits/phase_constraints.hpp"
+#include "biped_gaits/polynomials.hpp"
 
 namespace biped_gaits {
 
@@ -40,11 +41,6 @@ struct FlatFootArrays {
 std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const FlatFootFrames &frames,
                                         const Matrix &q, const Matrix &rates, const Matrix &accelerations,
                                         const Matrix *joint_tangents);
-
-/// A quartic (or cubic) basis on the phase's grid (`polynomials.Basis`): (N, conditions) each.
-struct Basis {
-  Matrix values, first, second;
-};
 
 /// The boundary data of a flat-foot phase (eq. (19)) and, with tangents, theirs (rows, n).
 struct FlatFootBoundary {
