@@ -111,8 +111,9 @@ def mujoco_model(urdf: Path, root: str, armature: dict[str, float]) -> Any:
             body.add_joint(name=name, type=types[kind], axis=list(axis))
         for joint in spec.joints:
             joint.limited = mujoco.mjtLimited.mjLIMITED_FALSE
-            for attribute in ("damping", "frictionloss", "stiffness"):  # arrays in some MuJoCo versions
-                setattr(joint, attribute, np.zeros_like(np.asarray(getattr(joint, attribute), dtype=float)))
+            for attribute in ("damping", "frictionloss", "stiffness"):  # numbers, or arrays in MuJoCo 4
+                value = np.asarray(getattr(joint, attribute), dtype=float)
+                setattr(joint, attribute, 0.0 if value.ndim == 0 else np.zeros_like(value))
             joint.armature = float(armature.get(joint.name, 0.0))
         return spec.compile()
     except ValueError as error:
