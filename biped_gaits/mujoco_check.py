@@ -36,7 +36,7 @@ from .result import GaitResult
 
 TOLERANCES = {"torque": 1e-6, "base": 1e-6, "contact_velocity": 1e-8, "foot_rotation": 1e-8, "contact_drift": 1e-8}
 """Largest difference of each figure of ``EngineCheck`` for a result MuJoCo agrees with (units there). Observed
-on the files of tests/data: 1e-13 or less."""
+on the files of tests/data: 6e-15 or less; on the kinematic starts of every gait of the shipped robots, 2e-12."""
 BASE_JOINTS = (("base_x", "slide", (1.0, 0.0, 0.0)), ("base_z", "slide", (0.0, 0.0, 1.0)),
                ("base_pitch", "hinge", (0.0, 1.0, 0.0)))
 """The planar floating base on the root link, in the order of ``q`` (DESIGN.md section 2)."""
