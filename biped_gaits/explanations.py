@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from .errors import InvalidInput, ResultFileError
 from .gaits import half_step, layout
 from .limits import Limit, Row, bound_limit, bound_limits, inequality_rows, limits, with_limit
 from .problem import GaitProblem
@@ -184,6 +185,10 @@ def problem_of(result: GaitResult) -> tuple[GaitProblem, np.ndarray]:
     """The gait problem of ``result`` on its optimizer's grid, and its optimum (scaled)."""
     robot = result.load_biped()
     problem = GaitProblem(robot, result.gait, result.speed, result.gait_options())
+    names = problem.layout.names()
+    if (result.parameter_names or names) != names or len(result.parameters) != len(names):
+        raise ResultFileError(f"the parameters of this gait {result.gait} result were written with another layout "
+                              "than this release's: optimize it again to explain it")
     y = problem.scaled(np.asarray(result.parameters, dtype=float))
     recorded = result.solver.get("refinement", {}).get("instants")
     samples = problem.options.samples
@@ -214,9 +219,8 @@ def explain(result: GaitResult) -> Explanation:
 
     Raises:
         InvalidInput: the result is not optimal (there are no multipliers to read where there is no optimum).
+        ResultFileError: its URDF is missing or changed, or its parameters are of another layout.
     """
-    from .errors import InvalidInput
-
     if not result.optimal:
         raise InvalidInput(f"this result is {result.status}, not optimal: only an optimum has binding limits with "
                            f"costs (its message: {result.message})")
