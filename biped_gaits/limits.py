@@ -106,8 +106,8 @@ class Row:
             return (f"{self.what} {(1.0 + value) * limit.value:.4g} {self.unit} {sign} {limit.value:.4g} "
                     f"{self.where()}")
         if self.magnitude == "offset" and limit.value is not None:
-            over = "beyond" if value > 0 else "within"
-            return (f"{self.what} {abs(value) * self.scale:.3g} {self.unit} {over} its limit "
+            side = ("under" if limit.relax < 0 else "over") if value > 0 else "within"  # a floor, or a ceiling
+            return (f"{self.what} {abs(value) * self.scale:.3g} {self.unit} {side} its limit "
                     f"{limit.value:.4g} {limit.unit} {self.where()}")
         excess = "violated by" if value > 0 else "held with a margin of"
         return f"{self.what} {excess} {abs(value) * self.scale:.3g} {self.unit} {self.where()}"
