@@ -69,6 +69,11 @@ def toe_rotation(
     Returns:
         The phase and its duration, s.
     """
+    core = compiled.core()
+    if core is not None:
+        compiled_phase = _compiled_phase(core, robot, stance, start, end, initial_rate, grid, t0, options, tangents)
+        if compiled_phase is not None:  # else a singular sample: the reference below solves it in least squares
+            return compiled_phase
     selectors = charts.joint_selectors(robot, stance)
     leg, swing = robot.legs[stance], robot.legs[charts.other(stance)]
     held = [contact.point_contact(robot, stance, "toe")]
@@ -86,11 +91,8 @@ def toe_rotation(
                            (selectors @ tangents["start_v"] - np.outer(selectors @ v0, d_initial) / initial_rate)
                            / initial_rate, tangents["end_path"], tangents["end_slope"]])
         path_tangents = tuple(np.einsum("kr,rjn->kjn", b, d_data) for b in (basis.values, basis.first, basis.second))
-    core = compiled.core()
     frames = ToeFrames(held[0], toe, (swing.toe_frame, swing.heel_frame))
-    along = None if core is None else _compiled_path(core, robot, frames, selectors, q, slope, curvature, path_tangents)
-    if along is None:
-        along = _path(robot, frames, selectors, q, slope, curvature, path_tangents)
+    along = _path(robot, frames, selectors, q, slope, curvature, path_tangents)
     v1, a1, points, lever = along.v1, along.a1, along.points, along.lever
     inertia = dynamics.moment_about(along.momentum, lever)
     inertia_rate = dynamics.moment_about(along.momentum_rate, lever)
@@ -114,9 +116,7 @@ def toe_rotation(
         da = (da1 * rate[:, None, None] ** 2 + 2.0 * a1[:, :, None] * (rate[:, None] * d_rate)[:, None, :]
               + dv1 * acceleration[:, None, None] + v1[:, :, None] * d_acceleration[:, None, :])
         state_tangents = (dq, dv, da)
-    result = None if core is None else _compiled_dynamics(core, robot, frames, q, v, a, along, state_tangents)
-    if result is None:
-        result = _dynamics(robot, frames, q, v, a, along, state_tangents)
+    result = _dynamics(robot, frames, q, v, a, along, state_tangents)
     torque, force, dtorque, dforce = result.tau, result.force, result.dtau, result.dforce
     t = t0 + elapsed
     momentum_scale = robot.mass * robot.leg_length**2
@@ -233,46 +233,47 @@ def _dynamics(robot: Biped, frames: ToeFrames, q: np.ndarray, v: np.ndarray, a: 
     return ToeDynamics(result.tau, result.force, unknowns[:, :6], unknowns[:, 6:])
 
 
-def _compiled_path(core: Any, robot: Biped, frames: ToeFrames, selectors: np.ndarray, q: np.ndarray,
-                   slope: np.ndarray, curvature: np.ndarray,
-                   path_tangents: tuple[np.ndarray, ...] | None) -> ToePath | None:
-    """``_path`` by the compiled core (``core/src/toe_rotation.cpp``); ``None`` where a held system is singular."""
-    n = len(q)
-    stacked = None if path_tangents is None else np.concatenate([t.reshape(-1, t.shape[-1]) for t in path_tangents])
-    chain = robot.revolute_chain(frames.contact.frame)[1]
-    out = core.toe_path(robot.model, robot.data, frames.contact.frame, chain.tolist(), frames.point, list(frames.swing),
-                        robot.mass * robot.gravity, selectors, q, slope, curvature, stacked)
+def _compiled_phase(core: Any, robot: Biped, stance: str, start: tuple[np.ndarray, np.ndarray],
+                    end: tuple[np.ndarray, np.ndarray], initial_rate: float, grid: PhaseGrid, t0: float,
+                    options: GaitOptions, tangents: dict[str, np.ndarray] | None) -> tuple[PhaseMotion, float] | None:
+    """``toe_rotation`` by the compiled core (``core/src/toe_rotation.cpp``); ``None`` where a system is singular."""
+    leg, swing = robot.legs[stance], robot.legs[charts.other(stance)]
+    held = contact.point_contact(robot, stance, "toe")
+    toe = np.array([leg.toe_length, 0.0])
+    basis = cubic(grid.points)
+    momentum_scale = robot.mass * robot.leg_length**2
+    seeds = None if tangents is None else tuple(tangents[name] for name in (
+        "start_q", "start_v", "end_path", "end_slope", "initial_rate", "t0"))
+    out = core.toe_rotation_phase(
+        robot.model, robot.data, compiled.leg_geometry(leg),
+        (held.frame, robot.revolute_chain(held.frame)[1].tolist(), toe, [swing.toe_frame, swing.heel_frame],
+         robot.mass * robot.gravity),
+        charts.joint_selectors(robot, stance), compiled.limits(robot),
+        (options.min_normal_force, momentum_scale, MIN_RATE_SQUARED), (basis.values, basis.first, basis.second),
+        (grid.points, grid.weights, grid.law, grid.nodes.tolist()),
+        (start[0], start[1], end[0], end[1], float(initial_rate), float(t0)), seeds)
     if out is None:
         return None
-    (v1, a1, points, momentum, momentum_rate, lever, held_jacobian), derived = out
-    head = ToePath(v1.reshape(n, 9), a1.reshape(n, 9), points.reshape(n, 2, 2), momentum.reshape(n, 6),
-                   momentum_rate.reshape(n, 6), lever.reshape(n, 2), held_jacobian.reshape(n, 2, 9))
-    if stacked is None:
-        return head
-    width = stacked.shape[-1]
-    dq, dv1, da1, d_points, d_inertia, d_inertia_rate, d_gravity, toe_jacobian, toe_chain = derived
-    return head._replace(dq=dq.reshape(n, 9, width), dv1=dv1.reshape(n, 9, width), da1=da1.reshape(n, 9, width),
-                         d_points=d_points.reshape(n, 2, 2, width), d_inertia=d_inertia.reshape(n, width),
-                         d_inertia_rate=d_inertia_rate.reshape(n, width), d_gravity=d_gravity.reshape(n, width),
-                         toe_jacobian=toe_jacobian.reshape(n, 2, 9), toe_chain=toe_chain.reshape(n, len(chain) + 1, 2))
-
-
-def _compiled_dynamics(core: Any, robot: Biped, frames: ToeFrames, q: np.ndarray, v: np.ndarray, a: np.ndarray,
-                       along: ToePath, state_tangents: tuple[np.ndarray, ...] | None) -> ToeDynamics:
-    """``_dynamics`` by the compiled core (``core/src/toe_rotation.cpp``)."""
-    n = len(q)
-    chain = robot.revolute_chain(frames.contact.frame)[1]
-    stacked = toe_jacobian = toe_chain = None
-    if state_tangents is not None:
-        stacked = np.concatenate([t.reshape(-1, t.shape[-1]) for t in state_tangents])
-        toe_jacobian, toe_chain = along.toe_jacobian.reshape(-1, 9), along.toe_chain.reshape(-1, 2)
-    tau, force, dtau, dforce = core.toe_dynamics(robot.model, robot.data, frames.contact.frame, chain.tolist(),
-                                                 frames.point, robot.mass * robot.gravity, q, v, a,
-                                                 along.held_jacobian.reshape(-1, 9), stacked, toe_jacobian, toe_chain)
-    if stacked is None:
-        return ToeDynamics(tau.reshape(n, 6), force.reshape(n, 2))
-    width = stacked.shape[-1]
-    return ToeDynamics(tau.reshape(n, 6), force.reshape(n, 2), dtau.reshape(n, 6, width), dforce.reshape(n, 2, width))
+    n, duration = len(grid.points), float(out["duration"])
+    names = ("actuators", "joint_range", "support", "heel_above_ground", "path_inertia", "path_momentum")
+    vectors = ("heel_above_ground", "path_inertia", "path_momentum")
+    phase = PhaseMotion(
+        kind="toe_rotation", stance=stance, t=out["t"].reshape(n), q=out["q"].reshape(n, 9), v=out["v"].reshape(n, 9),
+        a=out["a"].reshape(n, 9), tau=out["tau"].reshape(n, 6),
+        contacts=[ContactForce(held.body, np.tile(toe, (n, 1)), out["force"].reshape(n, 2))],
+        duration=duration, weights=out["weights"].reshape(n),
+        constraints={name: out[name].reshape(n) if name in vectors else out[name].reshape(n, -1) for name in names},
+        swing_points=out["points"].reshape(n, 2, 2))
+    if tangents is not None:
+        width = len(tangents["t0"])
+        dq, dv = out["dq"].reshape(n, 9, width), out["dv"].reshape(n, 9, width)
+        phase.jacobians = PhaseJacobians(
+            {name: out[f"d_{name}"].reshape(n, width) if name in vectors else out[f"d_{name}"].reshape(n, -1, width)
+             for name in names},
+            out["effort"].reshape(width), out["d_duration"].reshape(width), dq[-1], dv[-1],
+            out["dtau"].reshape(n, 6, width), out["d_weights"].reshape(n, width), out["times"].reshape(n, width),
+            out["d_points"].reshape(n, 2, 2, width))
+    return phase, duration
 
 
 ACTUATED_ROWS = np.array([0, 1, 3, 4, 5, 6, 7, 8])

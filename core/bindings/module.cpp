@@ -24,6 +24,38 @@ std::vector<int> integers(const bp::object &sequence) {
   return out;
 }
 
+/// A matrix argument that may be None.
+std::optional<Matrix> optional_matrix(const bp::object &value) {
+  if (value.is_none()) return std::nullopt;
+  return Matrix(bp::extract<Matrix>(value));
+}
+
+/// A leg from the Python side's tuple (hip, knee, ankle, hip_point, thigh, shank, thigh_angle0, shank_angle0,
+/// toe_from_ankle, heel_from_ankle): `charts.leg_geometry`.
+LegGeometry leg_geometry(const bp::object &leg) {
+  const auto point = [&](int i) {
+    const Vector value = bp::extract<Vector>(leg[i]);
+    return Eigen::Vector2d(value[0], value[1]);
+  };
+  return {bp::extract<int>(leg[0]), bp::extract<int>(leg[1]), bp::extract<int>(leg[2]), point(3),
+          bp::extract<double>(leg[4]), bp::extract<double>(leg[5]), bp::extract<double>(leg[6]),
+          bp::extract<double>(leg[7]), point(8), point(9)};
+}
+
+Limits limits_of(const bp::object &limits) {
+  return {bp::extract<Vector>(limits[0]), bp::extract<Vector>(limits[1]), bp::extract<Vector>(limits[2]),
+          bp::extract<Vector>(limits[3]), bp::extract<double>(limits[4]), bp::extract<double>(limits[5])};
+}
+
+Basis basis_of(const bp::object &basis) {
+  return {bp::extract<Matrix>(basis[0]), bp::extract<Matrix>(basis[1]), bp::extract<Matrix>(basis[2])};
+}
+
+ToeFrames toe_frames(int toe, const bp::object &toe_chain, const Vector &toe_point, const bp::object &swing,
+                     double weight) {
+  return {toe, integers(toe_chain), Eigen::Vector2d(toe_point[0], toe_point[1]), integers(swing), weight};
+}
+
 bp::tuple record_motion_py(const Model &model, Data &data, const Matrix &q, const Matrix &v, const Matrix &a,
                            const bp::object &frames, bool dynamics, const bp::object &momentum_point) {
   Vector point;
@@ -46,12 +78,6 @@ bp::object held_motion_py(const Model &model, Data &data, const bp::object &fram
   return bp::make_tuple(out.v, out.a, out.jacobian, out.positions, out.position_jacobians);
 }
 
-/// A matrix argument that may be None.
-std::optional<Matrix> optional_matrix(const bp::object &value) {
-  if (value.is_none()) return std::nullopt;
-  return Matrix(bp::extract<Matrix>(value));
-}
-
 bp::object held_state_tangents_py(const Model &model, Data &data, const bp::object &frames, const bp::object &rows,
                                   const Vector &q, const Vector &v, const Matrix &selectors,
                                   const bp::object &coordinates, const bp::object &rates,
@@ -68,34 +94,69 @@ bp::object held_state_tangents_py(const Model &model, Data &data, const bp::obje
   return bp::make_tuple(out.dq, *out.dv);
 }
 
-ToeFrames toe_frames(int toe, const bp::object &toe_chain, const Vector &toe_point, const bp::object &swing,
-                     double weight) {
-  return {toe, integers(toe_chain), Eigen::Vector2d(toe_point[0], toe_point[1]), integers(swing), weight};
-}
-
-bp::object toe_path_py(const Model &model, Data &data, int toe, const bp::object &toe_chain, const Vector &toe_point,
-                       const bp::object &swing, double weight, const Matrix &selectors, const Matrix &q,
-                       const Matrix &slope, const Matrix &curvature, const bp::object &path_tangents) {
-  const auto tangents = optional_matrix(path_tangents);
-  const auto out = toe_path(model, data, toe_frames(toe, toe_chain, toe_point, swing, weight), selectors, q, slope,
-                            curvature, tangents ? &*tangents : nullptr);
-  if (!out) return bp::object();
-  return bp::make_tuple(bp::make_tuple(out->v1, out->a1, out->points, out->momentum, out->momentum_rate, out->lever,
-                                       out->held_jacobian),
-                        bp::make_tuple(out->dq, out->dv1, out->da1, out->dpoints, out->dinertia, out->dinertia_rate,
-                                       out->dgravity, out->toe_jacobian, out->toe_chains));
-}
-
-bp::tuple toe_dynamics_py(const Model &model, Data &data, int toe, const bp::object &toe_chain,
-                          const Vector &toe_point, double weight, const Matrix &q, const Matrix &v, const Matrix &a,
-                          const Matrix &held_jacobian, const bp::object &state_tangents,
-                          const bp::object &toe_jacobian, const bp::object &toe_chains) {
-  const auto tangents = optional_matrix(state_tangents), jacobian = optional_matrix(toe_jacobian),
-             chains = optional_matrix(toe_chains);
-  const auto out = toe_dynamics(model, data, toe_frames(toe, toe_chain, toe_point, bp::list(), weight), q, v, a,
-                                held_jacobian, tangents ? &*tangents : nullptr, jacobian ? &*jacobian : nullptr,
-                                chains ? &*chains : nullptr);
-  return bp::make_tuple(out.tau, out.force, out.dtau, out.dforce);
+bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::object &stance, const bp::tuple &toe,
+                                 const Matrix &selectors, const bp::object &limits, const bp::tuple &settings,
+                                 const bp::object &basis, const bp::tuple &grid, const bp::tuple &boundary,
+                                 const bp::object &tangents) {
+  const ToeFrames frames = toe_frames(bp::extract<int>(toe[0]), toe[1], bp::extract<Vector>(toe[2]), toe[3],
+                                      bp::extract<double>(toe[4]));
+  const ToeGrid steps{bp::extract<Vector>(grid[0]), bp::extract<Vector>(grid[1]), bp::extract<Matrix>(grid[2]),
+                      integers(grid[3])};
+  ToeBoundary given{bp::extract<Vector>(boundary[0]), bp::extract<Vector>(boundary[1]),
+                    bp::extract<Vector>(boundary[2]), bp::extract<Vector>(boundary[3]),
+                    bp::extract<double>(boundary[4]), bp::extract<double>(boundary[5])};
+  Matrix d_start_q, d_start_v, d_end_path, d_end_slope;
+  Vector d_initial_rate, d_t0;
+  if (!tangents.is_none()) {
+    d_start_q = bp::extract<Matrix>(tangents[0]);
+    d_start_v = bp::extract<Matrix>(tangents[1]);
+    d_end_path = bp::extract<Matrix>(tangents[2]);
+    d_end_slope = bp::extract<Matrix>(tangents[3]);
+    d_initial_rate = bp::extract<Vector>(tangents[4]);
+    d_t0 = bp::extract<Vector>(tangents[5]);
+    given.d_start_q = &d_start_q;
+    given.d_start_v = &d_start_v;
+    given.d_end_path = &d_end_path;
+    given.d_end_slope = &d_end_slope;
+    given.d_initial_rate = &d_initial_rate;
+    given.d_t0 = &d_t0;
+  }
+  const auto phase = toe_rotation_phase(model, data, leg_geometry(stance), frames, selectors, limits_of(limits),
+                                        bp::extract<double>(settings[0]), bp::extract<double>(settings[1]),
+                                        bp::extract<double>(settings[2]), basis_of(basis), steps, given);
+  if (!phase) return bp::object();
+  bp::dict out;
+  out["t"] = phase->t;
+  out["weights"] = phase->weights;
+  out["q"] = phase->q;
+  out["v"] = phase->v;
+  out["a"] = phase->a;
+  out["tau"] = phase->dynamics.tau;
+  out["force"] = phase->dynamics.force;
+  out["points"] = phase->points;
+  out["duration"] = phase->duration;
+  out["actuators"] = phase->actuators;
+  out["joint_range"] = phase->joint_range;
+  out["support"] = phase->support;
+  out["heel_above_ground"] = phase->heel_above_ground;
+  out["path_inertia"] = phase->path_inertia;
+  out["path_momentum"] = phase->path_momentum;
+  if (tangents.is_none()) return out;
+  out["d_actuators"] = phase->d_actuators;
+  out["d_joint_range"] = phase->d_joint_range;
+  out["d_support"] = phase->d_support;
+  out["d_heel_above_ground"] = phase->d_heel_above_ground;
+  out["d_path_inertia"] = phase->d_path_inertia;
+  out["d_path_momentum"] = phase->d_path_momentum;
+  out["effort"] = phase->effort;
+  out["d_duration"] = phase->d_duration;
+  out["d_weights"] = phase->d_weights;
+  out["times"] = phase->times;
+  out["dq"] = phase->dq;
+  out["dv"] = phase->dv;
+  out["dtau"] = phase->dynamics.dtau;
+  out["d_points"] = phase->d_points;
+  return out;
 }
 
 bp::tuple impact_py(const Model &model, Data &data, int landing, const bp::object &landing_chain,
@@ -111,18 +172,6 @@ bp::tuple impact_py(const Model &model, Data &data, int landing, const bp::objec
                                                tangents.dapproach));
 }
 
-/// A leg from the Python side's tuple (hip, knee, ankle, hip_point, thigh, shank, thigh_angle0, shank_angle0,
-/// toe_from_ankle, heel_from_ankle): `charts.leg_geometry`.
-LegGeometry leg_geometry(const bp::object &leg) {
-  const auto point = [&](int i) {
-    const Vector value = bp::extract<Vector>(leg[i]);
-    return Eigen::Vector2d(value[0], value[1]);
-  };
-  return {bp::extract<int>(leg[0]), bp::extract<int>(leg[1]), bp::extract<int>(leg[2]), point(3),
-          bp::extract<double>(leg[4]), bp::extract<double>(leg[5]), bp::extract<double>(leg[6]),
-          bp::extract<double>(leg[7]), point(8), point(9)};
-}
-
 bp::tuple double_contact_configuration_py(const bp::object &rear, const bp::object &fore, int nq, double step,
                                           const Matrix &chart) {
   const auto out = double_contact_configuration(leg_geometry(rear), leg_geometry(fore), nq, step, chart);
@@ -131,15 +180,6 @@ bp::tuple double_contact_configuration_py(const bp::object &rear, const bp::obje
 
 Matrix reach_margin_gradient_py(const bp::object &rear, const bp::object &fore, double step, const Matrix &chart) {
   return reach_margin_gradient(leg_geometry(rear), leg_geometry(fore), step, chart);
-}
-
-Limits limits_of(const bp::object &limits) {
-  return {bp::extract<Vector>(limits[0]), bp::extract<Vector>(limits[1]), bp::extract<Vector>(limits[2]),
-          bp::extract<Vector>(limits[3]), bp::extract<double>(limits[4]), bp::extract<double>(limits[5])};
-}
-
-Basis basis_of(const bp::object &basis) {
-  return {bp::extract<Matrix>(basis[0]), bp::extract<Matrix>(basis[1]), bp::extract<Matrix>(basis[2])};
 }
 
 bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &stance, int toe,
@@ -288,16 +328,11 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("selectors"), bp::arg("coordinates"), bp::arg("rates"), bp::arg("held_position"),
            bp::arg("configuration")),
           "derivatives.held_state_tangents at one state: (dq,) or (dq, dv).");
-  bp::def("toe_path", &toe_path_py,
-          (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("toe_chain"), bp::arg("toe_point"),
-           bp::arg("swing"), bp::arg("weight"), bp::arg("selectors"), bp::arg("q"), bp::arg("slope"),
-           bp::arg("curvature"), bp::arg("path_tangents")),
-          "The path pass of phases.toe_rotation: (values, tangents); None where singular.");
-  bp::def("toe_dynamics", &toe_dynamics_py,
-          (bp::arg("model"), bp::arg("data"), bp::arg("toe"), bp::arg("toe_chain"), bp::arg("toe_point"),
-           bp::arg("weight"), bp::arg("q"), bp::arg("v"), bp::arg("a"), bp::arg("held_jacobian"),
-           bp::arg("state_tangents"), bp::arg("toe_jacobian"), bp::arg("toe_chains")),
-          "The dynamics pass of phases.toe_rotation: torques, toe force and their tangents.");
+  bp::def("toe_rotation_phase", &toe_rotation_phase_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("stance"), bp::arg("toe"), bp::arg("selectors"),
+           bp::arg("limits"), bp::arg("settings"), bp::arg("basis"), bp::arg("grid"), bp::arg("boundary"),
+           bp::arg("tangents")),
+          "phases.toe_rotation as a dict of arrays; None where a sample's held system is singular.");
   bp::def("impact", &impact_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("landing"), bp::arg("landing_chain"), bp::arg("leaving"),
            bp::arg("approaching"), bp::arg("q"), bp::arg("v_minus"), bp::arg("dq"), bp::arg("dv_minus")),

@@ -6,7 +6,10 @@
 
 #include <optional>
 
+#include "biped_gaits/charts.hpp"
 #include "biped_gaits/passes.hpp"
+#include "biped_gaits/phase_constraints.hpp"
+#include "biped_gaits/polynomials.hpp"
 
 namespace biped_gaits {
 
@@ -51,5 +54,46 @@ struct ToeDynamicsArrays {
 ToeDynamicsArrays toe_dynamics(const Model &model, Data &data, const ToeFrames &frames, const Matrix &q,
                                const Matrix &v, const Matrix &a, const Matrix &held_jacobian, const Matrix *state_tangents,
                                const Matrix *toe_jacobian, const Matrix *toe_chains);
+
+/// The grid in s of a toe rotation (`quadrature.PhaseGrid`): the instants, the criterion's weights for the
+/// integral over [0, 1], and the time law's integrals `law` (N, M) of the cubic spline through the `nodes` (M).
+struct ToeGrid {
+  Vector points, weights;
+  Matrix law;
+  std::vector<int> nodes;
+};
+
+/// The boundary data of a toe rotation (eq. (20)) and, with tangents, theirs (rows, n).
+struct ToeBoundary {
+  Vector start_q, start_v;      ///< (nv): the state at heel-off
+  Vector end_path, end_slope;   ///< (7): q_r(1) and dq_r/ds(1)
+  double initial_rate, t0;      ///< sdot(0), 1/s; the start time, s
+  const Matrix *d_start_q = nullptr, *d_start_v = nullptr, *d_end_path = nullptr, *d_end_slope = nullptr;
+  const Vector *d_initial_rate = nullptr, *d_t0 = nullptr;
+};
+
+/// Everything a `PhaseMotion` of a toe rotation holds, with its `PhaseJacobians` with tangents.
+struct ToeRotationPhase {
+  Vector t, weights;        ///< (N), s
+  Matrix q, v, a, points;   ///< (N, nq), (N, nv) twice, (N 2, 2)
+  ToeDynamicsArrays dynamics;
+  double duration;
+  Matrix actuators, joint_range, support;               ///< (N, k)
+  Vector heel_above_ground, path_inertia, path_momentum;  ///< (N)
+  Matrix d_actuators, d_joint_range, d_support;          ///< (N k, n)
+  Matrix d_heel_above_ground, d_path_inertia, d_path_momentum;  ///< (N, n)
+  Matrix dq, dv, d_points;  ///< (N nv, n) twice, (N 2 2, n)
+  Vector effort, d_duration;  ///< (n)
+  Matrix d_weights, times;  ///< (N, n)
+};
+
+/// A toe rotation (`phases.toe_rotation.toe_rotation`): the cubic path on the grid in s, the time law
+/// integrated on its nodes with the floor `floor` of sigma^2 and I (eqs. (22)-(24), (28)); `momentum_scale`
+/// = m l^2. Empty where a sample's held system is singular.
+std::optional<ToeRotationPhase> toe_rotation_phase(const Model &model, Data &data, const LegGeometry &stance,
+                                                   const ToeFrames &frames, const Matrix &selectors,
+                                                   const Limits &limits, double min_normal, double momentum_scale,
+                                                   double floor, const Basis &basis, const ToeGrid &grid,
+                                                   const ToeBoundary &boundary);
 
 }  // namespace biped_gaits
