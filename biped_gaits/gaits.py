@@ -45,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import charts, constraints, contact, derivatives, transitions
+from . import charts, compiled, constraints, contact, derivatives, transitions
 from .biped import Biped
 from .errors import UnknownGait
 from .options import GaitOptions
@@ -348,12 +348,26 @@ def _add_clearance(single_support: list[PhaseMotion], options: GaitOptions) -> N
             assert first.jacobians.swing_points is not None and last.jacobians.swing_points is not None
             tangents = first.jacobians.swing_points[0, :, 0], last.jacobians.swing_points[-1, :, 0]
     window = constraints.SwingWindow(options.clearance_profile, start, end, *tangents)
+    core = compiled.core()
     for index, phase in enumerate(single_support):
         assert phase.swing_points is not None
         ends = (index == 0, index == len(single_support) - 1)
+        phase.rows["clearance"] = constraints.clearance_samples(len(phase.t), ends)
+        if core is not None:
+            jacobians = phase.jacobians
+            values, rows = core.clearance(
+                window.profile == "time", start, end, *tangents, options.clearance, int(ends[0]), int(ends[1]),
+                phase.t, phase.swing_points.reshape(-1, 2),
+                None if jacobians is None or jacobians.swing_points is None
+                else jacobians.swing_points.reshape(-1, jacobians.swing_points.shape[-1]),
+                None if jacobians is None else jacobians.times)
+            count = len(phase.rows["clearance"])
+            phase.constraints["clearance"] = values.reshape(count, 2)
+            if jacobians is not None:
+                jacobians.constraints["clearance"] = rows.reshape(count, 2, -1)
+            continue
         phase.constraints["clearance"] = constraints.clearance(phase.swing_points, phase.t, window,
                                                                options.clearance, ends)
-        phase.rows["clearance"] = constraints.clearance_samples(len(phase.t), ends)
         if phase.jacobians is not None:
             assert phase.jacobians.swing_points is not None
             phase.jacobians.constraints["clearance"] = constraints.clearance_tangent(

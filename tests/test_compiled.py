@@ -11,6 +11,7 @@ import pytest
 
 from biped_gaits import GaitProblem, compiled, load_robot
 from biped_gaits.errors import InvalidInput
+from biped_gaits.options import GaitOptions
 from biped_gaits.result import GaitResult
 
 RELATIVE = 1e-10
@@ -62,3 +63,9 @@ def test_an_unknown_evaluation_is_refused():
     with pytest.raises(InvalidInput, match="BIPED_GAITS_EVALUATION"):
         compiled.use("fortran")
     assert compiled.evaluation() == "compiled"
+
+
+@pytest.mark.parametrize("gait", [1, 5])
+def test_the_core_evaluates_as_the_reference_with_the_clearance_in_time(gait):
+    problem = GaitProblem(ROBOTS["table3"], gait, 0.8, GaitOptions(clearance_profile="time"))
+    assert_same(problem, problem.initial_guess())

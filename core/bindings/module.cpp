@@ -6,6 +6,7 @@
 #include <eigenpy/eigenpy.hpp>
 
 #include "biped_gaits/charts.hpp"
+#include "biped_gaits/clearance.hpp"
 #include "biped_gaits/double_support.hpp"
 #include "biped_gaits/flat_foot.hpp"
 #include "biped_gaits/held_state.hpp"
@@ -309,6 +310,18 @@ bp::object double_support_phase_py(const Model &model, Data &data, const bp::tup
   return out;
 }
 
+bp::tuple clearance_py(bool in_time, const Vector &start, const Vector &end, const bp::object &start_tangent,
+                       const bp::object &end_tangent, double height, int first, int last, const Vector &t,
+                       const Matrix &points, const bp::object &points_tangent, const bp::object &times) {
+  const auto d_start = optional_matrix(start_tangent), d_end = optional_matrix(end_tangent),
+             d_points = optional_matrix(points_tangent), d_times = optional_matrix(times);
+  const SwingWindow window{in_time, Eigen::Vector2d(start[0], start[1]), Eigen::Vector2d(end[0], end[1]),
+                           d_start ? &*d_start : nullptr, d_end ? &*d_end : nullptr};
+  const auto rows = clearance(window, height, first, last, t, points, d_points ? &*d_points : nullptr,
+                              d_times ? &*d_times : nullptr);
+  return bp::make_tuple(rows.values, rows.tangents);
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -333,6 +346,11 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("limits"), bp::arg("settings"), bp::arg("basis"), bp::arg("grid"), bp::arg("boundary"),
            bp::arg("tangents")),
           "phases.toe_rotation as a dict of arrays; None where a sample's held system is singular.");
+  bp::def("clearance", &clearance_py,
+          (bp::arg("in_time"), bp::arg("start"), bp::arg("end"), bp::arg("start_tangent"), bp::arg("end_tangent"),
+           bp::arg("height"), bp::arg("first"), bp::arg("last"), bp::arg("t"), bp::arg("points"),
+           bp::arg("points_tangent"), bp::arg("times")),
+          "constraints.clearance and clearance_tangent of a phase: (values (N', 2), tangents (N' 2, n)).");
   bp::def("impact", &impact_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("landing"), bp::arg("landing_chain"), bp::arg("leaving"),
            bp::arg("approaching"), bp::arg("q"), bp::arg("v_minus"), bp::arg("dq"), bp::arg("dv_minus")),
