@@ -1,19 +1,20 @@
-"""CPU time of one half-step evaluation, without and with derivatives, and its share in Pinocchio's calls.
+"""CPU time of one half-step evaluation, compiled core against Python reference, beside Pinocchio's floor.
 
 For each gait of table3 at its headline speed, the point is an optimum (``optimize(..., starts=["kinematic"])``,
 about 15 s for the six gaits, or ``--points`` from an earlier ``--save``). Each evaluation is timed alone with
-``time.process_time`` (CPU time: the machine is shared) and the median of ``--repeats`` is printed:
+``time.process_time`` (CPU time: the machine may be shared) and the median of ``--repeats`` is printed, with the
+compiled core (``compiled``) and with the Python reference (``BIPED_GAITS_EVALUATION=python``):
 
 * ``values``: ``half_step(robot, gait, x, options)``;
 * ``tangents``: the same with ``tangents = diag(half_width)``, as ``GaitProblem.differentiate`` builds it;
-* ``pin``: the Pinocchio calls of one such evaluation alone, replayed with the same arguments (recorded once by
-  wrapping every function of the ``pinocchio`` module the package calls), and their share of the evaluation.
-  Reads of ``data.oMf[...]`` and the like are not calls: they count as overhead.
+* ``floor``: what Pinocchio alone needs for the same samples: per sample ``rnea``, ``computeRNEADerivatives``,
+  ``computeJointJacobians``, two foot ``getFrameJacobian`` and ``computeCentroidalMomentum``, called from Python
+  (about 1 µs a call above the same calls in C++), times the samples of the evaluation (its phases' grid points);
+  ``×floor`` is the evaluation with tangents over it.
 
 With ``--samples 5 10 20 40 80``, the evaluation with derivatives is also timed with that many grid points per
 phase (``GaitOptions(samples=N)``, the same parameters), and a line through those times splits it into a fixed
-part per call (its value at no samples: Python's and numpy's per-call work) and a part per sample (the arithmetic
-on the tangents and Pinocchio's calls).
+part per call (its value at no samples) and a part per sample.
 
 usage: python benchmarks/evaluation.py [--repeats 60] [--gaits 1 4 6] [--points FILE.npz] [--save FILE.npz]
                                        [--samples 5 10 20 40 80]
@@ -32,7 +33,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from biped_gaits import Biped, GaitProblem, load_robot, optimize
+from biped_gaits import Biped, GaitProblem, compiled, load_robot, optimize
 from biped_gaits.gaits import half_step
 from biped_gaits.options import GaitOptions
 
@@ -51,32 +52,25 @@ def cpu_median(call: Callable[[], Any], repeats: int) -> float:
     return statistics.median(times)
 
 
-def recorded_calls(call: Callable[[], Any]) -> list[tuple[Callable[..., Any], tuple]]:
-    """The Pinocchio functions ``call()`` calls, with copies of their array arguments, in order."""
-    calls: list[tuple[Callable[..., Any], tuple]] = []
-    originals = {name: getattr(pin, name) for name in dir(pin)
-                 if not name.startswith("_") and str(type(getattr(pin, name))) == "<class 'Boost.Python.function'>"}
+def floor(robot: Biped, samples: int, repeats: int) -> float:
+    """Pinocchio's calls that any evaluation with derivatives needs, at ``samples`` states, CPU s (median)."""
+    model, data = robot.model, robot.data
+    rng = np.random.default_rng(0)
+    states = [(pin.neutral(model) + 0.1 * rng.standard_normal(model.nq), rng.standard_normal(model.nv),
+               rng.standard_normal(model.nv)) for _ in range(samples)]
+    feet = (robot.legs["left"].toe_frame, robot.legs["right"].toe_frame)
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
-    def recorder(function: Callable[..., Any]) -> Callable[..., Any]:
-        def recorded(*args: Any) -> Any:
-            calls.append((function, tuple(a.copy() if isinstance(a, np.ndarray) else a for a in args)))
-            return function(*args)
-        return recorded
+    def calls() -> None:
+        for q, v, a in states:
+            pin.rnea(model, data, q, v, a)
+            pin.computeRNEADerivatives(model, data, q, v, a)
+            pin.computeJointJacobians(model, data, q)
+            for frame in feet:
+                pin.getFrameJacobian(model, data, frame, world)
+            pin.computeCentroidalMomentum(model, data, q, v)
 
-    for name, function in originals.items():
-        setattr(pin, name, recorder(function))
-    try:
-        call()
-    finally:
-        for name, function in originals.items():
-            setattr(pin, name, function)
-    return calls
-
-
-def replay(calls: list[tuple[Callable[..., Any], tuple]]) -> None:
-    """Make the recorded calls again."""
-    for function, args in calls:
-        function(*args)
+    return cpu_median(calls, repeats)
 
 
 def main() -> int:
@@ -97,19 +91,25 @@ def main() -> int:
     if arguments.save:
         arrays: dict[str, Any] = {str(g): x for g, x in points.items()}
         np.savez(arguments.save, **arrays)
-    print(f"{'gait':>4} {'values ms':>10} {'pin ms':>7} {'pin %':>6} {'tangents ms':>12} {'pin ms':>7} {'pin %':>6}"
-          f" {'calls':>6}")
+    print("CPU ms per evaluation (median); values: without derivatives, tangents: with them; floor: Pinocchio's calls"
+          " alone for the same samples")
+    print(f"{'gait':>4} {'samples':>7} {'values':>8} {'py values':>9} {'tangents':>9} {'py tangents':>11} {'floor':>7}"
+          f" {'×floor':>7} {'speed-up':>8}")
     for gait, x in points.items():
         problem = GaitProblem(robot, gait, SPEEDS[gait])
         values = partial(half_step, robot, gait, x, problem.options)
         tangents = partial(values, tangents=np.diag(problem.half_width))
-        row = []
-        for evaluation in (values, tangents):
-            calls = recorded_calls(evaluation)
-            total = cpu_median(evaluation, arguments.repeats)
-            pinocchio = cpu_median(partial(replay, calls), arguments.repeats)
-            row += [f"{1e3 * total:10.2f}", f"{1e3 * pinocchio:7.2f}", f"{100 * pinocchio / total:5.0f}%"]
-        print(f"{gait:4d} {row[0]} {row[1]} {row[2]} {row[3]:>12} {row[4]} {row[5]} {len(calls):6d}")
+        row = {}
+        for choice in compiled.CHOICES:
+            compiled.use(choice)
+            row[choice] = [cpu_median(values, arguments.repeats), cpu_median(tangents, arguments.repeats)]
+        compiled.use("compiled")
+        samples = sum(len(phase.t) for phase in values().phases)
+        pinocchio = floor(robot, samples, arguments.repeats)
+        (core_values, core_tangents), (py_values, py_tangents) = row["compiled"], row["python"]
+        print(f"{gait:4d} {samples:7d} {1e3 * core_values:8.2f} {1e3 * py_values:9.2f} {1e3 * core_tangents:9.2f}"
+              f" {1e3 * py_tangents:11.2f} {1e3 * pinocchio:7.2f} {core_tangents / pinocchio:7.1f}"
+              f" {py_tangents / core_tangents:8.1f}")
     if arguments.samples:
         print_sample_split(robot, points, arguments.samples, arguments.repeats)
     return 0
