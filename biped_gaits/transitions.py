@@ -33,6 +33,12 @@ class Transition:
 def held_velocity(robot: Biped, q: np.ndarray, contacts: list[contact.Contact], selectors: np.ndarray,
                   rates: np.ndarray) -> np.ndarray:
     """Velocity (9,) at ``q`` with ``contacts`` held and ``selectors @ v = rates``."""
+    core = compiled.core()
+    if core is not None:
+        v = core.held_velocity(robot.model, robot.data, [c.frame for c in contacts], [c.rows for c in contacts], q,
+                               selectors, rates)
+        if v is not None:  # else a singular system: the reference below solves it in least squares
+            return np.asarray(v).reshape(robot.model.nv)
     contact.update_kinematics(robot, q)
     return charts.constrained_velocity(robot, contacts, selectors, rates)
 

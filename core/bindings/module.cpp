@@ -322,6 +322,16 @@ bp::tuple clearance_py(bool in_time, const Vector &start, const Vector &end, con
   return bp::make_tuple(rows.values, rows.tangents);
 }
 
+bp::object held_velocity_py(const Model &model, Data &data, const bp::object &frames, const bp::object &rows,
+                            const Vector &q, const Matrix &selectors, const Vector &rates) {
+  std::vector<HeldRows> contacts;
+  const auto frame_ids = integers(frames), row_counts = integers(rows);
+  for (std::size_t i = 0; i < frame_ids.size(); ++i) contacts.push_back({frame_ids[i], row_counts[i]});
+  const auto v = held_velocity(model, data, contacts, q, selectors, rates);
+  if (!v) return bp::object();
+  return bp::object(*v);
+}
+
 }  // namespace
 
 BOOST_PYTHON_MODULE(_core) {
@@ -346,6 +356,10 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("limits"), bp::arg("settings"), bp::arg("basis"), bp::arg("grid"), bp::arg("boundary"),
            bp::arg("tangents")),
           "phases.toe_rotation as a dict of arrays; None where a sample's held system is singular.");
+  bp::def("held_velocity", &held_velocity_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("frames"), bp::arg("rows"), bp::arg("q"), bp::arg("selectors"),
+           bp::arg("rates")),
+          "transitions.held_velocity: v (nv), or None where the held system is singular.");
   bp::def("clearance", &clearance_py,
           (bp::arg("in_time"), bp::arg("start"), bp::arg("end"), bp::arg("start_tangent"), bp::arg("end_tangent"),
            bp::arg("height"), bp::arg("first"), bp::arg("last"), bp::arg("t"), bp::arg("points"),

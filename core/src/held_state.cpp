@@ -1,6 +1,10 @@
 // The tangents of one constrained state (held_state.hpp).
 #include "biped_gaits/held_state.hpp"
 
+#include <Eigen/LU>
+#include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/jacobian.hpp>
+
 #include "biped_gaits/point_motion.hpp"
 
 namespace biped_gaits {
@@ -26,6 +30,30 @@ HeldStateTangents held_state_tangents(const Model &model, Data &data, const std:
   out.dq = configuration != nullptr ? *configuration : system.configuration(*coordinates, held_position);
   if (rates != nullptr) out.dv = system.velocity(held.velocity_q, out.dq, *rates);
   return out;
+}
+
+std::optional<Vector> held_velocity(const Model &model, Data &data, const std::vector<HeldRows> &contacts,
+                                    const Vector &q, const Matrix &selectors, const Vector &rates) {
+  constexpr int planar[3] = {0, 2, 4};
+  const Eigen::Index nv = model.nv;
+  pinocchio::computeJointJacobians(model, data, q);
+  pinocchio::updateFramePlacements(model, data);
+  Matrix system(nv, nv);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, nv);
+  Eigen::Index row = 0;
+  for (const auto &contact : contacts) {
+    jacobian.setZero();
+    pinocchio::getFrameJacobian(model, data, static_cast<pinocchio::FrameIndex>(contact.frame),
+                                pinocchio::LOCAL_WORLD_ALIGNED, jacobian);
+    for (int r = 0; r < contact.rows; ++r) system.row(row + r) = jacobian.row(planar[r]);
+    row += contact.rows;
+  }
+  system.bottomRows(nv - row) = selectors;
+  Vector rhs = Vector::Zero(nv);
+  rhs.tail(nv - row) = rates;
+  const Eigen::PartialPivLU<Matrix> lu(system);
+  if ((lu.matrixLU().diagonal().array() == 0.0).any()) return std::nullopt;
+  return Vector(lu.solve(rhs));
 }
 
 }  // namespace biped_gaits

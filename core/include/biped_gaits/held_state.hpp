@@ -20,4 +20,9 @@ HeldStateTangents held_state_tangents(const Model &model, Data &data, const std:
                                       const Matrix *coordinates, const Matrix *rates, const Matrix *held_position,
                                       const Matrix *configuration);
 
+/// The velocity (nv) at q with `contacts` held and `selectors v = rates`: `transitions.held_velocity`; empty
+/// where the held system is singular (the reference's least squares takes over).
+std::optional<Vector> held_velocity(const Model &model, Data &data, const std::vector<HeldRows> &contacts,
+                                    const Vector &q, const Matrix &selectors, const Vector &rates);
+
 }  // namespace biped_gaits
