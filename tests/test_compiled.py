@@ -12,6 +12,7 @@ import pytest
 from biped_gaits import GaitProblem, compiled, load_robot
 from biped_gaits.errors import InvalidInput
 from biped_gaits.options import GaitOptions
+from biped_gaits.problem import KinematicShape
 from biped_gaits.result import GaitResult
 
 RELATIVE = 1e-10
@@ -69,3 +70,12 @@ def test_an_unknown_evaluation_is_refused():
 def test_the_core_evaluates_as_the_reference_with_the_clearance_in_time(gait):
     problem = GaitProblem(ROBOTS["table3"], gait, 0.8, GaitOptions(clearance_profile="time"))
     assert_same(problem, problem.initial_guess())
+
+
+def test_a_singular_double_support_raises_as_numpy_does_in_both():
+    """A step of 0.3 leg lengths puts gait 3's front heel behind the back toe: an exactly singular system."""
+    problem = GaitProblem(ROBOTS["table3"], 3, 0.7)
+    start = problem.initial_guess(KinematicShape(step=0.3))
+    for choice in compiled.CHOICES:
+        with pytest.raises(np.linalg.LinAlgError):
+            evaluations(problem, start, choice)

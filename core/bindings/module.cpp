@@ -11,6 +11,7 @@
 #include "biped_gaits/flat_foot.hpp"
 #include "biped_gaits/held_state.hpp"
 #include "biped_gaits/impact.hpp"
+#include "biped_gaits/linear.hpp"
 #include "biped_gaits/passes.hpp"
 #include "biped_gaits/toe_rotation.hpp"
 
@@ -334,8 +335,15 @@ bp::object held_velocity_py(const Model &model, Data &data, const bp::object &fr
 
 }  // namespace
 
+/// An exactly singular system raises numpy.linalg.LinAlgError, as the reference's numpy.linalg.solve does.
+void raise_linalg_error(const SingularSystem &error) {
+  const bp::object linalg = bp::import("numpy.linalg");
+  PyErr_SetString(bp::object(linalg.attr("LinAlgError")).ptr(), error.what());
+}
+
 BOOST_PYTHON_MODULE(_core) {
   eigenpy::enableEigenPy();
+  bp::register_exception_translator<SingularSystem>(&raise_linalg_error);
   bp::import("pinocchio");  // registers the converters of Model and Data
   bp::def("record_motion", &record_motion_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("q"), bp::arg("v"), bp::arg("a"), bp::arg("frames"),

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <pinocchio/algorithm/rnea.hpp>
 
+#include "biped_gaits/linear.hpp"
 #include "biped_gaits/point_motion.hpp"
 
 namespace biped_gaits {
@@ -39,7 +40,7 @@ std::optional<DoubleSupportArrays> double_support(const Model &model, Data &data
     Eigen::Matrix3d base;
     base << toe.leftCols(3), heel.row(1).head(3);
     const Eigen::Vector3d known = rhs.row(k).head(3).transpose() - heel.row(0).head(3).transpose() * front_fx[k];
-    const Eigen::Vector3d unknown = base.transpose().partialPivLu().solve(known);
+    const Eigen::Vector3d unknown = solve(base.transpose(), known);
     out.back_force.row(k) = unknown.head<2>().transpose();
     out.front_force(k, 0) = front_fx[k];
     out.front_force(k, 1) = unknown[2];
@@ -79,7 +80,7 @@ std::optional<DoubleSupportArrays> double_support(const Model &model, Data &data
     dynamics.noalias() += records.by_v.middleRows(k * nv, nv) * state.dv;
     dynamics.noalias() += records.mass.middleRows(k * nv, nv) * state.da;
     dynamics.noalias() -= transposed.col(2) * tangents->front_fx.row(k);
-    const Matrix unknowns = columns.partialPivLu().solve(dynamics);
+    const Matrix unknowns = solve(columns, dynamics);
     out.dq.middleRows(k * nv, nv) = state.dq;
     out.dv.middleRows(k * nv, nv) = state.dv;
     out.da.middleRows(k * nv, nv) = state.da;

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <pinocchio/algorithm/rnea.hpp>
 
+#include "biped_gaits/linear.hpp"
 #include "biped_gaits/point_motion.hpp"
 
 namespace biped_gaits {
@@ -39,7 +40,7 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
   for (Eigen::Index k = 0; k < count; ++k) {
     const Matrix jacobian = held.jacobian.middleRows(k * 3, 3);
     const Eigen::Vector3d wrench =
-        jacobian.leftCols(3).transpose().partialPivLu().solve(rhs.row(k).head(3).transpose());
+        solve(jacobian.leftCols(3).transpose(), rhs.row(k).head(3).transpose());
     out.tau.row(k) = rhs.row(k).tail(joints) - (jacobian.rightCols(joints).transpose() * wrench).transpose();
     out.force.row(k) = wrench.head<2>().transpose();
     out.moment[k] = wrench[2];
@@ -71,7 +72,7 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
     dynamics.noalias() = (records.by_q.middleRows(k * nv, nv) - bending) * state.dq;
     dynamics.noalias() += records.by_v.middleRows(k * nv, nv) * state.dv;
     dynamics.noalias() += records.mass.middleRows(k * nv, nv) * state.da;
-    const Matrix unknowns = columns.partialPivLu().solve(dynamics);
+    const Matrix unknowns = solve(columns, dynamics);
     out.dq.middleRows(k * nv, nv) = state.dq;
     out.dv.middleRows(k * nv, nv) = state.dv;
     out.da.middleRows(k * nv, nv) = state.da;

@@ -7,6 +7,7 @@
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
 
+#include "biped_gaits/linear.hpp"
 #include "biped_gaits/point_motion.hpp"
 
 namespace biped_gaits {
@@ -52,7 +53,7 @@ ImpactArrays impact(const Model &model, Data &data, const ImpactFrames &frames, 
   jacobian << landing.row(0), landing.row(2), landing.row(4);
   Vector rhs = Vector::Zero(nv + 3);
   rhs.head(nv) = mass * v_minus;
-  const Vector solution = kkt_matrix(mass, jacobian).partialPivLu().solve(rhs);
+  const Vector solution = solve(kkt_matrix(mass, jacobian), rhs);
   ImpactArrays out;
   out.v_plus = solution.head(nv);
   out.impulse = solution.tail(3);
@@ -95,7 +96,7 @@ ImpactTangents impact_tangents(const Model &model, Data &data, const ImpactFrame
   Matrix rhs(nv + 3, n);
   rhs.topRows(nv) = mass * dv_minus - bending * dq;
   rhs.bottomRows(3) = -landing.velocity_q * dq;
-  const Matrix solution = kkt_matrix(mass, landing.jacobian).partialPivLu().solve(rhs);
+  const Matrix solution = solve(kkt_matrix(mass, landing.jacobian), rhs);
   ImpactTangents out;
   out.dv_plus = solution.topRows(nv);
   out.dimpulse = solution.bottomRows(3);

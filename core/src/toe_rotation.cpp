@@ -8,6 +8,7 @@
 #include <pinocchio/algorithm/centroidal.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 
+#include "biped_gaits/linear.hpp"
 #include "biped_gaits/point_motion.hpp"
 
 namespace biped_gaits {
@@ -159,7 +160,7 @@ ToeDynamicsArrays toe_dynamics(const Model &model, Data &data, const ToeFrames &
       system.row(r) = columns.row(actuated[r]);
       right.row(r) = dynamics.row(actuated[r]);
     }
-    const Matrix unknowns = system.partialPivLu().solve(right);
+    const Matrix unknowns = solve(system, right);
     out.dtau.middleRows(k * joints, joints) = unknowns.topRows(joints);
     out.dforce.middleRows(k * 2, 2) = unknowns.bottomRows(2);
   }
