@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from threadpoolctl import threadpool_limits
@@ -20,11 +20,17 @@ from .explanations import explain_problem
 from .forks import checked_workers, default_workers, run_all
 from .gaits import GAITS, check_gait, layout, sampled_half_step
 from .limits import binding_statement
+from .live import Board, Leading
 from .options import DEFAULT_STARTS, GaitOptions, check_output_samples
 from .problem import GaitProblem
 from .refinement import dense_check, refine
 from .result import GaitResult, phase_records, robot_record, transition_records
 
+if TYPE_CHECKING:
+    from .optim.result import IterationRecord
+
+REFINEMENT = "refinement"
+"""The progress board's name for the best start's refinement solves."""
 FEASIBILITY_TOLERANCE = 1e-6
 """Largest violation (scaled units, see ``constraints``) of a result reported ``optimal``."""
 SOLVERS = ("optim", "slsqp")
@@ -52,20 +58,21 @@ DERIVATIVES = ("exact", "finite_differences")
 
 
 def _solve(solver: str, problem: GaitProblem, exact: bool, x0: np.ndarray, max_iter: int,
-           tol: float) -> dict[str, Any]:
+           tol: float, report: Callable[[IterationRecord], None] | None = None) -> dict[str, Any]:
     """Minimize the criterion s.t. the speed equality, the inequalities and ``-1 <= y <= 1`` with ``solver``.
 
     With ``exact``, the derivatives are Pinocchio's (``GaitProblem.differentiate``) and optim gets the
     criterion's Gauss–Newton matrix as the known part of its Hessian (``optim.structured.StructuredSR1``:
     gait 4 of table3 from its phase-1 start in 31 iterations, 57 with a damped-BFGS remainder); else the
-    solvers' finite differences, and optim's damped BFGS rescales its identity at each (re)start.
+    solvers' finite differences, and optim's damped BFGS rescales its identity at each (re)start. optim calls
+    ``report`` at each iteration (SLSQP does not).
     """
     nlp = problem.nlp(exact)
     if solver == "optim":
         from biped_gaits import optim  # this project's SQP; SciPy's SLSQP below needs no import of it
 
         result = optim.solve(nlp, x0, tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2,
-                             hessian_scaling=not exact)
+                             hessian_scaling=not exact, callback=report)  # it returns None: go on
         # JSON has no inf: a solve that never solved a QP has no KKT error (null).
         return {"x": result.x, "status": result.status, "message": result.message, "iterations": result.nit,
                 "evaluations": result.nfev, "kkt_error": result.kkt_error if math.isfinite(result.kkt_error) else None}
@@ -204,6 +211,19 @@ class _Settings:
     exact: bool
     max_iter: int
     tol: float
+    board: Board | None = None
+    """Where each start posts its iterations (``optimize``'s ``progress``), or None."""
+    label: str = ""
+    """The start of ``starts`` being solved (its solves post under this name: the flat-foot start's homotopy too)."""
+
+    def reporter(self, problem: GaitProblem, start: str) -> Callable[[IterationRecord], None] | None:
+        """The per-iteration report of a solve of ``problem`` from ``start`` to the board, if there is one."""
+        board, start = self.board, self.label or start
+        if board is None:
+            return None
+        # The iterate was just evaluated: the cost comes from the problem's cache.
+        return lambda record: board.post(start, record.iteration, problem.evaluate(record.x).cost,
+                                         record.max_violation)
 
 
 def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settings) -> Attempt:
@@ -231,7 +251,8 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
         doubtful = (first is not None and first[2] and first[1] > INFEASIBILITY_THRESHOLD
                     and problem.evaluate(first[0]).regular)
         budget = min(settings.max_iter, DOUBTFUL_START_ITERATIONS) if doubtful else settings.max_iter
-        run = _solve(settings.solver, problem, settings.exact, y0, budget, settings.tol)
+        run = _solve(settings.solver, problem, settings.exact, y0, budget, settings.tol,
+                     settings.reporter(problem, start))
         iterations, evaluations = iterations + run["iterations"], evaluations + run["evaluations"]
         y = np.asarray(run["x"], dtype=float)
         grid, grid_cost = _violations(problem, y)
@@ -284,6 +305,7 @@ def _from_start(problem: GaitProblem, robot: Biped, name: str, settings: _Settin
     from a step shorter than the foot) ends the attempt ``failed`` with that reason, not with a traceback.
     """
     began = time.perf_counter()
+    settings = replace(settings, label=name)
     try:
         return _prepared(problem, robot, name, settings, given, flat_parameters)
     except np.linalg.LinAlgError as error:
@@ -360,6 +382,7 @@ def optimize(
     workers: int | None = None,
     refine_below: float | None = None,
     flat_foot_parameters: np.ndarray | None = None,
+    progress: Callable[[Leading], None] | None = None,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
 
@@ -389,6 +412,9 @@ def optimize(
         flat_foot_parameters: parameters of the flat-foot gait (1, 2 or 3 for 4, 5 or 6) at ``speed`` for the
             ``flat_foot`` start to embed, instead of solving that gait there first: a sweep passes its own result
             (its optimum, or where its solves ended when none is optimal, as the start's own solve would).
+        progress: called in this process at each of its own SQP iterations with the leading start (``Leading``:
+            the start, its iteration, cost and violation, read from every start's process), then with the
+            refinement's (the command line's progress line).
 
     Returns:
         The result, ``status == "optimal"`` only when the solver converged and every constraint holds to
@@ -444,7 +470,8 @@ def optimize(
         names = (names + portfolio.ordered(problem))[:count]
     if not names:
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
-    settings = _Settings(solver, exact, max_iter, tol)
+    board = Board([*names, REFINEMENT], progress) if progress else None
+    settings = _Settings(solver, exact, max_iter, tol, board)
     with threadpool_limits(limits=1, user_api="blas"):  # inside the timed call: its first use takes 0.1 s
         attempts = run_all([partial(_from_start, problem, base, name, settings, start, flat) for name in names],
                            default_workers(len(names)) if workers is None else workers)
@@ -452,7 +479,8 @@ def optimize(
         unrefined = refine_below is not None and best.status == "optimal" and best.grid_cost >= refine_below
         run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
                                            "iterations": best.iterations, "evaluations": best.evaluations},
-                                 lambda refined, y0: _solve(solver, refined, exact, y0, max_iter, tol),
+                                 lambda refined, y0: _solve(solver, refined, exact, y0, max_iter, tol,
+                                                            settings.reporter(refined, REFINEMENT)),
                                  FEASIBILITY_TOLERANCE, rounds=0 if unrefined else None)
         if unrefined and run["status"] != "optimal":
             run["message"] += (f" (not refined: its grid cost {best.grid_cost:.6g} N² m s is not below "

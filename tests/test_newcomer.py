@@ -96,6 +96,37 @@ def test_no_progress_updates_in_a_redirected_log(here, solved, capsys):
     assert "\r" not in err and "optimizing" not in err
 
 
+def test_the_leading_start_is_read_across_forked_processes():
+    """Point 7: a start running in a forked child posts to the board; the parent shows the leading start."""
+    import multiprocessing
+
+    from biped_gaits.live import Board
+
+    shown = []
+    board = Board(["homotopy", "kinematic"], shown.append)
+    child = multiprocessing.get_context("fork").Process(target=board.post, args=("kinematic", 3, 700.0, 0.0))
+    child.start()
+    child.join()
+    assert shown == []  # a child does not show
+    board.post("homotopy", 5, 900.0, 0.0)
+    board.post("homotopy", 6, 650.0, 0.2)  # cheaper but infeasible: the feasible one leads
+    assert [(s.start, s.iteration, s.cost) for s in shown] == [("kinematic", 3, 700.0)] * 2
+    assert str(shown[0]) == "kinematic start: iteration 3, cost 700 N² m s, violation 0"
+
+
+def test_optimize_reports_the_leading_starts_iterations():
+    """Point 7: ``optimize(progress=)`` is called at each iteration with the start, its cost and violation; the
+    last report is the cheapest start's optimum."""
+    from biped_gaits import optimize
+
+    shown = []
+    result = optimize("table3", gait=2, speed=0.4, workers=1, progress=shown.append)
+    assert len(shown) > 10 and {s.start for s in shown} <= {"homotopy", "kinematic", "refinement"}
+    cheapest = min((a for a in result.solver["attempts"] if a["status"] == "optimal"), key=lambda a: a["cost"])
+    assert shown[-1].cost == pytest.approx(cheapest["cost"], rel=1e-9)  # two starts may tie: either leads
+    assert shown[-1].violation <= 1e-6
+
+
 def test_version(capsys):
     """Point 8."""
     with pytest.raises(SystemExit) as stop:

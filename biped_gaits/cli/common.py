@@ -6,11 +6,12 @@ import argparse
 import math
 import sys
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
 from ..errors import InvalidInput, UnknownGait
+from ..live import Leading
 from ..options import CLEARANCE_PROFILES, PRESETS, GaitOptions, JointRange, check_output_samples
 
 GAIT_NUMBERS = range(1, 7)
@@ -163,15 +164,20 @@ def parse_joint_range(text: str) -> JointRange:
 
 
 @contextmanager
-def progress(what: str) -> Iterator[None]:
-    """Show a spinner with the elapsed time on stderr while a solve runs (on a terminal only).
+def progress(what: str) -> Iterator[Callable[[Leading], None] | None]:
+    """On a terminal, a line on stderr while a solve runs: the elapsed time and the leading start's iteration.
 
-    With no monitor thread: ``optimize`` forks its starts' processes meanwhile (``biped_gaits.forks``).
+    Yields ``optimize``'s ``progress`` callback (None when stderr is not a terminal: no carriage-return updates
+    in a redirected log). With no monitor thread: ``optimize`` forks its starts' processes meanwhile
+    (``biped_gaits.forks``).
     """
+    if not sys.stderr.isatty():
+        yield None
+        return
     from tqdm import tqdm
 
     tqdm.monitor_interval = 0
-    with tqdm(desc=f"optimizing {what}", bar_format="{desc}: {elapsed}", file=sys.stderr, leave=False,
-              disable=not sys.stderr.isatty()) as bar:  # no "\r" updates in a redirected log
-        yield
+    with tqdm(desc=f"optimizing {what}", bar_format="{desc}: {elapsed}{postfix}", file=sys.stderr,
+              leave=False) as bar:
+        yield lambda leading: bar.set_postfix_str(str(leading))
         bar.update()

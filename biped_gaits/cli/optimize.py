@@ -75,10 +75,10 @@ def run(arguments: argparse.Namespace) -> int:
     from ..optimize import optimize
 
     robot = load_robot(arguments.robot)
-    with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}"):
+    with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}") as show:
         result = optimize(robot, arguments.gait, arguments.speed, output_samples=arguments.samples,
-                          solver=arguments.solver, options=options,
-                          derivatives=arguments.derivatives, starts=arguments.starts, workers=arguments.workers)
+                          solver=arguments.solver, options=options, derivatives=arguments.derivatives,
+                          starts=arguments.starts, workers=arguments.workers, progress=show)
     kept = not result.optimal and not arguments.force and _holds_an_optimal_result(out)
     starts = result.solver.get("starts")  # absent from the files of earlier releases
     origin = (f"; from the {result.solver['start']} start of {starts['tried']} ({starts['optimal']} optimal, "
