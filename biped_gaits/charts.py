@@ -286,18 +286,8 @@ def held_motion(
 
     Two passes of Pinocchio over the samples: the Jacobians at ``q`` (and the frames ``points``), then the drifts
     ``J̇ v`` at ``(q, v)``; each pass's constraint systems are solved at once. Leaves ``biped.data`` at the last
-    sample. The compiled core (``compiled``) runs both passes in one call; the loops below are its reference.
+    sample.
     """
-    core = compiled.core()
-    if core is not None:
-        out = core.held_motion(biped.model, biped.data, [c.frame for c in contacts], [c.rows for c in contacts],
-                               selectors, q, rates, accelerations, list(points), point_jacobians)
-        if out is not None:  # else a singular sample: the reference below solves it in least squares
-            n, rows, nv = len(q), sum(c.rows for c in contacts), biped.model.nv
-            v, a, jacobian, positions, position_jacobians = out
-            return HeldMotion(v.reshape(n, nv), a.reshape(n, nv), jacobian.reshape(n, rows, nv),
-                              positions.reshape(n, len(points), 2),
-                              position_jacobians.reshape(n, len(points), 2, nv) if point_jacobians else None)
     # The rows of ``contact.constraint_jacobian`` and ``constraint_drift``, written in place: calling them per
     # sample (after ``update_kinematics``) made a gait-6 evaluation 7 % slower (6.8 → 7.3 ms).
     model, data = biped.model, biped.data

@@ -1,9 +1,10 @@
 """The compiled evaluation core, ``biped_gaits._core`` (C++ against Pinocchio's C++ API, ``core/``), or the Python one.
 
-The core runs the per-sample Pinocchio passes of a phase (``derivatives.record_motion``, ``charts.held_motion``)
-over all of its samples in one call; the Python loops beside them are the readable reference that the tests
-hold the core to. Set the environment variable ``BIPED_GAITS_EVALUATION=python`` (or call ``use("python")``) to
-evaluate with the reference alone, for instance to compare the two.
+The core evaluates each phase of a half step in one call (its samples, constraints and their tangents), the
+transitions' constrained states and impact, the double-contact chart and the clearance (``docs/compiled_core.md``);
+the Python functions beside each call are the readable reference that the tests hold the core to. Set the
+environment variable ``BIPED_GAITS_EVALUATION=python`` (or call ``use("python")``) to evaluate with the
+reference alone, for instance to compare the two.
 """
 
 from __future__ import annotations

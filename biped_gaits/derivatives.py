@@ -211,9 +211,7 @@ def record_motion(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray | No
     single = np.ndim(q) == 1
     q, v = np.atleast_2d(q), np.atleast_2d(v)
     a = np.zeros_like(q) if a is None else np.atleast_2d(a)
-    core = compiled.core()
-    passes = (_compiled_pass(core, biped, q, v, a, frames, dynamics, momentum_point) if core is not None
-              else _pinocchio_pass(biped, q, v, a, frames, dynamics, momentum_point))
+    passes = _pinocchio_pass(biped, q, v, a, frames, dynamics, momentum_point)
     partials, placements, by_q, by_v, mass, rhs, momentum_partials, momentum, centroidal_map, com, lever = passes
     records = [_frame_record(biped, frame, partials[i], placements[i], v, a) for i, frame in enumerate(frames)]
     dynamics_record = DynamicsRecord(by_q, by_v, dynamics_module.symmetric(mass), rhs) if dynamics else None
@@ -256,18 +254,6 @@ def _pinocchio_pass(biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray, f
             centroidal_map[k] = pin.computeCentroidalMap(model, data, q[k])
             com[k] = pin.jacobianCenterOfMass(model, data, q[k])[::2]
     return partials, placements, by_q, by_v, mass, rhs, momentum_partials, momentum, centroidal_map, com, lever
-
-
-def _compiled_pass(core: Any, biped: Biped, q: np.ndarray, v: np.ndarray, a: np.ndarray, frames: Sequence[int],
-                   dynamics: bool, momentum_point: np.ndarray | None) -> tuple[Any, ...]:
-    """``_pinocchio_pass`` by the compiled core (``core/src/passes.cpp``): one call for all the states."""
-    n, nv = q.shape
-    out = core.record_motion(biped.model, biped.data, q, v, a, list(frames), dynamics,
-                             None if momentum_point is None else np.asarray(momentum_point, dtype=float))
-    shapes: list[tuple[int, ...] | None] = [(len(frames), n, 4, 3, nv), (len(frames), n, 4, 4)]
-    shapes += [(n, nv, nv)] * 3 + [(n, nv)] if dynamics else [None] * 4
-    shapes += [(n, 4, 6, nv), (n, 2, 6), (n, 6, nv), (n, 2, nv), (n, 2)] if momentum_point is not None else [None] * 5
-    return tuple(None if shape is None else np.reshape(array, shape) for array, shape in zip(out, shapes, strict=True))
 
 
 def _frame_record(biped: Biped, frame: int, partials: np.ndarray, placements: np.ndarray, v: np.ndarray,

@@ -58,28 +58,6 @@ ToeFrames toe_frames(int toe, const bp::object &toe_chain, const Vector &toe_poi
   return {toe, integers(toe_chain), Eigen::Vector2d(toe_point[0], toe_point[1]), integers(swing), weight};
 }
 
-bp::tuple record_motion_py(const Model &model, Data &data, const Matrix &q, const Matrix &v, const Matrix &a,
-                           const bp::object &frames, bool dynamics, const bp::object &momentum_point) {
-  Vector point;
-  const bool momentum = !momentum_point.is_none();
-  if (momentum) point = bp::extract<Vector>(momentum_point);
-  const auto out = record_motion(model, data, q, v, a, integers(frames), dynamics, momentum ? &point : nullptr);
-  return bp::make_tuple(out.frame_partials, out.frame_placements, out.by_q, out.by_v, out.mass, out.rhs,
-                        out.momentum_partials, out.momentum, out.centroidal_map, out.com_jacobian, out.lever);
-}
-
-bp::object held_motion_py(const Model &model, Data &data, const bp::object &frames, const bp::object &rows,
-                          const Matrix &selectors, const Matrix &q, const Matrix &rates,
-                          const Matrix &accelerations, const bp::object &points, bool point_jacobians) {
-  std::vector<HeldRows> contacts;
-  const auto frame_ids = integers(frames), row_counts = integers(rows);
-  for (std::size_t i = 0; i < frame_ids.size(); ++i) contacts.push_back({frame_ids[i], row_counts[i]});
-  const auto out = held_motion(model, data, contacts, selectors, q, rates, accelerations, integers(points),
-                               point_jacobians);
-  if (out.singular) return bp::object();
-  return bp::make_tuple(out.v, out.a, out.jacobian, out.positions, out.position_jacobians);
-}
-
 bp::object held_state_tangents_py(const Model &model, Data &data, const bp::object &frames, const bp::object &rows,
                                   const Vector &q, const Vector &v, const Matrix &selectors,
                                   const bp::object &coordinates, const bp::object &rates,
@@ -345,15 +323,6 @@ BOOST_PYTHON_MODULE(_core) {
   eigenpy::enableEigenPy();
   bp::register_exception_translator<SingularSystem>(&raise_linalg_error);
   bp::import("pinocchio");  // registers the converters of Model and Data
-  bp::def("record_motion", &record_motion_py,
-          (bp::arg("model"), bp::arg("data"), bp::arg("q"), bp::arg("v"), bp::arg("a"), bp::arg("frames"),
-           bp::arg("dynamics"), bp::arg("momentum_point")),
-          "The loop of derivatives.record_motion over the rows of q, v, a: flat arrays for its reshapes.");
-  bp::def("held_motion", &held_motion_py,
-          (bp::arg("model"), bp::arg("data"), bp::arg("frames"), bp::arg("rows"), bp::arg("selectors"),
-           bp::arg("q"), bp::arg("rates"), bp::arg("accelerations"), bp::arg("points"),
-           bp::arg("point_jacobians")),
-          "The two passes of charts.held_motion; None where a sample's system is singular.");
   bp::def("held_state_tangents", &held_state_tangents_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("frames"), bp::arg("rows"), bp::arg("q"), bp::arg("v"),
            bp::arg("selectors"), bp::arg("coordinates"), bp::arg("rates"), bp::arg("held_position"),
