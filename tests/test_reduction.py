@@ -321,3 +321,13 @@ def test_robots_shows_the_parameters_of_any_urdf(tmp_path, capsys):
     rows = capsys.readouterr().out.splitlines()
     assert rows[2].split()[:3] == ["homemade_sagittal", "24.00", "0.70"]  # name, mass kg, leg m (0.3 + 0.35 + 0.05)
     assert rows[3].split()[0] == "table3"
+
+
+def test_the_pages_humanoid_example_runs(tmp_path, monkeypatch):
+    """The Python block of docs/your_own_biped.md that reduces Romeo, run as written in a scratch folder."""
+    page = (DOCS / "your_own_biped.md").read_text()
+    (block,) = [b.split("```", 1)[0] for b in page.split("```python\n")[1:] if 'reduce("romeo"' in b]
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {}
+    exec(compile(block, "docs/your_own_biped.md", "exec"), namespace)
+    assert namespace["robot"].name == "romeo_sagittal" and (tmp_path / "robots" / "romeo_sagittal.toml").is_file()
