@@ -331,3 +331,8 @@ def test_the_pages_humanoid_example_runs(tmp_path, monkeypatch):
     namespace: dict = {}
     exec(compile(block, "docs/your_own_biped.md", "exec"), namespace)
     assert namespace["robot"].name == "romeo_sagittal" and (tmp_path / "robots" / "romeo_sagittal.toml").is_file()
+
+
+def test_simple_humanoid_of_example_robot_data_is_asked_for_its_sole():
+    with pytest.raises(ReductionError, match="LLEG_ANKLE_P .*no box, sphere, cylinder or readable mesh.*--sole"):
+        reduced(resolve_source("simple_humanoid"))
