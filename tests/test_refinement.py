@@ -68,7 +68,8 @@ def test_a_refine_below_that_is_no_cost_is_refused(bound):
 def test_check_with_the_dense_samples_sees_what_the_result_reports(unrefined, tmp_path, capsys):
     """``check --samples 200`` re-samples the motion the optimizer saw: its largest violation is the file's."""
     path = unrefined.save(tmp_path / "unrefined.json")
-    assert main(["check", str(path), "--samples", str(DENSE_SAMPLES)]) == 0
+    # the constraints fail between the grid points: check says so and exits 1
+    assert main(["check", str(path), "--samples", str(DENSE_SAMPLES)]) == 1
     assert "exceeded on these samples" in capsys.readouterr().out
     check = check_result(unrefined.resampled(DENSE_SAMPLES))
     assert check.exceeded()

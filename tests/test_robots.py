@@ -107,7 +107,8 @@ def test_a_robot_that_is_no_biped_is_told_so_first(suffix, chains):
 
 def test_a_biped_with_another_root_name_is_told_to_map_it(tmp_path):
     text = shipped_text("table3.urdf").replace('"torso"', '"pelvis"')
-    with pytest.raises(RobotDescriptionError, match="the root link is 'pelvis', expected 'torso'.*map the role"):
+    with pytest.raises(RobotDescriptionError,
+                       match=r"the root link is 'pelvis', expected 'torso'.*Map the role.*robot.toml.*\[names\]"):
         load_robot(write(tmp_path, text))
 
 
