@@ -1,9 +1,9 @@
 // The per-sample Pinocchio passes of a phase evaluation, over all of a phase's samples in one call.
 //
-// These are the loops of the Python reference `biped_gaits.derivatives.record_motion` and
-// `biped_gaits.charts.held_motion`: the same Pinocchio calls in the same order on the same `Data`, so that
-// the Python side receives the same arrays (to round-off) and `Data` is left at the same last sample.
-// Planar rows are (x, z, pitch): rows 0, 2, 4 of Pinocchio's 6-D motions.
+// The twins of the Python reference's loops `biped_gaits.derivatives.record_motion` and
+// `biped_gaits.charts.held_motion`, which every phase of the core runs: the same Pinocchio calls in the same
+// order on the same `Data`, so that the phases agree with the reference to round-off. Planar rows are
+// (x, z, pitch): rows 0, 2, 4 of Pinocchio's 6-D motions. Arrays over samples are laid out sample-major.
 #pragma once
 
 #include <vector>
