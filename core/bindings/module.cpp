@@ -74,6 +74,31 @@ bp::object held_state_tangents_py(const Model &model, Data &data, const bp::obje
   return bp::make_tuple(out.dq, *out.dv);
 }
 
+/// The entries every phase's dict holds: its samples' times, weights, q, v, a and torques.
+bp::dict phase_entries(const Vector &t, const Vector &weights, const Matrix &q, const Matrix &v, const Matrix &a,
+                       const Matrix &tau) {
+  bp::dict out;
+  out["t"] = t;
+  out["weights"] = weights;
+  out["q"] = q;
+  out["v"] = v;
+  out["a"] = a;
+  out["tau"] = tau;
+  return out;
+}
+
+/// The tangents every phase's dict holds with derivatives: the effort's gradient, the weights' and times'
+/// tangents, and those of q, v and the torques.
+void tangent_entries(bp::dict &out, const Vector &effort, const Matrix &d_weights, const Matrix &times,
+                     const Matrix &dq, const Matrix &dv, const Matrix &dtau) {
+  out["effort"] = effort;
+  out["d_weights"] = d_weights;
+  out["times"] = times;
+  out["dq"] = dq;
+  out["dv"] = dv;
+  out["dtau"] = dtau;
+}
+
 bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::object &stance, const bp::tuple &toe,
                                  const Matrix &selectors, const bp::object &limits, const bp::tuple &settings,
                                  const bp::object &basis, const bp::tuple &grid, const bp::tuple &boundary,
@@ -105,13 +130,7 @@ bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::objec
                                         bp::extract<double>(settings[0]), bp::extract<double>(settings[1]),
                                         bp::extract<double>(settings[2]), basis_of(basis), steps, given);
   if (!phase) return bp::object();
-  bp::dict out;
-  out["t"] = phase->t;
-  out["weights"] = phase->weights;
-  out["q"] = phase->q;
-  out["v"] = phase->v;
-  out["a"] = phase->a;
-  out["tau"] = phase->dynamics.tau;
+  bp::dict out = phase_entries(phase->t, phase->weights, phase->q, phase->v, phase->a, phase->dynamics.tau);
   out["force"] = phase->dynamics.force;
   out["points"] = phase->points;
   out["duration"] = phase->duration;
@@ -128,13 +147,8 @@ bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::objec
   out["d_heel_above_ground"] = phase->d_heel_above_ground;
   out["d_path_inertia"] = phase->d_path_inertia;
   out["d_path_momentum"] = phase->d_path_momentum;
-  out["effort"] = phase->effort;
   out["d_duration"] = phase->d_duration;
-  out["d_weights"] = phase->d_weights;
-  out["times"] = phase->times;
-  out["dq"] = phase->dq;
-  out["dv"] = phase->dv;
-  out["dtau"] = phase->dynamics.dtau;
+  tangent_entries(out, phase->effort, phase->d_weights, phase->times, phase->dq, phase->dv, phase->dynamics.dtau);
   out["d_points"] = phase->d_points;
   return out;
 }
@@ -193,13 +207,7 @@ bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &
                                      limits_of(limits), min_normal, basis_of(basis), tau, weights, given);
   if (!phase) return bp::object();
   const auto &s = phase->samples;
-  bp::dict out;
-  out["t"] = phase->t;
-  out["weights"] = phase->weights;
-  out["q"] = phase->q;
-  out["v"] = s.v;
-  out["a"] = s.a;
-  out["tau"] = s.tau;
+  bp::dict out = phase_entries(phase->t, phase->weights, phase->q, s.v, s.a, s.tau);
   out["force"] = s.force;
   out["cop"] = s.cop;
   out["points"] = s.points;
@@ -212,12 +220,7 @@ bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &
   out["d_joint_range"] = phase->d_joint_range;
   out["d_support"] = phase->d_support;
   out["d_zmp"] = phase->d_zmp;
-  out["effort"] = phase->effort;
-  out["d_weights"] = phase->d_weights;
-  out["times"] = phase->times;
-  out["dq"] = s.dq;
-  out["dv"] = s.dv;
-  out["dtau"] = s.dtau;
+  tangent_entries(out, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
   out["d_points"] = s.dpoints;
   return out;
 }
@@ -258,13 +261,7 @@ bp::object double_support_phase_py(const Model &model, Data &data, const bp::tup
                                           weights, given);
   if (!phase) return bp::object();
   const auto &s = phase->samples;
-  bp::dict out;
-  out["t"] = phase->t;
-  out["weights"] = phase->weights;
-  out["q"] = phase->q;
-  out["v"] = s.v;
-  out["a"] = s.a;
-  out["tau"] = s.tau;
+  bp::dict out = phase_entries(phase->t, phase->weights, phase->q, s.v, s.a, s.tau);
   out["back_force"] = s.back_force;
   out["front_force"] = s.front_force;
   out["actuators"] = phase->actuators;
@@ -280,12 +277,7 @@ bp::object double_support_phase_py(const Model &model, Data &data, const bp::tup
   out["d_front_support"] = phase->d_front_support;
   out["d_feet_above_ground"] = phase->d_feet_above_ground;
   out["d_reach"] = phase->d_reach;
-  out["effort"] = phase->effort;
-  out["d_weights"] = phase->d_weights;
-  out["times"] = phase->times;
-  out["dq"] = s.dq;
-  out["dv"] = s.dv;
-  out["dtau"] = s.dtau;
+  tangent_entries(out, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
   return out;
 }
 

@@ -2,7 +2,6 @@
 #include "biped_gaits/flat_foot.hpp"
 
 #include <Eigen/LU>
-#include <pinocchio/algorithm/rnea.hpp>
 
 #include "biped_gaits/linear.hpp"
 #include "biped_gaits/point_motion.hpp"
@@ -28,10 +27,7 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
     records = record_motion(model, data, q, held.v, held.a, {frames.toe}, true, nullptr);
     rhs = records.rhs;
   } else {
-    for (Eigen::Index k = 0; k < count; ++k)
-      rhs.row(k) = pinocchio::rnea(model, data, Vector(q.row(k).transpose()), Vector(held.v.row(k).transpose()),
-                                   Vector(held.a.row(k).transpose()))
-                       .transpose();
+    rhs = inverse_dynamics(model, data, q, held.v, held.a);
   }
   out.tau.resize(count, joints);
   out.force.resize(count, 2);

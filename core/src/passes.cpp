@@ -11,6 +11,7 @@
 #include <pinocchio/algorithm/kinematics-derivatives.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
 
 namespace biped_gaits {
 namespace {
@@ -84,6 +85,15 @@ MotionRecordArrays record_motion(const Model &model, Data &data, const Matrix &q
       out.com_jacobian.row(2 * k + 1) = com.row(2);
     }
   }
+  return out;
+}
+
+Matrix inverse_dynamics(const Model &model, Data &data, const Matrix &q, const Matrix &v, const Matrix &a) {
+  Matrix out(q.rows(), model.nv);
+  for (Eigen::Index k = 0; k < q.rows(); ++k)
+    out.row(k) = pinocchio::rnea(model, data, Vector(q.row(k).transpose()), Vector(v.row(k).transpose()),
+                                 Vector(a.row(k).transpose()))
+                     .transpose();
   return out;
 }
 

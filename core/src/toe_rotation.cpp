@@ -6,7 +6,6 @@
 
 #include <Eigen/LU>
 #include <pinocchio/algorithm/centroidal.hpp>
-#include <pinocchio/algorithm/rnea.hpp>
 
 #include "biped_gaits/linear.hpp"
 #include "biped_gaits/point_motion.hpp"
@@ -121,10 +120,7 @@ ToeDynamicsArrays toe_dynamics(const Model &model, Data &data, const ToeFrames &
     records = record_motion(model, data, q, v, a, {}, true, nullptr);
     rhs = records.rhs;
   } else {
-    for (Eigen::Index k = 0; k < count; ++k)
-      rhs.row(k) = pinocchio::rnea(model, data, Vector(q.row(k).transpose()), Vector(v.row(k).transpose()),
-                                   Vector(a.row(k).transpose()))
-                       .transpose();
+    rhs = inverse_dynamics(model, data, q, v, a);
   }
   ToeDynamicsArrays out;
   out.tau.resize(count, joints);

@@ -36,6 +36,9 @@ MotionRecordArrays record_motion(const Model &model, Data &data, const Matrix &q
                                  const Matrix &a, const std::vector<int> &frames, bool dynamics,
                                  const Vector *momentum_point);
 
+/// rnea (M a + h, armature included) at each of N states (N, nv): `dynamics.inverse_dynamics_at`.
+Matrix inverse_dynamics(const Model &model, Data &data, const Matrix &q, const Matrix &v, const Matrix &a);
+
 /// Velocities and accelerations of `charts.held_motion`, with the held contacts' Jacobian rows.
 struct HeldMotionArrays {
   Matrix v, a;                   ///< (N, nv)
