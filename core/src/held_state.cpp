@@ -5,6 +5,7 @@
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 
+#include "biped_gaits/linear.hpp"
 #include "biped_gaits/point_motion.hpp"
 
 namespace biped_gaits {
@@ -34,25 +35,16 @@ HeldStateTangents held_state_tangents(const Model &model, Data &data, const std:
 
 std::optional<Vector> held_velocity(const Model &model, Data &data, const std::vector<HeldRows> &contacts,
                                     const Vector &q, const Matrix &selectors, const Vector &rates) {
-  constexpr int planar[3] = {0, 2, 4};
   const Eigen::Index nv = model.nv;
   pinocchio::computeJointJacobians(model, data, q);
   pinocchio::updateFramePlacements(model, data);
   Matrix system(nv, nv);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(6, nv);
-  Eigen::Index row = 0;
-  for (const auto &contact : contacts) {
-    jacobian.setZero();
-    pinocchio::getFrameJacobian(model, data, static_cast<pinocchio::FrameIndex>(contact.frame),
-                                pinocchio::LOCAL_WORLD_ALIGNED, jacobian);
-    for (int r = 0; r < contact.rows; ++r) system.row(row + r) = jacobian.row(planar[r]);
-    row += contact.rows;
-  }
+  const Eigen::Index row = write_held_rows(model, data, contacts, system);
   system.bottomRows(nv - row) = selectors;
   Vector rhs = Vector::Zero(nv);
   rhs.tail(nv - row) = rates;
   const Eigen::PartialPivLU<Matrix> lu(system);
-  if ((lu.matrixLU().diagonal().array() == 0.0).any()) return std::nullopt;
+  if (singular(lu)) return std::nullopt;
   return Vector(lu.solve(rhs));
 }
 

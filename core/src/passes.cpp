@@ -13,6 +13,8 @@
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 
+#include "biped_gaits/linear.hpp"
+
 namespace biped_gaits {
 namespace {
 
@@ -97,6 +99,19 @@ Matrix inverse_dynamics(const Model &model, Data &data, const Matrix &q, const M
   return out;
 }
 
+Eigen::Index write_held_rows(const Model &model, Data &data, const std::vector<HeldRows> &contacts, Matrix &system) {
+  Matrix6x jacobian(6, model.nv);
+  Eigen::Index row = 0;
+  for (const auto &contact : contacts) {
+    jacobian.setZero();
+    pinocchio::getFrameJacobian(model, data, static_cast<pinocchio::FrameIndex>(contact.frame),
+                                pinocchio::LOCAL_WORLD_ALIGNED, jacobian);
+    for (int r = 0; r < contact.rows; ++r) system.row(row + r) = jacobian.row(kPlanar[r]);
+    row += contact.rows;
+  }
+  return row;
+}
+
 HeldMotionArrays held_motion(const Model &model, Data &data, const std::vector<HeldRows> &contacts,
                              const Matrix &selectors, const Matrix &q, const Matrix &rates,
                              const Matrix &accelerations, const std::vector<int> &points,
@@ -119,14 +134,7 @@ HeldMotionArrays held_motion(const Model &model, Data &data, const std::vector<H
   for (Eigen::Index k = 0; k < n; ++k) {
     const Vector qk = q.row(k).transpose();
     pinocchio::computeJointJacobians(model, data, qk);
-    Eigen::Index row = 0;
-    for (const auto &contact : contacts) {
-      jacobian.setZero();
-      pinocchio::getFrameJacobian(model, data, static_cast<pinocchio::FrameIndex>(contact.frame),
-                                  pinocchio::LOCAL_WORLD_ALIGNED, jacobian);
-      for (int r = 0; r < contact.rows; ++r) system.row(row + r) = jacobian.row(kPlanar[r]);
-      row += contact.rows;
-    }
+    write_held_rows(model, data, contacts, system);
     out.jacobian.middleRows(k * held, held) = system.topRows(held);
     if (count > 0) {
       pinocchio::updateFramePlacements(model, data);
@@ -144,8 +152,7 @@ HeldMotionArrays held_motion(const Model &model, Data &data, const std::vector<H
       }
     }
     systems.emplace_back(system);
-    const auto &lu = systems.back().matrixLU();
-    if ((lu.diagonal().array() == 0.0).any()) {
+    if (singular(systems.back())) {
       out.singular = true;  // the reference's least-squares fallback (charts._solve) takes over
       return out;
     }

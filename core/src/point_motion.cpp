@@ -6,6 +6,8 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 
+#include "biped_gaits/linear.hpp"
+
 namespace biped_gaits {
 namespace {
 
@@ -96,7 +98,7 @@ HeldSystem::HeldSystem(const Matrix &jacobian, const Matrix &selectors) : held_(
   Matrix system(jacobian.cols(), jacobian.cols());
   system << jacobian, selectors;
   Eigen::PartialPivLU<Matrix> lu(system);
-  if ((lu.matrixLU().diagonal().array() == 0.0).any())
+  if (singular(lu))
     inverse_ = system.completeOrthogonalDecomposition().pseudoInverse();  // a degenerate chart: stay finite
   else
     inverse_ = lu.inverse();

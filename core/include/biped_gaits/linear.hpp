@@ -15,11 +15,16 @@ struct SingularSystem : std::runtime_error {
   SingularSystem() : std::runtime_error("Singular matrix") {}
 };
 
+/// Whether an LU factorization has a zero pivot: the system is exactly singular (LAPACK's info > 0).
+inline bool singular(const Eigen::PartialPivLU<Matrix> &lu) {
+  return (lu.matrixLU().diagonal().array() == 0.0).any();
+}
+
 /// matrix^-1 rhs by LU with partial pivoting; throws SingularSystem on a zero pivot.
 template <typename Square, typename Rhs>
 Matrix solve(const Eigen::MatrixBase<Square> &matrix, const Eigen::MatrixBase<Rhs> &rhs) {
   const Eigen::PartialPivLU<Matrix> lu(matrix);
-  if ((lu.matrixLU().diagonal().array() == 0.0).any()) throw SingularSystem();
+  if (singular(lu)) throw SingularSystem();
   return lu.solve(rhs);
 }
 

@@ -54,6 +54,10 @@ struct HeldRows {
   int rows;
 };
 
+/// Write the held contacts' LOCAL_WORLD_ALIGNED planar rows into the first rows of `system` (m, nv), after
+/// `computeJointJacobians` at the state (`contact.constraint_jacobian`); returns m.
+Eigen::Index write_held_rows(const Model &model, Data &data, const std::vector<HeldRows> &contacts, Matrix &system);
+
 /// The two passes of `charts.held_motion` over the samples q (N, nv), with the selected rates and
 /// accelerations (N, k) given through `selectors` (k, nv).
 HeldMotionArrays held_motion(const Model &model, Data &data, const std::vector<HeldRows> &contacts,
