@@ -3,6 +3,7 @@ early-checked arguments, --version, --help, degrees in errors, refused overwrite
 of ``check``, the warning of ``play``, the ``[names]`` hint, and the README's synopsis of every option."""
 
 import importlib
+import os
 import re
 import signal
 import subprocess
@@ -13,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from biped_gaits import compiled
 from biped_gaits.cli import main, parser
 from biped_gaits.errors import RobotDescriptionError
 from biped_gaits.result import GaitResult
@@ -44,7 +46,9 @@ def test_ctrl_c_during_start_up_stops_without_a_file_or_a_traceback(here, delay)
     KeyboardInterrupt traceback is printed, as for any Python program.)
     """
     command = [sys.executable, "-m", "biped_gaits.cli", "optimize", "--gait", "6", "--speed", "1.2", "--out", "f.json"]
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # The Python evaluation keeps the solve running past the last delay (the compiled core ends it in about 2 s).
+    environment = os.environ | {compiled.VARIABLE: "python"}
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=environment)
     time.sleep(delay)
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=60)
