@@ -11,7 +11,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import pinocchio as pin
-from scipy.integrate import simpson
 
 from . import contact, dynamics
 from .biped import Biped
@@ -132,6 +131,10 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
     ``print(check_result(result))`` shows every figure against its tolerance and every constraint against its
     limit; ``.ok`` says whether the physics is consistent, ``.exceeded()`` which constraints are exceeded.
     """
+    # SciPy's Simpson's rule on the file's own instants (uneven in a toe rotation), imported by a check and not
+    # with the module: no module of the optimize path imports SciPy at its top (issue 30).
+    from scipy.integrate import simpson
+
     options = options or result.gait_options()
     robot = (robot or result.load_biped()).with_joint_ranges(options.joint_ranges)
     check = Check(toe_rotation=any(p["kind"] == "toe_rotation" for p in result.phases))
