@@ -48,3 +48,10 @@ target_link_libraries(_core PRIVATE ${WHEEL_LIBRARIES} Python::NumPy)
 # The wheel's libraries sit in site-packages/cmeel.prefix/lib, beside site-packages/biped_gaits/_core.so.
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib" BUILD_WITH_INSTALL_RPATH ON)
 install(TARGETS _core LIBRARY DESTINATION biped_gaits)
+
+# biped_gaits.optim._linalg: optim's non-negative least squares and triangular solves (Eigen, no Pinocchio).
+Python_add_library(_linalg MODULE WITH_SOABI core/optim/linalg.cpp)
+target_include_directories(_linalg PRIVATE ${PINOCCHIO_INCLUDE} ${EIGEN_INCLUDE})
+target_link_libraries(_linalg PRIVATE ${eigenpy_PATH} ${${WHEEL_PYTHON}_PATH} Python::NumPy)
+set_target_properties(_linalg PROPERTIES INSTALL_RPATH "$ORIGIN/../../cmeel.prefix/lib" BUILD_WITH_INSTALL_RPATH ON)
+install(TARGETS _linalg LIBRARY DESTINATION biped_gaits/optim)

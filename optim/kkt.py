@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import nnls
+
+from ._linalg import nnls
 
 FloatArray = NDArray[np.float64]
 
@@ -80,7 +81,7 @@ def least_squares_multipliers(g: FloatArray, je: FloatArray, ji: FloatArray, h: 
 
         min  ||P (g + J_A' lam)||^2 + sum_i (lam_i h_i)^2 + sum_j (lam_j dist_j)^2,   lam >= 0,
 
-    with one scipy NNLS.  ``A`` holds the near-active inequalities and bounds; ``P`` is
+    with one NNLS.  ``A`` holds the near-active inequalities and bounds; ``P`` is
     the orthogonal projector onto the null space of ``je`` (it eliminates the free
     equality multipliers, recovered afterwards as ``mu = -(je')^+ (g + J_A' lam)``); the
     second and third sums weigh complementarity against stationarity, so a row of ``A``
@@ -124,7 +125,7 @@ def least_squares_multipliers(g: FloatArray, je: FloatArray, ji: FloatArray, h: 
         mat = np.vstack([proj @ cols, np.diag(gaps)])
         rhs = np.concatenate([-(proj @ g), np.zeros(lam.size)])
         try:
-            lam, _ = nnls(mat, rhs, maxiter=NNLS_ITER_FACTOR * max(mat.shape))
+            lam, _ = nnls(mat, rhs, NNLS_ITER_FACTOR * max(mat.shape))
         except RuntimeError:
             lam = np.zeros(cols.shape[1])
     y = np.asarray(np.linalg.lstsq(je.T, -(g + cols @ lam), rcond=None)[0], dtype=float)

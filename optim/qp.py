@@ -19,8 +19,8 @@ from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.linalg import solve_triangular
-from scipy.optimize import lsq_linear, nnls
+
+from ._linalg import nnls, solve_triangular
 
 FloatArray = NDArray[np.float64]
 
@@ -76,8 +76,14 @@ def _null_space(a: FloatArray, b: FloatArray, n: int) -> tuple[FloatArray, Float
     if diag.min() <= RANK_TOL * max(diag.max(), 1.0):
         return None
     q1 = q[:, :m]
-    dp = q1 @ solve_triangular(r, b, trans="T")
+    dp = q1 @ _triangular(r, b, lower=False, transpose=True)
     return dp, q[:, m:], q1, r
+
+
+def _triangular(matrix: NDArray[np.floating], rhs: NDArray[np.floating], lower: bool,
+                transpose: bool = False) -> FloatArray:
+    """``matrix⁻¹ rhs``, or ``matrix⁻ᵀ rhs`` with ``transpose``, for a triangular ``matrix``; ``rhs`` (k,) or (k, m)."""
+    return np.reshape(solve_triangular(matrix, rhs, lower, transpose), rhs.shape)
 
 
 def _least_distance(e: FloatArray, f: FloatArray) -> tuple[FloatArray, FloatArray] | None:
@@ -86,9 +92,10 @@ def _least_distance(e: FloatArray, f: FloatArray) -> tuple[FloatArray, FloatArra
     ``f`` is normalized first: the NNLS residual ``1 - f'y = 1 / (1 + ||w||^2)`` would
     otherwise look like an inconsistency for long steps. SciPy's ``nnls`` can stop at a point that is not
     optimal when its passive columns become numerically dependent (condition 1e16; gait 1 at 1.1 m/s from the
-    kinematic start, an elastic QP of 100 variables and 983 rows: 549 rows violated by up to 1e4); its
-    solution is checked against the rows and, when wrong, recomputed by the bounded-variable least squares of
-    ``scipy.optimize.lsq_linear``.
+    kinematic start, an elastic QP of 100 variables and 983 rows: 549 rows violated by up to 1e4), and so can
+    any Lawson–Hanson NNLS (``optim._linalg``, compiled: core/optim/linalg.cpp); its solution is checked against
+    the rows and, when wrong, recomputed by the bounded-variable least squares of ``scipy.optimize.lsq_linear``
+    (imported there: the only use of SciPy in optim).
     """
     k = e.shape[1]
     size = max(1.0, float(np.max(np.abs(f))))
@@ -97,10 +104,12 @@ def _least_distance(e: FloatArray, f: FloatArray) -> tuple[FloatArray, FloatArra
     rhs = np.zeros(k + 1)
     rhs[k] = 1.0
     try:
-        y, _ = nnls(mat, rhs, maxiter=NNLS_ITER_FACTOR * max(mat.shape))
+        y, _ = nnls(mat, rhs, NNLS_ITER_FACTOR * max(mat.shape))
     except RuntimeError:
         y = None
     if y is None or not _solves_least_distance(e, f, y):
+        from scipy.optimize import lsq_linear
+
         y = lsq_linear(mat, rhs, bounds=(0.0, np.inf), method="bvls", tol=LSQ_TOL).x
     denom = 1.0 - float(f @ y)
     if denom <= INCONSISTENT_TOL:
@@ -208,8 +217,8 @@ def least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatAr
         except np.linalg.LinAlgError:
             return None
         q = zb.T @ (g + bmat @ dp)
-        lq = solve_triangular(chol, q, lower=True)
-        e = -solve_triangular(chol, gz.T, lower=True).T
+        lq = _triangular(chol, q, lower=True)
+        e = -_triangular(chol, gz.T, lower=True).T
         f = e @ lq - slack
         # Rows constant on the null space (negligible next to the largest row: a row of roundoff is as constant
         # as a zero one, and would get a multiplier of 1e15) are dropped (they must hold at d_p); the others
@@ -228,14 +237,14 @@ def least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatAr
             if ldp is None:
                 return None
             w, z[live] = ldp[0], ldp[1] * scale
-        v = solve_triangular(chol.T, w - lq, lower=False)
+        v = _triangular(chol, w - lq, lower=True, transpose=True)
     d = dp + zb @ v
     if np.any(violated(gmat, u, d)):
         return None
     yeq = np.zeros(a.shape[0])
     if a.shape[0]:
         grad = bmat @ d + g + gmat.T @ z
-        yeq = -solve_triangular(r, q1.T @ grad)
+        yeq = -_triangular(r, q1.T @ grad, lower=False)
     if not (np.all(np.isfinite(d)) and np.all(np.isfinite(z)) and np.all(np.isfinite(yeq))):
         return None
     return QPSolution(d=d, y=yeq, z=z)
