@@ -12,13 +12,19 @@ Every figure is the median over --runs fresh interpreters, each run of a command
   (target 0.2 s), and ``load_robot`` of a shipped robot and of a user URDF, the import of ``biped_gaits.biped``
   included (target 0.1 s each).
 
+Every command runs as a user's would: with the bytecode cache on (an installed package has its ``.pyc`` files;
+an editable one writes them on first use), whatever ``PYTHONDONTWRITEBYTECODE`` says here, and after one
+warm-up run that writes them. ``--no-bytecode`` measures with the cache off instead: each process then
+recompiles this package's modules (about 0.1 s more).
+
 Exit 1 when a median misses its target.
 
-usage: python benchmarks/startup.py [--runs 5]
+usage: python benchmarks/startup.py [--runs 5] [--no-bytecode]
 """
 
 import argparse
 import json
+import os
 import shutil
 import statistics
 import subprocess
@@ -58,10 +64,14 @@ print(loaded, time.perf_counter() - began - result.solver["time_s"])
 """Prints the first ``load_robot``'s time and the first ``optimize`` call's wall time minus its ``time_s``, s."""
 
 
+ENVIRONMENT = {name: value for name, value in os.environ.items() if name != "PYTHONDONTWRITEBYTECODE"}
+"""The commands' environment: the bytecode cache on (``main`` turns it off for ``--no-bytecode``)."""
+
+
 def wall(command: list[str]) -> float:
     """Wall time of one run of ``command``, s (its output discarded)."""
     began = time.perf_counter()
-    subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+    subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False, env=ENVIRONMENT)
     return time.perf_counter() - began
 
 
@@ -91,13 +101,19 @@ def report(label: str, value: float, target: float, over: list[str]) -> None:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=int, default=5, help="runs of each command (the median is reported)")
-    runs = parser.parse_args().runs
+    parser.add_argument("--no-bytecode", action="store_true",
+                        help="run every command with PYTHONDONTWRITEBYTECODE=1 (each recompiles this package)")
+    options = parser.parse_args()
+    runs = options.runs
+    if options.no_bytecode:
+        ENVIRONMENT["PYTHONDONTWRITEBYTECODE"] = "1"
     over: list[str] = []
     floors: list[float] = []
     print(f"{'figure (median of ' + str(runs) + ' runs, s)':58} {'value':>8} {'target':>8}")
     with tempfile.TemporaryDirectory() as scratch:
         folder = Path(scratch)
         urdf = user_urdf(folder)
+        overhead(["--gait", "2", "--speed", "0.4"], folder / "result.json")  # the warm-up: writes the .pyc files
         for label, (command, target) in PROCESS_STARTS.items():
             report(label, statistics.median(wall(command) for _ in range(runs)), target, over)
         solves = {**SOLVES, "gait 2 at 0.4 m/s, user URDF": ["--robot", str(urdf), "--gait", "2", "--speed", "0.4"]}
@@ -110,7 +126,8 @@ def main() -> int:
             report(f"optimize {label}: wall - solver.time_s - floor", statistics.median(above), SOLVE_TARGET, over)
         for label, robot in (("table3", "table3"), ("user URDF", str(urdf))):
             figures = [subprocess.run([sys.executable, "-c", IN_PROCESS.format(robot=robot)], capture_output=True,
-                                      text=True, check=True, cwd=folder).stdout.split() for _ in range(runs)]
+                                      text=True, check=True, cwd=folder, env=ENVIRONMENT).stdout.split()
+                       for _ in range(runs)]
             report(f"pinocchio imported: load_robot({label})", statistics.median(float(f[0]) for f in figures),
                    LOAD_TARGET, over)
             report(f"pinocchio imported: first optimize({label}, 2, 0.4) - time_s",

@@ -26,7 +26,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike
 
-from . import compiled, linear
+from . import compiled
 from .biped import Biped, Leg
 from .contact import LWA, PLANAR_ROWS, PLANAR_SLICE, ZERO_ACCELERATION, Contact, constraint_drift, constraint_jacobian
 
@@ -334,6 +334,6 @@ def _solve(system: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     solution keeps the evaluation finite while the ``reach`` constraint reports the problem.
     """
     try:
-        return linear.solve(system, rhs)
+        return np.linalg.solve(system, rhs)
     except np.linalg.LinAlgError:
         return np.linalg.lstsq(system, rhs, rcond=None)[0]
