@@ -3,9 +3,8 @@ triangular solves against numpy."""
 
 import numpy as np
 import pytest
-from scipy.optimize import nnls as scipy_nnls
-
 from biped_gaits.optim._linalg import nnls, solve_triangular
+from scipy.optimize import nnls as scipy_nnls
 
 
 def optimality(matrix, rhs, x):
