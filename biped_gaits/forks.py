@@ -3,8 +3,8 @@
 A forked child shares the parent's loaded robot and problem (nothing is pickled on the way in); only each
 call's return value comes back, pickled through a pipe. Forking is used only where it is safe and useful:
 on Linux (macOS's system libraries are not safe to fork), in the main thread of a process that is not itself
-a pool's daemonic worker (a sweep's workers already use every core), when this process may run on more than
-one core.
+a pool's worker (a sweep's workers already use every core; a daemonic process may not fork), when this process
+may run on more than one core.
 """
 
 from __future__ import annotations
@@ -39,10 +39,21 @@ def available_cores() -> int:
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
 
 
+_POOL_WORKER = False
+"""Whether this process is a worker of a pool that already uses every core (``serve_in_turn``)."""
+
+
+def serve_in_turn() -> None:
+    """In a pool's worker process: run every call's starts in this process (``can_fork`` is False from now)."""
+    global _POOL_WORKER
+    _POOL_WORKER = True
+
+
 def can_fork() -> bool:
-    """Whether this process may fork workers: on Linux, in the main thread, not in a daemonic worker."""
+    """Whether this process may fork workers: on Linux, in the main thread, not in a pool's (or daemonic) worker."""
     return (sys.platform.startswith("linux")
             and threading.current_thread() is threading.main_thread()
+            and not _POOL_WORKER
             and not multiprocessing.current_process().daemon)
 
 

@@ -18,6 +18,7 @@ import signal
 import sys
 import time
 from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -27,6 +28,7 @@ import numpy as np
 from .biped import Biped, load_robot
 from .errors import InvalidInput
 from .files import SPEED_DIGITS
+from .forks import serve_in_turn
 from .gaits import check_gait
 from .optimize import optimize
 from .options import DEFAULT_STARTS, OUTPUT_SAMPLES, PORTFOLIO_EVERY, check_output_samples
@@ -460,7 +462,7 @@ def _run_stage(task: Task, stage: str) -> None:
 
 
 class _Handle(Protocol):
-    """A stage running elsewhere: a ``multiprocessing`` AsyncResult, or a Dask future behind ``_DaskHandle``."""
+    """A stage running elsewhere: a process pool's or Dask's future behind ``_FutureHandle``."""
 
     def ready(self) -> bool: ...
 
@@ -514,9 +516,13 @@ def _waits_for(tasks: list[Task]) -> list[int | None]:
     return [where.get((task[3], FLAT_FOOT_GAIT[task[1]])) if task[1] in FLAT_FOOT_GAIT else None for task in tasks]
 
 
-def _ignore_interrupts() -> None:
-    """In a worker process: leave Ctrl-C to the parent, which stops the workers (no traceback from each)."""
+def _start_worker() -> None:
+    """In a worker process: Ctrl-C left to the parent, every start solved in this process.
+
+    The parent stops the workers on Ctrl-C (no traceback from each); the workers already use the cores.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    serve_in_turn()
 
 
 def _checked_arguments(gaits: Iterable[int], speeds: Iterable[float], workers: int, scheduler: str | None,
@@ -672,14 +678,30 @@ def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callabl
                 _run_stage(task, stage)
                 report()
     else:
-        # A pool whose exit terminates the workers: on Ctrl-C (or a worker's error) no solve runs on unseen.
-        with multiprocessing.Pool(workers, initializer=_ignore_interrupts) as pool:
-            _run_stages(tasks, lambda task, stage: pool.apply_async(_run_stage, (task, stage)), report, workers)
+        # A worker that dies (killed, out of memory) breaks the pool: its stage raises BrokenProcessPool, where
+        # multiprocessing.Pool's would never end. On Ctrl-C or an error the workers are stopped: no solve runs on
+        # unseen.
+        with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"),
+                                 initializer=_start_worker) as pool:
+            try:
+                _run_stages(tasks, lambda task, stage: _FutureHandle(pool.submit(_run_stage, task, stage)), report,
+                            workers)
+            except BaseException:
+                _stop_workers(pool)
+                raise
+
+
+def _stop_workers(pool: ProcessPoolExecutor) -> None:
+    """Terminate the pool's worker processes and cancel its queued stages."""
+    # The executor's own map of its processes: Python has no public way to stop them before 3.14.
+    for process in list((pool._processes or {}).values()):
+        process.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
 
 
 @dataclass(eq=False)
-class _DaskHandle:
-    """A Dask future as a ``_Handle`` (hashed by identity, as the AsyncResults are)."""
+class _FutureHandle:
+    """A process pool's or Dask's future as a ``_Handle`` (hashed by identity)."""
 
     future: Any
 
@@ -706,7 +728,7 @@ def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]
 
         def submit(task: Task, stage: str) -> _Handle:
             submitted.append(client.submit(_run_stage, task, stage, pure=False))
-            return _DaskHandle(submitted[-1])
+            return _FutureHandle(submitted[-1])
 
         try:
             _run_stages(tasks, submit, report, max(1, sum(client.nthreads().values())))

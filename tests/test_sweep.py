@@ -1,6 +1,7 @@
 """Sweeps: continuation over speed, the store, and a killed run resumed to the same results."""
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -152,6 +153,27 @@ def test_ctrl_c_stops_the_workers_and_says_how_to_resume(tmp_path):
     time.sleep(2.0)
     assert sorted(p.name for p in out.iterdir()) == stored and len(stored) < 9
     assert json.loads((out / "index.json").read_text())["sweep"]["gaits"] == [1, 2]
+
+
+def test_a_worker_that_dies_ends_the_sweep_with_one_line_and_the_resume_command(tmp_path):
+    """SIGKILL of a worker (as the out-of-memory killer would): exit 3 with the command that resumes, where a pool
+    that lost a stage once waited forever."""
+    out = tmp_path / "killed"
+    command = [*CLI, "sweep", "--gaits", "1,2", "--speeds", "0.4:0.7:0.1", "--out", str(out), "--workers", "2",
+               "--solver", "slsqp", "--samples", "5", "--grid", str(GRID), "--resolution", "0"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    children = Path(f"/proc/{process.pid}/task/{process.pid}/children")
+    deadline = time.monotonic() + 120
+    while not list(out.glob("gait*_*.json")) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    workers = children.read_text().split()
+    assert workers, "the sweep runs no worker process"
+    os.kill(int(workers[0]), signal.SIGKILL)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == 3 and "Traceback" not in err, err
+    last = err.replace("\r", "\n").strip().splitlines()[-1]
+    assert last.startswith("biped-gaits: error: a worker process died") and last.endswith(
+        f"--grid {GRID} --resolution 0 --resume"), last
 
 
 def test_a_largest_speed_at_the_end_of_what_was_tried_is_capped(tmp_path):

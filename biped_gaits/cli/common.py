@@ -21,6 +21,8 @@ EXIT_NOT_OPTIMAL = 1
 """A result that is not optimal (or, for ``check``, not consistent)."""
 EXIT_BAD_INPUT = 2
 """Bad input: one line on stderr, nothing written."""
+EXIT_WORKER_LOST = 3
+"""A sweep's worker process died (killed, out of memory): the results so far are kept; ``--resume`` continues."""
 EXIT_INTERRUPTED = 130
 """Ctrl-C: 128 + SIGINT, the shell's convention."""
 

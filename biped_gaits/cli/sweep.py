@@ -5,11 +5,13 @@ from __future__ import annotations
 import argparse
 import shlex
 import sys
+from concurrent.futures import BrokenExecutor
 
 from ..errors import InvalidInput
 from ..options import PORTFOLIO_EVERY
 from .common import (
     EXIT_INTERRUPTED,
+    EXIT_WORKER_LOST,
     Commands,
     HelpFormatter,
     add_problem_options,
@@ -91,12 +93,14 @@ def run(arguments: argparse.Namespace) -> int:
                         scheduler=arguments.scheduler, resolution=arguments.resolution or None,
                         output_samples=arguments.samples, solvers=(arguments.solver,),
                         options=problem_options(arguments), portfolio_every=arguments.portfolio_every)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, BrokenExecutor) as stopped:
         for bar in bars:
             bar.close()
-        print(f"biped-gaits: interrupted (results kept in {out}: {len(Store(out).results())}); continue with: "
+        interrupted = isinstance(stopped, KeyboardInterrupt)
+        what = "interrupted" if interrupted else "error: a worker process died (killed, or out of memory?)"
+        print(f"biped-gaits: {what} (results kept in {out}: {len(Store(out).results())}); continue with: "
               f"{_resume_command(arguments.command_line)}", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return EXIT_INTERRUPTED if interrupted else EXIT_WORKER_LOST
     for bar in bars:
         bar.total = bar.n = len(results)  # a gait that gave up early solves fewer speeds, refinement more
         bar.close()
