@@ -37,7 +37,11 @@ SOLVERS = ("optim", "slsqp")
 PHASE_ONE_ITERATIONS = 1000
 """Iteration limit of the violation minimization after a failed solve."""
 PHASE_ONE_RESTARTS = 3
-"""Restarts of the violation minimization from where SLSQP broke down ("positive directional derivative")."""
+"""Restarts of the violation minimization from where its engine stopped short of convergence (SLSQP: "positive
+directional derivative")."""
+PHASE_ONE_TOLERANCE = 1e-6
+"""optim's KKT tolerance in phase 1 (``_phase_one_optim``): the objective ``t`` has a unit gradient, so it bounds
+the first-order decrease of the largest violation (scaled units) per unit step of ``y`` at a converged point."""
 DOUBTFUL_START_ITERATIONS = 100
 """Iteration limit of the solve from a start whose violation minimization converged outside the feasible set."""
 FEASIBILITY_MARGIN = 1e-2
@@ -112,47 +116,117 @@ def kkt_error(problem: GaitProblem, y: np.ndarray) -> float:
     return float(absolute / max(1.0, float(np.max(np.abs(arrays[0])))))
 
 
-def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int,
-                       exact: bool = False) -> tuple[np.ndarray, float, bool]:
+def smallest_violation(problem: GaitProblem, y0: np.ndarray, max_iter: int, exact: bool = False,
+                       solver: str = "optim") -> tuple[np.ndarray, float, bool]:
     """Minimize the largest constraint violation over the bounds from ``y0`` (a phase-1 problem).
 
-    ``min t  s.t.  c_in(y) ≤ t,  |c_eq(y)| ≤ t,  −1 ≤ y ≤ 1`` by SLSQP on ``(y, t)``, with the exact Jacobians
-    when ``exact``; SLSQP restarts from where it broke down, up to ``PHASE_ONE_RESTARTS`` times. Returns the point,
-    its largest violation and whether SLSQP converged: a KKT point of the min-max violation, a local certificate
-    that no nearby point is feasible when ``t > 0``. It stops at the first iterate within ``FEASIBILITY_MARGIN``
-    times ``FEASIBILITY_TOLERANCE`` of the feasible set (reported as converged): phase 1 needs a feasible point,
-    not the most feasible one.
+    ``min t  s.t.  c_in(y) ≤ t,  |c_eq(y)| ≤ t,  −1 ≤ y ≤ 1`` on ``(y, t)`` by ``solver`` (``_PHASE_ONE``: optim's
+    SQP or SciPy's SLSQP), with the exact Jacobians when ``exact``; the engine restarts from where it stopped short
+    of convergence, up to ``PHASE_ONE_RESTARTS`` times. Returns the point, its largest violation and whether the
+    engine converged: a KKT point of the min-max violation, a local certificate that no nearby point is feasible
+    when ``t > 0``. It stops at the first iterate within ``FEASIBILITY_MARGIN`` times ``FEASIBILITY_TOLERANCE`` of
+    the feasible set (reported as converged): phase 1 needs a feasible point, not the most feasible one.
+    ``solver`` is a name of ``SOLVERS``, the gait's solver (``--solver slsqp`` runs both on SciPy's SLSQP).
     """
-    from scipy.optimize import minimize  # imported where SLSQP runs
-
-    n = len(y0)
-
-    def violations(z: np.ndarray) -> np.ndarray:
-        equalities = problem.equalities(z[:n])
-        return np.concatenate([problem.inequalities(z[:n]), equalities, -equalities]) - z[n]
-
-    def jacobian(z: np.ndarray) -> np.ndarray:
-        equalities = problem.equality_jacobian(z[:n])
-        rows = np.vstack([problem.inequality_jacobian(z[:n]), equalities, -equalities])
-        return np.hstack([rows, -np.ones((rows.shape[0], 1))])
-
-    def stop_when_feasible(z: np.ndarray) -> None:
-        if _largest_violation(problem, np.clip(z[:n], -1.0, 1.0)) <= FEASIBILITY_MARGIN * FEASIBILITY_TOLERANCE:
-            raise StopIteration
-
+    phase = _PhaseOne(problem, len(y0), exact)
     y = np.asarray(y0, dtype=float)
     for _ in range(PHASE_ONE_RESTARTS + 1):
-        start = np.append(y, max(float(np.max(violations(np.append(y, 0.0)))), 0.0))
-        run = minimize(lambda z: z[n], start, jac=lambda z: np.eye(n + 1)[n], method="SLSQP",
-                       bounds=[(-1.0, 1.0)] * n + [(0.0, None)],
-                       constraints=[{"type": "ineq", "fun": lambda z: -violations(z),
-                                     **({"jac": lambda z: -jacobian(z)} if exact else {})}],
-                       options={"maxiter": max_iter, "ftol": 1e-12}, callback=stop_when_feasible)
-        y = np.clip(np.asarray(run.x[:n]), -1.0, 1.0)
-        violation = _largest_violation(problem, y)
-        if run.success or violation <= FEASIBILITY_MARGIN * FEASIBILITY_TOLERANCE:
-            return y, violation, True
+        z, converged = _PHASE_ONE[solver](phase, np.append(y, phase.largest(y)), max_iter)
+        end = np.clip(z[:phase.n], -1.0, 1.0)
+        violation = phase.largest(end)
+        if converged or violation <= FEASIBILITY_MARGIN * FEASIBILITY_TOLERANCE:
+            return end, violation, True
+        if np.array_equal(end, y):  # the engine did not move: a restart would repeat it
+            break
+        y = end
     return y, violation, False
+
+
+@dataclass(frozen=True)
+class _PhaseOne:
+    """The phase-1 problem of ``smallest_violation`` in ``z = (y, t)``: its constraints, Jacobian and stop test."""
+
+    problem: GaitProblem
+    n: int
+    """Variables of the gait (``z`` has one more: ``t``)."""
+    exact: bool
+
+    def violations(self, z: np.ndarray) -> np.ndarray:
+        """``c_in(y) − t``, ``c_eq(y) − t``, ``−c_eq(y) − t`` (scaled units), feasible where ``≤ 0``."""
+        equalities = self.problem.equalities(z[:self.n])
+        return np.concatenate([self.problem.inequalities(z[:self.n]), equalities, -equalities]) - z[self.n]
+
+    def jacobian(self, z: np.ndarray) -> np.ndarray:
+        """Jacobian of ``violations`` with respect to ``z``."""
+        equalities = self.problem.equality_jacobian(z[:self.n])
+        rows = np.vstack([self.problem.inequality_jacobian(z[:self.n]), equalities, -equalities])
+        return np.hstack([rows, -np.ones((rows.shape[0], 1))])
+
+    def gradient(self, z: np.ndarray) -> np.ndarray:
+        """Gradient of the objective ``t``."""
+        return np.eye(self.n + 1)[self.n]
+
+    def largest(self, y: np.ndarray) -> float:
+        """The largest violation at ``y`` (``_largest_violation``)."""
+        return _largest_violation(self.problem, y)
+
+    def feasible(self, z: np.ndarray) -> bool:
+        """Whether ``z``'s ``y`` is within ``FEASIBILITY_MARGIN × FEASIBILITY_TOLERANCE`` of the feasible set."""
+        return self.largest(np.clip(z[:self.n], -1.0, 1.0)) <= FEASIBILITY_MARGIN * FEASIBILITY_TOLERANCE
+
+
+def _phase_one_slsqp(phase: _PhaseOne, z0: np.ndarray, max_iter: int) -> tuple[np.ndarray, bool]:
+    """SciPy's SLSQP on the phase-1 problem from ``z0``: its end point and whether it converged."""
+    from scipy.optimize import minimize  # imported where SLSQP runs
+
+    def stop_when_feasible(z: np.ndarray) -> None:
+        if phase.feasible(z):
+            raise StopIteration
+
+    run = minimize(lambda z: z[phase.n], z0, jac=phase.gradient, method="SLSQP",
+                   bounds=[(-1.0, 1.0)] * phase.n + [(0.0, None)],
+                   constraints=[{"type": "ineq", "fun": lambda z: -phase.violations(z),
+                                 **({"jac": lambda z: -phase.jacobian(z)} if phase.exact else {})}],
+                   options={"maxiter": max_iter, "ftol": 1e-12}, callback=stop_when_feasible)
+    return np.asarray(run.x), bool(run.success)
+
+
+def _phase_one_optim(phase: _PhaseOne, z0: np.ndarray, max_iter: int) -> tuple[np.ndarray, bool]:
+    """The project's SQP (optim) on the phase-1 problem from ``z0``: its end point and whether it ended ``optimal``.
+
+    ``t`` has no lower bound here: ``|c_eq(y)| ≤ t`` keeps it at or above 0, so the problem is SLSQP's, but a bound
+    ``t ≥ 0`` would let optim's KKT test pass any point with ``t`` below its ``tol`` (the bound's multiplier −1
+    makes the gradient vanish, and its complementarity term is ``t``): "optimal" would not mean a KKT point of the
+    violation. Without it, "optimal" needs multipliers of the rows at ``t`` that sum to 1 and whose combination of
+    the rows' gradients in ``y`` vanishes to ``PHASE_ONE_TOLERANCE``, no row above ``t`` by more than
+    ``FEASIBILITY_MARGIN`` times ``FEASIBILITY_TOLERANCE``; a feasible iterate stops the solve before (the
+    callback: status "failed", "stopped by callback"). The damped BFGS matrix starts as the identity, not
+    rescaled (as for the gaits, ``DampedBFGS``): rescaled, gait 1 of table3 at 4 m/s from the kinematic start
+    failed at its second QP, and gait 6 at 1.2 m/s took 266 iterations against 16.
+    """
+    from biped_gaits import optim
+
+    bounds = np.append(np.ones(phase.n), np.inf)
+    nlp = optim.Problem(objective=lambda z: float(z[phase.n]), gradient=phase.gradient, ineq=phase.violations,
+                        ineq_jacobian=phase.jacobian if phase.exact else None, lb=-bounds, ub=bounds)
+    result = optim.solve(nlp, z0, tol=PHASE_ONE_TOLERANCE, max_iter=max_iter,
+                         feasibility_tol=FEASIBILITY_MARGIN * FEASIBILITY_TOLERANCE,
+                         hessian_scaling=False, callback=partial(_phase_one_stop, phase))
+    return result.x, result.status == "optimal"
+
+
+def _phase_one_stop(phase: _PhaseOne, record: IterationRecord) -> bool:
+    """The callback of optim in phase 1: stop at a feasible iterate, or after a zero step (the SQP would repeat it).
+
+    A zero step: where the values overflow the QP (phema's gait 6 at 1.5 m/s from the bent-knees start, a violation
+    of 3e51) the QP's step is exactly 0 at a point that is no KKT point, up to the iteration limit (13 s).
+    """
+    return phase.feasible(record.x) or (record.iteration > 0 and record.step_norm == 0.0)
+
+
+_PHASE_ONE: dict[str, Callable[[_PhaseOne, np.ndarray, int], tuple[np.ndarray, bool]]] = {
+    "optim": _phase_one_optim, "slsqp": _phase_one_slsqp}
+"""The engines of phase 1 by the gait's solver name (``SOLVERS``)."""
 
 
 def _largest_violation(problem: GaitProblem, y: np.ndarray) -> float:
@@ -241,7 +315,7 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
     for retry in (False, True):
         first = None
         if _largest_violation(problem, y0) > FEASIBILITY_TOLERANCE:
-            first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, settings.exact)
+            first = smallest_violation(problem, y0, PHASE_ONE_ITERATIONS, settings.exact, settings.solver)
             if first[1] <= FEASIBILITY_TOLERANCE:
                 y0 = first[0]
         # Where the start's violation minimization converged outside the feasible set, the SQP gets a shorter
@@ -268,7 +342,7 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
         # nothing about the feasible set). A solver that stopped where it started (a first QP it could not
         # solve) would repeat that minimization: its result is reused.
         from_end = first if first is not None and np.array_equal(y, y0) else smallest_violation(
-            problem, y, PHASE_ONE_ITERATIONS, settings.exact)
+            problem, y, PHASE_ONE_ITERATIONS, settings.exact, settings.solver)
         if from_end[1] <= FEASIBILITY_TOLERANCE and not retry:
             y0 = from_end[0]
             continue
