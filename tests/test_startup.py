@@ -1,7 +1,9 @@
-"""Start-up: ``import biped_gaits`` and ``biped-gaits --help`` import none of the heavy modules.
+"""Start-up: ``import biped_gaits`` and ``biped-gaits --help`` import none of the heavy modules, and an
+``optimize`` imports Pinocchio alone of them.
 
-The time itself is measured by ``python benchmarks/startup.py`` (targets: 0.5 s and 0.4 s); what is tested here is
-its cause, which does not depend on the machine's load.
+The time itself is measured by ``python benchmarks/startup.py`` (targets: 0.5 s, 0.4 s, and 0.2 s above
+``import pinocchio, numpy`` for a command-line solve); what is tested here is its cause, which does not depend on
+the machine's load.
 """
 
 import subprocess
@@ -24,6 +26,15 @@ def test_start_imports_no_heavy_module(code):
     run = subprocess.run([sys.executable, "-c", PROBE.format(code=code, heavy=HEAVY)], capture_output=True,
                          text=True, check=True)
     assert run.stdout.split() == [], f"{code!r} imports {run.stdout.split()}"
+
+
+def test_a_command_line_solve_imports_pinocchio_alone_of_the_heavy_modules(tmp_path):
+    """The whole ``optimize`` command, phase 1, the QPs and the result file included, on its default path."""
+    code = ("from biped_gaits.cli import main\n"
+            f"main(['optimize', '--gait', '2', '--speed', '0.4', '--out', {str(tmp_path / 'gait2.json')!r}])")
+    run = subprocess.run([sys.executable, "-c", PROBE.format(code=code, heavy=HEAVY)], capture_output=True,
+                         text=True, check=True, cwd=tmp_path)
+    assert run.stdout.splitlines()[-1].split() == ["pinocchio"] and (tmp_path / "gait2.json").is_file(), run.stdout
 
 
 def test_the_root_api_imports_on_first_use_and_keeps_its_functions():
