@@ -7,8 +7,9 @@ below runs here), with these functions timed (each one's time less that of the o
   SQP: ``half_step``), with their count and mean;
 * ``dense checks``: the refinement's half steps on the dense grid (``refinement.dense_check``);
 * ``QPs``: the SQP's subproblems (``optim.sqp.solve_qp`` and the elastic ``solve_elastic``);
-* ``phase 1``: the violation minimization by SciPy's SLSQP (``optimize.smallest_violation``) less its evaluations:
-  SLSQP's own least-squares subproblems over every row;
+* ``phase 1``: the violation minimization (``optimize.smallest_violation``) less what the other labels count in it:
+  on optim (the default) its evaluations, QPs and SQP work count as those, and this is its own glue; with
+  ``--solver slsqp`` it is SLSQP's least-squares subproblems over every row;
 * ``SQP other``: ``optim.solve`` less all of the above (its line search, merit, Hessian updates, KKT tests);
 * ``other``: the rest of the call (starts, embedding, records, the output's samples).
 
