@@ -14,12 +14,11 @@ Every figure is the median over --runs fresh interpreters, each run of a command
 
 Every command runs as a user's would: with the bytecode cache on (an installed package has its ``.pyc`` files;
 an editable one writes them on first use), whatever ``PYTHONDONTWRITEBYTECODE`` says here, and after one
-warm-up run that writes them. ``--no-bytecode`` measures with the cache off instead: each process then
-recompiles this package's modules (about 0.1 s more).
+warm-up run that writes them (a checkout without them pays about 0.1 s once per process until then).
 
 Exit 1 when a median misses its target.
 
-usage: python benchmarks/startup.py [--runs 5] [--no-bytecode]
+usage: python benchmarks/startup.py [--runs 5]
 """
 
 import argparse
@@ -65,7 +64,7 @@ print(loaded, time.perf_counter() - began - result.solver["time_s"])
 
 
 ENVIRONMENT = {name: value for name, value in os.environ.items() if name != "PYTHONDONTWRITEBYTECODE"}
-"""The commands' environment: the bytecode cache on (``main`` turns it off for ``--no-bytecode``)."""
+"""The commands' environment: the bytecode cache on."""
 
 
 def wall(command: list[str]) -> float:
@@ -101,12 +100,7 @@ def report(label: str, value: float, target: float, over: list[str]) -> None:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--runs", type=int, default=5, help="runs of each command (the median is reported)")
-    parser.add_argument("--no-bytecode", action="store_true",
-                        help="run every command with PYTHONDONTWRITEBYTECODE=1 (each recompiles this package)")
-    options = parser.parse_args()
-    runs = options.runs
-    if options.no_bytecode:
-        ENVIRONMENT["PYTHONDONTWRITEBYTECODE"] = "1"
+    runs = parser.parse_args().runs
     over: list[str] = []
     floors: list[float] = []
     print(f"{'figure (median of ' + str(runs) + ' runs, s)':58} {'value':>8} {'target':>8}")

@@ -13,7 +13,7 @@ below runs here), with these functions timed (each one's time less that of the o
 * ``SQP other``: ``optim.solve`` less all of the above (its line search, merit, Hessian updates, KKT tests);
 * ``other``: the rest of the call (starts, embedding, records, the output's samples).
 
-usage: python benchmarks/time_split.py [--cases 3:0.7,6:1.2] [--robot table3]
+usage: python benchmarks/time_split.py [--cases 3:0.7,6:1.2] [--robot table3] [--phase-one slsqp]
 The default cases are the six headline cases of ``benchmarks/paper_cases.py``. The split is of the calls in turn:
 ``optimize``'s default runs the starts side by side, and its wall time is then less than the sum.
 """
@@ -76,9 +76,12 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--cases", default=CASES, help="gait:speed pairs, comma-separated")
     parser.add_argument("--robot", default="table3")
+    parser.add_argument("--phase-one", choices=("optim", "slsqp"), default="optim",
+                        help="phase 1's engine under the default solver (slsqp: SciPy's SLSQP, as before issue 30)")
     arguments = parser.parse_args()
     split = Split()
     optimize_module = sys.modules["biped_gaits.optimize"]
+    optimize_module._PHASE_ONE["optim"] = optimize_module._PHASE_ONE[arguments.phase_one]
     split.wrap(biped_gaits.problem, "half_step", "evaluations")
     split.wrap(biped_gaits.refinement, "half_step", "dense checks")
     split.wrap(optim.sqp, "solve_qp", "QPs")
