@@ -546,6 +546,11 @@ def optimize(
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     board = Board([*names, REFINEMENT], progress) if progress else None
     settings = _Settings(solver, exact, max_iter, tol, board)
+    if solver == "slsqp":
+        # Before the limit below, which applies to the BLAS libraries loaded by then: SLSQP's (SciPy's) would
+        # otherwise run on every core's threads in a process that had not imported SciPy yet, and its rounding, so
+        # its path and its optimum to 1e-6, would depend on what the process did before.
+        import scipy.optimize  # noqa: F401
     with threadpool_limits(limits=1, user_api="blas"):  # inside the timed call: its first use takes 0.1 s
         attempts = run_all([partial(_from_start, problem, base, name, settings, start, flat) for name in names],
                            default_workers(len(names)) if workers is None else workers)
