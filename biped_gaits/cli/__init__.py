@@ -31,7 +31,8 @@ EPILOG = """examples:
 
 Gaits (Table 1 of the paper): 1 flat foot + impact, 2 flat foot impactless, 3 flat foot + finite double
 support, 4 toe rotation + impact, 5 toe rotation impactless, 6 toe rotation + finite double support.
-Exit code 0 when the result is optimal (check: consistent), 1 when it is not, 2 on bad input, 130 on Ctrl-C."""
+Exit code 0 when the result is optimal (check: consistent), 1 when it is not, 2 on bad input, 3 when a sweep's
+worker process died, 130 on Ctrl-C."""
 NEGATIVE_VALUE = re.compile(r"^-\.?\d")
 """A value that starts like a negative number (``-0.4:1.2:0.2``), which argparse would take for an option."""
 

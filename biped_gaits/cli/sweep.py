@@ -54,7 +54,7 @@ def add(commands: Commands) -> None:
 
 
 def run(arguments: argparse.Namespace) -> int:
-    """Run the sweep with a progress bar; print each gait's optimal speeds; 130 on Ctrl-C."""
+    """Run the sweep with a progress bar; print each gait's optimal speeds; 130 on Ctrl-C, 3 if a worker died."""
     from tqdm import tqdm
 
     from ..store import INDEX, Store
