@@ -92,7 +92,7 @@ class LawsonHanson {
       const double value = a_.col(j).tail(below).dot(b_.tail(below));
       if (value > noise * norms_[j]) dual[k] = value;
     }
-    Vector essential(below > 1 ? below - 1 : 0), trial_rhs;
+    Vector essential(below > 1 ? below - 1 : 0), trial_rhs, workspace(1);  // a reflection applied to one column
     double tau = 0.0, beta = 0.0;
     while (true) {
       Index best = -1;
@@ -105,14 +105,12 @@ class LawsonHanson {
       const double in_span = a_.col(j).head(passive_).norm();
       if ((in_span + INDEPENDENCE_FACTOR * std::abs(beta)) - in_span > 0.0) {
         trial_rhs = b_;
-        std::vector<double> workspace(1);
         trial_rhs.tail(below).applyHouseholderOnTheLeft(essential, tau, workspace.data());
         if (trial_rhs[passive_] / beta > 0.0) {
           b_ = std::move(trial_rhs);
           std::swap(order_[static_cast<size_t>(best)], order_[static_cast<size_t>(passive_)]);
-          Vector work(1);
           for (Index k = passive_ + 1; k < n; ++k) {
-            a_.col(column(k)).tail(below).applyHouseholderOnTheLeft(essential, tau, work.data());
+            a_.col(column(k)).tail(below).applyHouseholderOnTheLeft(essential, tau, workspace.data());
           }
           a_(passive_, j) = beta;
           a_.col(j).tail(below - 1).setZero();
