@@ -1,4 +1,4 @@
-# The compiled evaluation core, biped_gaits._core: C++ against the Pinocchio that the `pin` wheel ships
+# The compiled evaluation core, biped_gaits.motion._core: C++ against the Pinocchio that the `pin` wheel ships
 # (headers, libraries and CMake files under its cmeel.prefix), Eigen from `cmeel-eigen`.
 cmake_minimum_required(VERSION 3.18)
 project(biped_gaits_core LANGUAGES NONE)
@@ -38,7 +38,7 @@ endif()
 find_path(PINOCCHIO_INCLUDE pinocchio/multibody.hpp PATHS ${CMEEL_PREFIXES} PATH_SUFFIXES include
           NO_DEFAULT_PATH REQUIRED)
 
-file(GLOB CORE_SOURCES CONFIGURE_DEPENDS core/src/*.cpp)
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/src/*.cpp)
 Python_add_library(_core MODULE WITH_SOABI core/bindings/module.cpp ${CORE_SOURCES})
 target_include_directories(_core PRIVATE core/include ${PINOCCHIO_INCLUDE} ${EIGEN_INCLUDE})
 target_compile_definitions(_core PRIVATE BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_LIMIT_VECTOR_SIZE=30
@@ -46,8 +46,8 @@ target_compile_definitions(_core PRIVATE BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_
                            PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION)
 target_link_libraries(_core PRIVATE ${WHEEL_LIBRARIES} Python::NumPy)
 # The wheel's libraries sit in site-packages/cmeel.prefix/lib, beside site-packages/biped_gaits/_core.so.
-set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN/../cmeel.prefix/lib" BUILD_WITH_INSTALL_RPATH ON)
-install(TARGETS _core LIBRARY DESTINATION biped_gaits)
+set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN/../../cmeel.prefix/lib" BUILD_WITH_INSTALL_RPATH ON)
+install(TARGETS _core LIBRARY DESTINATION biped_gaits/motion)
 
 # biped_gaits.optim._linalg: optim's non-negative least squares and triangular solves (Eigen, no Pinocchio).
 Python_add_library(_linalg MODULE WITH_SOABI core/optim/linalg.cpp)

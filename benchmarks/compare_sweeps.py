@@ -18,7 +18,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from biped_gaits.store import INDEX, Store
+from biped_gaits.study.store import INDEX, Store
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from biped_gaits.optimize import optimize
-from biped_gaits.sweeps import sweep
+from biped_gaits.solve.optimize import optimize
+from biped_gaits.study.sweeps import sweep
 
 CASES = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
 METHODS = {"optim-exact": ("optim", "exact"), "slsqp-exact": ("slsqp", "exact"),

@@ -1,4 +1,4 @@
-"""How long a toe rotation to embed in the flat-foot optimum (``biped_gaits.starts.EMBEDDED_ROTATIONS``).
+"""How long a toe rotation to embed in the flat-foot optimum (``biped_gaits.solve.starts.EMBEDDED_ROTATIONS``).
 
 For each case, the flat-foot gait's optimum at the same speed (``optimize(..., starts=["homotopy"])``) gets a
 toe rotation of each (duration s, end pitch rad) in turn, and the toe gait is solved from there
@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 from biped_gaits import GaitProblem, load_robot, optimize
-from biped_gaits.starts import FLAT_FOOT_GAIT, embedded_rotation
+from biped_gaits.solve.starts import FLAT_FOOT_GAIT, embedded_rotation
 
 
 def main() -> int:

@@ -33,8 +33,9 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from biped_gaits import Biped, GaitProblem, compiled, load_robot, optimize
-from biped_gaits.gaits import half_step
+from biped_gaits import Biped, GaitProblem, load_robot, optimize
+from biped_gaits.motion import compiled
+from biped_gaits.motion.gaits import half_step
 from biped_gaits.options import GaitOptions
 
 SPEEDS = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}

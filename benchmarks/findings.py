@@ -16,7 +16,7 @@ from pathlib import Path
 from biped_gaits.viz.sweep_figures import best_gait_per_speed, optimal_by_gait
 
 from biped_gaits import optimize
-from biped_gaits.store import Store
+from biped_gaits.study.store import Store
 
 PAPER_CASES = {  # gait: (speed m/s, cost N² m s, T s, d m)
     1: (0.5, 697.0, 0.46, 0.23), 2: (0.4, 1247.0, 0.48, 0.191), 3: (0.7, 1557.0, 0.563, 0.394),

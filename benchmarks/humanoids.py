@@ -18,10 +18,10 @@ import warnings
 from pathlib import Path
 
 from biped_gaits import load_robot
+from biped_gaits.audit.verify import check_result
 from biped_gaits.errors import BipedGaitsWarning
-from biped_gaits.optimize import optimize
-from biped_gaits.reduction import reduce
-from biped_gaits.verify import check_result
+from biped_gaits.reduction.pipeline import reduce
+from biped_gaits.solve.optimize import optimize
 
 ROBOTS = {"talos": ("talos_full_v2_box", {}), "romeo": ("romeo", {}), "icub": ("icub", {}), "g1": ("g1", {}),
           "alexander": ("alexander", {}),

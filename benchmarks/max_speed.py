@@ -12,9 +12,9 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from biped_gaits.optimize import optimize
-from biped_gaits.result import GaitResult
-from biped_gaits.sweeps import max_speed
+from biped_gaits.solve.optimize import optimize
+from biped_gaits.solve.result import GaitResult
+from biped_gaits.study.sweeps import max_speed
 
 REFERENCE = Path(__file__).resolve().parents[1] / "tests" / "data"
 

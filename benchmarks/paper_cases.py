@@ -12,7 +12,7 @@ import argparse
 import statistics
 from pathlib import Path
 
-from biped_gaits.optimize import optimize
+from biped_gaits.solve.optimize import optimize
 
 CASES = [(1, 0.5), (2, 0.4), (3, 0.7), (4, 1.2), (5, 1.2), (6, 1.2)]
 CHECK_SAMPLES = 210

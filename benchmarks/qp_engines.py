@@ -32,15 +32,20 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from biped_gaits.optim.options import QP_SOLVERS
 
 from biped_gaits import load_robot, optim
-from biped_gaits.optimize import FEASIBILITY_TOLERANCE, PHASE_ONE_ITERATIONS, _largest_violation, smallest_violation
-from biped_gaits.problem import GaitProblem
+from biped_gaits.solve.optimize import (
+    FEASIBILITY_TOLERANCE,
+    PHASE_ONE_ITERATIONS,
+    _largest_violation,
+    smallest_violation,
+)
+from biped_gaits.solve.problem import GaitProblem
 from tests.optim.hs_problems import LIBRARY
 
 CASES = ((1, 0.5), (2, 0.4), (3, 0.7), (4, 1.2), (5, 1.2), (6, 1.2))
 """(gait, speed in m/s) of the headline cases, table3."""
 SOLVE_OPTIONS: dict[str, Any] = {"tol": 1e-6, "max_iter": 300, "feasibility_tol": FEASIBILITY_TOLERANCE * 1e-2,
                                  "hessian_scaling": False}
-"""The options ``biped_gaits.optimize._solve`` gives ``optim.solve`` with exact derivatives."""
+"""The options ``biped_gaits.solve.optimize._solve`` gives ``optim.solve`` with exact derivatives."""
 COST_RTOL = 1e-3
 """Largest relative cost difference between the engines that counts as the same optimum."""
 HS_TOL = 1e-8
@@ -78,7 +83,7 @@ def pose(gait: int, speed: float) -> tuple[optim.Problem, np.ndarray]:
 
 
 def solve(nlp: optim.Problem, y0: np.ndarray, engine: str) -> Run:
-    """``biped_gaits.optimize._solve``'s call of ``optim.solve``, with ``qp_solver=engine``."""
+    """``biped_gaits.solve.optimize._solve``'s call of ``optim.solve``, with ``qp_solver=engine``."""
     result = optim.solve(nlp, y0, qp_solver=engine, **SOLVE_OPTIONS)
     return Run(result.status, result.nit, result.fun, result.qp_time_s, result.time_s)
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from biped_gaits.viz.figures import stick_diagram
 
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.result import GaitResult
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -15,12 +15,12 @@ import argparse
 
 import numpy as np
 
-from biped_gaits.biped import load_robot
-from biped_gaits.optimize import optimize
 from biped_gaits.options import GaitOptions
-from biped_gaits.problem import GaitProblem
-from biped_gaits.refinement import dense_check
-from biped_gaits.result import GaitResult
+from biped_gaits.robot.biped import load_robot
+from biped_gaits.solve.optimize import optimize
+from biped_gaits.solve.problem import GaitProblem
+from biped_gaits.solve.refinement import dense_check
+from biped_gaits.solve.result import GaitResult
 
 HEADLINE = [("table3", 1, 0.5), ("table3", 2, 0.4), ("table3", 3, 0.7), ("table3", 4, 1.2), ("table3", 5, 1.2),
             ("table3", 6, 1.2)]

@@ -17,7 +17,7 @@ import warnings
 
 from biped_gaits import optimize
 from biped_gaits.errors import BipedGaitsWarning
-from biped_gaits.explanations import explain_problem, problem_of, resolve_with_limit
+from biped_gaits.solve.explanations import explain_problem, problem_of, resolve_with_limit
 
 CASES = [("table3", 1, 0.5), ("table3", 3, 0.7), ("table3", 4, 1.2), ("table3", 6, 1.2),
          ("rabbit", 1, 0.6), ("rabbit", 2, 0.5), ("rabbit", 4, 1.0), ("rabbit", 5, 0.8),

@@ -1,6 +1,6 @@
 """Which start finds the best optimum, and does the default portfolio reach it?
 
-For each case, every start of ``biped_gaits.starts.PORTFOLIO`` alone, continuation from the best optimum at
+For each case, every start of ``biped_gaits.solve.starts.PORTFOLIO`` alone, continuation from the best optimum at
 ``v - 0.1`` and at ``v + 0.3`` (each found by the default portfolio there), and the default ``optimize`` call.
 The best cost any of them reaches is the reference; the default must come within 1 % of it.
 
@@ -19,8 +19,8 @@ import time
 import numpy as np
 
 from biped_gaits import load_robot, optimize
-from biped_gaits.problem import GaitProblem
-from biped_gaits.starts import PORTFOLIO, applicable
+from biped_gaits.solve.problem import GaitProblem
+from biped_gaits.solve.starts import PORTFOLIO, applicable
 
 HEADLINE = ["table3:1@0.5", "table3:2@0.4", "table3:3@0.7", "table3:4@1.2", "table3:5@1.2", "table3:6@1.2"]
 MORE = ["table3:1@0.3", "table3:4@0.4", "table3:6@0.8", "table3:5@1.5",

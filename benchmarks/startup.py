@@ -9,7 +9,7 @@ Every figure is the median over --runs fresh interpreters, each run of a command
   minus the floor (target: at most 0.2 s), for gait 2 at 0.4 m/s, gait 6 at 1.2 m/s and a user URDF (table3's
   files copied under another name, loaded by path: every check of a user's URDF runs);
 - in a process that has imported Pinocchio: the first ``optimize`` call's wall time minus its ``time_s``
-  (target 0.2 s), and ``load_robot`` of a shipped robot and of a user URDF, the import of ``biped_gaits.biped``
+  (target 0.2 s), and ``load_robot`` of a shipped robot and of a user URDF, the import of ``biped_gaits.robot.biped``
   included (target 0.1 s each).
 
 Every command runs as a user's would: with the bytecode cache on (an installed package has its ``.pyc`` files;

@@ -1,6 +1,6 @@
 """The study: the six gaits of each robot over walking speed, with a report per robot, timed.
 
-``biped_gaits.sweeps.sweep_robots`` over 0.1, 0.2, ... m/s for every robot in one pool of worker processes (each
+``biped_gaits.study.sweeps.sweep_robots`` over 0.1, 0.2, ... m/s for every robot in one pool of worker processes (each
 gait until a certified infeasible speed or two failed speeds in a row past an optimal one, the consistency pass,
 then its largest speed refined by bisection to --resolution), into OUT/ROBOT (resumable: rerun to continue);
 then ``viz.report.write_report`` into DOCS/ROBOT (REPORT.md, PNG and SVG figures) with the store's index.json
@@ -19,8 +19,8 @@ from pathlib import Path
 from biped_gaits.viz.report import write_report
 
 from biped_gaits.options import PORTFOLIO_EVERY
-from biped_gaits.store import Store
-from biped_gaits.sweeps import parse_speeds, sweep_robots
+from biped_gaits.study.store import Store
+from biped_gaits.study.sweeps import parse_speeds, sweep_robots
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--robots", default="table3,phema,rabbit")

@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 from biped_gaits import optimize, sweep
-from biped_gaits.sweeps import parse_speeds
+from biped_gaits.study.sweeps import parse_speeds
 
 CASES = {
     'README: sweep("table3", gaits=[1, 4], speeds=[0.4, 0.8, 1.2])': ([1, 4], [0.4, 0.8, 1.2]),

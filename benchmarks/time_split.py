@@ -29,9 +29,9 @@ from typing import Any
 
 import biped_gaits.optim.sqp
 
-import biped_gaits.optimize  # the module, below (the package's ``optimize`` is the function)
-import biped_gaits.problem
-import biped_gaits.refinement
+import biped_gaits.solve.optimize  # the module, below (the package's ``optimize`` is the function)
+import biped_gaits.solve.problem
+import biped_gaits.solve.refinement
 from biped_gaits import optim, optimize
 
 CASES = "1:0.5,2:0.4,3:0.7,4:1.2,5:1.2,6:1.2"
@@ -80,10 +80,10 @@ def main() -> int:
                         help="phase 1's engine under the default solver (slsqp: SciPy's SLSQP, as before issue 30)")
     arguments = parser.parse_args()
     split = Split()
-    optimize_module = sys.modules["biped_gaits.optimize"]
+    optimize_module = sys.modules["biped_gaits.solve.optimize"]
     optimize_module._PHASE_ONE["optim"] = optimize_module._PHASE_ONE[arguments.phase_one]
-    split.wrap(biped_gaits.problem, "half_step", "evaluations")
-    split.wrap(biped_gaits.refinement, "half_step", "dense checks")
+    split.wrap(biped_gaits.solve.problem, "half_step", "evaluations")
+    split.wrap(biped_gaits.solve.refinement, "half_step", "dense checks")
     split.wrap(optim.sqp, "solve_qp", "QPs")
     split.wrap(optim.sqp, "solve_elastic", "QPs")
     split.wrap(optimize_module, "smallest_violation", "phase 1")

@@ -5,18 +5,18 @@ The calls of a session: ``load_robot``, ``optimize`` (one gait at one speed, a `
 ``explain`` (what limits an optimal gait, and what each limit costs), and ``GaitProblem`` (the nonlinear program
 itself, for another solver).
 
-The names are imported when first used (Pinocchio and SciPy take most of a second), so ``import biped_gaits``
-and the command line's ``--help`` start at once. ``biped_gaits.optimize`` is the function, also after
-``import biped_gaits.optimize`` (its module); ``biped_gaits.sweep`` is defined in ``biped_gaits.sweeps``,
-``biped_gaits.explain`` in ``biped_gaits.explanations``.
-``dir(biped_gaits)`` lists the API alone (``__all__``).
+The package is a house of wings, each importing only those below it (``docs/architecture.md``): ``robot`` and
+``reduction``, then ``motion`` (what a half step is and costs), ``solve`` (the problem, its starts, ``optimize``,
+the result), ``audit`` and ``study`` (sweeps), and ``cli`` on top; ``optim`` (the SQP) and ``viz`` (figures,
+playback) beside them.
+
+The names are imported when first used (Pinocchio takes most of a second), so ``import biped_gaits`` and the
+command line's ``--help`` start at once. ``dir(biped_gaits)`` lists the API alone (``__all__``).
 """
 
 from __future__ import annotations
 
 import importlib
-import sys
-import types
 from typing import TYPE_CHECKING, Any
 
 from .errors import (
@@ -36,17 +36,17 @@ from .errors import (
 )
 
 if TYPE_CHECKING:
-    from .biped import Biped, load_robot, shipped_robots
-    from .explanations import explain
-    from .optimize import optimize
-    from .problem import GaitProblem
-    from .result import GaitResult
-    from .sweeps import sweep
-    from .verify import check_result
+    from .audit.verify import check_result
+    from .robot.biped import Biped, load_robot, shipped_robots
+    from .solve.explanations import explain
+    from .solve.optimize import optimize
+    from .solve.problem import GaitProblem
+    from .solve.result import GaitResult
+    from .study.sweeps import sweep
 
-LAZY = {"Biped": "biped", "load_robot": "biped", "shipped_robots": "biped", "optimize": "optimize",
-        "GaitProblem": "problem", "GaitResult": "result", "sweep": "sweeps", "check_result": "verify",
-        "explain": "explanations"}
+LAZY = {"Biped": "robot.biped", "load_robot": "robot.biped", "shipped_robots": "robot.biped",
+        "optimize": "solve.optimize", "GaitProblem": "solve.problem", "GaitResult": "solve.result",
+        "sweep": "study.sweeps", "check_result": "audit.verify", "explain": "solve.explanations"}
 """The root API imported on first use: name to the module that defines it."""
 
 __all__ = [
@@ -87,18 +87,3 @@ def __getattr__(name: str) -> Any:
 def __dir__() -> list[str]:
     return sorted(__all__)
 
-
-class _Package(types.ModuleType):
-    """The package, whose function ``optimize`` stays itself when its module ``biped_gaits.optimize`` is imported.
-
-    Importing a submodule sets the package's attribute of that name to the module (``import biped_gaits.optimize``
-    would make ``biped_gaits.optimize`` the module); here it is set to the module's function of the same name.
-    """
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        if isinstance(value, types.ModuleType) and LAZY.get(name) == name:
-            value = getattr(value, name)
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package

@@ -13,9 +13,9 @@ JointRange = tuple[str, float | None, float | None]
 """``(joint, lower, upper)``, rad: a URDF joint name or a role (``hip``, ``knee``, ``ankle``: both legs); a
 ``None`` end keeps the URDF's."""
 DEFAULT_STARTS = 2
-"""How many starts ``optimize`` tries by default (the first of ``biped_gaits.starts.ordered``)."""
+"""How many starts ``optimize`` tries by default (the first of ``biped_gaits.solve.starts.ordered``)."""
 PORTFOLIO_EVERY = 1
-"""A sweep (``biped_gaits.sweeps.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
+"""A sweep (``biped_gaits.study.sweeps.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
 every ``PORTFOLIO_EVERY``-th speed from there (1, the default: at every speed; 0: at the anchor only), each start
 alone, beside the continuation of the optima it carries; and wherever none of those ends optimal. With the default
 starts at every speed, a sweep's result at a speed is at most ``optimize``'s default cost there (with every 2nd

@@ -14,7 +14,7 @@ from importlib import resources
 from pathlib import Path
 
 import biped_gaits
-from biped_gaits.explanations import format_explanation
+from biped_gaits.solve.explanations import format_explanation
 
 ROBOT, GAIT, SPEED = "table3", 1, 0.5  # a shipped robot, gait 1 (flat foot + impact), m/s
 RAISE = 0.05  # raise the chosen limit by 5 %

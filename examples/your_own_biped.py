@@ -9,7 +9,7 @@ from pathlib import Path
 from biped_gaits.viz import export_html
 
 from biped_gaits import load_robot
-from biped_gaits.optimize import optimize
+from biped_gaits.solve.optimize import optimize
 
 out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/your_own_biped")
 out.mkdir(parents=True, exist_ok=True)

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from biped_gaits import compiled, load_robot
+from biped_gaits import load_robot
+from biped_gaits.motion import compiled
 
 SEED = 20261213
 

@@ -4,8 +4,8 @@ from pathlib import Path
 
 import pytest
 
-from biped_gaits.result import GaitResult
-from biped_gaits.verify import Check, check_result
+from biped_gaits.audit.verify import Check, check_result
+from biped_gaits.solve.result import GaitResult
 
 GRID_STRIDE = 11
 """Reference files hold 210 samples per phase: the 20-point optimization grid is every 11th."""

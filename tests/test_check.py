@@ -5,10 +5,10 @@ import re
 from pathlib import Path
 
 from biped_gaits import check_result
+from biped_gaits.audit.verify import PHYSICS_TOLERANCES, Check
 from biped_gaits.cli import main
 from biped_gaits.options import GaitOptions
-from biped_gaits.result import GaitResult
-from biped_gaits.verify import PHYSICS_TOLERANCES, Check
+from biped_gaits.solve.result import GaitResult
 
 DATA = Path(__file__).parent / "data"
 
@@ -66,7 +66,7 @@ def test_a_force_moved_off_the_toe_is_caught(tmp_path, capsys):
 
 def test_a_denser_resampling_shows_the_violations_between_grid_points(capsys):
     """Talos's gait 1 of an earlier release, optimized on its grid alone, dips under the clearance between the
-    grid's points; a reference of this release, refined (``biped_gaits.refinement``), holds there too."""
+    grid's points; a reference of this release, refined (``biped_gaits.solve.refinement``), holds there too."""
     assert main(["check", str(DATA / "talos_sagittal_gait1_0.8.json"), "--samples", "40"]) == 0
     out = capsys.readouterr().out
     assert "40 samples in its phases" in out

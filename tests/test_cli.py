@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from biped_gaits.cli import main
-from biped_gaits.result import GaitResult
-from biped_gaits.store import Store, result_name
+from biped_gaits.solve.result import GaitResult
+from biped_gaits.study.store import Store, result_name
 
 DATA = Path(__file__).parent / "data"
 REFERENCE = DATA / "table3_gait1_0.5.json"
@@ -24,8 +24,8 @@ def no_solve(monkeypatch):
     def refuse(*args, **kwargs):
         raise AssertionError("the work started before the bad input was refused")
 
-    monkeypatch.setattr(importlib.import_module("biped_gaits.optimize"), "optimize", refuse)  # run() imports it
-    monkeypatch.setattr(importlib.import_module("biped_gaits.sweeps"), "optimize", refuse)
+    monkeypatch.setattr(importlib.import_module("biped_gaits.solve.optimize"), "optimize", refuse)  # run() imports it
+    monkeypatch.setattr(importlib.import_module("biped_gaits.study.sweeps"), "optimize", refuse)
 
 
 @pytest.fixture
@@ -76,7 +76,7 @@ def not_optimal(path: Path) -> GaitResult:
 @pytest.mark.parametrize("force", [False, True])
 def test_an_optimal_result_is_not_replaced_by_one_that_is_not_without_force(places, monkeypatch, capsys, force):
     shutil.copy(REFERENCE, places / "keep.json")
-    monkeypatch.setattr(importlib.import_module("biped_gaits.optimize"), "optimize",
+    monkeypatch.setattr(importlib.import_module("biped_gaits.solve.optimize"), "optimize",
                         lambda *a, **k: not_optimal(REFERENCE))
     assert main(["optimize", "--gait", "1", "--speed", "0.5", "--out", "keep.json"] + ["--force"] * force) == 1
     err = capsys.readouterr().err.strip().splitlines()
@@ -86,7 +86,7 @@ def test_an_optimal_result_is_not_replaced_by_one_that_is_not_without_force(plac
 
 def test_a_result_that_is_not_optimal_replaces_one_that_is_not_either(places, monkeypatch):
     not_optimal(REFERENCE).save(places / "failed.json")
-    monkeypatch.setattr(importlib.import_module("biped_gaits.optimize"), "optimize",
+    monkeypatch.setattr(importlib.import_module("biped_gaits.solve.optimize"), "optimize",
                         lambda *a, **k: not_optimal(REFERENCE))
     assert main(["optimize", "--gait", "1", "--speed", "0.5", "--out", "failed.json"]) == 1
     assert GaitResult.load(places / "failed.json").status == "infeasible"
@@ -117,7 +117,7 @@ def test_the_progress_bar_counts_results_and_ends_at_their_number(places, monkey
         progress(4, 30)
         return results
 
-    monkeypatch.setattr(importlib.import_module("biped_gaits.sweeps"), "sweep", fake_sweep)
+    monkeypatch.setattr(importlib.import_module("biped_gaits.study.sweeps"), "sweep", fake_sweep)
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True)  # the bar shows on a terminal only
     assert main(["sweep", "--gaits", "1,2,3,4,5,6", "--speeds", "0.4:1.2:0.1"]) == 0
     captured = capsys.readouterr()
@@ -128,7 +128,7 @@ def test_the_progress_bar_counts_results_and_ends_at_their_number(places, monkey
 
 def test_the_index_records_the_sweep(places):
     from biped_gaits import load_robot
-    from biped_gaits.store import sweep_record
+    from biped_gaits.study.store import sweep_record
 
     store = Store(places / "s", sweep_record(load_robot("table3"), [1, 4], [0.4, 0.8], {"output_samples": 5}))
     store.claim()

@@ -1,4 +1,4 @@
-"""The compiled core (``biped_gaits._core``) against the Python reference: every value and Jacobian entry.
+"""The compiled core (``biped_gaits.motion._core``) against the Python reference: every value and Jacobian entry.
 
 Three robots, six gaits, at a kinematic start, a perturbed start and (table3) the shipped optima, with both
 evaluations of the same ``GaitProblem``; to ``RELATIVE`` of each entry's magnitude (at least 1).
@@ -9,11 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from biped_gaits import GaitProblem, compiled, load_robot
+from biped_gaits import GaitProblem, load_robot
 from biped_gaits.errors import InvalidInput
+from biped_gaits.motion import compiled
 from biped_gaits.options import GaitOptions
-from biped_gaits.problem import KinematicShape
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.problem import KinematicShape
+from biped_gaits.solve.result import GaitResult
 
 RELATIVE = 1e-10
 """Largest difference between the two evaluations, relative to max(1, |reference|)."""

@@ -6,14 +6,14 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from biped_gaits import charts, contact, derivatives, dynamics
-from biped_gaits.biped import load_robot
-from biped_gaits.gaits import half_step
+from biped_gaits.motion import charts, contact, derivatives, dynamics
+from biped_gaits.motion.gaits import half_step
+from biped_gaits.motion.phases import double_support, flat_foot, toe_rotation
+from biped_gaits.motion.quadrature import PhaseGrid, simpson_weights
 from biped_gaits.options import GaitOptions
-from biped_gaits.phases import double_support, flat_foot, toe_rotation
-from biped_gaits.problem import GaitProblem
-from biped_gaits.quadrature import PhaseGrid, simpson_weights
-from biped_gaits.result import GaitResult
+from biped_gaits.robot.biped import load_robot
+from biped_gaits.solve.problem import GaitProblem
+from biped_gaits.solve.result import GaitResult
 
 pytestmark = pytest.mark.usefixtures("both_evaluations")  # the finite differences hold for both
 

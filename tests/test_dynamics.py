@@ -4,8 +4,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from biped_gaits import charts, contact, dynamics, load_robot
-from biped_gaits.paper_robots import PAPER_ROBOTS
+from biped_gaits import load_robot
+from biped_gaits.motion import charts, contact, dynamics
+from biped_gaits.robot.paper_robots import PAPER_ROBOTS
 from tests.toe_chain import ToeChain
 
 pytestmark = pytest.mark.usefixtures("both_evaluations")  # the finite differences hold for both

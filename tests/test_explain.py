@@ -12,10 +12,10 @@ import pytest
 
 import biped_gaits
 from biped_gaits.cli import main
-from biped_gaits.explanations import explain_problem, problem_of, resolve_with_limit
-from biped_gaits.gaits import half_step
-from biped_gaits.limits import KINDS, binding_statement, bound_limits, inequality_rows, limits, with_limit
-from biped_gaits.result import GaitResult
+from biped_gaits.motion.gaits import half_step
+from biped_gaits.motion.limits import KINDS, binding_statement, bound_limits, inequality_rows, limits, with_limit
+from biped_gaits.solve.explanations import explain_problem, problem_of, resolve_with_limit
+from biped_gaits.solve.result import GaitResult
 
 DATA = Path(__file__).parent / "data"
 RELAX = 0.01

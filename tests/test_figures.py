@@ -12,7 +12,7 @@ from biped_gaits.viz.sweep_figures import cost_speed_figure
 from matplotlib.collections import PolyCollection
 from matplotlib.colors import to_rgba
 
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.result import GaitResult
 
 DATA = Path(__file__).parent / "data"
 

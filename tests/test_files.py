@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from biped_gaits.files import result_stem, speed_label, write_atomically
-from biped_gaits.result import GaitResult
-from biped_gaits.store import Store, result_name
+from biped_gaits.solve.result import GaitResult
+from biped_gaits.study.store import Store, result_name
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"

@@ -1,4 +1,4 @@
-"""``biped_gaits.forks``: calls side by side on forked processes, in order, their errors raised here."""
+"""``biped_gaits.solve.forks``: calls side by side on forked processes, in order, their errors raised here."""
 
 import os
 import threading
@@ -6,7 +6,7 @@ import threading
 import pytest
 
 from biped_gaits.errors import InvalidInput
-from biped_gaits.forks import can_fork, checked_workers, default_workers, run_all
+from biped_gaits.solve.forks import can_fork, checked_workers, default_workers, run_all
 
 pytestmark = pytest.mark.skipif(not can_fork(), reason="forks on Linux only")
 

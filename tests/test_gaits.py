@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 
 from biped_gaits import InvalidInput, UnknownGait
-from biped_gaits.gaits import half_step, layout
-from biped_gaits.optimize import optimize
+from biped_gaits.motion.gaits import half_step, layout
+from biped_gaits.motion.polynomials import cubic, quartic
 from biped_gaits.options import GaitOptions
-from biped_gaits.polynomials import cubic, quartic
-from biped_gaits.problem import GaitProblem
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.optimize import optimize
+from biped_gaits.solve.problem import GaitProblem
+from biped_gaits.solve.result import GaitResult
 from tests.recheck import PERIODICITY_TOLERANCE, assert_rechecked
 
 DATA = Path(__file__).parent / "data"
@@ -92,7 +92,7 @@ def test_a_start_without_time_law_fails_honestly_and_still_saves(tmp_path, monke
     """Gait 4 at 0.3 m/s from the kinematic guess of the default step (its step not lengthened): the toe rotation
     has no time law there (torques ~1e24 N m), no QP can be solved; the result says so, is not called infeasible,
     and is a valid JSON file (no KKT error)."""
-    monkeypatch.setattr("biped_gaits.problem.MAX_GUESS_STEP", 0.0)
+    monkeypatch.setattr("biped_gaits.solve.problem.MAX_GUESS_STEP", 0.0)
     result = optimize("table3", 4, 0.3, output_samples=5, starts=["kinematic"])
     assert result.status == "failed" and "no time law" in result.message
     assert result.solver["kkt_error"] is None

@@ -6,7 +6,7 @@ from pathlib import Path
 from biped_gaits.viz.limit_tables import UNRECORDED, headline_cost_lines, max_speed_lines
 
 import biped_gaits
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.result import GaitResult
 
 DATA = Path(__file__).parent / "data"
 

@@ -10,13 +10,14 @@ from pathlib import Path
 
 import pytest
 
-from biped_gaits import load_robot, mujoco_check
+from biped_gaits import load_robot
+from biped_gaits.audit import mujoco_check
+from biped_gaits.audit.mujoco_check import TOLERANCES, check_with_mujoco
 from biped_gaits.cli import main
 from biped_gaits.errors import RobotDescriptionWarning
-from biped_gaits.gaits import sampled_half_step
-from biped_gaits.mujoco_check import TOLERANCES, check_with_mujoco
-from biped_gaits.problem import GaitProblem
-from biped_gaits.result import GaitResult, phase_records, robot_record, transition_records
+from biped_gaits.motion.gaits import sampled_half_step
+from biped_gaits.solve.problem import GaitProblem
+from biped_gaits.solve.result import GaitResult, phase_records, robot_record, transition_records
 
 DATA = Path(__file__).parent / "data"
 RESULTS = sorted(DATA.glob("*.json"))

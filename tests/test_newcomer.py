@@ -14,11 +14,11 @@ from pathlib import Path
 
 import pytest
 
-from biped_gaits import compiled
+from biped_gaits.audit.verify import Check
 from biped_gaits.cli import main, parser
 from biped_gaits.errors import RobotDescriptionError
-from biped_gaits.result import GaitResult
-from biped_gaits.verify import Check
+from biped_gaits.motion import compiled
+from biped_gaits.solve.result import GaitResult
 
 ROOT = Path(__file__).resolve().parents[1]
 REFERENCE = ROOT / "tests" / "data" / "table3_gait1_0.5.json"
@@ -34,7 +34,7 @@ def here(tmp_path, monkeypatch):
 @pytest.fixture
 def solved(monkeypatch):
     """``optimize`` replaced by the reference result (gait 1 at 0.5 m/s on table3): no solve."""
-    module = importlib.import_module("biped_gaits.optimize")
+    module = importlib.import_module("biped_gaits.solve.optimize")
     monkeypatch.setattr(module, "optimize", lambda *a, **k: GaitResult.load(REFERENCE))
 
 
@@ -102,7 +102,7 @@ def test_the_leading_start_is_read_across_forked_processes():
     """Point 7: a start running in a forked child posts to the board; the parent shows the leading start."""
     import multiprocessing
 
-    from biped_gaits.live import Board
+    from biped_gaits.solve.live import Board
 
     shown = []
     board = Board(["homotopy", "kinematic"], shown.append)
@@ -184,7 +184,7 @@ def test_check_gives_a_verdict_that_puts_physics_and_constraints_apart(here, mon
     """Point 14: a result whose physics holds but whose constraints fail gets a verdict saying so, and exit 1."""
     replace(GaitResult.load(REFERENCE), status="infeasible", message="too fast").save(here / "fast.json")
     failing = Check(violations={"torque": -0.1, "clearance": 0.618})
-    monkeypatch.setattr(importlib.import_module("biped_gaits.verify"), "check_result", lambda result: failing)
+    monkeypatch.setattr(importlib.import_module("biped_gaits.audit.verify"), "check_result", lambda result: failing)
     assert main(["check", "fast.json"]) == 1
     verdict = capsys.readouterr().out.strip().splitlines()[-1]
     assert verdict == ("verdict: the physics holds; the constraints FAIL (status infeasible): this is not a gait "

@@ -12,9 +12,9 @@ import pytest
 from biped_gaits import FrameNotFound, InvalidInertia, NonPlanarJoint, RobotDescriptionError, load_robot
 from biped_gaits.cli import main
 from biped_gaits.errors import NotABiped, RobotDescriptionWarning
-from biped_gaits.optimize import FEASIBILITY_TOLERANCE, optimize
 from biped_gaits.options import GaitOptions
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.optimize import FEASIBILITY_TOLERANCE, optimize
+from biped_gaits.solve.result import GaitResult
 from tests.recheck import assert_rechecked
 
 DATA = Path(__file__).parent / "data"

@@ -7,7 +7,8 @@ import sys
 import pytest
 from threadpoolctl import threadpool_limits
 
-from biped_gaits.optimize import (
+from biped_gaits.options import GaitOptions
+from biped_gaits.solve.optimize import (
     FEASIBILITY_MARGIN,
     FEASIBILITY_TOLERANCE,
     INFEASIBILITY_THRESHOLD,
@@ -15,8 +16,7 @@ from biped_gaits.optimize import (
     SOLVERS,
     smallest_violation,
 )
-from biped_gaits.options import GaitOptions
-from biped_gaits.problem import GaitProblem
+from biped_gaits.solve.problem import GaitProblem
 
 # The first import of scipy.optimize records who asked for it; then gait 1's kinematic start (infeasible: phase 1
 # runs) is solved with the default solver, optim.
@@ -35,9 +35,10 @@ class Watch(importlib.abc.MetaPathFinder):
 
 sys.meta_path.insert(0, Watch())
 from biped_gaits import load_robot, optimize
-from biped_gaits.optimize import FEASIBILITY_TOLERANCE, _largest_violation
+from biped_gaits.solve.optimize import _largest_violation
+from biped_gaits.solve.problem import FEASIBILITY_TOLERANCE
 from biped_gaits.options import GaitOptions
-from biped_gaits.problem import GaitProblem
+from biped_gaits.solve.problem import GaitProblem
 
 options = GaitOptions(samples=8)
 problem = GaitProblem(load_robot("table3"), 1, 0.5, options)

@@ -4,8 +4,8 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from biped_gaits import optim
-from biped_gaits.optimize import FEASIBILITY_TOLERANCE, PHASE_ONE_ITERATIONS, smallest_violation
-from biped_gaits.problem import GaitProblem
+from biped_gaits.solve.optimize import FEASIBILITY_TOLERANCE, PHASE_ONE_ITERATIONS, smallest_violation
+from biped_gaits.solve.problem import GaitProblem
 
 
 def test_proxsuite_solves_gait_3_reproducibly_at_the_nnls_cost(table3):

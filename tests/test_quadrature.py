@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import simpson
 from scipy.interpolate import CubicSpline
 
-from biped_gaits.quadrature import cumulative_weights, simpson_weights, spline_integrals
+from biped_gaits.motion.quadrature import cumulative_weights, simpson_weights, spline_integrals
 
 AGREEMENT = 1e-13
 """Largest absolute difference from SciPy's weights (they are of order 1/points; observed ≤ 3e-16)."""

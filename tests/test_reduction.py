@@ -14,10 +14,10 @@ import trimesh
 from biped_gaits import load_robot
 from biped_gaits.cli import main
 from biped_gaits.errors import ReductionError, RobotDescriptionWarning
-from biped_gaits.planar_urdf import sidecar_text, urdf_text
-from biped_gaits.reduction import command_line, reduce, reduced
-from biped_gaits.reduction_files import mapping_text, parameters_table
-from biped_gaits.reduction_source import resolve_source
+from biped_gaits.reduction.files import mapping_text, parameters_table
+from biped_gaits.reduction.pipeline import command_line, reduce, reduced
+from biped_gaits.reduction.source import resolve_source
+from biped_gaits.robot.planar_urdf import sidecar_text, urdf_text
 
 DOCS = Path(__file__).parents[1] / "docs"
 TOE, HEEL, HEIGHT = 0.15, -0.05, 0.05
@@ -243,9 +243,9 @@ def test_command_line_reduces_and_bad_input_writes_nothing(tmp_path, capsys):
     assert not (tmp_path / "b").exists()
 
 
-def test_python_m_biped_gaits_reduction_help():
-    run = subprocess.run([sys.executable, "-m", "biped_gaits.reduction", "--help"], capture_output=True, text=True,
-                         check=False)
+def test_python_m_biped_gaits_cli_reduce_help():
+    run = subprocess.run([sys.executable, "-m", "biped_gaits.cli", "reduce", "--help"], capture_output=True,
+                         text=True, check=False)
     assert run.returncode == 0
     assert "--sole HEEL_X:TOE_X:HEIGHT" in run.stdout
 

@@ -3,16 +3,16 @@
 import numpy as np
 import pytest
 
-from biped_gaits.biped import load_robot
+from biped_gaits.audit.verify import check_result
 from biped_gaits.cli import main
 from biped_gaits.errors import InvalidInput
-from biped_gaits.gaits import half_step, sampled_half_step
-from biped_gaits.optimize import FEASIBILITY_TOLERANCE, optimize
+from biped_gaits.motion.gaits import half_step, sampled_half_step
+from biped_gaits.motion.quadrature import PhaseGrid
 from biped_gaits.options import GaitOptions
-from biped_gaits.problem import GaitProblem
-from biped_gaits.quadrature import PhaseGrid
-from biped_gaits.refinement import DENSE_SAMPLES, dense_check, dense_grid, grid_only
-from biped_gaits.verify import check_result
+from biped_gaits.robot.biped import load_robot
+from biped_gaits.solve.optimize import FEASIBILITY_TOLERANCE, optimize
+from biped_gaits.solve.problem import GaitProblem
+from biped_gaits.solve.refinement import DENSE_SAMPLES, dense_check, dense_grid, grid_only
 
 CASE = ("table3", 4, 1.2)
 """Both kinds of single-support phase, refined in a few seconds."""

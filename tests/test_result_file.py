@@ -12,7 +12,7 @@ import pytest
 
 from biped_gaits import ResultFileError, load_robot
 from biped_gaits.cli import main
-from biped_gaits.result import GaitResult, robot_record
+from biped_gaits.solve.result import GaitResult, robot_record
 
 DATA = Path(__file__).parent / "data"
 REFERENCE = DATA / "table3_gait1_0.5.json"

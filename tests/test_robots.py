@@ -20,8 +20,8 @@ from biped_gaits import (
     load_robot,
     shipped_robots,
 )
-from biped_gaits.paper_robots import PAPER_ROBOTS, planar
-from biped_gaits.planar_urdf import sidecar_text, urdf_text
+from biped_gaits.robot.paper_robots import PAPER_ROBOTS, planar
+from biped_gaits.robot.planar_urdf import sidecar_text, urdf_text
 
 
 def shipped_text(name: str) -> str:

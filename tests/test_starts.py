@@ -7,8 +7,8 @@ import pytest
 
 from biped_gaits import optimize
 from biped_gaits.errors import InvalidInput
-from biped_gaits.problem import GaitProblem, KinematicShape
-from biped_gaits.starts import (
+from biped_gaits.solve.problem import GaitProblem, KinematicShape
+from biped_gaits.solve.starts import (
     EMBEDDED_ROTATIONS,
     FLAT_FOOT_GAIT,
     embed_flat_foot,
@@ -111,7 +111,7 @@ def test_the_embedding_falls_back_to_a_shorter_rotation_without_a_time_law(table
     problem = GaitProblem(table3, 4, 0.4)
     flat = np.array(optimize(table3, 1, 0.4, starts=["kinematic"], output_samples=5, max_iter=60).parameters)
     assert not problem.evaluate(problem.scaled(embedded_rotation(problem, flat, 0.2, 0.3))).regular
-    monkeypatch.setattr("biped_gaits.starts.EMBEDDED_ROTATIONS", ((0.2, 0.3), (0.003, 1e-4)))
+    monkeypatch.setattr("biped_gaits.solve.starts.EMBEDDED_ROTATIONS", ((0.2, 0.3), (0.003, 1e-4)))
     embedded = problem.evaluate(problem.scaled(embed_flat_foot(problem, flat)))
     assert embedded.regular and embedded.phases[1].duration == pytest.approx(0.003, rel=0.1)
 
@@ -123,7 +123,7 @@ def test_a_kinematic_guess_lengthens_its_step_until_its_toe_rotation_has_a_time_
     guess = problem.initial_guess()
     assert problem.evaluate(guess).regular
     assert problem.parameters(guess)[0] > 0.59 * table3.leg_length + 1e-9
-    monkeypatch.setattr("biped_gaits.problem.MAX_GUESS_STEP", 0.0)  # no longer step tried: the default's
+    monkeypatch.setattr("biped_gaits.solve.problem.MAX_GUESS_STEP", 0.0)  # no longer step tried: the default's
     default = problem.initial_guess()
     assert problem.parameters(default)[0] == pytest.approx(0.59 * table3.leg_length)
     assert not problem.evaluate(default).regular

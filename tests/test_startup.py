@@ -39,12 +39,13 @@ def test_a_command_line_solve_imports_pinocchio_alone_of_the_heavy_modules(tmp_p
 
 def test_the_root_api_imports_on_first_use_and_keeps_its_functions():
     code = ("import biped_gaits, types\n"
-            "from biped_gaits.sweeps import sweep_gait\n"  # the module behind biped_gaits.sweep, imported first
-            "import biped_gaits.optimize\n"
+            "from biped_gaits.study.sweeps import sweep_gait\n"  # the module behind biped_gaits.sweep, imported first
+            "import biped_gaits.solve.optimize\n"
             "assert callable(biped_gaits.sweep) and not isinstance(biped_gaits.sweep, types.ModuleType)\n"
             "assert callable(biped_gaits.optimize) and not isinstance(biped_gaits.optimize, types.ModuleType)\n"
             "from biped_gaits import GaitResult, check_result, load_robot, optimize, sweep\n"
-            "assert sweep.__module__ == 'biped_gaits.sweeps' and optimize.__module__ == 'biped_gaits.optimize'\n"
+            "assert sweep.__module__ == 'biped_gaits.study.sweeps'\n"
+            "assert optimize.__module__ == 'biped_gaits.solve.optimize'\n"
             "assert load_robot('table3').name == 'table3'\n"
             "assert dir(biped_gaits) == sorted(biped_gaits.__all__)\n"
             "print('ok')")

@@ -14,9 +14,9 @@ import pytest
 
 from biped_gaits import InvalidInput, load_robot
 from biped_gaits.options import GaitOptions
-from biped_gaits.result import GaitResult
-from biped_gaits.store import Store, SweepFolderError, result_name, sweep_record
-from biped_gaits.sweeps import largest_optimal_speeds, parse_speeds, sweep, sweep_gait
+from biped_gaits.solve.result import GaitResult
+from biped_gaits.study.store import Store, SweepFolderError, result_name, sweep_record
+from biped_gaits.study.sweeps import largest_optimal_speeds, parse_speeds, sweep, sweep_gait
 
 SPEEDS = [0.5, 0.55]
 GRID = 8
@@ -249,14 +249,14 @@ class Call(NamedTuple):
 
 
 def _fake_sweep(monkeypatch, outcome):
-    """``biped_gaits.sweeps`` with ``optimize`` replaced by ``outcome(speed, origin, source)``: the basin a start
+    """``biped_gaits.study.sweeps`` with ``optimize`` replaced by ``outcome(speed, origin, source)``: the basin a start
     lands in and its cost (None where it fails), and optionally the status of a failure (default ``failed``);
     ``origin``: the start's basin, or a default start's name; ``source``: the start's speed (None for a default
     start). A result's parameters are ``[basin, speed]``. Returns the module and every call (``Call``)."""
     import importlib
     from types import SimpleNamespace
 
-    module = importlib.import_module("biped_gaits.sweeps")
+    module = importlib.import_module("biped_gaits.study.sweeps")
     calls = []
 
     def fake_optimize(robot, gait, speed, start=None, starts=None, solver="optim", refine_below=None,
@@ -399,7 +399,7 @@ def test_a_toe_gait_starts_once_its_flat_foot_gait_of_the_same_store_has_ended()
     """Tasks (robot, gait, speeds, directory, record, options): gait 4 waits for gait 1 of its own store."""
     import importlib
 
-    module = importlib.import_module("biped_gaits.sweeps")
+    module = importlib.import_module("biped_gaits.study.sweeps")
     tasks = module._in_order([("r", gait, [], store, {}, {}) for store in ("a", "b") for gait in (4, 1, 6)])
     assert [(task[3], task[1]) for task in tasks] == [("a", 6), ("b", 6), ("a", 1), ("b", 1), ("a", 4), ("b", 4)]
     assert module._waits_for(tasks) == [None, None, None, None, 2, 3]
@@ -440,7 +440,7 @@ def test_the_flat_foot_start_embeds_the_sweeps_flat_foot_result(monkeypatch, tab
 
 
 def test_several_robots_share_one_pool_and_keep_their_stores(tmp_path):
-    from biped_gaits.sweeps import sweep_robots
+    from biped_gaits.study.sweeps import sweep_robots
 
     folders = {"table3": tmp_path / "table3", "phema": tmp_path / "phema"}
     swept = sweep_robots(folders, [1], [0.5], workers=2, **OPTIONS)

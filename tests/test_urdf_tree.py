@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yourdfpy
 
-from biped_gaits import urdf_tree
+from biped_gaits.robot import urdf_tree
 
 SHIPPED = sorted(Path(str(p)) for p in resources.files("biped_gaits.urdf").iterdir() if p.name.endswith(".urdf"))
 

@@ -16,7 +16,7 @@ from biped_gaits.viz.robot_geometry import stick_figure, visual_model
 
 from biped_gaits import load_robot, viz
 from biped_gaits.cli import main
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.result import GaitResult
 
 DATA = Path(__file__).parent / "data"
 GAIT1 = DATA / "table3_gait1_0.5.json"

@@ -1,6 +1,6 @@
 """An independent model of the paper's biped: the 7-coordinate serial chain rooted at the stance toe.
 
-Built from the published parameters (``biped_gaits.paper_robots``), not from the URDF nor from Pinocchio:
+Built from the published parameters (``biped_gaits.robot.paper_robots``), not from the URDF nor from Pinocchio:
 positions of the mass centres are sums of rotated offsets, ``p = Σ R(w·q) c``, so velocities and
 accelerations are exact closed forms, and the generalized forces follow from d'Alembert's principle,
 ``Q = Σ mᵢ Jᵢᵀ (aᵢ + g e_z) + Iᵢ wᵢ θ̈ᵢ + armature ⊙ q̈``.
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from biped_gaits.paper_robots import PaperRobot
+from biped_gaits.robot.paper_robots import PaperRobot
 
 GRAVITY = 9.81
 

@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 
 from biped_gaits import Biped
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.result import GaitResult
 
 SIDES = ("left", "right")
 DEFAULT_HALF_STEPS = 6

@@ -16,7 +16,7 @@ from matplotlib.transforms import blended_transform_factory
 
 from biped_gaits import Biped
 from biped_gaits.files import result_stem
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.result import GaitResult
 
 FORMATS = ("png", "svg")
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from biped_gaits.result import GaitResult
-from biped_gaits.sweeps import largest_optimal_speeds
+from biped_gaits.solve.result import GaitResult
+from biped_gaits.study.sweeps import largest_optimal_speeds
 
 from .sweep_figures import GAIT_LABELS
 

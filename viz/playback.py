@@ -14,7 +14,7 @@ from pathlib import Path
 import meshcat
 
 from biped_gaits.files import write_atomically
-from biped_gaits.result import GaitResult
+from biped_gaits.solve.result import GaitResult
 
 from . import meshcat_server
 from .animation import DEFAULT_HALF_STEPS, walk

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from biped_gaits.result import GaitResult
-from biped_gaits.sweeps import largest_optimal_speeds
+from biped_gaits.solve.result import GaitResult
+from biped_gaits.study.sweeps import largest_optimal_speeds
 
 from .figures import result_figures
 from .limit_tables import headline_cost_lines, max_speed_lines

@@ -14,8 +14,8 @@ import matplotlib.pyplot as plt
 from matplotlib.figure import Figure
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-from biped_gaits.result import GaitResult
-from biped_gaits.sweeps import largest_optimal_speeds
+from biped_gaits.solve.result import GaitResult
+from biped_gaits.study.sweeps import largest_optimal_speeds
 
 from .figures import outside_legend, save_figure
 

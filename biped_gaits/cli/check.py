@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 from .common import EXIT_NOT_OPTIMAL, Commands, checked_samples
 
 if TYPE_CHECKING:
-    from ..result import GaitResult
+    from ..solve.result import GaitResult
 
 
 def add(commands: Commands) -> None:
@@ -43,8 +43,8 @@ def run(arguments: argparse.Namespace) -> int:
     """Print the figures against their tolerances and a verdict; 0 when the physics and the constraints hold."""
     if arguments.samples is not None:
         checked_samples(arguments.samples)
-    from ..result import GaitResult
-    from ..verify import check_result
+    from ..audit.verify import check_result
+    from ..solve.result import GaitResult
 
     result = GaitResult.load(arguments.result)
     if arguments.samples is not None:
@@ -71,7 +71,7 @@ def run(arguments: argparse.Namespace) -> int:
 
 def _mujoco(result: GaitResult) -> int:
     """MuJoCo's opinion of ``result``: the largest differences against their tolerances; 0 when it agrees."""
-    from ..mujoco_check import check_with_mujoco
+    from ..audit.mujoco_check import check_with_mujoco
 
     check = check_with_mujoco(result)
     counts = "/".join(str(len(p["t"])) for p in result.phases)

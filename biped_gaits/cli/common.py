@@ -11,8 +11,8 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from ..errors import InvalidInput, UnknownGait
-from ..live import Leading
 from ..options import CLEARANCE_PROFILES, PRESETS, GaitOptions, JointRange, check_output_samples
+from ..solve.live import Leading
 
 GAIT_NUMBERS = range(1, 7)
 """The gaits of Table 1 (checked here, before the robot and the gaits' modules are loaded)."""
@@ -171,7 +171,7 @@ def progress(what: str) -> Iterator[Callable[[Leading], None] | None]:
 
     Yields ``optimize``'s ``progress`` callback (None when stderr is not a terminal: no carriage-return updates
     in a redirected log). With no monitor thread: ``optimize`` forks its starts' processes meanwhile
-    (``biped_gaits.forks``).
+    (``biped_gaits.solve.forks``).
     """
     if not sys.stderr.isatty():
         yield None

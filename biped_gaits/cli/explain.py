@@ -28,8 +28,8 @@ def add(commands: Commands) -> None:
 def run(arguments: argparse.Namespace) -> int:
     """Print the binding limits and their costs."""
     from ..errors import InvalidInput
-    from ..explanations import explain, format_explanation
-    from ..result import GaitResult
+    from ..solve.explanations import explain, format_explanation
+    from ..solve.result import GaitResult
     from .common import EXIT_NOT_OPTIMAL
 
     result = GaitResult.load(arguments.result)

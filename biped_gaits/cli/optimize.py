@@ -38,8 +38,8 @@ def add(commands: Commands) -> None:
     command.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
     command.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
     command.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
-                         help="try the first N starts of biped_gaits.starts.ordered (the knee homotopy, the flat-foot "
-                              "embedding, kinematic guesses) and keep the cheapest optimum")
+                         help="try the first N starts of biped_gaits.solve.starts.ordered (the knee homotopy, the "
+                              "flat-foot embedding, kinematic guesses) and keep the cheapest optimum")
     command.add_argument("--workers", type=int, metavar="N",
                          help="processes the starts run on side by side (default: one per start, up to the cores; "
                               "1: in turn)")
@@ -56,7 +56,7 @@ def add(commands: Commands) -> None:
 def run(arguments: argparse.Namespace) -> int:
     """Check the outputs, optimize, save, print the summary; 0 when optimal."""
     from ..files import result_stem
-    from ..forks import checked_workers
+    from ..solve.forks import checked_workers
 
     checked_gait(arguments.gait)
     checked_speed(arguments.speed)
@@ -71,8 +71,8 @@ def run(arguments: argparse.Namespace) -> int:
     if not arguments.force:
         _refuse_another_file(out, name, arguments.gait, arguments.speed)
 
-    from ..biped import load_robot
-    from ..optimize import optimize
+    from ..robot.biped import load_robot
+    from ..solve.optimize import optimize
 
     robot = load_robot(arguments.robot)
     with progress(f"gait {arguments.gait} at {arguments.speed:g} m/s on {robot.name}") as show:
@@ -114,7 +114,7 @@ def _refuse_another_file(out: Path, robot: str, gait: int, speed: float) -> None
     if not out.is_file():
         return
     from ..errors import ResultFileError
-    from ..result import GaitResult
+    from ..solve.result import GaitResult
 
     again = "give another --out, or --force to replace it"
     try:
@@ -129,7 +129,7 @@ def _refuse_another_file(out: Path, robot: str, gait: int, speed: float) -> None
 def _holds_an_optimal_result(path: Path) -> bool:
     """Whether ``path`` is a readable result file of an optimal gait."""
     from ..errors import ResultFileError
-    from ..result import GaitResult
+    from ..solve.result import GaitResult
 
     try:
         return path.is_file() and GaitResult.load(path).optimal

@@ -23,7 +23,7 @@ def run(arguments: argparse.Namespace) -> int:
     """Write the page, or serve until Ctrl-C."""
     from biped_gaits import viz
 
-    from ..result import GaitResult
+    from ..solve.result import GaitResult
 
     html = output_file(arguments.html, "--html", ".html") if arguments.html else None
     result = GaitResult.load(arguments.result)

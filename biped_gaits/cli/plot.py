@@ -24,8 +24,8 @@ def run(arguments: argparse.Namespace) -> int:
     from biped_gaits.viz.figures import result_figures
     from biped_gaits.viz.sweep_figures import sweep_figures
 
-    from ..result import GaitResult
-    from ..store import Store
+    from ..solve.result import GaitResult
+    from ..study.store import Store
 
     source = Path(arguments.source)
     out = output_folder(arguments.out or (source if source.is_dir() else source.parent), "--out")

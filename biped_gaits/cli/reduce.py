@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from collections.abc import Sequence
 
 from ..errors import InvalidInput
@@ -23,7 +22,7 @@ EPILOG = """examples:
 
 
 def add_arguments(command: argparse.ArgumentParser) -> None:
-    """The arguments of ``reduce`` (shared with ``python -m biped_gaits.reduction``)."""
+    """The arguments of ``reduce``."""
     command.add_argument("source", metavar="SOURCE",
                          help="a URDF file, or a robot of example-robot-data by name (romeo, icub, g1, alexander, "
                               "talos_full_v2_box, ...)")
@@ -81,8 +80,8 @@ def _posture(words: Sequence[str]) -> dict[str, float]:
 
 def run(arguments: argparse.Namespace) -> int:
     """Reduce, write, and print what was found."""
-    from ..reduction import reduce
-    from ..reduction_files import summary
+    from ..reduction.files import summary
+    from ..reduction.pipeline import reduce
 
     output_folder(arguments.out, "--out")
     reduction = reduce(arguments.source, arguments.out, name=arguments.name, legs=_names(arguments.legs),
@@ -92,9 +91,3 @@ def run(arguments: argparse.Namespace) -> int:
     print("wrote " + ", ".join(str(path) for path in reduction.files))
     return 0
 
-
-def standalone(argv: Sequence[str] | None = None) -> int:
-    """``python -m biped_gaits.reduction``: the ``reduce`` command on its own."""
-    from . import main
-
-    return main(["reduce", *(sys.argv[1:] if argv is None else argv)])

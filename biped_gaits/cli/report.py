@@ -25,7 +25,7 @@ def run(arguments: argparse.Namespace) -> int:
     """Write the report."""
     from biped_gaits.viz.report import write_report
 
-    from ..store import Store
+    from ..study.store import Store
 
     source = Path(arguments.source) if arguments.source else default_sweep_folder(arguments.robot)
     out = output_folder(arguments.out or source, "--out")

@@ -44,7 +44,7 @@ def robots_table(robots: Sequence[str] = ()) -> str:
     Args:
         robots: shipped names or URDF paths (default: every shipped robot).
     """
-    from ..biped import load_robot, shipped_robots
+    from ..robot.biped import load_robot, shipped_robots
 
     rows: list[tuple[str, ...]] = [HEADERS]
     for name in robots or shipped_robots():

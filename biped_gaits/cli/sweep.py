@@ -57,8 +57,8 @@ def run(arguments: argparse.Namespace) -> int:
     """Run the sweep with a progress bar; print each gait's optimal speeds; 130 on Ctrl-C, 3 if a worker died."""
     from tqdm import tqdm
 
-    from ..store import INDEX, Store
-    from ..sweeps import largest_optimal_speeds, parse_speeds, sweep
+    from ..study.store import INDEX, Store
+    from ..study.sweeps import largest_optimal_speeds, parse_speeds, sweep
 
     speeds = parse_speeds(arguments.speeds)
     try:

@@ -1,4 +1,4 @@
-// biped_gaits._core: the compiled passes (passes.hpp) for the Python package, through boost::python and
+// biped_gaits.motion._core: the compiled passes (passes.hpp) for the Python package, through boost::python and
 // eigenpy, the stack of Pinocchio's own bindings, so that a `pinocchio.Model` and `Data` cross unchanged.
 #include <optional>
 
@@ -6,14 +6,14 @@
 #include <eigenpy/eigenpy.hpp>
 
 #include "biped_gaits/charts.hpp"
-#include "biped_gaits/clearance.hpp"
-#include "biped_gaits/double_support.hpp"
-#include "biped_gaits/flat_foot.hpp"
-#include "biped_gaits/held_state.hpp"
-#include "biped_gaits/impact.hpp"
+#include "biped_gaits/constraints/clearance.hpp"
+#include "biped_gaits/phases/double_support.hpp"
+#include "biped_gaits/phases/flat_foot.hpp"
+#include "biped_gaits/derivatives/held_state.hpp"
+#include "biped_gaits/transitions/impact.hpp"
 #include "biped_gaits/linear.hpp"
-#include "biped_gaits/passes.hpp"
-#include "biped_gaits/toe_rotation.hpp"
+#include "biped_gaits/derivatives/passes.hpp"
+#include "biped_gaits/phases/toe_rotation.hpp"
 
 namespace bp = boost::python;
 using namespace biped_gaits;

@@ -1,4 +1,4 @@
-// The double-contact chart (charts.hpp), in the order of operations of the reference `biped_gaits.charts`.
+// The double-contact chart (charts.hpp), in the order of operations of the reference `biped_gaits.motion.charts`.
 #include "biped_gaits/charts.hpp"
 
 #include <algorithm>

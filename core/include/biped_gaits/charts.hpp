@@ -1,13 +1,13 @@
-// The double-contact chart (`biped_gaits.charts`): configurations with the back toe at its flat-stance place
+// The double-contact chart (`biped_gaits.motion.charts`): configurations with the back toe at its flat-stance place
 // and the front heel a step further on, from the chart coordinates (back and front foot pitch, the knees, the
 // torso pitch), the circle-crossing margin h^2 where the legs reach, and its gradient. Over N samples at once.
 #pragma once
 
-#include "biped_gaits/passes.hpp"
+#include "biped_gaits/derivatives/passes.hpp"
 
 namespace biped_gaits {
 
-/// A leg's indices into q and its zero-pose geometry (`biped_gaits.biped.Leg`): lengths in m, angles in rad.
+/// A leg's indices into q and its zero-pose geometry (`biped_gaits.robot.biped.Leg`): lengths in m, angles in rad.
 struct LegGeometry {
   int hip, knee, ankle;
   Eigen::Vector2d hip_point;

@@ -6,7 +6,7 @@
 
 #include <Eigen/LU>
 
-#include "biped_gaits/passes.hpp"
+#include "biped_gaits/derivatives/passes.hpp"
 
 namespace biped_gaits {
 

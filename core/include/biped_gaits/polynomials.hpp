@@ -1,10 +1,10 @@
 // Polynomial motions through boundary conditions on a phase's grid (paper eqs. (19), (20), (29);
-// `biped_gaits.polynomials`): the values, rates and accelerations in time t = tau T, and their tangents.
+// `biped_gaits.motion.polynomials`): the values, rates and accelerations in time t = tau T, and their tangents.
 #pragma once
 
 #include <vector>
 
-#include "biped_gaits/passes.hpp"
+#include "biped_gaits/derivatives/passes.hpp"
 
 namespace biped_gaits {
 

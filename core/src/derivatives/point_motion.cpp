@@ -1,0 +1,163 @@
+// PointMotion, the joint chain, the force Hessian and the constrained tangents (point_motion.hpp).
+#include "biped_gaits/derivatives/point_motion.hpp"
+
+#include <algorithm>
+
+#include <Eigen/LU>
+#include <Eigen/QR>
+
+#include "biped_gaits/linear.hpp"
+
+namespace biped_gaits {
+namespace {
+
+/// Omega (x, z) = (z, -x): e_y x r in the plane.
+Eigen::Vector2d turned(const Eigen::Vector2d &r) { return {r[1], -r[0]}; }
+
+/// Omega applied to the two rows of a (2, nv) block.
+Matrix turned_rows(const Matrix &rows) {
+  Matrix out(2, rows.cols());
+  out.row(0) = rows.row(1);
+  out.row(1) = -rows.row(0);
+  return out;
+}
+
+Matrix stacked(const Matrix &top, const Eigen::Ref<const Eigen::RowVectorXd> &last) {
+  Matrix out(3, top.cols());
+  out.topRows(2) = top;
+  out.row(2) = last;
+  return out;
+}
+
+}  // namespace
+
+FrameRecord FrameRecord::of(const MotionRecordArrays &records, Eigen::Index frame, Eigen::Index k,
+                            Eigen::Index count, const Vector &v, const Vector &a) {
+  FrameRecord out;
+  const Eigen::Index base = (frame * count + k) * 12;
+  const auto &partials = records.frame_partials;
+  out.velocity_q = partials.middleRows(base, 3);
+  out.acceleration_q = partials.middleRows(base + 3, 3);
+  out.acceleration_v = partials.middleRows(base + 6, 3);
+  out.jacobian = partials.middleRows(base + 9, 3);
+  out.velocity = out.jacobian * v;
+  out.acceleration = out.jacobian * a + 0.5 * (out.acceleration_v * v);
+  const auto placement = records.frame_placements.middleRows((frame * count + k) * 4, 4);
+  out.rotation << placement(0, 0), placement(0, 2), placement(2, 0), placement(2, 2);
+  out.origin << placement(0, 3), placement(2, 3);
+  return out;
+}
+
+PointMotion::PointMotion(const FrameRecord &record) {
+  const Eigen::RowVectorXd pitch = record.jacobian.row(2);
+  const double rate = record.velocity[2];
+  const Eigen::Vector2d local_turned = turned(record.velocity.head<2>());
+  const Eigen::Vector2d world_velocity = record.rotation * record.velocity.head<2>();
+  const Eigen::Vector2d classical = record.acceleration.head<2>() + rate * local_turned;
+  const Eigen::Vector2d world_acceleration = record.rotation * classical;
+  const Matrix linear = record.jacobian.topRows(2);
+  jacobian = stacked(record.rotation * linear, pitch);
+  const Matrix v_dq = record.velocity_q.topRows(2);
+  velocity_q = stacked(record.rotation * v_dq + turned(world_velocity) * pitch, record.velocity_q.row(2));
+  const Matrix classical_q = record.acceleration_q.topRows(2) + local_turned * record.velocity_q.row(2) +
+                             rate * turned_rows(v_dq);
+  acceleration_q =
+      stacked(record.rotation * classical_q + turned(world_acceleration) * pitch, record.acceleration_q.row(2));
+  const Matrix classical_v =
+      record.acceleration_v.topRows(2) + local_turned * pitch + rate * turned_rows(linear);
+  acceleration_v = stacked(record.rotation * classical_v, record.acceleration_v.row(2));
+}
+
+Matrix joint_chain(const FrameRecord &record, const std::vector<int> &index) {
+  const auto count = static_cast<Eigen::Index>(index.size());
+  Matrix chain(count + 1, 2);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const Eigen::Vector2d column = record.jacobian.block(0, index[static_cast<std::size_t>(i)], 2, 1);
+    const Eigen::Vector2d world = record.rotation * column;
+    // origin - world^T Omega = origin - (-w_z, w_x)
+    chain(i, 0) = record.origin[0] + world[1];
+    chain(i, 1) = record.origin[1] - world[0];
+  }
+  chain.row(count) = record.origin.transpose();
+  return chain;
+}
+
+Matrix force_hessian(const Matrix &chain, const std::vector<int> &index, const Eigen::Vector2d &force,
+                     Eigen::Index nv) {
+  const auto count = static_cast<Eigen::Index>(index.size());
+  Vector lever(count);
+  for (Eigen::Index i = 0; i < count; ++i) lever[i] = (chain.row(count) - chain.row(i)).dot(force.transpose());
+  Matrix hessian = Matrix::Zero(nv, nv);
+  for (Eigen::Index i = 0; i < count; ++i)
+    for (Eigen::Index j = 0; j < count; ++j)
+      hessian(index[static_cast<std::size_t>(i)], index[static_cast<std::size_t>(j)]) = -lever[std::max(i, j)];
+  return hessian;
+}
+
+HeldSystem::HeldSystem(const Matrix &jacobian, const Matrix &selectors) : held_(jacobian.rows()) {
+  Matrix system(jacobian.cols(), jacobian.cols());
+  system << jacobian, selectors;
+  Eigen::PartialPivLU<Matrix> lu(system);
+  if (singular(lu))
+    inverse_ = system.completeOrthogonalDecomposition().pseudoInverse();  // a degenerate chart: stay finite
+  else
+    inverse_ = lu.inverse();
+}
+
+Matrix HeldSystem::solved(const Matrix &held_rows, const Matrix &selected) const {
+  // inverse [held_rows; selected] without stacking them
+  Matrix out(inverse_.rows(), selected.cols());
+  out.noalias() = inverse_.leftCols(held_) * held_rows;
+  out.noalias() += inverse_.rightCols(inverse_.cols() - held_) * selected;
+  return out;
+}
+
+Matrix HeldSystem::configuration(const Matrix &coordinates, const Matrix *held_position) const {
+  if (held_position != nullptr) return solved(*held_position, coordinates);
+  Matrix out(inverse_.rows(), coordinates.cols());
+  out.noalias() = inverse_.rightCols(inverse_.cols() - held_) * coordinates;
+  return out;
+}
+
+Matrix HeldSystem::velocity(const Matrix &velocity_q, const Matrix &dq, const Matrix &rates) const {
+  return solved(-velocity_q * dq, rates);
+}
+
+Matrix HeldSystem::acceleration(const Matrix &acceleration_q, const Matrix &acceleration_v, const Matrix &dq,
+                                const Matrix &dv, const Matrix &accelerations) const {
+  Matrix drift(acceleration_q.rows(), dq.cols());
+  drift.noalias() = -acceleration_q * dq;
+  drift.noalias() -= acceleration_v * dv;
+  return solved(drift, accelerations);
+}
+
+StateTangents constrained_tangents(const Matrix &jacobian, const Matrix &velocity_q, const Matrix &acceleration_q,
+                                   const Matrix &acceleration_v, const Matrix &selectors, const Matrix &coordinates,
+                                   const Matrix &rates, const Matrix &accelerations, const Matrix *held_position) {
+  const HeldSystem system(jacobian, selectors);
+  StateTangents out;
+  out.dq = system.configuration(coordinates, held_position);
+  out.dv = system.velocity(velocity_q, out.dq, rates);
+  out.da = system.acceleration(acceleration_q, acceleration_v, out.dq, out.dv, accelerations);
+  return out;
+}
+
+HeldRowsMotion::HeldRowsMotion(const std::vector<PointMotion> &motions, const std::vector<int> &rows) {
+  Eigen::Index total = 0;
+  for (int r : rows) total += r;
+  const Eigen::Index nv = motions.front().jacobian.cols();
+  jacobian.resize(total, nv);
+  velocity_q.resize(total, nv);
+  acceleration_q.resize(total, nv);
+  acceleration_v.resize(total, nv);
+  Eigen::Index first = 0;
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    jacobian.middleRows(first, rows[i]) = motions[i].jacobian.topRows(rows[i]);
+    velocity_q.middleRows(first, rows[i]) = motions[i].velocity_q.topRows(rows[i]);
+    acceleration_q.middleRows(first, rows[i]) = motions[i].acceleration_q.topRows(rows[i]);
+    acceleration_v.middleRows(first, rows[i]) = motions[i].acceleration_v.topRows(rows[i]);
+    first += rows[i];
+  }
+}
+
+}  // namespace biped_gaits
