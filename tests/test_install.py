@@ -7,6 +7,7 @@ import json
 import subprocess
 import sys
 import venv
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -15,7 +16,8 @@ ROOT = Path(__file__).resolve().parents[1]
 PROBE = """
 import importlib, json, sys
 found = {}
-for name in ("optim", "viz", "biped_gaits.optim", "biped_gaits.viz", "biped_gaits.urdf"):
+for name in ("optim", "viz", "biped_gaits.optim", "biped_gaits.viz", "biped_gaits.urdf", "biped_gaits.motion._core",
+             "biped_gaits.optim._linalg"):
     try:
         module = importlib.import_module(name)
         found[name] = module.__file__
@@ -47,11 +49,24 @@ def test_only_our_own_names_are_installed(installed):
                          cwd=installed.parents[2])  # outside the repository: its folders are not on the path
     found = json.loads(run.stdout)
     assert found["optim"] is None and found["viz"] is None, found
-    for name in ("biped_gaits.optim", "biped_gaits.viz", "biped_gaits.urdf"):
+    for name in ("biped_gaits.optim", "biped_gaits.viz", "biped_gaits.urdf", "biped_gaits.motion._core",
+                 "biped_gaits.optim._linalg"):
         assert found[name] and str(ROOT) not in found[name] and "site-packages" in found[name], found
     site = Path(found["biped_gaits.optim"]).parents[2]
     top = {p.name for p in site.iterdir() if p.name.startswith(("biped", "optim", "viz"))}
     assert {name for name in top if not name.endswith((".dist-info", ".pth"))} == {"biped_gaits"}, top
+    package = site / "biped_gaits"
+    shipped = sorted(p.name for p in (ROOT / "urdf").glob("*.u*"))
+    assert sorted(p.name for p in (package / "urdf").glob("*.u*")) == shipped and "table3.urdf" in shipped
+
+
+def test_the_wheel_holds_the_package_and_its_metadata_alone(installed):
+    (wheel,) = (installed.parents[2] / "wheels").glob("*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    assert {name.split("/")[0] for name in names} == {"biped_gaits", wheel.name.split("-")[0] + "-0.1.0.dist-info"}
+    assert not [name for name in names if "__pycache__" in name or name.endswith(".pyc")], names
+    for module in ("motion/phases/toe_rotation.py", "optim/sqp.py", "viz/figures.py", "urdf/table3.toml"):
+        assert f"biped_gaits/{module}" in names, module
 
 
 def test_the_installed_command_runs(installed):
