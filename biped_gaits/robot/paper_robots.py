@@ -45,6 +45,10 @@ JOINT_RANGES = {"hip": (-math.pi / 2, math.pi / 2), "knee": (math.radians(6.0), 
                 "ankle": (-1.0472, 1.0472)}
 """Joint position limits, rad (lower, upper)."""
 FRICTION = 2.0 / 3.0
+SHIPPED_GENERATOR = "biped_gaits.paper_robots"
+"""The generator the shipped files' header names: this module's name when they were first written. A result file
+records its URDF's SHA-256, and ``check`` and a sweep's resume refuse a URDF that differs, so the shipped bytes
+stay as they were when the module moved to ``biped_gaits.robot.paper_robots`` (run that to regenerate them)."""
 
 
 @dataclass(frozen=True)
@@ -148,7 +152,7 @@ def planar(robot: PaperRobot) -> PlanarBiped:
     limits = {joint: JointLimits(*JOINT_RANGES[joint], robot.motors[joint].torque, robot.motors[joint].velocity,
                                  robot.motors[joint].armature) for joint in JOINTS}
     return PlanarBiped(
-        name=robot.name, generator="biped_gaits.robot.paper_robots", origin=f"the paper's {robot.description}",
+        name=robot.name, generator=SHIPPED_GENERATOR, origin=f"the paper's {robot.description}",
         bodies={"torso": Body(t.mass, 0.0, t.com, t.inertia), "femur": Body(f.mass, 0.0, -f.com, f.inertia),
                 "tibia": Body(s.mass, 0.0, -s.com, s.inertia),
                 "foot": Body(fl.mass, fl.com, -foot.h_p / 2, fl.inertia)},
