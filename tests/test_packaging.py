@@ -4,6 +4,7 @@ import os
 import subprocess
 import sys
 import tomllib
+from importlib import resources
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -37,3 +38,12 @@ def test_the_core_is_built_against_the_pin_it_runs_with():
     built = [r for r in project["build-system"]["requires"] if r.startswith("pin")]
     used = [r for r in project["project"]["dependencies"] if r.startswith("pin")]
     assert built == used and built[0].startswith("pin=="), (built, used)
+
+
+def test_the_installed_robots_are_the_checkouts():
+    # An editable install serves urdf/'s data files from copies made at install time (as a wheel holds them):
+    # after regenerating them (python -m biped_gaits.robot.paper_robots) the tests would run on the old ones.
+    installed = resources.files("biped_gaits.urdf")
+    for path in sorted((ROOT / "urdf").glob("*.u*")) + sorted((ROOT / "urdf").glob("*.toml")):
+        assert (installed / path.name).read_bytes() == path.read_bytes(), (
+            f"the installed {path.name} is not urdf/{path.name}: run pip install -e . again")
