@@ -4,6 +4,8 @@ import json
 import re
 from pathlib import Path
 
+import pytest
+
 from biped_gaits import check_result
 from biped_gaits.audit.verify import PHYSICS_TOLERANCES, Check
 from biped_gaits.cli import main
@@ -70,7 +72,10 @@ def test_a_denser_resampling_shows_the_violations_between_grid_points(capsys):
     assert main(["check", str(DATA / "talos_sagittal_gait1_0.8.json"), "--samples", "40"]) == 0
     out = capsys.readouterr().out
     assert "40 samples in its phases" in out
-    assert re.search(r"^clearance .* FAILS by [0-9.]+ % of the clearance height$", out, re.M)
+    # Not "FAILS" where the verdict passes (issue 38): named for what it is.
+    assert re.search(r"^clearance .* above by [0-9.]+ % of the clearance height between the optimizer's grid points; "
+                     r"held on its grid alone \(a file of an earlier release: no dense check\)$", out, re.M)
+    assert "FAILS" not in out
     assert "status optimal: every constraint holds on the optimizer's 20-point grid" in out
     assert main(["check", str(DATA / "table3_gait1_0.5.json"), "--samples", "40"]) == 0
     assert "constraints: all 7 hold on these samples" in capsys.readouterr().out
@@ -119,3 +124,52 @@ def test_the_floor_on_the_toe_rotation_is_checked_from_the_samples(tmp_path):
     assert check_result(result, options=GaitOptions(min_toe_rotation=0.1)).violations["toe_rotation"] < 0.0
     short = check_result(result, options=GaitOptions(min_toe_rotation=0.2)).exceeded()
     assert abs(short["toe_rotation"] - (1.0 - 0.1379 / 0.2)) < 1e-3
+
+
+@pytest.mark.parametrize(("field", "factor", "figure"), [
+    ("speed", 1.3 / 1.2, "speed_equality"),  # 1.2 m/s edited to 1.3
+    ("speed", 1.001, "speed_equality"),
+    ("cost", 0.995, "cost_recomputed"),
+    ("cost", 1.000001 + 1e-7, "cost_recomputed"),  # 1.1e-6 relative: above the 1e-9 roundoff
+    ("duration", 1.001, "duration_error"),
+    ("step_length", 1.001, "step_length_error"),
+])
+def test_an_edited_recorded_quantity_fails_naming_it(tmp_path, capsys, field, factor, figure):
+    """Every number a result records that its motion or its parameters determine is recomputed (issue 38)."""
+    document = json.loads((DATA / "table3_gait4_1.2.json").read_text())
+    document[field] *= factor
+    path = tmp_path / "edited.json"
+    path.write_text(json.dumps(document))
+    assert main(["check", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert re.search(rf"^{figure} .* FAILS", out, re.M), out
+    assert out.splitlines()[-1].startswith("verdict: the physics FAILS")
+
+
+def test_the_recomputed_figures_of_a_reference_result_are_roundoff():
+    check = check_result(str(DATA / "table3_gait4_1.2.json"))
+    assert check.cost_recomputed is not None and check.cost_recomputed < PHYSICS_TOLERANCES["cost_recomputed"]
+    for name in ("duration_error", "step_length_error", "speed_equality"):
+        assert getattr(check, name) <= PHYSICS_TOLERANCES[name], name
+
+
+def test_an_optimal_results_row_between_grid_points_does_not_say_fails():
+    """Issue 38: "clearance +0.0102% FAILS" above a verdict that passes; the row now says what it is."""
+    check = Check(violations={"clearance": 1.02e-4, "torque": -0.2}, optimal=True, dense_checked=True)
+    text = str(check)
+    assert "FAILS" not in text
+    assert re.search(r"^clearance .* above by 0.0102 % of the clearance height between the optimizer's grid points; "
+                     r"held on its grid and dense check$", text, re.M)
+    assert not re.search(r"-0 %", str(Check(violations={"torque": 0.0})))
+
+
+def test_check_result_and_explain_take_a_path_or_say_what_they_take():
+    from biped_gaits import explain
+
+    path = DATA / "table3_gait1_0.5.json"
+    assert check_result(str(path)).ok and check_result(path).ok
+    assert explain(str(path)).record() == explain(GaitResult.load(path)).record()
+    for call in (check_result, explain):
+        with pytest.raises(TypeError, match=r"takes a GaitResult or the path of a result file, not dict: read a file "
+                                            r"with GaitResult.load\(path\)"):
+            call({"gait": 1})

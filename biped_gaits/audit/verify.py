@@ -2,31 +2,43 @@
 
 Independent of how the gait was computed: the equations of motion at every sample with the stated contact
 forces, the contact points fixed, the limits and contact conditions on the samples, the periodicity after
-exchanging the legs, and the cost from a quadrature of the stated torques.
+exchanging the legs, and the cost from a quadrature of the stated torques. Every recorded number that the file
+determines is recomputed too: the cost from the parameters (the optimizer's criterion on its dense grid), the
+duration from the samples' instants, the step length from the feet, and the speed as step length / duration.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
+from ..errors import ResultFileError
 from ..motion import contact, dynamics
+from ..motion.gaits import GAITS, half_step, layout
 from ..options import GaitOptions
 from ..robot.biped import Biped
-from ..solve.problem import FEASIBILITY_TOLERANCE
-from ..solve.result import GaitResult
+from ..solve.problem import FEASIBILITY_TOLERANCE, GaitProblem
+from ..solve.refinement import dense_grid
+from ..solve.result import GaitResult, as_result
 
 PHYSICS_TOLERANCES = {
     "equations_of_motion": 1e-8, "contact_velocity": 1e-10, "periodicity_q": 1e-8, "periodicity_v": 1e-8,
     "under_actuation": 1e-8, "toe_centre_of_pressure": 1e-10, "cost_relative_error": 1e-2,
+    "cost_recomputed": 1e-9, "duration_error": 1e-9, "step_length_error": 1e-8, "speed_equality": FEASIBILITY_TOLERANCE,
 }
 """Largest error of each physical figure of a consistent result, in the units of ``Check``. The first six are
-roundoff (observed 1e-13 or less); the cost is the file's quadrature of its own samples against the reported
-200-sample criterion (observed 3e-3 with 50 samples per phase, 2e-8 with 210)."""
+roundoff (observed 1e-13 or less); ``cost_relative_error`` is the file's quadrature of its own samples against
+the reported criterion (the quadrature's error: observed 3e-3 with 50 samples per phase, 2e-8 with 210);
+``cost_recomputed`` the reported cost against the criterion recomputed from the parameters, relative (roundoff:
+observed 1e-15 or less); ``duration_error`` (s) and ``step_length_error`` (m) roundoff; ``speed_equality`` the
+optimizer's own tolerance on its speed equality d = v T (``FEASIBILITY_TOLERANCE``, in leg lengths)."""
 TOE_FIGURES = ("under_actuation", "toe_centre_of_pressure")
 """The figures of a toe rotation, checked only where a result has one."""
+OPTIMAL_FIGURES = ("speed_equality",)
+"""The figures checked only on an optimal result: a result that is not optimal may miss its requested speed."""
 CONSTRAINT_REFERENCES = {
     "torque": "the torque limit", "joint_velocity": "the velocity limit", "joint_range": "the joint's range",
     "normal_force": "the robot's weight", "friction": "the robot's weight", "zmp": "the foot's length",
@@ -53,9 +65,25 @@ class Check:
     toe_centre_of_pressure: float = 0.0
     """Toe rotation: largest distance from the point where the ground force acts to the toe, m."""
     cost_relative_error: float = 0.0
+    """|quadrature of the stated torques / step length − cost| / cost (Simpson's rule on the file's samples)."""
+    cost_recomputed: float | None = None
+    """|criterion recomputed from the parameters on the optimizer's dense grid − cost| / cost; None where the
+    parameters are of an earlier layout (they cannot be recomputed)."""
+    duration_error: float = 0.0
+    """|last instant − first instant − duration|, s."""
+    step_length_error: float = 0.0
+    """|the new stance toe at the end − the stance toe at the start, along x − step length|, m."""
+    speed_equality: float = 0.0
+    """|step length − speed × duration| / leg length: the speed recorded against the motion's."""
+    optimal: bool = False
+    """Whether the result says it is optimal (the figures ``OPTIMAL_FIGURES`` are checked only then)."""
     violations: dict[str, float] = field(default_factory=dict)
     """Largest value per constraint on the samples: the excess over its limit as a fraction of
     ``CONSTRAINT_REFERENCES`` (≤ 0: it holds, with that margin)."""
+    dense_checked: bool = False
+    """Whether the optimizer checked the constraints on a dense grid too (``solver.refinement`` in the file)."""
+    grid_only: tuple[str, ...] = ()
+    """The constraints the optimizer held on its grid only (``solver.refinement.grid_only`` in the file)."""
     toe_rotation: bool = False
     """Whether the result has a toe rotation (the figures ``TOE_FIGURES`` are checked only then)."""
     where: dict[str, str] = field(default_factory=dict)
@@ -73,7 +101,8 @@ class Check:
     def figures(self) -> dict[str, float]:
         """The physical figures that apply to this result, by name."""
         return {name: getattr(self, name) for name in PHYSICS_TOLERANCES
-                if self.toe_rotation or name not in TOE_FIGURES}
+                if (self.toe_rotation or name not in TOE_FIGURES) and (self.optimal or name not in OPTIMAL_FIGURES)
+                and getattr(self, name) is not None}
 
     def failures(self) -> dict[str, float]:
         """The physical figures above their ``PHYSICS_TOLERANCES``, with their values."""
@@ -93,13 +122,16 @@ class Check:
             lines.append(f"{name:24} {value:13.2e} {PHYSICS_TOLERANCES[name]:10.0e}  {verdict}")
         lines.append(f"{'constraint':24} {'over limit':>13}  verdict, relative to the limit")
         for name, value in self.violations.items():
-            lines.append(f"{name:24} {100 * value:+12.3g}%  {_constraint_verdict(name, value)}")
+            lines.append(f"{name:24} {100 * value:+12.3g}%  {self._verdict(name, value)}")
             lines += [f"{'':26}at {self.where[name]}"] if name in self.where else []
         exceeded = self.exceeded()
         if exceeded:
             name, worst = max(exceeded.items(), key=lambda item: item[1])
-            lines.append(f"constraints: {len(exceeded)} of {len(self.violations)} exceeded on these samples, at most "
-                         f"{name} by {100 * worst:.3g} % of {CONSTRAINT_REFERENCES.get(name, 'its scale')}")
+            between = (", all between the optimizer's grid points: the result is optimal, held on its grid"
+                       f"{' and dense check' if self.dense_checked else ''}") if self.optimal else ""
+            lines.append(f"constraints: {len(exceeded)} of {len(self.violations)} exceeded on these samples, "
+                         f"at most {name} by {100 * worst:.3g} % of {CONSTRAINT_REFERENCES.get(name, 'its scale')}"
+                         f"{between}")
         else:
             lines.append(f"constraints: all {len(self.violations)} hold on these samples")
         if failures:
@@ -109,15 +141,25 @@ class Check:
             lines.append("consistent: the physics holds to roundoff")
         return "\n".join(lines)
 
+    def _verdict(self, name: str, value: float) -> str:
+        """One constraint's verdict in words.
 
-def _constraint_verdict(name: str, value: float) -> str:
-    """One constraint's verdict in words: passes with its margin, passes to the tolerance, or fails by how much."""
-    reference = CONSTRAINT_REFERENCES.get(name, "its scale")
-    if value <= 0.0:
-        return f"passes, {100 * -value:.3g} % of {reference} to spare"
-    if value <= FEASIBILITY_TOLERANCE:
-        return f"passes to the optimizer's tolerance {FEASIBILITY_TOLERANCE:g} ({100 * value:.2g} % of {reference})"
-    return f"FAILS by {100 * value:.3g} % of {reference}"
+        It passes with its margin, passes to the tolerance, is above the limit between the grid points of an
+        optimal result (which holds it on its grid, and on its dense check unless it is one of its
+        ``grid_only``), or fails by how much.
+        """
+        reference = CONSTRAINT_REFERENCES.get(name, "its scale")
+        if value <= 0.0:
+            return f"passes, {100 * -value + 0.0:.3g} % of {reference} to spare"  # + 0.0: no "-0" at 0
+        if value <= FEASIBILITY_TOLERANCE:
+            return f"passes to the optimizer's tolerance {FEASIBILITY_TOLERANCE:g} ({100 * value:.2g} % of {reference})"
+        if self.optimal:
+            held = ("its grid only (solver.refinement.grid_only)" if name in self.grid_only else
+                    "its grid and dense check" if self.dense_checked else
+                    "its grid alone (a file of an earlier release: no dense check)")
+            return f"above by {100 * value:.3g} % of {reference} between the optimizer's grid points; held on {held}"
+        return f"FAILS by {100 * value:.3g} % of {reference}"
+
 
 
 def _frame_of_body(robot: Biped, body: str) -> int:
@@ -125,19 +167,29 @@ def _frame_of_body(robot: Biped, body: str) -> int:
     return leg.toe_frame
 
 
-def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOptions | None = None) -> Check:
-    """Re-check ``result``; ``robot`` defaults to the one the file names (``GaitResult.load_biped``).
+def check_result(result: GaitResult | str | Path, robot: Biped | None = None,
+                 options: GaitOptions | None = None) -> Check:
+    """Re-check ``result``: a ``GaitResult`` or the path of a result file.
+
+    ``robot`` defaults to the one the file names (``GaitResult.load_biped``).
 
     ``print(check_result(result))`` shows every figure against its tolerance and every constraint against its
     limit; ``.ok`` says whether the physics is consistent, ``.exceeded()`` which constraints are exceeded.
+
+    Raises:
+        TypeError: ``result`` is neither a ``GaitResult`` nor a path.
+        ResultFileError: the file cannot be read.
     """
+    result = as_result(result, "check_result")
     # SciPy's Simpson's rule on the file's own instants (uneven in a toe rotation), imported by a check and not
     # with the module: no module of the optimize path imports SciPy at its top (issue 30).
     from scipy.integrate import simpson
 
     options = options or result.gait_options()
     robot = (robot or result.load_biped()).with_joint_ranges(options.joint_ranges)
-    check = Check(toe_rotation=any(p["kind"] == "toe_rotation" for p in result.phases))
+    refinement = result.solver.get("refinement")
+    check = Check(toe_rotation=any(p["kind"] == "toe_rotation" for p in result.phases), optimal=result.optimal,
+                  dense_checked=refinement is not None, grid_only=tuple((refinement or {}).get("grid_only", ())))
     scale = float(robot.torque_limit.max())
     effort = 0.0
 
@@ -242,4 +294,44 @@ def check_result(result: GaitResult, robot: Biped | None = None, options: GaitOp
     v_plus = np.asarray(result.transitions[-1]["v_plus"])
     check.periodicity_q = float(np.abs(robot.exchange(last["q"][-1], result.step_length) - first["q"][0]).max())
     check.periodicity_v = float(np.abs(robot.exchange(v_plus) - first["v"][0]).max())
+    check.duration_error = abs(float(last["t"][-1] - first["t"][0]) - result.duration)
+    check.step_length_error = abs(_feet_apart(robot, result) - result.step_length)
+    check.speed_equality = abs(result.step_length - result.speed * result.duration) / robot.leg_length
+    recomputed = _recomputed_cost(result, robot, options)
+    check.cost_recomputed = None if recomputed is None else abs(recomputed - result.cost) / result.cost
     return check
+
+
+
+def _feet_apart(robot: Biped, result: GaitResult) -> float:
+    """M along x from the stance toe at the start of the half step to the other toe (the new stance) at its end."""
+    stance = result.phases[0]["stance_leg"]
+    ends = ((result.phase_arrays(0)["q"][0], robot.legs[stance].toe_frame),
+            (result.phase_arrays(len(result.phases) - 1)["q"][-1],
+             robot.legs["right" if stance == "left" else "left"].toe_frame))
+    x = []
+    for q, frame in ends:
+        pin.framesForwardKinematics(robot.model, robot.data, q)
+        x.append(float(robot.data.oMf[frame].translation[0]))
+    return x[1] - x[0]
+
+
+def _recomputed_cost(result: GaitResult, robot: Biped, options: GaitOptions) -> float | None:
+    """N² m s, the criterion recomputed from the file's parameters on the optimizer's dense grid.
+
+    As ``optimize`` reports it; None when the parameters are of another layout than this release's (an earlier
+    file).
+    """
+    names = layout(robot, result.gait, options).names()
+    # As ``GaitResult.resampled``: a file without the record predates it, and gaits 4-6 changed their layout since.
+    recorded = result.parameter_names or (names if not GAITS[result.gait].toe_rotation else [])
+    if recorded != names or len(result.parameters) != len(names):
+        return None
+    problem = GaitProblem(robot, result.gait, result.speed, options)
+    try:
+        step = half_step(robot, result.gait, np.asarray(result.parameters, dtype=float), options,
+                         grids=[dense_grid(problem)] * len(problem.grids))
+    except (ValueError, ArithmeticError) as error:
+        raise ResultFileError(f"the parameters of this result give no half step ({error}): the file was edited?") \
+            from error
+    return float(step.cost)

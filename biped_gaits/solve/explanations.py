@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -32,7 +33,7 @@ from ..motion.limits import Limit, Row, bound_limit, bound_limits, inequality_ro
 from ..motion.quadrature import PhaseGrid
 from .problem import FEASIBILITY_TOLERANCE, GaitProblem
 from .refinement import dense_check, dense_grid
-from .result import GaitResult
+from .result import GaitResult, as_result
 
 ACTIVE = 1e-6
 """A row or a bound is active where it is within this of its limit (scaled units, ``constraints``)."""
@@ -214,13 +215,17 @@ def _active_instants(problem: GaitProblem, y: np.ndarray) -> list[np.ndarray]:
     return out
 
 
-def explain(result: GaitResult) -> Explanation:
+def explain(result: GaitResult | str | Path) -> Explanation:
     """The binding limits of an optimal result and what each costs (module docstring).
 
+    ``result``: a ``GaitResult`` or the path of a result file.
+
     Raises:
+        TypeError: ``result`` is neither a ``GaitResult`` nor a path.
         InvalidInput: the result is not optimal (there are no multipliers to read where there is no optimum).
         ResultFileError: its URDF is missing or changed, or its parameters are of another layout.
     """
+    result = as_result(result, "explain")
     if not result.optimal:
         raise InvalidInput(f"this result is {result.status}, not optimal: only an optimum has binding limits with "
                            f"costs (its message: {result.message})")

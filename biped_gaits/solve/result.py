@@ -201,6 +201,21 @@ class GaitResult:
         return {k: np.asarray(phase[k], dtype=float) for k in ("t", "q", "v", "a", "tau")}
 
 
+
+def as_result(result: GaitResult | str | Path, caller: str) -> GaitResult:
+    """``result`` itself, or the result file it is the path of, for the API's ``caller``.
+
+    Raises:
+        TypeError: ``result`` is neither (naming ``GaitResult.load``).
+        ResultFileError: the file cannot be read.
+    """
+    if isinstance(result, GaitResult):
+        return result
+    if isinstance(result, (str, Path)):
+        return GaitResult.load(result)
+    raise TypeError(f"{caller} takes a GaitResult or the path of a result file, not {type(result).__name__}: "
+                    "read a file with GaitResult.load(path)")
+
 def _locate_urdf(robot: dict[str, Any], folder: Path) -> str | None:
     """The absolute path of a result's URDF, the first of these that exists (or the first when none does).
 
