@@ -37,6 +37,7 @@ from .errors import (
 
 if TYPE_CHECKING:
     from .audit.verify import check_result
+    from .options import GaitOptions
     from .robot.biped import Biped, load_robot, shipped_robots
     from .solve.explanations import explain
     from .solve.optimize import optimize
@@ -46,7 +47,8 @@ if TYPE_CHECKING:
 
 LAZY = {"Biped": "robot.biped", "load_robot": "robot.biped", "shipped_robots": "robot.biped",
         "optimize": "solve.optimize", "GaitProblem": "solve.problem", "GaitResult": "solve.result",
-        "sweep": "study.sweeps", "check_result": "audit.verify", "explain": "solve.explanations"}
+        "sweep": "study.sweeps", "check_result": "audit.verify", "explain": "solve.explanations",
+        "GaitOptions": "options"}
 """The root API imported on first use: name to the module that defines it."""
 
 __all__ = [
@@ -55,6 +57,7 @@ __all__ = [
     "BipedGaitsWarning",
     "FrameNotFound",
     "GaitError",
+    "GaitOptions",
     "GaitProblem",
     "GaitResult",
     "InvalidInertia",
