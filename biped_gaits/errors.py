@@ -5,6 +5,7 @@ Every message says what is wrong and how to fix it; the exceptions carry the dat
 
 from __future__ import annotations
 
+import os
 from collections.abc import Sequence
 from typing import Any
 
@@ -99,3 +100,37 @@ class RobotDescriptionWarning(BipedGaitsWarning):
 
 class ResultFileError(BipedGaitsError):
     """A result file that cannot be read or has the wrong schema."""
+
+
+class DiskFull(BipedGaitsError):
+    """A file that could not be written for want of room (the disk or the quota is full); nothing of it is left.
+
+    Attributes:
+        path: the file that was being written.
+        detail: the system's word for it (``No space left on device``).
+    """
+
+    def __init__(self, path: str, detail: str = "No space left on device"):
+        self.path = path
+        self.detail = detail
+        folder = os.path.dirname(os.path.abspath(path))
+        super().__init__(f"no space left on the disk of '{folder}' (the file system at {_mount_point(folder)}; "
+                         f"{detail}, writing {os.path.basename(path)}): free some space there")
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled as its path and detail (a worker process's error reaches the parent whole)."""
+        return type(self), (self.path, self.detail)
+
+
+def _mount_point(folder: str) -> str:
+    """The mount point of the file system that holds ``folder``."""
+    while not os.path.ismount(folder) and os.path.dirname(folder) != folder:
+        folder = os.path.dirname(folder)
+    return folder
+
+
+class SweepStopped(BipedGaitsError):
+    """A sweep that could not go on: its Dask cluster was lost, or the sweep a worker wrote for has ended.
+
+    What is stored stays; the same sweep with ``--resume`` continues from it.
+    """

@@ -14,6 +14,9 @@ JointRange = tuple[str, float | None, float | None]
 ``None`` end keeps the URDF's."""
 DEFAULT_STARTS = 2
 """How many starts ``optimize`` tries by default (the first of ``biped_gaits.solve.starts.ordered``)."""
+WORKER_TIMEOUT = 60.0
+"""s, how long a sweep on a Dask cluster waits while the cluster has no worker before it stops (``sweep``'s
+``worker_timeout``, ``--worker-timeout``)."""
 PORTFOLIO_EVERY = 1
 """A sweep (``biped_gaits.study.sweeps.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
 every ``PORTFOLIO_EVERY``-th speed from there (1, the default: at every speed; 0: at the anchor only), each start

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import pytest
 
-from biped_gaits import InvalidInput, load_robot
+from biped_gaits import InvalidInput, ResultFileError, load_robot
 from biped_gaits.options import GaitOptions
 from biped_gaits.solve.result import GaitResult
 from biped_gaits.study.store import Store, SweepFolderError, result_name, sweep_record
@@ -80,8 +80,8 @@ def recorded_sweep(folder: Path, robot: str = "table3", gaits=(1,), speeds=(0.5,
     ("phema", [1], SPEEDS, OPTIONS, "robot table3 there, phema here"),
     ("table3", [1, 4], SPEEDS, OPTIONS, "gaits [1] there, [1, 4] here"),
     ("table3", [1], [0.5, 0.6], OPTIONS, "speeds [0.5, 0.55] there, [0.5, 0.6] here"),
-    ("table3", [1], SPEEDS, {**OPTIONS, "output_samples": 7}, "output_samples 5 there, 7 here"),
-    ("table3", [1], SPEEDS, {**OPTIONS, "options": GaitOptions(samples=9)}, "options.samples 8 there, 9 here"),
+    ("table3", [1], SPEEDS, {**OPTIONS, "output_samples": 7}, "--samples 5 there, 7 here"),
+    ("table3", [1], SPEEDS, {**OPTIONS, "options": GaitOptions(samples=9)}, "--grid 8 there, 9 here"),
 ])
 def test_a_folder_of_another_sweep_is_refused_naming_the_difference(tmp_path, robot, gaits, speeds, options,
                                                                     difference):
@@ -104,7 +104,7 @@ def test_a_folder_of_an_earlier_release_is_refused_naming_the_setting_it_lacks(t
     index = json.loads((tmp_path / "index.json").read_text())
     del index["sweep"]["options"]["options"]["min_toe_rotation"]  # written before the floor existed
     (tmp_path / "index.json").write_text(json.dumps(index))
-    with pytest.raises(SweepFolderError, match=r"options.min_toe_rotation not recorded \(an earlier release\) "
+    with pytest.raises(SweepFolderError, match=r"--min-toe-rotation not recorded \(an earlier release\) "
                                                r"there, 0.003 here"):
         Store(tmp_path, store.sweep).claim()
 
@@ -220,7 +220,8 @@ def test_an_unreachable_dask_scheduler_is_a_clear_error(tmp_path):
     from biped_gaits.errors import InvalidInput
 
     with pytest.raises(InvalidInput, match="no Dask scheduler answers at 'tcp://127.0.0.1:9'"):
-        sweep("table3", [1], [0.5], tmp_path, scheduler="tcp://127.0.0.1:9", **OPTIONS)
+        sweep("table3", [1], [0.5], tmp_path / "out", scheduler="tcp://127.0.0.1:9", **OPTIONS)
+    assert list(tmp_path.iterdir()) == []  # checked before anything is written: the corrected command runs
 
 
 def test_sweep_refines_the_largest_speed_past_the_fastest_optimal_one(tmp_path):
@@ -458,3 +459,264 @@ def test_the_stages_on_two_workers_give_the_results_of_one_process(tmp_path):
     assert [(r.speed, r.status) for r in pooled] == [(r.speed, r.status) for r in alone]
     for ours, theirs in zip(pooled, alone, strict=True):
         assert ours.cost == pytest.approx(theirs.cost, rel=1e-9)
+
+
+# Faults (issue 38): each ends the sweep with one line and the command that resumes it, or is survived; nothing
+# is written after the command has ended.
+
+TINY = ["sweep", "--gaits", "1,2", "--speeds", "0.4:0.7:0.1", "--workers", "2", "--solver", "slsqp", "--samples",
+        "5", "--grid", str(GRID), "--resolution", "0"]
+"""A small sweep on two local workers (about 10 s in all on one core), to stop after its first result."""
+
+
+def _started(command: list[str], out: Path, **options) -> subprocess.Popen:
+    """The command line ``command`` running, once it has stored its first result in ``out``."""
+    process = subprocess.Popen([*CLI, *command, "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True, **options)
+    deadline = time.monotonic() + 120
+    while not list(out.glob("gait*_*.json")) and time.monotonic() < deadline and process.poll() is None:
+        time.sleep(0.05)
+    assert list(out.glob("gait*_*.json")), process.communicate()
+    return process
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` still runs (a zombie waiting for its reaper does not)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (FileNotFoundError, ProcessLookupError):
+        return False
+    return state != "Z"
+
+
+def _ended(pids: list[int], seconds: float = 5.0) -> bool:
+    """Whether every process of ``pids`` has ended within ``seconds``."""
+    deadline = time.monotonic() + seconds
+    while any(_alive(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    return not any(_alive(pid) for pid in pids)
+
+
+def _nothing_written_after(out: Path, seconds: float = 2.0) -> list[str]:
+    """The files of ``out``, once ``seconds`` have passed without any being added or changed."""
+    def snapshot() -> list[tuple[str, int]]:
+        return sorted((str(p.relative_to(out)), p.stat().st_mtime_ns) for p in out.rglob("*") if p.is_file())
+
+    before = snapshot()
+    time.sleep(seconds)
+    assert snapshot() == before
+    return [name for name, _ in before]
+
+
+def _last_line(err: str) -> str:
+    return err.replace("\r", "\n").strip().splitlines()[-1]
+
+
+def test_sigterm_stops_the_workers_and_says_how_to_resume(tmp_path):
+    """SIGTERM is handled as Ctrl-C: exit 143 (128 + SIGTERM), the resume command, the workers stopped."""
+    out = tmp_path / "terminated"
+    process = _started(TINY, out)
+    workers = [int(pid) for pid in Path(f"/proc/{process.pid}/task/{process.pid}/children").read_text().split()]
+    assert workers
+    process.send_signal(signal.SIGTERM)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == 143 and "Traceback" not in err, err
+    last = _last_line(err)
+    assert last.startswith("biped-gaits: terminated (SIGTERM) (results kept in") and last.endswith(
+        f"--resolution 0 --out {out} --resume"), last
+    assert _ended(workers)
+    assert ".lock" not in _nothing_written_after(out)
+
+
+def test_the_workers_die_with_a_killed_sweep_and_write_nothing_more(tmp_path):
+    """kill -9 of the sweep's main process: its pool workers end with it (PR_SET_PDEATHSIG), where they ran on
+    and wrote into --out for ever."""
+    out = tmp_path / "killed"
+    process = _started(TINY, out)
+    workers = [int(pid) for pid in Path(f"/proc/{process.pid}/task/{process.pid}/children").read_text().split()]
+    assert workers
+    process.send_signal(signal.SIGKILL)
+    process.communicate(timeout=60)
+    assert _ended(workers)
+    _nothing_written_after(out)
+
+
+def test_a_second_writer_of_a_sweep_folder_is_refused_with_the_first_ones_pid(tmp_path):
+    from biped_gaits.study.lock import SweepFolderLocked, SweepLock
+
+    with SweepLock(tmp_path / "held") as lock:
+        with pytest.raises(SweepFolderLocked, match=rf"is being written by another sweep \(pid {os.getpid()} on "):
+            sweep("table3", [1], SPEEDS, lock.directory, **OPTIONS)
+        run = subprocess.run([*CLI, "sweep", "--gaits", "1", "--out", str(lock.directory)], capture_output=True,
+                             text=True)
+        assert run.returncode == 2 and len(run.stderr.strip().splitlines()) == 1, run.stderr
+        assert f"another sweep (pid {os.getpid()} on" in run.stderr
+    assert not (tmp_path / "held" / ".lock").exists()  # released
+
+
+def test_two_identical_sweeps_started_together_run_once(tmp_path):
+    out = tmp_path / "twice"
+    first = _started(TINY, out)
+    second = subprocess.run([*CLI, *TINY, "--out", str(out), "--resume"], capture_output=True, text=True)
+    assert second.returncode == 2 and f"another sweep (pid {first.pid} on" in second.stderr, second.stderr
+    first.send_signal(signal.SIGINT)
+    first.communicate(timeout=60)
+
+
+def test_a_worker_of_a_sweep_that_has_ended_writes_nothing(tmp_path):
+    """A worker that outlives its sweep (a Dask worker whose scheduler was lost) checks the lock before each
+    write: the lock file gone, or another run's, it writes nothing."""
+    from biped_gaits.errors import SweepStopped
+    from biped_gaits.study.lock import SweepLock
+
+    result = GaitResult.load(DATA / "table3_gait1_0.5.json")
+    with SweepLock(tmp_path) as lock:
+        Store(tmp_path, run=lock.run).save(result)  # the sweep runs: written
+        with pytest.raises(SweepStopped, match="has ended"):
+            Store(tmp_path, run="another run").save(result)
+    (tmp_path / result_name(1, 0.5)).unlink()
+    with pytest.raises(SweepStopped, match="has ended"):
+        Store(tmp_path, run=lock.run).save(result)
+    assert not list(tmp_path.glob("gait*.json"))
+
+
+def _a_store_of_one_file(folder: Path) -> tuple[Store, dict]:
+    """A sweep folder holding table3's gait 1 at 0.5 m/s of tests/data (210 samples, a 20-point grid, optim)."""
+    made_with = {"solvers": ("optim",), "output_samples": 210, "options": GaitOptions()}
+    store = Store(folder, sweep_record(load_robot("table3"), [1], [0.5], made_with))
+    store.claim()
+    store.save(GaitResult.load(DATA / "table3_gait1_0.5.json"))
+    return store, made_with
+
+
+def test_a_damaged_index_is_rebuilt_from_the_files_before_a_resume_is_compared(tmp_path):
+    """With index.json damaged, the files' own options are compared: --samples 30 --grid 10 over files made with
+    210 and 20 is refused, naming both; the options they were made with are accepted and the index rewritten."""
+    store, made_with = _a_store_of_one_file(tmp_path)
+    (tmp_path / "index.json").write_text('{"sweep": {"robot"')  # damaged
+    asked = {**made_with, "output_samples": 30, "options": GaitOptions(samples=10)}
+    with pytest.raises(SweepFolderError, match=r"index.json is damaged, and its result files say: gait1_0.5.json was "
+                                               r"made with --grid 20, here 10, --samples 210, here 30"):
+        Store(tmp_path, sweep_record(load_robot("table3"), [1], [0.5], asked)).claim()
+    assert (tmp_path / "index.json").read_text() == '{"sweep": {"robot"'  # nothing written
+    Store(tmp_path, store.sweep).claim()
+    assert json.loads((tmp_path / "index.json").read_text())["sweep"] == store.sweep
+
+
+def test_a_result_edited_in_a_sweep_folder_is_refused_naming_its_file(tmp_path):
+    _a_store_of_one_file(tmp_path)
+    path = tmp_path / "gait1_0.5.json"
+    document = json.loads(path.read_text())
+    document["speed"] = 0.6
+    path.write_text(json.dumps(document))
+    with pytest.raises(ResultFileError, match=r"gait1_0.5.json' holds gait 1 at 0.6 m/s, not what its name says"):
+        Store(tmp_path).results()
+
+
+def _disk_full_after(monkeypatch, writes: int) -> None:
+    """``Path.write_text`` (how the toolkit's files are written) finds the disk full after ``writes`` writes: a
+    part of the file written, then ENOSPC, as a real full disk gives."""
+    original, done = Path.write_text, []
+
+    def write_text(self, text, *arguments, **options):
+        done.append(self)
+        if len(done) > writes:
+            original(self, text[:100], *arguments, **options)
+            raise OSError(28, "No space left on device")
+        return original(self, text, *arguments, **options)
+
+    monkeypatch.setattr(Path, "write_text", write_text)
+
+
+def test_a_full_disk_leaves_no_partial_file_and_no_runner_up_without_its_result(tmp_path, monkeypatch):
+    from biped_gaits.errors import DiskFull
+
+    result = GaitResult.load(DATA / "table3_gait1_0.5.json")
+    _disk_full_after(monkeypatch, 1)
+    with pytest.raises(DiskFull, match=rf"no space left on the disk of '{tmp_path}' \(the file system at /"):
+        Store(tmp_path).save(result, runner_up=result)  # the runner-up is written, its result is not
+    assert [p for p in tmp_path.rglob("*") if p.is_file()] == []
+
+
+def test_a_sweep_on_a_full_disk_ends_with_one_line_naming_the_folder_and_the_resume_command(tmp_path, monkeypatch,
+                                                                                           capsys):
+    from biped_gaits.cli import main
+
+    out = tmp_path / "full"
+    _disk_full_after(monkeypatch, 1)  # the index is written, the first result is not
+    assert main([*TINY[:2], "1", "--speeds", "0.5", "--workers", "1", *TINY[7:], "--out", str(out)]) == 5
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    last = _last_line(err)
+    assert last.startswith(f"biped-gaits: error: no space left on the disk of '{out}") and last.endswith(
+        f"--resolution 0 --out {out} --resume"), last
+    assert [p.name for p in out.rglob("*") if p.is_file()] == ["index.json"]  # no partial file, no lock left
+
+
+def test_a_figure_on_a_full_disk_is_no_partial_file(tmp_path, monkeypatch, capsys):
+    """``plot`` (and ``report``) write each figure atomically: a full disk leaves no 0-byte PNG."""
+    from matplotlib.figure import Figure
+
+    from biped_gaits.cli import main
+
+    def savefig(self, path, **options):
+        Path(path).write_bytes(b"")
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Figure, "savefig", savefig)
+    assert main(["plot", str(DATA / "table3_gait1_0.5.json"), "--out", str(tmp_path)]) == 5
+    assert _last_line(capsys.readouterr().err).startswith(f"biped-gaits: error: no space left on the disk of "
+                                                          f"'{tmp_path}'")
+    assert list(tmp_path.iterdir()) == []
+
+
+class _Cluster(NamedTuple):
+    """A Dask scheduler and one worker as processes of their own, on 127.0.0.1."""
+
+    scheduler: subprocess.Popen
+    worker: subprocess.Popen
+    address: str
+
+
+def _dask_cluster(folder: Path) -> _Cluster:
+    """Start a scheduler (127.0.0.1, a free port) and one worker without a nanny (killed, it is not restarted)."""
+    file = folder / "scheduler.json"
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", "0", "--no-dashboard", "--scheduler-file", str(file)], **quiet)
+    deadline = time.monotonic() + 60
+    while not file.is_file() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    address = json.loads(file.read_text())["address"]
+    worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
+                               "--no-nanny", "--no-dashboard", "--host", "127.0.0.1", "--death-timeout", "60"],
+                              **quiet)
+    return _Cluster(scheduler, worker, address)
+
+
+def _stopped(cluster: _Cluster) -> None:
+    for process in (cluster.worker, cluster.scheduler):
+        if process.poll() is None:
+            process.kill()
+        process.wait()
+
+
+@pytest.mark.parametrize("lost", ["scheduler", "worker"])
+def test_a_lost_dask_cluster_ends_the_sweep_with_one_line_and_the_resume_command(tmp_path, lost):
+    """The scheduler killed, or the only worker (with ``--worker-timeout 2``): exit 4, one line with the resume
+    command, no traceback, and nothing written after the command ended (a Dask worker whose scheduler is gone
+    goes on solving its stage, but its writes are refused: ``lock.still_running``)."""
+    cluster = _dask_cluster(tmp_path)
+    out = tmp_path / "dask"
+    try:
+        process = _started([*TINY[:5], "--scheduler", cluster.address, "--worker-timeout", "2", *TINY[7:]], out)
+        (cluster.scheduler if lost == "scheduler" else cluster.worker).kill()
+        _, err = process.communicate(timeout=90)
+        assert process.returncode == 4 and "Traceback" not in err, err
+        lines = err.replace("\r", "\n").strip().splitlines()
+        assert len(lines) == 1, lines
+        reason = "the Dask scheduler at " if lost == "scheduler" else "has had no worker for 2 s (--worker-timeout)"
+        assert reason in lines[0] and lines[0].endswith(f"--out {out} --resume"), lines[0]
+        assert ".lock" not in _nothing_written_after(out, 3.0)
+    finally:
+        _stopped(cluster)

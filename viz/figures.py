@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.transforms import blended_transform_factory
 
 from biped_gaits import Biped
-from biped_gaits.files import result_stem
+from biped_gaits.files import replaced_atomically, result_stem
 from biped_gaits.solve.result import GaitResult
 
 FORMATS = ("png", "svg")
@@ -206,14 +206,23 @@ def _phase_spans(panels: list[Axes], phases: list[dict]) -> None:
 
 
 def save_figure(figure: Figure, path: Path) -> list[Path]:
-    """Save a figure as PNG and SVG next to each other; close it; return the files."""
+    """Save a figure as PNG and SVG next to each other, each atomically; close it; return the files.
+
+    ``files.replaced_atomically``: never a partial file, on a full disk either.
+
+    Raises:
+        DiskFull: no room for a figure (the ones written before it stay, whole).
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     written = []
-    for extension in FORMATS:
-        target = path.parent / f"{path.name}.{extension}"
-        figure.savefig(target, dpi=110, bbox_inches="tight")
-        written.append(target)
-    plt.close(figure)
+    try:
+        for extension in FORMATS:
+            target = path.parent / f"{path.name}.{extension}"
+            with replaced_atomically(target) as temporary:
+                figure.savefig(temporary, dpi=110, bbox_inches="tight", format=extension)
+            written.append(target)
+    finally:
+        plt.close(figure)
     return written
 
 

@@ -11,9 +11,16 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
-from ..errors import BipedGaitsError, BipedGaitsWarning
+from ..errors import BipedGaitsError, BipedGaitsWarning, DiskFull
 from . import check, explain, optimize, play, plot, reduce, report, robots, sweep
-from .common import EXIT_BAD_INPUT, EXIT_INTERRUPTED
+from .common import (
+    EXIT_BAD_INPUT,
+    EXIT_DISK_FULL,
+    EXIT_INTERRUPTED,
+    EXIT_TERMINATED,
+    Terminated,
+    terminated_as_interrupted,
+)
 
 COMMANDS = (robots, reduce, optimize, sweep, plot, report, play, check, explain)
 """The subcommands, in the order ``--help`` lists them."""
@@ -32,7 +39,8 @@ EPILOG = """examples:
 Gaits (Table 1 of the paper): 1 flat foot + impact, 2 flat foot impactless, 3 flat foot + finite double
 support, 4 toe rotation + impact, 5 toe rotation impactless, 6 toe rotation + finite double support.
 Exit code 0 when the result is optimal (check: consistent), 1 when it is not, 2 on bad input, 3 when a sweep's
-worker process died, 130 on Ctrl-C."""
+worker process died, 4 when a sweep's Dask cluster was lost, 5 when the disk is full, 130 on Ctrl-C, 143 on
+SIGTERM."""
 NEGATIVE_VALUE = re.compile(r"^-\.?\d")
 """A value that starts like a negative number (``-0.4:1.2:0.2``), which argparse would take for an option."""
 
@@ -88,24 +96,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     arguments = parser().parse_args(_attach_negative_values(words))
     arguments.command_line = words
     try:
-        with one_line_warnings():
+        with one_line_warnings(), terminated_as_interrupted():
             code = int(arguments.run(arguments))
         sys.stdout.flush()  # here, so that a reader that stopped early is met below
+    except DiskFull as error:
+        print(f"biped-gaits: error: {error}", file=sys.stderr)
+        return EXIT_DISK_FULL
     except BipedGaitsError as error:
         print(f"biped-gaits: error: {error}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except Terminated:
+        print("biped-gaits: terminated (SIGTERM)", file=sys.stderr)
+        code = EXIT_TERMINATED
     except KeyboardInterrupt:
         print("biped-gaits: interrupted", file=sys.stderr)
         code = EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader of stdout stopped (`biped-gaits check FILE | head`): nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error when Python flushes it
         return 0
-    if code == EXIT_INTERRUPTED and argv is None:
+    if code in (EXIT_INTERRUPTED, EXIT_TERMINATED) and argv is None:
         # An interrupt that passed through a C extension's import (Pinocchio's, at about 0.5 s) leaves CPython
         # marked to re-raise SIGINT at exit, which would replace 130 by a death by signal: end here.
         sys.stdout.flush()
         sys.stderr.flush()
-        os._exit(EXIT_INTERRUPTED)
+        os._exit(code)
     return code
 
 

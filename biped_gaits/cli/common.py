@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 import tempfile
+import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -23,8 +25,42 @@ EXIT_BAD_INPUT = 2
 """Bad input: one line on stderr, nothing written."""
 EXIT_WORKER_LOST = 3
 """A sweep's worker process died (killed, out of memory): the results so far are kept; ``--resume`` continues."""
+EXIT_CLUSTER_LOST = 4
+"""A sweep's Dask cluster was lost (its scheduler, or every worker for ``--worker-timeout``): the results so far
+are kept; ``--resume`` continues."""
+EXIT_DISK_FULL = 5
+"""No room left on the disk (or in the quota) for a file: nothing partial is written; a sweep keeps its results
+and ``--resume`` continues once there is room."""
 EXIT_INTERRUPTED = 130
 """Ctrl-C: 128 + SIGINT, the shell's convention."""
+EXIT_TERMINATED = 143
+"""SIGTERM (``kill``): 128 + SIGTERM, the shell's convention; handled as Ctrl-C is (a sweep keeps its results and
+prints the command that resumes it)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread (``terminated_as_interrupted``): stopped as Ctrl-C stops a command."""
+
+
+@contextmanager
+def terminated_as_interrupted() -> Iterator[None]:
+    """While the block runs, SIGTERM raises ``Terminated`` (a ``KeyboardInterrupt``) instead of killing the process.
+
+    So a command ends on ``kill`` as on Ctrl-C: its workers and servers stopped, what is written kept. Only in the
+    main thread (where Python runs signal handlers); the previous handler comes back after the block.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(number: int, frame: object) -> None:
+        raise Terminated
+
+    previous = signal.signal(signal.SIGTERM, stop)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 Commands = argparse._SubParsersAction  # the object ``add_subparsers`` returns
 
@@ -93,28 +129,46 @@ def default_sweep_folder(robot: str) -> Path:
 def output_file(path: str | Path, option: str, suffix: str = ".json") -> Path:
     """The file an option names, checked before any work: not a folder, in a folder that can be written.
 
+    Its folder may be missing (it is then created), not the folder above it.
+
     Raises:
-        InvalidInput: ``path`` is a folder, lies below a file, or its folder cannot be written.
+        InvalidInput: ``path`` is a folder, lies below a file or a missing folder, or its folder cannot be written.
     """
     target = Path(path)
     if target.is_dir():
         raise InvalidInput(f"{option} {path}: that is a folder; give a file name in it, e.g. "
                            f"{target / ('gait' + suffix)}")
+    _check_last_folder(target.parent, option, path)
     _check_writable(target.parent, option, path)
     return target
 
 
-def output_folder(path: str | Path, option: str) -> Path:
+def output_folder(path: str | Path, option: str, parents: bool = False) -> Path:
     """The folder an option names, checked before any work: not a file, and it or its parent can be written.
 
+    The folder may be missing (it is then created), not the one above it unless ``parents`` (a default folder).
+
     Raises:
-        InvalidInput: ``path`` is a file, lies below a file, or cannot be created or written.
+        InvalidInput: ``path`` is a file, lies below a file or a missing folder, or cannot be created or written.
     """
     target = Path(path)
     if target.exists() and not target.is_dir():
         raise InvalidInput(f"{option} {path}: that is a file, not a folder; give a folder")
+    if not parents:
+        _check_last_folder(target, option, path)
     _check_writable(target, option, path)
     return target
+
+
+def _check_last_folder(folder: Path, option: str, path: str | Path) -> None:
+    """Raise ``InvalidInput`` when ``folder`` and the folder above it are both missing.
+
+    A mistyped path, most likely: a command creates the last folder of a path at most.
+    """
+    above = folder.absolute().parent
+    if not folder.exists() and not above.exists():
+        raise InvalidInput(f"{option} {path}: the folder '{above}' does not exist; create it first, or give a path "
+                           "in an existing folder (only the last folder is created)")
 
 
 def _check_writable(folder: Path, option: str, path: str | Path) -> None:

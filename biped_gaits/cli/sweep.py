@@ -7,13 +7,17 @@ import shlex
 import sys
 from concurrent.futures import BrokenExecutor
 
-from ..errors import InvalidInput
-from ..options import PORTFOLIO_EVERY
+from ..errors import DiskFull, InvalidInput, SweepStopped
+from ..options import PORTFOLIO_EVERY, WORKER_TIMEOUT
 from .common import (
+    EXIT_CLUSTER_LOST,
+    EXIT_DISK_FULL,
     EXIT_INTERRUPTED,
+    EXIT_TERMINATED,
     EXIT_WORKER_LOST,
     Commands,
     HelpFormatter,
+    Terminated,
     add_problem_options,
     default_sweep_folder,
     output_folder,
@@ -50,14 +54,21 @@ def add(commands: Commands) -> None:
     command.add_argument("--scheduler", metavar="ADDRESS",
                          help="run on an existing Dask cluster, e.g. tcp://host:8786 (its workers must see --out; "
                               "pip install 'biped-gaits[dask]')")
+    command.add_argument("--worker-timeout", type=float, default=WORKER_TIMEOUT, metavar="SECONDS",
+                         help="with --scheduler: stop (exit 4, results kept) when the cluster has had no worker "
+                              "for this long")
     command.set_defaults(run=run)
 
 
 def run(arguments: argparse.Namespace) -> int:
-    """Run the sweep with a progress bar; print each gait's optimal speeds; 130 on Ctrl-C, 3 if a worker died."""
+    """Run the sweep with a progress bar; print each gait's optimal speeds.
+
+    Ends with the command that resumes it, and what is stored kept: 130 on Ctrl-C, 143 on SIGTERM, 3 when a worker
+    died, 4 when the Dask cluster was lost, 5 when the disk is full.
+    """
     from tqdm import tqdm
 
-    from ..study.store import INDEX, Store
+    from ..study.store import INDEX
     from ..study.sweeps import largest_optimal_speeds, parse_speeds, sweep
 
     speeds = parse_speeds(arguments.speeds)
@@ -67,7 +78,7 @@ def run(arguments: argparse.Namespace) -> int:
         raise InvalidInput(f"--gaits '{arguments.gaits}': write gait numbers separated by commas, e.g. 1,4") from error
     if arguments.resolution < 0:
         raise InvalidInput(f"--resolution {arguments.resolution:g}: give a positive resolution in m/s, or 0 for none")
-    out = output_folder(arguments.out or default_sweep_folder(arguments.robot), "--out")
+    out = output_folder(arguments.out or default_sweep_folder(arguments.robot), "--out", parents=not arguments.out)
     if not arguments.resume and ((out / INDEX).is_file() or any(out.glob("gait*_*.json"))):
         raise InvalidInput(f"'{out}' already holds results: pass --resume to continue that sweep, "
                            "or choose another --out")
@@ -92,15 +103,16 @@ def run(arguments: argparse.Namespace) -> int:
         results = sweep(arguments.robot, gaits, speeds, out, workers=arguments.workers, progress=advance,
                         scheduler=arguments.scheduler, resolution=arguments.resolution or None,
                         output_samples=arguments.samples, solvers=(arguments.solver,),
-                        options=problem_options(arguments), portfolio_every=arguments.portfolio_every)
-    except (KeyboardInterrupt, BrokenExecutor) as stopped:
+                        options=problem_options(arguments), portfolio_every=arguments.portfolio_every,
+                        worker_timeout=arguments.worker_timeout)
+    except (KeyboardInterrupt, BrokenExecutor, SweepStopped, DiskFull) as stopped:
         for bar in bars:
             bar.close()
-        interrupted = isinstance(stopped, KeyboardInterrupt)
-        what = "interrupted" if interrupted else "error: a worker process died (killed, or out of memory?)"
-        print(f"biped-gaits: {what} (results kept in {out}: {len(Store(out).results())}); continue with: "
+        what, code = _stopped(stopped)
+        kept = len(list(out.glob("gait*_*.json")))
+        print(f"biped-gaits: {what} (results kept in {out}: {kept}); continue with: "
               f"{_resume_command(arguments.command_line)}", file=sys.stderr)
-        return EXIT_INTERRUPTED if interrupted else EXIT_WORKER_LOST
+        return code
     for bar in bars:
         bar.total = bar.n = len(results)  # a gait that gave up early solves fewer speeds, refinement more
         bar.close()
@@ -116,6 +128,19 @@ def run(arguments: argparse.Namespace) -> int:
         print(f"gait {gait}: {solved} of {len(speeds)} speeds optimal, {reach}")
     print(f"results and {INDEX} in {out}")
     return 0
+
+
+def _stopped(stopped: BaseException) -> tuple[str, int]:
+    """What stopped a sweep, in words, and the exit code it gives."""
+    if isinstance(stopped, Terminated):
+        return "terminated (SIGTERM)", EXIT_TERMINATED
+    if isinstance(stopped, KeyboardInterrupt):
+        return "interrupted", EXIT_INTERRUPTED
+    if isinstance(stopped, SweepStopped):
+        return f"error: {stopped}", EXIT_CLUSTER_LOST
+    if isinstance(stopped, DiskFull):
+        return f"error: {stopped}", EXIT_DISK_FULL
+    return "error: a worker process died (killed, or out of memory?)", EXIT_WORKER_LOST
 
 
 def _resume_command(command_line: list[str]) -> str:

@@ -9,8 +9,10 @@ may run on more than one core.
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
 import os
+import signal
 import sys
 import threading
 from collections.abc import Callable, Sequence
@@ -37,6 +39,24 @@ def checked_workers(workers: int | None) -> int | None:
 def available_cores() -> int:
     """The cores this process may run on (its affinity)."""
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+PR_SET_PDEATHSIG = 1
+"""Linux's ``prctl`` option: the signal a process gets when its parent ends (``<linux/prctl.h>``)."""
+
+
+def die_with_parent(parent: int) -> None:
+    """In a child process: be killed (SIGKILL) when its parent ``parent`` (a pid) ends, however it ends.
+
+    Linux's ``prctl(PR_SET_PDEATHSIG)``, so that a worker never outlives a sweep or an ``optimize`` killed with
+    ``kill -9``; a parent that ended before the call ends the child at once. Elsewhere than on Linux, nothing.
+    The signal comes when the thread that forked the child ends: the main thread, here.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    if os.getppid() != parent:
+        os._exit(1)
 
 
 _POOL_WORKER = False
@@ -77,7 +97,8 @@ def run_all(calls: Sequence[Callable[[], Result]], workers: int) -> list[Result]
     for k in range(1, workers):
         receiver, sender = context.Pipe(duplex=False)
         share = list(range(k, len(calls), workers))
-        process = context.Process(target=_serve, args=(sender, [calls[i] for i in share]), daemon=True)
+        process = context.Process(target=_serve, args=(sender, [calls[i] for i in share], os.getpid()),
+                                  daemon=True)
         process.start()
         sender.close()
         children.append((process, receiver, share))
@@ -115,12 +136,15 @@ def _outcome(call: Callable[[], Result]) -> tuple[bool, Any]:
         return False, error
 
 
-def _serve(sender: Any, calls: list[Callable[[], Any]]) -> None:
-    """In a child: run ``calls`` in order and send their outcomes back.
+def _serve(sender: Any, calls: list[Callable[[], Any]], parent: int) -> None:
+    """In a child of ``parent`` (a pid): run ``calls`` in order and send their outcomes back.
 
     Ctrl-C reaches the whole process group: the parent says so, and the child ends without a word (no
-    ``Process ForkProcess-1: Traceback``), with the shell's code for SIGINT.
+    ``Process ForkProcess-1: Traceback``), with the shell's code for SIGINT. SIGTERM (the parent's ``terminate``)
+    ends it at once, and so does the end of its parent (``die_with_parent``).
     """
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    die_with_parent(parent)
     try:
         sender.send([_outcome(call) for call in calls])
         sender.close()

@@ -15,10 +15,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidInput
+from ..errors import InvalidInput, ResultFileError, SweepStopped
 from ..files import speed_label, write_atomically
+from ..options import GaitOptions
 from ..robot.biped import Biped
 from ..solve.result import GaitResult
+from .lock import LOCK, still_running
 
 INDEX = "index.json"
 RUNNER_UP = "runner_up"
@@ -46,6 +48,9 @@ class Store:
     directory: Path
     sweep: dict[str, Any] | None = None
     """What the sweep was asked (``sweep_record``), kept in ``index.json``; None: the one recorded there."""
+    run: str | None = None
+    """The id of the sweep that writes here (``lock.SweepLock``): each save first checks that it still runs
+    (``lock.still_running``); None: no check (a store read, or written outside a sweep)."""
     _rows: dict[str, tuple[tuple[int, int], dict[str, Any]]] = field(default_factory=dict, repr=False)
 
     def path(self, gait: int, speed: float) -> Path:
@@ -55,13 +60,30 @@ class Store:
     def load(self, gait: int, speed: float) -> GaitResult | None:
         """The stored result, or None."""
         path = self.path(gait, speed)
-        return GaitResult.load(path) if path.is_file() else None
+        return stored_result(path) if path.is_file() else None
 
     def save(self, result: GaitResult, runner_up: GaitResult | None = None) -> Path:
-        """Store a result (atomically), its speed's runner-up basin first when given, and rewrite the index."""
+        """Store a result (atomically), its speed's runner-up basin first when given, and rewrite the index.
+
+        A runner-up is never left without its result: when the result cannot be written (a full disk), the
+        runner-up just written is removed.
+
+        Raises:
+            SweepStopped: the sweep this store writes for (``run``) has ended; nothing is written.
+            DiskFull: no room for a file; nothing partial is left.
+        """
+        if self.run is not None and not still_running(self.directory, self.run):
+            raise SweepStopped(f"the sweep that writes '{self.directory}' has ended: this worker writes nothing "
+                               "more there")
+        second = self.directory / RUNNER_UP / result_name(result.gait, result.speed)
         if runner_up is not None:
-            runner_up.save(self.directory / RUNNER_UP / result_name(runner_up.gait, runner_up.speed))
-        path = result.save(self.path(result.gait, result.speed))
+            runner_up.save(second)
+        try:
+            path = result.save(self.path(result.gait, result.speed))
+        except BaseException:
+            if runner_up is not None:
+                second.unlink(missing_ok=True)
+            raise
         self.write_index()
         return path
 
@@ -71,11 +93,11 @@ class Store:
         runner_up = self.directory / RUNNER_UP / result_name(gait, speed)
         if result is None:
             return []
-        return [result, GaitResult.load(runner_up)] if runner_up.is_file() else [result]
+        return [result, stored_result(runner_up)] if runner_up.is_file() else [result]
 
     def results(self, gait: int | None = None) -> list[GaitResult]:
         """Every stored result (of ``gait`` alone when given), by gait then speed."""
-        found = [GaitResult.load(p) for p in sorted(self.directory.glob(f"gait{'*' if gait is None else gait}_*.json"))]
+        found = [stored_result(p) for p in sorted(self.directory.glob(f"gait{'*' if gait is None else gait}_*.json"))]
         return sorted(found, key=lambda r: (r.gait, r.speed))
 
     def recorded(self) -> dict[str, Any] | None:
@@ -94,17 +116,53 @@ class Store:
                 names each difference), or the directory holds files but no ``index.json``.
         """
         assert self.sweep is not None
-        if self.directory.is_dir() and any(self.directory.iterdir()):
+        if self.directory.is_dir() and any(p.name != LOCK for p in self.directory.iterdir()):
             if not (self.directory / INDEX).is_file():
                 raise SweepFolderError(f"'{self.directory}' is not empty and holds no sweep (no {INDEX}): choose "
                                        "a new or empty folder")
             recorded = self.recorded()
+            if recorded is None:  # a damaged index: what the result files were made with instead
+                differences = self._differences_from_files()
+                if differences:
+                    raise SweepFolderError(
+                        f"'{self.directory}' holds results of another sweep ({INDEX} is damaged, and its result files "
+                        f"say: {'; '.join(differences)}): resume it with the options its files were made with, or "
+                        "choose another folder")
             differences = _differences(recorded, self.sweep) if recorded is not None else []
             if differences:
                 raise SweepFolderError(f"'{self.directory}' holds another sweep ({'; '.join(differences)}): resume "
                                        "it with the same robot and options, or choose another folder")
         self.directory.mkdir(parents=True, exist_ok=True)
         self.write_index()
+
+    def _differences_from_files(self) -> list[str]:
+        """What differs between ``sweep`` and what each stored result file records it was made with, in words.
+
+        The robot (name and URDF), the gait, the output samples, the solver and the gait options: what a result
+        file holds of its sweep's record (the bisection's resolution and the portfolio are not in the files).
+        """
+        assert self.sweep is not None
+        asked, options = self.sweep, self.sweep.get("options", {})
+        default = json.loads(json.dumps(dataclasses.asdict(GaitOptions())))
+        here = _flat({"options": options.get("options", default)}) | {
+            key: options[key] for key in ("output_samples", "solvers") if key in options}
+        out: list[str] = []
+        for path in sorted(self.directory.glob("gait*_*.json")) + sorted(self.directory.glob(f"{RUNNER_UP}/*.json")):
+            result = stored_result(path)
+            made = _flat({"options": json.loads(json.dumps(dataclasses.asdict(result.gait_options())))})
+            made |= {"output_samples": len(result.phases[0]["t"]), "solvers": [result.solver.get("name")]}
+            differences = [f"{option_name(key)} {made[key]}, here {here[key]}" for key in sorted(here)
+                           if key in made and made[key] != here[key] and not (
+                               key == "solvers" and made[key][0] in here[key])]
+            if result.robot.get("name") != asked["robot"]["name"]:
+                differences.insert(0, f"robot {result.robot.get('name')}, here {asked['robot']['name']}")
+            elif result.robot.get("urdf_sha256") not in (None, asked["robot"]["urdf_sha256"]):
+                differences.insert(0, "another URDF of the robot (its sha256)")
+            if result.gait not in asked["gaits"]:
+                differences.insert(0, f"gait {result.gait}, not one of --gaits {asked['gaits']}")
+            if differences:
+                out.append(f"{path.relative_to(self.directory)} was made with {', '.join(differences)}")
+        return out
 
     def write_index(self) -> None:
         """``index.json``: the sweep record and the gait, speed, status, cost and file of every stored result.
@@ -118,14 +176,28 @@ class Store:
             stamp = (stat.st_mtime_ns, stat.st_size)
             cached = self._rows.get(path.name)
             if cached is None or cached[0] != stamp:
-                r = GaitResult.load(path)
+                r = stored_result(path)
                 cached = stamp, {"gait": r.gait, "speed": r.speed, "status": r.status, "cost": r.cost,
-                                 "file": result_name(r.gait, r.speed)}
+                                 "file": path.name}
                 self._rows[path.name] = cached
             rows.append(cached[1])
         rows.sort(key=lambda row: (row["gait"], row["speed"]))
         document = {"sweep": self.sweep, "results": rows} if self.sweep else {"results": rows}
         write_atomically(self.directory / INDEX, json.dumps(document, indent=1))
+
+
+def stored_result(path: Path) -> GaitResult:
+    """The result file ``path`` of a store, whose gait and speed must be the ones its name says.
+
+    Raises:
+        ResultFileError: the file cannot be read, or it holds another gait or speed than its name (edited?).
+    """
+    result = GaitResult.load(path)
+    if result_name(result.gait, result.speed) != path.name:
+        raise ResultFileError(f"'{path}' holds gait {result.gait} at {result.speed:g} m/s, not what its name says "
+                              f"(that would be {result_name(result.gait, result.speed)}): the file was edited or "
+                              "renamed; remove it, and resume the sweep to solve it again")
+    return result
 
 
 def sweep_record(robot: Biped, gaits: list[int], speeds: list[float], options: dict[str, Any]) -> dict[str, Any]:
@@ -159,9 +231,24 @@ def _differences(recorded: dict[str, Any], asked: dict[str, Any]) -> list[str]:
     def shown(options: dict[str, Any], key: str) -> str:
         return str(options[key]) if key in options else "not recorded (an earlier release)"
 
-    out += [f"{key} {shown(there, key)} there, {shown(here, key)} here" for key in sorted(set(there) | set(here))
-            if there.get(key, _MISSING) != here.get(key, _MISSING)]
+    out += [f"{option_name(key)} {shown(there, key)} there, {shown(here, key)} here"
+            for key in sorted(set(there) | set(here)) if there.get(key, _MISSING) != here.get(key, _MISSING)]
     return out
+
+
+OPTION_NAMES = {
+    "output_samples": "--samples", "solvers": "--solver", "resolution": "--resolution",
+    "portfolio_every": "--portfolio-every", "options.samples": "--grid",
+    "options.clearance_profile": "--clearance-profile", "options.min_toe_rotation": "--min-toe-rotation",
+    "options.joint_ranges": "--joint-range",
+}
+"""The command line's name of each recorded sweep option (``sweep`` keyword or dotted ``GaitOptions`` field) that
+has one; the others are named as recorded (``options.clearance``)."""
+
+
+def option_name(key: str) -> str:
+    """A recorded sweep option's name in messages: the command line's (``--grid``), else the recorded one."""
+    return OPTION_NAMES.get(key, key)
 
 
 _MISSING = object()

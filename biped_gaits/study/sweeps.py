@@ -10,6 +10,7 @@ The results go to a ``store.Store``.
 
 from __future__ import annotations
 
+import logging
 import math
 import multiprocessing
 import os
@@ -17,25 +18,27 @@ import re
 import signal
 import sys
 import time
-from collections.abc import Callable, Iterable
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import CancelledError, ProcessPoolExecutor
+from contextlib import ExitStack, contextmanager, suppress
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
-from ..errors import InvalidInput
+from ..errors import InvalidInput, SweepStopped
 from ..files import SPEED_DIGITS
 from ..motion.gaits import check_gait
-from ..options import DEFAULT_STARTS, OUTPUT_SAMPLES, PORTFOLIO_EVERY, check_output_samples
+from ..options import DEFAULT_STARTS, OUTPUT_SAMPLES, PORTFOLIO_EVERY, WORKER_TIMEOUT, check_output_samples
 from ..robot.biped import Biped, load_robot
-from ..solve.forks import serve_in_turn
+from ..solve.forks import die_with_parent, serve_in_turn
 from ..solve.optimize import optimize
 from ..solve.problem import GaitProblem
 from ..solve.result import GaitResult
 from ..solve.starts import FLAT_FOOT_GAIT
 from ..solve.starts import ordered as ordered_starts
+from .lock import SweepLock
 from .store import Store, sweep_record
 
 GIVE_UP = 2
@@ -53,6 +56,8 @@ BASINS = 2
 more than ``CONSISTENCY`` apart), which may reach further (``_basins``)."""
 SCHEDULER_ADDRESS = re.compile(r"^(tcp|tls|ws|wss|ucx)://[^\s/:]+:\d+/?$")
 """The form of a Dask scheduler's address."""
+DASK_CONNECT_TIMEOUT = "10s"
+"""How long to wait for a Dask scheduler to answer."""
 
 
 def _better(first: GaitResult | None, second: GaitResult) -> GaitResult:
@@ -443,8 +448,8 @@ def largest_optimal_speeds(results: Iterable[GaitResult]) -> dict[int, tuple[Gai
     return out
 
 
-Task = tuple[str, int, list[float], str, dict[str, Any], dict[str, Any]]
-"""One gait's sweep: robot, gait, speeds, directory, sweep record, options."""
+Task = tuple[str, int, list[float], str, dict[str, Any], dict[str, Any], str]
+"""One gait's sweep: robot, gait, speeds, directory, sweep record, options, the sweep's run id (``SweepLock``)."""
 
 
 REPORT_EVERY = 1.0
@@ -455,10 +460,10 @@ SETTINGS = ("resolution", "give_up", "portfolio_every", "consistent")
 
 def _run_stage(task: Task, stage: str) -> None:
     """Run one stage of a gait's sweep (in a worker process)."""
-    robot, gait, speeds, directory, record, options = task
+    robot, gait, speeds, directory, record, options, run = task
     settings = {key: options[key] for key in SETTINGS if key in options}
     rest = {key: value for key, value in options.items() if key not in SETTINGS}
-    GaitSweep(load_robot(robot), gait, speeds, Store(Path(directory), record), rest, **settings).run(stage)
+    GaitSweep(load_robot(robot), gait, speeds, Store(Path(directory), record, run), rest, **settings).run(stage)
 
 
 class _Handle(Protocol):
@@ -470,7 +475,7 @@ class _Handle(Protocol):
 
 
 def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], report: Callable[[], None],
-                capacity: int) -> None:
+                capacity: int, watch: Callable[[], None] = lambda: None) -> None:
     """Run every task's ``STAGES``: the anchor, then the ways up and down side by side, then the consistency pass.
 
     Each stage is ready as soon as the one it needs has ended, and at most ``capacity`` stages (the workers) run
@@ -478,7 +483,7 @@ def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], repor
     that the workers share one gait's ways (table3's gait 6 is half the study on one core), start the next
     gait's anchor meanwhile, and never queue a long gait behind short ones. A toe-rotation gait is ready once its
     flat-foot gait's sweep of the same store has ended (``_waits_for``): its flat-foot start embeds that sweep's
-    results.
+    results. ``watch`` is called while waiting (it raises when the workers are lost: ``_DaskWatch``).
     """
     waits = _waits_for(tasks)
     ready = [(index, "anchor") for index in range(len(tasks)) if waits[index] is None]
@@ -492,6 +497,7 @@ def _run_stages(tasks: list[Task], submit: Callable[[Task, str], _Handle], repor
             running[submit(tasks[index], stage)] = (index, stage)
         finished = [handle for handle in running if handle.ready()]
         if not finished:
+            watch()
             time.sleep(0.2)
             if time.monotonic() - reported < REPORT_EVERY:
                 continue
@@ -516,12 +522,16 @@ def _waits_for(tasks: list[Task]) -> list[int | None]:
     return [where.get((task[3], FLAT_FOOT_GAIT[task[1]])) if task[1] in FLAT_FOOT_GAIT else None for task in tasks]
 
 
-def _start_worker() -> None:
-    """In a worker process: Ctrl-C left to the parent, every start solved in this process.
+def _start_worker(parent: int) -> None:
+    """In a worker process of ``parent`` (a pid): Ctrl-C left to the parent, every start solved in this process.
 
-    The parent stops the workers on Ctrl-C (no traceback from each); the workers already use the cores.
+    The parent stops the workers on Ctrl-C or SIGTERM (no traceback from each: SIGTERM, the default action,
+    ends a worker at once); the workers already use the cores. A worker ends with its parent, however the
+    parent ends (``kill -9``: ``die_with_parent``), and writes nothing more.
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    die_with_parent(parent)
     serve_in_turn()
 
 
@@ -566,6 +576,7 @@ def sweep(
     workers: int = 1,
     progress: Callable[[int, int], None] | bool | None = None,
     scheduler: str | None = None,
+    worker_timeout: float = WORKER_TIMEOUT,
     **options: Any,
 ) -> list[GaitResult]:
     """Sweep gaits over speeds into a store, each gait's stages on the workers; resumes what the store holds.
@@ -576,45 +587,56 @@ def sweep(
         speeds: m/s.
         directory: the store: new, empty, or one this same sweep wrote (robot, gaits, speeds and options are
             recorded in its ``index.json``). With a Dask cluster its workers write there: they must see it (a
-            LocalCluster, or a shared filesystem).
+            LocalCluster, or a shared filesystem). It is locked for the sweep's lifetime (``lock.SweepLock``).
         workers: local processes (1 runs in this process); not used with ``scheduler``.
         progress: called as ``progress(done, total)`` while the sweep runs (``total``: the grid's results;
             ``done`` counts the refinement's results too, and a gait that gives up leaves fewer); ``True``: a bar
             on stderr; ``None`` (the default): a bar when stderr is a terminal; ``False``: nothing.
         scheduler: address of a running Dask distributed scheduler (``tcp://host:8786``) to run the gaits on
             its workers instead of local processes (needs ``pip install biped-gaits[dask]``).
+        worker_timeout: s, how long a sweep on ``scheduler`` waits while the cluster has no worker before it
+            stops with ``SweepStopped``.
         options: passed to ``sweep_gait`` (``resolution``, ``portfolio_every``) and ``optimize`` (``output_samples``,
             ...).
 
     Raises:
-        InvalidInput: a bad gait, speed, worker count, resolution, output samples or scheduler address.
+        InvalidInput: a bad gait, speed, worker count, resolution, output samples or scheduler address, or a
+            scheduler that does not answer (checked before anything is written).
         SweepFolderError: ``directory`` holds another sweep or no sweep.
+        SweepFolderLocked: another sweep is writing ``directory``.
+        SweepStopped: the Dask scheduler was lost, or the cluster had no worker for ``worker_timeout``.
+        DiskFull: no room left for a result (nothing partial is left).
 
-    On Ctrl-C (``KeyboardInterrupt``) the worker processes are stopped; the results stored so far stay, and the
-    same call continues from them.
+    On Ctrl-C (``KeyboardInterrupt``) and on every error the worker processes are stopped (a Dask worker that
+    goes on writes nothing more: ``lock.still_running``); the results stored so far stay, and the same call
+    continues from them.
     """
     gaits, speeds, options = _checked_arguments(gaits, speeds, workers, scheduler, options)
-    store, tasks = _claimed(robot, gaits, speeds, directory, options)
-    total = len(speeds) * len(gaits)
-    bar = _bar(f"sweep {store.directory}", total) if progress is True or (
-        progress is None and sys.stderr.isatty()) else None
-    call = progress if callable(progress) else None
+    if not (math.isfinite(worker_timeout) and worker_timeout > 0):
+        raise InvalidInput(f"worker timeout {worker_timeout:g} s: give a positive time in s (--worker-timeout)")
+    with ExitStack() as held:
+        client = held.enter_context(_dask_client(scheduler)) if scheduler is not None else None
+        store, tasks = _claimed(robot, gaits, speeds, directory, options, held)
+        total = len(speeds) * len(gaits)
+        bar = _bar(f"sweep {store.directory}", total) if progress is True or (
+            progress is None and sys.stderr.isatty()) else None
+        call = progress if callable(progress) else None
 
-    def report() -> None:
-        done = len(list(store.directory.glob("gait*_*.json")))
-        if call:
-            call(done, total)
-        if bar is not None:
-            bar.total, bar.n = max(total, done), done
-            bar.refresh()
+        def report() -> None:
+            done = len(list(store.directory.glob("gait*_*.json")))
+            if call:
+                call(done, total)
+            if bar is not None:
+                bar.total, bar.n = max(total, done), done
+                bar.refresh()
 
-    try:
-        _run(_in_order(tasks), workers, scheduler, report)
-    finally:
-        if bar is not None:
-            bar.close()
-    store.write_index()
-    return store.results()
+        try:
+            _run(_in_order(tasks), workers, client, report, worker_timeout)
+        finally:
+            if bar is not None:
+                bar.close()
+        store.write_index()
+        return store.results()
 
 
 def _bar(what: str, total: int) -> Any:
@@ -630,6 +652,7 @@ def sweep_robots(
     speeds: Iterable[float],
     workers: int = 1,
     scheduler: str | None = None,
+    worker_timeout: float = WORKER_TIMEOUT,
     **options: Any,
 ) -> dict[str, list[GaitResult]]:
     """``sweep`` of several robots (name or URDF: directory) in one pool: every (robot, gait) task, longest first.
@@ -638,22 +661,32 @@ def sweep_robots(
     Returns each robot's results.
     """
     gaits, speeds, options = _checked_arguments(gaits, speeds, workers, scheduler, options)
-    claimed = {robot: _claimed(robot, gaits, speeds, directory, options) for robot, directory in robots.items()}
-    _run(_in_order([task for _, tasks in claimed.values() for task in tasks]), workers, scheduler, lambda: None)
-    for store, _ in claimed.values():
-        store.write_index()
-    return {robot: store.results() for robot, (store, _) in claimed.items()}
+    with ExitStack() as held:
+        client = held.enter_context(_dask_client(scheduler)) if scheduler is not None else None
+        claimed = {robot: _claimed(robot, gaits, speeds, directory, options, held)
+                   for robot, directory in robots.items()}
+        _run(_in_order([task for _, tasks in claimed.values() for task in tasks]), workers, client, lambda: None,
+             worker_timeout)
+        for store, _ in claimed.values():
+            store.write_index()
+        return {robot: store.results() for robot, (store, _) in claimed.items()}
 
 
 def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str | Path,
-             options: dict[str, Any]) -> tuple[Store, list[Task]]:
-    """The store of one robot's sweep (claimed: ``SweepFolderError`` if it holds another) and its gait tasks."""
+             options: dict[str, Any], held: ExitStack) -> tuple[Store, list[Task]]:
+    """The store of one robot's sweep, locked until ``held`` closes and claimed, and its gait tasks.
+
+    Raises:
+        SweepFolderLocked: another sweep writes the folder.
+        SweepFolderError: the folder holds another sweep.
+    """
     biped = load_robot(robot)
-    store = Store(Path(directory), sweep_record(biped, gaits, speeds, options))
+    lock = held.enter_context(SweepLock(Path(directory)))
+    store = Store(Path(directory), sweep_record(biped, gaits, speeds, options), lock.run)
     store.claim()
     location = biped.urdf and os.path.abspath(biped.urdf)  # workers may run elsewhere
-    return store, [(location or robot, gait, speeds, str(store.directory.resolve()), store.sweep or {}, options)
-                   for gait in gaits]
+    return store, [(location or robot, gait, speeds, str(store.directory.resolve()), store.sweep or {}, options,
+                    lock.run) for gait in gaits]
 
 
 PRIORITY = (3, 6, 1, 4, 2, 5)
@@ -667,11 +700,11 @@ def _in_order(tasks: list[Task]) -> list[Task]:
     return sorted(tasks, key=lambda task: PRIORITY.index(task[1]))
 
 
-def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callable[[], None]) -> None:
-    """Run the gait tasks on a Dask scheduler, in this process (``workers <= 1``) or on a pool of processes."""
+def _run(tasks: list[Task], workers: int, client: Any, report: Callable[[], None], worker_timeout: float) -> None:
+    """Run the gait tasks on a Dask client's cluster, in this process (``workers <= 1``) or on a pool of processes."""
     report()
-    if scheduler is not None:
-        _sweep_on_dask(scheduler, tasks, report)
+    if client is not None:
+        _sweep_on_dask(client, tasks, report, worker_timeout)
     elif workers <= 1:
         for task in tasks:
             for stage in STAGES:
@@ -682,7 +715,7 @@ def _run(tasks: list[Task], workers: int, scheduler: str | None, report: Callabl
         # multiprocessing.Pool's would never end. On Ctrl-C or an error the workers are stopped: no solve runs on
         # unseen.
         with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork"),
-                                 initializer=_start_worker) as pool:
+                                 initializer=_start_worker, initargs=(os.getpid(),)) as pool:
             try:
                 _run_stages(tasks, lambda task, stage: _FutureHandle(pool.submit(_run_stage, task, stage)), report,
                             workers)
@@ -712,8 +745,18 @@ class _FutureHandle:
         return self.future.result()
 
 
-def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]) -> None:
-    """Run the sweep tasks on the workers of a Dask distributed scheduler."""
+DASK_LOGGERS = ("distributed", "tornado", "asyncio")
+"""The loggers that report a lost Dask scheduler, each its own traceback: quiet while a sweep's client runs (the
+sweep says it in one line, ``SweepStopped``)."""
+
+
+@contextmanager
+def _dask_client(scheduler: str) -> Iterator[Any]:
+    """A client of the Dask scheduler at ``scheduler``, connected before the sweep writes anything.
+
+    Raises:
+        InvalidInput: ``distributed`` is not installed, or no scheduler answers at ``scheduler``.
+    """
     try:
         from distributed import Client
     except ImportError as error:
@@ -723,19 +766,81 @@ def _sweep_on_dask(scheduler: str, tasks: list[Task], report: Callable[[], None]
     except OSError as error:
         raise InvalidInput(f"no Dask scheduler answers at '{scheduler}' ({error}): start one (dask scheduler) "
                            "or give its address, e.g. tcp://host:8786") from error
-    with client:
-        submitted: list[Any] = []
+    # Each logger of theirs: a child's record reaches its parents' handlers whatever the parents' levels.
+    names = [*DASK_LOGGERS, *(name for name in logging.root.manager.loggerDict if name.split(".")[0] in DASK_LOGGERS)]
+    levels = {name: logging.getLogger(name).level for name in names}
+    for name in names:
+        logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+    try:
+        yield client
+    finally:
+        with suppress(Exception):  # a lost scheduler: closing says so once more
+            client.close(timeout=2)
+        for name, level in levels.items():
+            logging.getLogger(name).setLevel(level)
 
-        def submit(task: Task, stage: str) -> _Handle:
-            submitted.append(client.submit(_run_stage, task, stage, pure=False))
-            return _FutureHandle(submitted[-1])
 
+@dataclass
+class _DaskWatch:
+    """``_run_stages``'s ``watch`` on a Dask cluster.
+
+    Raises ``SweepStopped`` when the scheduler is lost, or when the cluster has had no worker for ``timeout`` s
+    (asked every ``ASK_EVERY`` s).
+    """
+
+    client: Any
+    timeout: float
+    alone_since: float | None = None
+    asked: float = -math.inf
+    ASK_EVERY = 1.0
+
+    def __call__(self) -> None:
+        address = self.client.scheduler.address
+        if self.client.status != "running":
+            raise SweepStopped(f"the Dask scheduler at {address} was lost")
+        now = time.monotonic()
+        if now - self.asked < self.ASK_EVERY:
+            return
+        self.asked = now
         try:
-            _run_stages(tasks, submit, report, max(1, sum(client.nthreads().values())))
-        except KeyboardInterrupt:
+            workers = len(self.client.scheduler_info().get("workers", {}))
+        except Exception as error:  # the connection broke while asking
+            raise SweepStopped(f"the Dask scheduler at {address} was lost ({error})") from error
+        if workers:
+            self.alone_since = None
+            return
+        self.alone_since = self.alone_since or now
+        if now - self.alone_since >= self.timeout:
+            raise SweepStopped(f"the Dask cluster at {address} has had no worker for {self.timeout:g} s "
+                               "(--worker-timeout)")
+
+
+@dataclass(eq=False)
+class _DaskHandle(_FutureHandle):
+    """A Dask future whose cancellation (the scheduler was lost) is ``SweepStopped``."""
+
+    address: str = ""
+
+    def get(self) -> Any:
+        try:
+            return self.future.result()
+        except CancelledError as error:
+            raise SweepStopped(f"the Dask scheduler at {self.address} was lost (the stage was cancelled)") from error
+
+
+def _sweep_on_dask(client: Any, tasks: list[Task], report: Callable[[], None], worker_timeout: float) -> None:
+    """Run the sweep tasks on the workers of a Dask client's cluster; on any end but success, cancel them."""
+    submitted: list[Any] = []
+    address = client.scheduler.address
+
+    def submit(task: Task, stage: str) -> _Handle:
+        submitted.append(client.submit(_run_stage, task, stage, pure=False))
+        return _DaskHandle(submitted[-1], address)
+
+    watch = _DaskWatch(client, worker_timeout)
+    try:
+        _run_stages(tasks, submit, report, max(1, sum(client.nthreads().values())), watch)
+    except BaseException:
+        with suppress(Exception):  # a lost scheduler cancels nothing: its workers' writes are refused anyway
             client.cancel(submitted)
-            raise
-
-
-DASK_CONNECT_TIMEOUT = "10s"
-"""How long to wait for a Dask scheduler to answer."""
+        raise
