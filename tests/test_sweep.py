@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -713,10 +714,23 @@ def test_a_lost_dask_cluster_ends_the_sweep_with_one_line_and_the_resume_command
         (cluster.scheduler if lost == "scheduler" else cluster.worker).kill()
         _, err = process.communicate(timeout=90)
         assert process.returncode == 4 and "Traceback" not in err, err
-        lines = err.replace("\r", "\n").strip().splitlines()
-        assert len(lines) == 1, lines
+        *progress, last = err.strip().splitlines()  # in a log, one line per stored result, then the error
+        assert all(re.fullmatch(r"sweep table3: \d+ of \d+ results stored in .*", line) for line in progress), progress
+        lines = [last]
         reason = "the Dask scheduler at " if lost == "scheduler" else "has had no worker for 2 s (--worker-timeout)"
         assert reason in lines[0] and lines[0].endswith(f"--out {out} --resume"), lines[0]
         assert ".lock" not in _nothing_written_after(out, 3.0)
     finally:
         _stopped(cluster)
+
+
+def test_a_sweep_into_a_log_prints_one_line_per_stored_result(tmp_path):
+    """stderr redirected to a file: no progress bar, one line for each result stored as it is stored."""
+    out = tmp_path / "logged"
+    with open(tmp_path / "log", "w") as log:
+        run = subprocess.run([*CLI, *TINY[:2], "1", "--speeds", "0.5,0.55", "--workers", "1", *TINY[7:], "--out",
+                              str(out)], stderr=log, stdout=subprocess.PIPE, text=True)
+    assert run.returncode == 0
+    lines = (tmp_path / "log").read_text().splitlines()
+    assert lines[:2] == [f"sweep table3: {n} of 2 results stored in {out}" for n in (1, 2)], lines
+    assert "\r" not in (tmp_path / "log").read_text()

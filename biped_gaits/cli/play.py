@@ -20,7 +20,7 @@ def add(commands: Commands) -> None:
 
 
 def run(arguments: argparse.Namespace) -> int:
-    """Write the page, or serve until Ctrl-C."""
+    """Write the page, or serve until Ctrl-C or SIGTERM (the meshcat server stopped either way)."""
     from biped_gaits import viz
 
     from ..solve.result import GaitResult
@@ -36,10 +36,8 @@ def run(arguments: argparse.Namespace) -> int:
         return 0
     playback = viz.play(result)
     print("biped-gaits: serving on 127.0.0.1; press Ctrl-C to stop", file=sys.stderr)
-    try:
+    try:  # until Ctrl-C (exit 130) or SIGTERM (143: ``common.terminated_as_interrupted``), the server stopped
         playback.server.wait()
-    except KeyboardInterrupt:
-        pass
     finally:
         playback.close()
     return 0

@@ -88,10 +88,18 @@ def run(arguments: argparse.Namespace) -> int:
                            "one, or give the folder of the interrupted sweep with --out")
     bars: list[tqdm] = []  # shown from the first report on: bad input is refused before, without a bar
 
+    logged = [0]  # results already announced in a log (stderr not a terminal): one line per stored speed
+
     def advance(done: int, total: int) -> None:
+        if not sys.stderr.isatty():
+            if done > logged[0]:
+                print(f"sweep {arguments.robot}: {done} of {max(total, done)} results stored in {out}",
+                      file=sys.stderr, flush=True)
+                logged[0] = done
+            return
         if not bars:
             bars.append(tqdm(total=total, initial=done, desc=f"sweep {arguments.robot}", unit="result",
-                             file=sys.stderr, disable=not sys.stderr.isatty()))  # no "\r" in a redirected log
+                             file=sys.stderr))
         bars[0].total = max(total, done)
         bars[0].n = done
         if done >= total:  # the grid is full; the consistency pass and the bisection go on
