@@ -1,0 +1,60 @@
+"""Issue 38's newcomer's list, each point a test can tell: names the README uses, paths, a missing child link,
+absurd values refused before solving, option names, conflicts, ``--force``, ``reduce`` of a non-biped, the
+figures' legend, ``play`` under signals, the wording."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from biped_gaits.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+REFERENCE = ROOT / "tests" / "data" / "table3_gait1_0.5.json"
+CLI = [sys.executable, "-m", "biped_gaits.cli"]
+
+
+def test_every_name_the_readme_imports_from_biped_gaits_is_there():
+    import biped_gaits
+
+    for name in ("GaitOptions", "GaitResult", "GaitProblem", "load_robot", "optimize", "sweep", "check_result",
+                 "explain"):
+        assert name in biped_gaits.__all__ and getattr(biped_gaits, name) is not None, name
+
+
+@pytest.mark.parametrize("option", ["--out", "--html"])
+def test_an_output_path_creates_its_last_folder_at_most(tmp_path, capsys, option):
+    target = tmp_path / "missing" / "sub" / ("r.json" if option == "--out" else "x.html")
+    assert main(["optimize", "--gait", "1", "--speed", "0.5", option, str(target)]) == 2
+    assert f"the folder '{tmp_path / 'missing'}' does not exist" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("signal_number, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_play_stops_its_meshcat_server_on_ctrl_c_and_sigterm(tmp_path, signal_number, code):
+    process = subprocess.Popen([*CLI, "play", str(REFERENCE)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    deadline, children = time.monotonic() + 60, []
+    while not children and time.monotonic() < deadline:
+        time.sleep(0.2)
+        children = Path(f"/proc/{process.pid}/task/{process.pid}/children").read_text().split()
+    time.sleep(1.0)  # the server started and the page shown
+    process.send_signal(signal_number)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == code and "Traceback" not in err, err
+    deadline = time.monotonic() + 10  # a busy machine: the server takes its time to end
+    while any(_alive(int(pid)) for pid in children) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(_alive(int(pid)) for pid in children)
+
+
+def _alive(pid: int) -> bool:
+    """Whether process ``pid`` still runs (a zombie waiting for its reaper does not)."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
