@@ -2,7 +2,6 @@
 absurd values refused before solving, option names, conflicts, ``--force``, ``reduce`` of a non-biped, the
 figures' legend, ``play`` under signals, the wording."""
 
-import os
 import signal
 import subprocess
 import sys
@@ -58,3 +57,29 @@ def _alive(pid: int) -> bool:
         return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
     except FileNotFoundError:
         return False
+
+
+def test_a_joint_whose_child_link_is_missing_is_named(tmp_path):
+    from biped_gaits import RobotDescriptionError, load_robot
+
+    text = (ROOT / "urdf" / "table3.urdf").read_text()
+    start = text.index('<link name="left_tibia"')
+    end = text.index("</link>", start) + len("</link>")
+    path = tmp_path / "broken.urdf"
+    path.write_text(text[:start] + text[end:])
+    with pytest.raises(RobotDescriptionError, match=r"joint 'left_knee' names the child link 'left_tibia', which the "
+                                                    r"URDF does not have"):
+        load_robot(str(path))
+
+
+def test_reduce_says_a_quadruped_is_not_a_biped(tmp_path, capsys):
+    assert main(["reduce", "solo12", "--out", str(tmp_path / "solo")]) == 2
+    err = capsys.readouterr().err
+    assert "this robot is not a biped: 4 legs reach the ground" in err and "axis axis" not in err
+
+
+def test_reduce_writes_its_files_readable_by_all(tmp_path, capsys):
+    assert main(["reduce", "romeo", "--out", str(tmp_path)]) == 0
+    written = sorted(tmp_path.iterdir())
+    assert [p.suffix for p in written] == [".toml", ".urdf"]
+    assert all(p.stat().st_mode & 0o777 == 0o644 for p in written)

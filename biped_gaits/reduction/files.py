@@ -7,11 +7,10 @@ the source joint's angle, rad) and where each sole was read.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..files import write_atomically
 from ..robot.biped import SIDES
 from ..robot.planar_urdf import PlanarBiped, sidecar_text, urdf_text
 from .legs import ROLES
@@ -45,17 +44,16 @@ def mapping_text(reduction: Reduction) -> str:
 
 
 def write_files(directory: Path, reduction: Reduction) -> list[Path]:
-    """Write ``NAME.urdf`` and ``NAME.toml`` into ``directory`` (created), each whole or not at all."""
+    """Write ``NAME.urdf`` and ``NAME.toml`` into ``directory`` (created), each whole or not at all.
+
+    Mode 0644, as every file the toolkit writes (``files.write_atomically``).
+    """
     directory.mkdir(parents=True, exist_ok=True)
     biped = reduction.biped
     written = []
     for path, text in ((directory / f"{biped.name}.urdf", urdf_text(biped)),
                        (directory / f"{biped.name}.toml", sidecar_text(biped) + mapping_text(reduction))):
-        handle, temporary = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.")
-        with os.fdopen(handle, "w") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-        written.append(path)
+        written.append(write_atomically(path, text))
     return written
 
 

@@ -61,13 +61,30 @@ def joint_id(model: pin.Model, name: str, option: str) -> int:
     raise ReductionError(f"{option}: no joint or link '{name}' in the URDF; its moving joints are {joints}")
 
 
+FOOT_HEIGHTS = 0.05
+"""m: joints at the posture within this of the lowest one, on chains of their own, are feet (``lowest_joints``)."""
+
+
 def lowest_joints(model: pin.Model, data: pin.Data) -> tuple[int, int]:
-    """The two lowest joints at the posture that are not on one chain (the feet)."""
+    """The two lowest joints at the posture that are not on one chain (the feet).
+
+    Raises:
+        ReductionError: one leg only, or more than two (a quadruped: every foot within ``FOOT_HEIGHTS`` of the
+            lowest, on chains of their own), naming them: the robot is not a biped.
+    """
     order = sorted(range(2, model.njoints), key=lambda j: data.oMi[j].translation[2])
-    first = order[0]
+    feet = [order[0]]
     for joint in order[1:]:
-        if joint not in model.supports[first] and first not in model.supports[joint]:
-            return first, joint
+        if all(joint not in model.supports[foot] and foot not in model.supports[joint] for foot in feet):
+            if len(feet) >= 2 and data.oMi[joint].translation[2] > data.oMi[feet[0]].translation[2] + FOOT_HEIGHTS:
+                break
+            feet.append(joint)
+    if len(feet) > 2:
+        raise ReductionError(f"this robot is not a biped: {len(feet)} legs reach the ground at its posture (their "
+                             f"lowest joints: {', '.join(model.names[f] for f in feet)}); reduce turns a humanoid "
+                             "into a sagittal biped (--legs LEFT_FOOT,RIGHT_FOOT picks two legs anyway)")
+    if len(feet) == 2:
+        return feet[0], feet[1]
     raise ReductionError("found one leg only: every joint is on one chain; a humanoid has two legs (give the feet "
                          "with --legs LEFT_FOOT,RIGHT_FOOT)")
 
@@ -124,7 +141,7 @@ def pitch_joints(model: pin.Model, data: pin.Data, chain: list[int], lateral: np
     if len(found) < 3:
         described = ", ".join(f"{model.names[j]} {_axis_text(world_axis(model, data, j))}" for j in chain)
         raise ReductionError(f"the leg {model.names[chain[0]]} → {model.names[chain[-1]]} has {len(found)} pitch "
-                             f"joint(s) about the lateral axis {_axis_text(lateral)} (its joints: {described}); "
+                             f"joint(s) about the lateral {_axis_text(lateral)} (its joints: {described}); "
                              "name the hip, knee and ankle with --joints")
     return dict(zip(ROLES, found[:3], strict=True))
 

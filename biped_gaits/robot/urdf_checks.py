@@ -187,7 +187,8 @@ def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
     """Check that a URDF describes a planar biped: root link, two legs of three joints, axes, masses, inertias.
 
     Raises:
-        RobotDescriptionError: unreadable file, not one root link, or the root link is not ``root`` (checked
+        RobotDescriptionError: unreadable file, a joint naming a link that is not there, not one root link, or the
+            root link is not ``root`` (checked
             after the tree's shape, so that a robot that is no biped is told so first).
         NotABiped: not a torso with two legs of three moving joints (see ``leg_chains``).
         NonPlanarJoint: a moving joint not about +y of the root (``_check_axes``; fixed joints may roll or yaw).
@@ -197,6 +198,14 @@ def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
     """
     urdf = parse_urdf(path)
     robot = urdf.robot
+    links = {link.name for link in robot.links}
+    for joint in robot.joints:
+        for end, link in (("child", joint.child), ("parent", joint.parent)):
+            if link not in links:
+                raise RobotDescriptionError(
+                    f"{path}: joint '{joint.name}' names the {end} link '{link}', which the URDF does not have (its "
+                    f"links: {', '.join(sorted(links))}): add <link name=\"{link}\">, or correct the joint's "
+                    f"<{end} link=...>")
     children = {joint.child for joint in robot.joints}
     roots = [link.name for link in robot.links if link.name not in children]
     if len(roots) != 1:
