@@ -198,13 +198,13 @@ def check_urdf(path: Path, root: str = "torso") -> urdf_tree.URDF:
     """
     urdf = parse_urdf(path)
     robot = urdf.robot
-    links = {link.name for link in robot.links}
+    names = {link.name for link in robot.links}
     for joint in robot.joints:
-        for end, link in (("child", joint.child), ("parent", joint.parent)):
-            if link not in links:
+        for end, named in (("child", joint.child), ("parent", joint.parent)):
+            if named not in names:
                 raise RobotDescriptionError(
-                    f"{path}: joint '{joint.name}' names the {end} link '{link}', which the URDF does not have (its "
-                    f"links: {', '.join(sorted(links))}): add <link name=\"{link}\">, or correct the joint's "
+                    f"{path}: joint '{joint.name}' names the {end} link '{named}', which the URDF does not have (its "
+                    f"links: {', '.join(sorted(names))}): add <link name=\"{named}\">, or correct the joint's "
                     f"<{end} link=...>")
     children = {joint.child for joint in robot.joints}
     roots = [link.name for link in robot.links if link.name not in children]
