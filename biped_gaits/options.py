@@ -94,6 +94,10 @@ class GaitOptions:
         if not (math.isfinite(self.min_toe_rotation) and self.min_toe_rotation >= 0.0):
             raise InvalidInput(f"min_toe_rotation {self.min_toe_rotation!r} s: give a finite duration >= 0 "
                                f"(0: no floor)")
+        if self.min_toe_rotation > self.max_phase_duration:
+            raise InvalidInput(f"min_toe_rotation {self.min_toe_rotation:g} s (--min-toe-rotation): longer than any "
+                               f"phase may last (max_phase_duration {self.max_phase_duration:g} s); give a shorter "
+                               "floor, e.g. 0.01")
         if self.clearance_profile not in CLEARANCE_PROFILES:
             raise InvalidInput(f"clearance profile '{self.clearance_profile}': give one of "
                                f"{', '.join(CLEARANCE_PROFILES)}")

@@ -83,3 +83,18 @@ def test_reduce_writes_its_files_readable_by_all(tmp_path, capsys):
     written = sorted(tmp_path.iterdir())
     assert [p.suffix for p in written] == [".toml", ".urdf"]
     assert all(p.stat().st_mode & 0o777 == 0o644 for p in written)
+
+
+@pytest.mark.parametrize(("arguments", "says"), [
+    (["optimize", "--speed", "1e9"], "speed 1e+09 m/s: gait 6 of table3 cannot walk faster than 10.2 m/s, its longest "
+                                     "step (1.05 m) in its shortest half step (0.103 s)"),
+    (["optimize", "--min-toe-rotation", "5"], "min_toe_rotation 5 s (--min-toe-rotation): longer than any phase may "
+                                              "last (max_phase_duration 2 s)"),
+    (["sweep", "--gaits", "1", "--speeds", "0.5,40"], "speeds up to 40 m/s: gait 1 of table3 cannot walk faster than "
+                                                      "21 m/s"),
+])
+def test_absurd_values_are_refused_before_solving_with_the_bound(tmp_path, capsys, arguments, says):
+    began = time.monotonic()
+    assert main([*arguments, "--out", str(tmp_path / "out")]) == 2
+    assert says in capsys.readouterr().err
+    assert time.monotonic() - began < 5 and list(tmp_path.iterdir()) == []

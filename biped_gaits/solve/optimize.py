@@ -22,7 +22,7 @@ from . import starts as portfolio
 from .explanations import explain_problem
 from .forks import checked_workers, default_workers, run_all
 from .live import Board, Leading
-from .problem import FEASIBILITY_TOLERANCE, GaitProblem
+from .problem import FEASIBILITY_TOLERANCE, GaitProblem, check_reachable_speed
 from .refinement import dense_check, refine
 from .result import GaitResult, phase_records, robot_record, transition_records
 
@@ -512,6 +512,7 @@ def optimize(
     if refine_below is not None and (isinstance(refine_below, bool) or not isinstance(refine_below, int | float)
                                      or math.isnan(refine_below)):
         raise InvalidInput(f"refine_below {refine_below!r}: give a cost in N² m s, or None to refine every result")
+    check_reachable_speed(base, gait, float(speed), options or GaitOptions())
     problem = GaitProblem(base, gait, float(speed), options)
     exact = derivatives == "exact"
     problem.differentiate_every_evaluation = exact and solver == "optim"

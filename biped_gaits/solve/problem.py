@@ -27,6 +27,34 @@ FEASIBILITY_TOLERANCE = 1e-6
 """Largest violation (scaled units, see ``motion.constraints``) of a result reported ``optimal``."""
 
 
+def fastest_bound(robot: Biped, gait: int, options: GaitOptions) -> tuple[float, float, float]:
+    """An upper bound on the speed ``gait`` can walk at, m/s, and the longest step (m) and shortest half step (s).
+
+    From the bounds of the parameters (``motion.gaits.layout``: the step, the flat foot's duration) and the
+    options' shortest toe rotation and double support.
+    """
+    blocks = {block.name: block for block in layout(robot, gait, options).blocks}
+    step = float(blocks["step"].upper.max())
+    spec = GAITS[gait]
+    shortest = float(blocks["duration"].lower.min()) + (
+        options.min_toe_rotation if spec.toe_rotation else 0.0) + (
+        options.min_double_support if spec.double_support else 0.0)
+    return step / shortest, step, shortest
+
+
+def check_reachable_speed(robot: Biped, gait: int, speed: float, options: GaitOptions, option: str = "speed") -> None:
+    """Refuse, before any solve, a speed above ``fastest_bound``: no half step of the gait can walk that fast.
+
+    Raises:
+        InvalidInput: naming the bound and what it comes from (``option``: the name of the speed in the message).
+    """
+    fastest, step, shortest = fastest_bound(robot, gait, options)
+    if speed > fastest:
+        raise InvalidInput(f"{option} {speed:g} m/s: gait {gait} of {robot.name} cannot walk faster than "
+                           f"{fastest:.3g} m/s, its longest step ({step:.3g} m) in its shortest half step "
+                           f"({shortest:.3g} s); give a slower speed")
+
+
 class GaitProblem:
     """The half step of one gait at one speed, as functions of the scaled variables ``y``.
 

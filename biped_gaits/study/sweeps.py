@@ -30,11 +30,11 @@ import numpy as np
 from ..errors import InvalidInput, SweepStopped
 from ..files import SPEED_DIGITS
 from ..motion.gaits import check_gait
-from ..options import DEFAULT_STARTS, OUTPUT_SAMPLES, PORTFOLIO_EVERY, WORKER_TIMEOUT, check_output_samples
+from ..options import DEFAULT_STARTS, OUTPUT_SAMPLES, PORTFOLIO_EVERY, WORKER_TIMEOUT, GaitOptions, check_output_samples
 from ..robot.biped import Biped, load_robot
 from ..solve.forks import die_with_parent, serve_in_turn
 from ..solve.optimize import optimize
-from ..solve.problem import GaitProblem
+from ..solve.problem import GaitProblem, check_reachable_speed
 from ..solve.result import GaitResult
 from ..solve.starts import FLAT_FOOT_GAIT
 from ..solve.starts import ordered as ordered_starts
@@ -681,6 +681,8 @@ def _claimed(robot: str, gaits: list[int], speeds: list[float], directory: str |
         SweepFolderError: the folder holds another sweep.
     """
     biped = load_robot(robot)
+    for gait in gaits:
+        check_reachable_speed(biped, gait, max(speeds), options.get("options") or GaitOptions(), "speeds up to")
     lock = held.enter_context(SweepLock(Path(directory)))
     store = Store(Path(directory), sweep_record(biped, gaits, speeds, options), lock.run)
     store.claim()
