@@ -116,3 +116,18 @@ def _angle(value: float | None) -> float | None:
     if not math.isfinite(float(value)):
         raise InvalidInput(f"joint range end {value!r}: give a finite angle in rad, or None to keep the URDF's")
     return float(value)
+
+
+OPTION_NAMES = {
+    "output_samples": "--samples", "solvers": "--solver", "resolution": "--resolution",
+    "portfolio_every": "--portfolio-every", "options.samples": "--grid",
+    "options.clearance_profile": "--clearance-profile", "options.min_toe_rotation": "--min-toe-rotation",
+    "options.joint_ranges": "--joint-range",
+}
+"""The command line's name of each recorded sweep option (``sweep`` keyword or dotted ``GaitOptions`` field) that
+has one; the others are named as recorded (``options.clearance``)."""
+
+
+def option_name(key: str) -> str:
+    """A recorded sweep option's name in messages: the command line's (``--grid``), else the recorded one."""
+    return OPTION_NAMES.get(key, key)

@@ -98,3 +98,34 @@ def test_absurd_values_are_refused_before_solving_with_the_bound(tmp_path, capsy
     assert main([*arguments, "--out", str(tmp_path / "out")]) == 2
     assert says in capsys.readouterr().err
     assert time.monotonic() - began < 5 and list(tmp_path.iterdir()) == []
+
+
+def test_conflicting_options_are_refused_or_said(capsys):
+    assert main(["optimize", "--preset", "straight-knees", "--joint-range", "knee=10:"]) == 2
+    assert "--joint-range knee=... and --preset straight-knees both set the range of 'knee'" in capsys.readouterr().err
+
+
+def test_more_starts_than_a_gait_has_are_said(monkeypatch):
+    """``--starts 100000`` runs every start there is, and says how many (a warning, one line on the command line)."""
+    from biped_gaits import optimize
+    from biped_gaits.errors import BipedGaitsWarning
+    from biped_gaits.solve import optimize as module
+
+    class Solved(Exception):
+        """Raised instead of solving: the warning comes before."""
+
+    def attempt(*arguments, **options):
+        raise Solved
+
+    monkeypatch.setattr(module, "_attempt", attempt)
+    with pytest.warns(BipedGaitsWarning, match=r"starts 100000: gait 1 has \d+ starts; all \d+ are tried"):
+        with pytest.raises(Solved):
+            optimize("table3", 1, 0.5, starts=100000, workers=1)
+
+
+def test_an_optimum_made_with_other_options_is_replaced_only_with_force(tmp_path, capsys):
+    out = tmp_path / "g1.json"
+    out.write_text(REFERENCE.read_text())
+    assert main(["optimize", "--gait", "1", "--speed", "0.5", "--grid", "10", "--out", str(out)]) == 2
+    assert "made with other options (--grid 20 there, 10 here)" in capsys.readouterr().err
+    assert out.read_text() == REFERENCE.read_text()

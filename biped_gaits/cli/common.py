@@ -194,7 +194,12 @@ def problem_options(arguments: argparse.Namespace) -> GaitOptions:
         raise InvalidInput(f"--grid {arguments.grid}: give at least 3 grid points per phase")
     checked_samples(arguments.samples)
     ranges: tuple[JointRange, ...] = PRESETS[arguments.preset] if arguments.preset else ()
-    ranges += tuple(parse_joint_range(text) for text in arguments.joint_range)
+    given = tuple(parse_joint_range(text) for text in arguments.joint_range)
+    for joint, _, _ in given:
+        if any(joint == preset_joint for preset_joint, _, _ in ranges):
+            raise InvalidInput(f"--joint-range {joint}=... and --preset {arguments.preset} both set the range of "
+                               f"'{joint}': give one of them")
+    ranges += given
     return GaitOptions(samples=arguments.grid, clearance_profile=arguments.clearance_profile, joint_ranges=ranges,
                        min_toe_rotation=arguments.min_toe_rotation)
 

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import asdict
 from pathlib import Path
 
 from ..errors import InvalidInput
-from ..options import DEFAULT_STARTS
+from ..options import DEFAULT_STARTS, GaitOptions, option_name
 from .common import (
     EXIT_NOT_OPTIMAL,
     Commands,
@@ -44,8 +45,9 @@ def add(commands: Commands) -> None:
                          help="processes the starts run on side by side (default: one per start, up to the cores; "
                               "1: in turn)")
     command.add_argument("--force", action="store_true",
-                         help="replace what --out holds: a file that is not a result of this robot, gait and speed "
-                              "(refused by default), or an optimal result with one that is not (kept by default)")
+                         help="replace what --out holds: a file that is not a result of this robot, gait, speed "
+                              "and constraint options (refused by default), or an optimal result with one that is "
+                              "not (kept by default)")
     command.add_argument("--derivatives", choices=("exact", "finite_differences"), default="exact",
                          help="exact: chained from Pinocchio's analytic derivatives; finite_differences: the solver's")
     command.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
@@ -69,7 +71,7 @@ def run(arguments: argparse.Namespace) -> int:
     plots = output_folder(arguments.plots, "--plots") if arguments.plots else None
     html = output_file(arguments.html, "--html", ".html") if arguments.html else None
     if not arguments.force:
-        _refuse_another_file(out, name, arguments.gait, arguments.speed)
+        _refuse_another_file(out, name, arguments.gait, arguments.speed, options)
 
     from ..robot.biped import load_robot
     from ..solve.optimize import optimize
@@ -106,10 +108,12 @@ def run(arguments: argparse.Namespace) -> int:
     return 0 if result.optimal else EXIT_NOT_OPTIMAL
 
 
-def _refuse_another_file(out: Path, robot: str, gait: int, speed: float) -> None:
+def _refuse_another_file(out: Path, robot: str, gait: int, speed: float, options: GaitOptions) -> None:
     """Raise ``InvalidInput`` when ``out`` exists and is not a result file of ``robot``'s ``gait`` at ``speed``.
 
-    What it holds is named: not JSON or another kind of file, or the robot, gait and speed of another result.
+    What it holds is named: not JSON or another kind of file, the robot, gait and speed of another result, or the
+    gait options (the constraints) that differ from ``options``, by their option names. The output samples may
+    differ: the optimum is the same.
     """
     if not out.is_file():
         return
@@ -124,6 +128,12 @@ def _refuse_another_file(out: Path, robot: str, gait: int, speed: float) -> None
     if (held.robot.get("name"), held.gait) != (robot, gait) or abs(held.speed - speed) > SAME_SPEED:
         raise InvalidInput(f"--out {out} holds the {held.status} gait {held.gait} of {held.robot.get('name')} at "
                            f"{held.speed:g} m/s, not gait {gait} of {robot} at {speed:g} m/s; {again}")
+    made, asked = asdict(held.gait_options()), asdict(options)
+    differences = [f"{option_name('options.' + key)} {made[key]} there, {asked[key]} here" for key in asked
+                   if made.get(key) != asked[key]]
+    if differences:
+        raise InvalidInput(f"--out {out} holds the {held.status} gait {held.gait} of {robot} at {held.speed:g} m/s "
+                           f"made with other options ({'; '.join(differences)}); {again}")
 
 
 def _holds_an_optimal_result(path: Path) -> bool:

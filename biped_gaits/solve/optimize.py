@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
 from functools import partial
@@ -13,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from ..errors import InvalidInput
+from ..errors import BipedGaitsWarning, InvalidInput
 from ..motion.gaits import GAITS, check_gait, layout, sampled_half_step
 from ..motion.limits import binding_statement
 from ..options import DEFAULT_STARTS, GaitOptions, check_output_samples
@@ -541,7 +542,11 @@ def optimize(
         count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
         if isinstance(count, bool) or count < 1:
             raise InvalidInput(f"starts {starts!r}: give a positive number of starts")
-        names = (names + portfolio.ordered(problem))[:count]
+        available = names + portfolio.ordered(problem)
+        if count > len(available):
+            warnings.warn(f"starts {count}: gait {gait} has {len(available)} starts; all {len(available)} are tried",
+                          BipedGaitsWarning, stacklevel=2)
+        names = available[:count]
     if not names:
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     board = Board([*names, REFINEMENT], progress) if progress else None

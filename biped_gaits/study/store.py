@@ -17,7 +17,7 @@ from typing import Any
 
 from ..errors import InvalidInput, ResultFileError, SweepStopped
 from ..files import speed_label, write_atomically
-from ..options import GaitOptions
+from ..options import GaitOptions, option_name
 from ..robot.biped import Biped
 from ..solve.result import GaitResult
 from .lock import LOCK, still_running
@@ -235,20 +235,6 @@ def _differences(recorded: dict[str, Any], asked: dict[str, Any]) -> list[str]:
             for key in sorted(set(there) | set(here)) if there.get(key, _MISSING) != here.get(key, _MISSING)]
     return out
 
-
-OPTION_NAMES = {
-    "output_samples": "--samples", "solvers": "--solver", "resolution": "--resolution",
-    "portfolio_every": "--portfolio-every", "options.samples": "--grid",
-    "options.clearance_profile": "--clearance-profile", "options.min_toe_rotation": "--min-toe-rotation",
-    "options.joint_ranges": "--joint-range",
-}
-"""The command line's name of each recorded sweep option (``sweep`` keyword or dotted ``GaitOptions`` field) that
-has one; the others are named as recorded (``options.clearance``)."""
-
-
-def option_name(key: str) -> str:
-    """A recorded sweep option's name in messages: the command line's (``--grid``), else the recorded one."""
-    return OPTION_NAMES.get(key, key)
 
 
 _MISSING = object()
