@@ -129,3 +129,25 @@ def test_an_optimum_made_with_other_options_is_replaced_only_with_force(tmp_path
     assert main(["optimize", "--gait", "1", "--speed", "0.5", "--grid", "10", "--out", str(out)]) == 2
     assert "made with other options (--grid 20 there, 10 here)" in capsys.readouterr().err
     assert out.read_text() == REFERENCE.read_text()
+
+
+def test_the_limit_labels_are_inside_the_axes_where_the_legend_cannot_hide_them():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from biped_gaits.viz.figures import _limit_lines, outside_legend
+
+    figure, axes = plt.subplots()
+    axes.plot([0, 1], [0, 100], label="left_hip")
+    _limit_lines(axes, {"left_hip": 150.0, "left_knee": 170.0}, {"left_hip": "hip", "left_knee": "knee"}, "N m")
+    outside_legend(axes)
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    legend = axes.get_legend().get_window_extent(renderer)
+    box = axes.get_window_extent(renderer)
+    labels = [text.get_window_extent(renderer) for text in axes.texts]
+    assert len(labels) == 2
+    assert all(box.x0 <= label.x0 and label.x1 <= box.x1 and not label.overlaps(legend) for label in labels)
+    plt.close(figure)

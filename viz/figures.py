@@ -177,7 +177,11 @@ def _sole(robot: Biped, side: str, q: np.ndarray) -> tuple[np.ndarray, np.ndarra
 
 
 def _limit_lines(axes: Axes, limits: dict[str, float], roles: dict[str, str], unit: str) -> None:
-    """Grey dashed lines at ± each joint limit, labelled at the right edge with the roles it bounds."""
+    """Grey dashed lines at ± each joint limit, labelled with the roles it bounds.
+
+    Each label sits just above its line, inside the axes at their right end: the legend, right of the axes
+    (``outside_legend``), hides none of them.
+    """
     by_value: dict[float, list[str]] = {}
     for name, value in limits.items():
         role = roles.get(name, name)
@@ -187,8 +191,8 @@ def _limit_lines(axes: Axes, limits: dict[str, float], roles: dict[str, str], un
     for value, bounded in by_value.items():
         for sign in (1.0, -1.0):
             axes.axhline(sign * value, color="0.55", ls=(0, (4, 3)), lw=0.9)
-        axes.text(1.005, value, f"{'/'.join(bounded)} ±{value:g} {unit}", transform=edge, fontsize=7, va="center",
-                  color="0.35")
+        axes.text(0.995, value, f"{'/'.join(bounded)} ±{value:g} {unit}", transform=edge, fontsize=7, ha="right",
+                  va="bottom", color="0.35")
 
 
 def _phase_spans(panels: list[Axes], phases: list[dict]) -> None:
