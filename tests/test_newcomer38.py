@@ -136,7 +136,6 @@ def test_the_limit_labels_are_inside_the_axes_where_the_legend_cannot_hide_them(
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
     from biped_gaits.viz.figures import _limit_lines, outside_legend
 
     figure, axes = plt.subplots()
@@ -151,3 +150,22 @@ def test_the_limit_labels_are_inside_the_axes_where_the_legend_cannot_hide_them(
     assert len(labels) == 2
     assert all(box.x0 <= label.x0 and label.x1 <= box.x1 and not label.overlaps(legend) for label in labels)
     plt.close(figure)
+
+
+def test_the_wording_points(capsys):
+    """optimize --help lists --gait and --speed right after --robot; reduce --help is wrapped; μ has no stray
+    space before its colon."""
+    from biped_gaits.motion.limits import Limit
+    from biped_gaits.solve.explanations import Binding, Explanation, format_explanation
+
+    with pytest.raises(SystemExit):
+        main(["optimize", "--help"])
+    usage = capsys.readouterr().out
+    assert usage.index("--robot") < usage.index("--gait") < usage.index("--speed") < usage.index("--samples")
+    with pytest.raises(SystemExit):
+        main(["reduce", "--help"])
+    described = capsys.readouterr().out.split("\n\n")[1]  # after the usage: the description
+    assert described.startswith("Reduce a humanoid") and max(len(line) for line in described.splitlines()) <= 80
+    friction = Limit("friction", "friction", "friction coefficient μ", (), 0.6667, "", 1)
+    text = format_explanation(Explanation([Binding(friction, [], 0.0, 1.0, -3.504, -0.5)], 1000.0, 1e-9))
+    assert "friction coefficient μ 0.6667: -3.504 N² m s per unit" in text

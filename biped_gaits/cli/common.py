@@ -99,9 +99,15 @@ def robot_stem(robot: str) -> str:
     return Path(robot).stem if robot.endswith(".urdf") else robot
 
 
-def add_problem_options(command: argparse.ArgumentParser) -> None:
-    """The options of every command that optimizes: robot, output samples, solver, constraint grid."""
+def add_problem_options(command: argparse.ArgumentParser,
+                        first: Callable[[argparse.ArgumentParser], None] | None = None) -> None:
+    """The options of every command that optimizes: robot, output samples, solver, constraint grid.
+
+    ``first`` adds the command's own first options right after ``--robot`` (``--help`` lists them in that order).
+    """
     command.add_argument("--robot", default="table3", help="shipped robot name or path of a planar biped .urdf")
+    if first is not None:
+        first(command)
     command.add_argument("--samples", type=int, default=50, help="evenly spaced output samples per phase (3 to 1000)")
     command.add_argument("--solver", choices=("optim", "slsqp"), default="optim",
                          help="this project's SQP, or SciPy's SLSQP for comparison")

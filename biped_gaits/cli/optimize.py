@@ -34,9 +34,7 @@ def add(commands: Commands) -> None:
         description="Optimize the cyclic gait GAIT of ROBOT at SPEED; write the result file (its fields: "
                     "docs/result-file.md).",
         formatter_class=HelpFormatter)
-    add_problem_options(command)
-    command.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
-    command.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
+    add_problem_options(command, _gait_and_speed)
     command.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
     command.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
                          help="try the first N starts of biped_gaits.solve.starts.ordered (the knee homotopy, the "
@@ -53,6 +51,12 @@ def add(commands: Commands) -> None:
     command.add_argument("--plots", metavar="DIR", help="write a stick diagram and time histories (PNG, SVG) there")
     command.add_argument("--html", metavar="FILE", help="also write a self-contained HTML page of the gait in 3D")
     command.set_defaults(run=run)
+
+
+def _gait_and_speed(command: argparse.ArgumentParser) -> None:
+    """``--gait`` and ``--speed``, listed first after ``--robot``."""
+    command.add_argument("--gait", type=int, default=6, help="gait of Table 1 (1..6)")
+    command.add_argument("--speed", type=float, default=1.2, help="walking speed d/T, m/s")
 
 
 def run(arguments: argparse.Namespace) -> int:

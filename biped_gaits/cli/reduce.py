@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import textwrap
 from collections.abc import Sequence
 
 from ..errors import InvalidInput
@@ -14,6 +15,9 @@ DESCRIPTION = (
     "direction it faces and its soles; lock every other joint at the posture and merge it into the torso or a "
     "segment; write NAME_sagittal.urdf and .toml into the folder, and say what was found. Every automatic "
     "choice can be overridden. The result loads as any URDF: --robot DIR/NAME_sagittal.urdf.")
+HELP_WIDTH = 78
+"""Columns of the description in ``reduce --help`` (kept raw for its examples, so wrapped here), as argparse's
+own on an 80-column terminal."""
 EPILOG = """examples:
   biped-gaits reduce romeo --out robots/
   biped-gaits reduce talos_full_v2_box --out robots/           one URDF of a robot folder, by its name
@@ -44,8 +48,9 @@ def add_arguments(command: argparse.ArgumentParser) -> None:
 
 def add(commands: Commands) -> None:
     """Register the command."""
-    command = commands.add_parser("reduce", help="reduce a humanoid to a sagittal biped", description=DESCRIPTION,
-                                  epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    command = commands.add_parser("reduce", help="reduce a humanoid to a sagittal biped",
+                                  description=textwrap.fill(DESCRIPTION, HELP_WIDTH), epilog=EPILOG,
+                                  formatter_class=argparse.RawDescriptionHelpFormatter)  # the examples' own lines
     add_arguments(command)
     command.set_defaults(run=run)
 

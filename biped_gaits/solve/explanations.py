@@ -261,13 +261,14 @@ def format_explanation(explanation: Explanation) -> str:
     for binding in explanation.bindings:
         limit = binding.limit
         joints = f" ({', '.join(limit.joints)})" if limit.joints else ""
+        unit = f" {limit.unit}" if limit.unit else ""  # none for the friction coefficient: "μ 0.6667:", no space
+        value = "" if limit.value is None else f" {limit.value:.4g}{unit}"
         if binding.sensitivity is None or binding.relative is None:
-            value = "" if limit.value is None else f" {limit.value:.4g} {limit.unit}"
             lines.append(f"{limit.name}{value}{joints}: binds (multiplier {binding.multiplier:.3g}); no value to "
                          "change")
         else:
             per = f"per {limit.unit}" if limit.unit else "per unit"
-            lines.append(f"{limit.name} {limit.value:.4g} {limit.unit}{joints}: {binding.sensitivity:+.4g} N² m s "
-                         f"{per} ({binding.relative:+.3g} % per +1 %)".replace("  ", " "))
+            lines.append(f"{limit.name}{value}{joints}: {binding.sensitivity:+.4g} N² m s {per} "
+                         f"({binding.relative:+.3g} % per +1 %)")
         lines += [f"    {where}" for where in binding.where]
     return "\n".join(lines)
