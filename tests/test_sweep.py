@@ -734,3 +734,24 @@ def test_a_sweep_into_a_log_prints_one_line_per_stored_result(tmp_path):
     lines = (tmp_path / "log").read_text().splitlines()
     assert lines[:2] == [f"sweep table3: {n} of 2 results stored in {out}" for n in (1, 2)], lines
     assert "\r" not in (tmp_path / "log").read_text()
+
+
+def test_report_on_a_full_disk_is_one_line(tmp_path, monkeypatch, capsys):
+    """Whatever writes a file, a full disk is one line and exit 5 (here ``report``'s REPORT.md)."""
+    from biped_gaits.cli import main
+
+    for path in sorted(DATA.glob("table3_gait*.json")):
+        result = GaitResult.load(path)
+        result.save(tmp_path / result_name(result.gait, result.speed))
+    original = Path.write_text
+
+    def write_text(self, text, *arguments, **options):
+        if self.name == "REPORT.md":
+            raise OSError(28, "No space left on device", str(self))
+        return original(self, text, *arguments, **options)
+
+    monkeypatch.setattr(Path, "write_text", write_text)
+    assert main(["report", str(tmp_path), "--out", str(tmp_path / "report")]) == 5
+    err = capsys.readouterr().err
+    assert err.startswith(f"biped-gaits: error: no space left on the disk of '{tmp_path / 'report'}'") and \
+        len(err.strip().splitlines()) == 1, err

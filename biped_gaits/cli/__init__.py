@@ -12,6 +12,7 @@ from contextlib import contextmanager
 from typing import Any
 
 from ..errors import BipedGaitsError, BipedGaitsWarning, DiskFull
+from ..files import NO_SPACE
 from . import check, explain, optimize, play, plot, reduce, report, robots, sweep
 from .common import (
     EXIT_BAD_INPUT,
@@ -114,6 +115,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except BrokenPipeError:  # the reader of stdout stopped (`biped-gaits check FILE | head`): nothing more to say
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error when Python flushes it
         return 0
+    except OSError as error:  # a full disk where a file is written without files.replaced_atomically
+        if error.errno not in NO_SPACE:
+            raise
+        print(f"biped-gaits: error: {DiskFull(error.filename or '.', error.strerror or str(error))}", file=sys.stderr)
+        return EXIT_DISK_FULL
     if code in (EXIT_INTERRUPTED, EXIT_TERMINATED) and argv is None:
         # An interrupt that passed through a C extension's import (Pinocchio's, at about 0.5 s) leaves CPython
         # marked to re-raise SIGINT at exit, which would replace 130 by a death by signal: end here.

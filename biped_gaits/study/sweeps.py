@@ -824,10 +824,14 @@ class _DaskHandle(_FutureHandle):
     address: str = ""
 
     def get(self) -> Any:
+        from distributed import KilledWorker
+
         try:
             return self.future.result()
         except CancelledError as error:
             raise SweepStopped(f"the Dask scheduler at {self.address} was lost (the stage was cancelled)") from error
+        except KilledWorker as error:
+            raise SweepStopped(f"a stage ended every Dask worker that ran it ({error}; out of memory?)") from error
 
 
 def _sweep_on_dask(client: Any, tasks: list[Task], report: Callable[[], None], worker_timeout: float) -> None:
@@ -836,7 +840,10 @@ def _sweep_on_dask(client: Any, tasks: list[Task], report: Callable[[], None], w
     address = client.scheduler.address
 
     def submit(task: Task, stage: str) -> _Handle:
-        submitted.append(client.submit(_run_stage, task, stage, pure=False))
+        try:
+            submitted.append(client.submit(_run_stage, task, stage, pure=False))
+        except Exception as error:  # the connection broke while submitting
+            raise SweepStopped(f"the Dask scheduler at {address} was lost ({error})") from error
         return _DaskHandle(submitted[-1], address)
 
     watch = _DaskWatch(client, worker_timeout)
