@@ -755,3 +755,16 @@ def test_report_on_a_full_disk_is_one_line(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert err.startswith(f"biped-gaits: error: no space left on the disk of '{tmp_path / 'report'}'") and \
         len(err.strip().splitlines()) == 1, err
+
+
+def test_a_sweep_folder_whose_index_names_a_missing_file_is_refused(tmp_path, capsys):
+    from biped_gaits.cli import main
+
+    _a_store_of_one_file(tmp_path)
+    index = json.loads((tmp_path / "index.json").read_text())
+    index["results"].append({**index["results"][0], "speed": 1.3, "file": "gait1_1.3.json"})
+    (tmp_path / "index.json").write_text(json.dumps(index))
+    with pytest.raises(ResultFileError, match=r"index.json' names gait1_1.3.json, which the folder does not hold"):
+        Store(tmp_path).results()
+    assert main(["report", str(tmp_path), "--out", str(tmp_path / "report")]) == 2
+    assert "names gait1_1.3.json, which the folder does not hold" in capsys.readouterr().err

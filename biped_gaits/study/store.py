@@ -96,9 +96,30 @@ class Store:
         return [result, stored_result(runner_up)] if runner_up.is_file() else [result]
 
     def results(self, gait: int | None = None) -> list[GaitResult]:
-        """Every stored result (of ``gait`` alone when given), by gait then speed."""
-        found = [stored_result(p) for p in sorted(self.directory.glob(f"gait{'*' if gait is None else gait}_*.json"))]
+        """Every stored result (of ``gait`` alone when given), by gait then speed.
+
+        Raises:
+            ResultFileError: a file cannot be read or is not what its name says (``stored_result``), or
+                ``index.json`` names a file the folder does not hold (files are never removed: it was edited).
+        """
+        paths = sorted(self.directory.glob(f"gait{'*' if gait is None else gait}_*.json"))
+        names = {path.name for path in paths}
+        for row in self._index_rows():
+            if (gait is None or row.get("gait") == gait) and row.get("file") not in names:
+                raise ResultFileError(f"'{self.directory / INDEX}' names {row.get('file')}, which the folder does not "
+                                      "hold: a result file was removed or renamed, or the index edited; resume the "
+                                      "sweep to solve it again and rewrite the index")
+        found = [stored_result(p) for p in paths]
         return sorted(found, key=lambda r: (r.gait, r.speed))
+
+    def _index_rows(self) -> list[dict[str, Any]]:
+        """The rows of ``index.json``; none when there is no readable index."""
+        try:
+            index = json.loads((self.directory / INDEX).read_text())
+        except (OSError, ValueError):
+            return []
+        rows = index.get("results", []) if isinstance(index, dict) else []
+        return [row for row in rows if isinstance(row, dict)] if isinstance(rows, list) else []
 
     def recorded(self) -> dict[str, Any] | None:
         """The sweep record of ``index.json``, or None when there is none (no index, or one of an older version)."""
