@@ -14,6 +14,9 @@ JointRange = tuple[str, float | None, float | None]
 ``None`` end keeps the URDF's."""
 DEFAULT_STARTS = 2
 """How many starts ``optimize`` tries by default (the first of ``biped_gaits.solve.starts.ordered``)."""
+WORKER_TIMEOUT = 60.0
+"""s, how long a sweep on a Dask cluster waits while the cluster has no worker before it stops (``sweep``'s
+``worker_timeout``, ``--worker-timeout``)."""
 PORTFOLIO_EVERY = 1
 """A sweep (``biped_gaits.study.sweeps.sweep_gait``) runs ``optimize``'s default starts at its anchor speed and at
 every ``PORTFOLIO_EVERY``-th speed from there (1, the default: at every speed; 0: at the anchor only), each start
@@ -91,6 +94,10 @@ class GaitOptions:
         if not (math.isfinite(self.min_toe_rotation) and self.min_toe_rotation >= 0.0):
             raise InvalidInput(f"min_toe_rotation {self.min_toe_rotation!r} s: give a finite duration >= 0 "
                                f"(0: no floor)")
+        if self.min_toe_rotation > self.max_phase_duration:
+            raise InvalidInput(f"min_toe_rotation {self.min_toe_rotation:g} s (--min-toe-rotation): longer than any "
+                               f"phase may last (max_phase_duration {self.max_phase_duration:g} s); give a shorter "
+                               "floor, e.g. 0.01")
         if self.clearance_profile not in CLEARANCE_PROFILES:
             raise InvalidInput(f"clearance profile '{self.clearance_profile}': give one of "
                                f"{', '.join(CLEARANCE_PROFILES)}")
@@ -109,3 +116,18 @@ def _angle(value: float | None) -> float | None:
     if not math.isfinite(float(value)):
         raise InvalidInput(f"joint range end {value!r}: give a finite angle in rad, or None to keep the URDF's")
     return float(value)
+
+
+OPTION_NAMES = {
+    "output_samples": "--samples", "solvers": "--solver", "resolution": "--resolution",
+    "portfolio_every": "--portfolio-every", "options.samples": "--grid",
+    "options.clearance_profile": "--clearance-profile", "options.min_toe_rotation": "--min-toe-rotation",
+    "options.joint_ranges": "--joint-range",
+}
+"""The command line's name of each recorded sweep option (``sweep`` keyword or dotted ``GaitOptions`` field) that
+has one; the others are named as recorded (``options.clearance``)."""
+
+
+def option_name(key: str) -> str:
+    """A recorded sweep option's name in messages: the command line's (``--grid``), else the recorded one."""
+    return OPTION_NAMES.get(key, key)

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -32,7 +33,7 @@ from ..motion.limits import Limit, Row, bound_limit, bound_limits, inequality_ro
 from ..motion.quadrature import PhaseGrid
 from .problem import FEASIBILITY_TOLERANCE, GaitProblem
 from .refinement import dense_check, dense_grid
-from .result import GaitResult
+from .result import GaitResult, as_result
 
 ACTIVE = 1e-6
 """A row or a bound is active where it is within this of its limit (scaled units, ``constraints``)."""
@@ -214,13 +215,17 @@ def _active_instants(problem: GaitProblem, y: np.ndarray) -> list[np.ndarray]:
     return out
 
 
-def explain(result: GaitResult) -> Explanation:
+def explain(result: GaitResult | str | Path) -> Explanation:
     """The binding limits of an optimal result and what each costs (module docstring).
 
+    ``result``: a ``GaitResult`` or the path of a result file.
+
     Raises:
+        TypeError: ``result`` is neither a ``GaitResult`` nor a path.
         InvalidInput: the result is not optimal (there are no multipliers to read where there is no optimum).
         ResultFileError: its URDF is missing or changed, or its parameters are of another layout.
     """
+    result = as_result(result, "explain")
     if not result.optimal:
         raise InvalidInput(f"this result is {result.status}, not optimal: only an optimum has binding limits with "
                            f"costs (its message: {result.message})")
@@ -256,13 +261,14 @@ def format_explanation(explanation: Explanation) -> str:
     for binding in explanation.bindings:
         limit = binding.limit
         joints = f" ({', '.join(limit.joints)})" if limit.joints else ""
+        unit = f" {limit.unit}" if limit.unit else ""  # none for the friction coefficient: "μ 0.6667:", no space
+        value = "" if limit.value is None else f" {limit.value:.4g}{unit}"
         if binding.sensitivity is None or binding.relative is None:
-            value = "" if limit.value is None else f" {limit.value:.4g} {limit.unit}"
             lines.append(f"{limit.name}{value}{joints}: binds (multiplier {binding.multiplier:.3g}); no value to "
                          "change")
         else:
             per = f"per {limit.unit}" if limit.unit else "per unit"
-            lines.append(f"{limit.name} {limit.value:.4g} {limit.unit}{joints}: {binding.sensitivity:+.4g} N² m s "
-                         f"{per} ({binding.relative:+.3g} % per +1 %)".replace("  ", " "))
+            lines.append(f"{limit.name}{value}{joints}: {binding.sensitivity:+.4g} N² m s {per} "
+                         f"({binding.relative:+.3g} % per +1 %)")
         lines += [f"    {where}" for where in binding.where]
     return "\n".join(lines)

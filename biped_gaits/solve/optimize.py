@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
 from functools import partial
@@ -13,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from ..errors import InvalidInput
+from ..errors import BipedGaitsWarning, InvalidInput
 from ..motion.gaits import GAITS, check_gait, layout, sampled_half_step
 from ..motion.limits import binding_statement
 from ..options import DEFAULT_STARTS, GaitOptions, check_output_samples
@@ -22,7 +23,7 @@ from . import starts as portfolio
 from .explanations import explain_problem
 from .forks import checked_workers, default_workers, run_all
 from .live import Board, Leading
-from .problem import FEASIBILITY_TOLERANCE, GaitProblem
+from .problem import FEASIBILITY_TOLERANCE, GaitProblem, check_reachable_speed
 from .refinement import dense_check, refine
 from .result import GaitResult, phase_records, robot_record, transition_records
 
@@ -512,6 +513,7 @@ def optimize(
     if refine_below is not None and (isinstance(refine_below, bool) or not isinstance(refine_below, int | float)
                                      or math.isnan(refine_below)):
         raise InvalidInput(f"refine_below {refine_below!r}: give a cost in N² m s, or None to refine every result")
+    check_reachable_speed(base, gait, float(speed), options or GaitOptions())
     problem = GaitProblem(base, gait, float(speed), options)
     exact = derivatives == "exact"
     problem.differentiate_every_evaluation = exact and solver == "optim"
@@ -540,7 +542,11 @@ def optimize(
         count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
         if isinstance(count, bool) or count < 1:
             raise InvalidInput(f"starts {starts!r}: give a positive number of starts")
-        names = (names + portfolio.ordered(problem))[:count]
+        available = names + portfolio.ordered(problem)
+        if count > len(available):
+            warnings.warn(f"starts {count}: gait {gait} has {len(available)} starts; all {len(available)} are tried",
+                          BipedGaitsWarning, stacklevel=2)
+        names = available[:count]
     if not names:
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     board = Board([*names, REFINEMENT], progress) if progress else None
