@@ -35,8 +35,7 @@ def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8, siz
     model, data = robot.model, robot.data
 
     figure, axes = plt.subplots(figsize=size)
-    colors = plt.cm.viridis(np.linspace(0.1, 0.9, len(result.phases)))
-    for phase, color in zip(result.phases, colors, strict=True):
+    for phase, color in zip(result.phases, phase_colors(len(result.phases)), strict=True):
         q_all = np.asarray(phase["q"])
         for q in q_all[np.linspace(0, len(q_all) - 1, frames_per_phase).astype(int)]:
             pin.framesForwardKinematics(model, data, q)
@@ -69,6 +68,11 @@ def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8, siz
     return save_figure(figure, path)
 
 
+def phase_colors(count: int) -> np.ndarray:
+    """The RGBA colours of ``count`` phases of a half step, in time order (viridis, its ends left out)."""
+    return plt.cm.viridis(np.linspace(0.1, 0.9, count))
+
+
 def outside_legend(axes: Axes) -> None:
     """The legend to the right of the axes, where it covers no curve and no limit line."""
     axes.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
@@ -90,7 +94,7 @@ def time_history_figure(result: GaitResult) -> Figure:
     robot = _robot_for(result)
     figure, (torque_axes, speed_axes, force_axes, cop_axes) = plt.subplots(4, 1, figsize=(12, 12), sharex=True)
     names = result.robot["joint_names"]
-    joints = _joint_roles(robot)
+    joints = joint_roles(robot)
     legend = _FirstLabel()
     for phase in result.phases:
         t = np.asarray(phase["t"])
@@ -100,7 +104,7 @@ def time_history_figure(result: GaitResult) -> Figure:
             torque_axes.plot(t, tau[:, j], **style)
             speed_axes.plot(t, v[:, j], **style)
         for contact in phase["contacts"]:
-            side = _side_of_body(robot, contact["body"])
+            side = side_of_body(robot, contact["body"])
             force, point = np.asarray(contact["force"]), np.asarray(contact["point"])
             color = FOOT_COLORS[side]
             force_axes.plot(t, force[:, 1], color=color, label=legend(f"{side} foot, vertical"))
@@ -153,12 +157,12 @@ class _FirstLabel:
         return key
 
 
-def _side_of_body(robot: Biped, body: str) -> str:
+def side_of_body(robot: Biped, body: str) -> str:
     """The leg whose foot link is ``body`` (a contact's body), ``left`` or ``right``."""
     return next(side for side, leg in robot.legs.items() if robot.model.frames[leg.foot_frame].name == body)
 
 
-def _joint_roles(robot: Biped) -> dict[str, tuple[str, str]]:
+def joint_roles(robot: Biped) -> dict[str, tuple[str, str]]:
     """Joint name to its leg and role, e.g. ``("left", "knee")``."""
     return {robot.joint_names[index - 3]: (side, role) for side, leg in robot.legs.items()
             for role, index in zip(("hip", "knee", "ankle"), leg.joints, strict=True)}

@@ -29,13 +29,13 @@ def _binding(result: GaitResult) -> list[dict[str, Any]] | None:
     return None if record is None else list(record)
 
 
-def _label(entry: dict[str, Any]) -> str:
+def limit_label(entry: dict[str, Any]) -> str:
     """``knee speed limit 4 rad/s`` (``friction coefficient μ 0.667``; a condition without a value by its name)."""
     value = "" if entry["value"] is None else f" {entry['value']:.4g}{' ' + entry['unit'] if entry['unit'] else ''}"
     return f"{entry['limit']}{value}"
 
 
-def _worth(entry: dict[str, Any]) -> str:
+def limit_worth(entry: dict[str, Any]) -> str:
     """``−1.80 % per +1 %``, or that it binds with no value to change."""
     if entry["relative"] is None:
         return "binds, no value to change"
@@ -49,7 +49,8 @@ def max_speed_lines(results: list[GaitResult]) -> list[str]:
     for gait, (fastest, capped) in largest_optimal_speeds(results).items():
         binding = _binding(fastest)
         reach = f"≥ {fastest.speed:g} (capped)" if capped else f"{fastest.speed:g}"
-        listed = (UNRECORDED if binding is None else "; ".join(f"{_label(e)}: {_worth(e)}" for e in binding[:RANKED])
+        listed = (UNRECORDED if binding is None
+                  else "; ".join(f"{limit_label(e)}: {limit_worth(e)}" for e in binding[:RANKED])
                   or "none: an unconstrained optimum")
         faster = [r for r in results if r.gait == gait and r.speed > fastest.speed]
         beyond = "–"
@@ -78,5 +79,5 @@ def headline_cost_lines(results: list[GaitResult]) -> list[str]:
             slope = ("–" if entry["sensitivity"] is None else
                      f"{entry['sensitivity']:+.4g} N² m s per {entry['unit'] or 'unit'}")
             where = "; ".join(entry["where"])
-            lines.append(f"{head} {_label(entry)} | {slope} | {_worth(entry).split(' per')[0]} | {where} |")
+            lines.append(f"{head} {limit_label(entry)} | {slope} | {limit_worth(entry).split(' per')[0]} | {where} |")
     return lines

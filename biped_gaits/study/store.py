@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidInput
+from ..errors import InvalidInput, ResultFileError
 from ..files import speed_label, write_atomically
 from ..robot.biped import Biped
 from ..solve.result import GaitResult
@@ -77,6 +77,17 @@ class Store:
         """Every stored result (of ``gait`` alone when given), by gait then speed."""
         found = [GaitResult.load(p) for p in sorted(self.directory.glob(f"gait{'*' if gait is None else gait}_*.json"))]
         return sorted(found, key=lambda r: (r.gait, r.speed))
+
+    def readable(self) -> tuple[dict[Path, GaitResult], list[str]]:
+        """Every stored result that loads, by path (by gait then speed), and one line for each file that does not."""
+        found: dict[Path, GaitResult] = {}
+        problems = []
+        for path in sorted(self.directory.glob("gait*_*.json")):
+            try:
+                found[path] = GaitResult.load(path)
+            except ResultFileError as error:
+                problems.append(str(error))
+        return dict(sorted(found.items(), key=lambda item: (item[1].gait, item[1].speed))), problems
 
     def recorded(self) -> dict[str, Any] | None:
         """The sweep record of ``index.json``, or None when there is none (no index, or one of an older version)."""
