@@ -115,6 +115,8 @@ def run(arguments: argparse.Namespace) -> int:
             reach = "no optimal speed"
         print(f"gait {gait}: {solved} of {len(speeds)} speeds optimal, {reach}")
     print(f"results and {INDEX} in {out}")
+    page = ["biped-gaits", "report", str(out), "--html", str(out / "study.html")]
+    print(f"explore them in a browser: {shlex.join(page)}")
     return 0
 
 
