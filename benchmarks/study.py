@@ -4,7 +4,9 @@
 gait until a certified infeasible speed or two failed speeds in a row past an optimal one, the consistency pass,
 then its largest speed refined by bisection to --resolution), into OUT/ROBOT (resumable: rerun to continue);
 then ``viz.report.write_report`` into DOCS/ROBOT (REPORT.md, PNG and SVG figures) with the store's index.json
-beside it. Prints the time and each robot's counts.
+beside it; then the explorer page of the three sweeps (``viz.explorer``): DOCS/index.html when it is at most
+DOCS_PAGE_LIMIT, else OUT/study.html (commit its screenshot instead). Prints the time, each robot's counts and the
+page.
 
 usage: python benchmarks/study.py [--robots table3,phema,rabbit] [--out study] [--docs docs/study]
                                   [--speeds 0.1:2.5:0.1] [--workers 2] [--resolution 0.025] [--solvers optim]
@@ -16,11 +18,16 @@ import shutil
 import time
 from pathlib import Path
 
+from biped_gaits.viz.explorer import explorer_page, read_sweeps
 from biped_gaits.viz.report import write_report
 
+from biped_gaits.files import write_atomically
 from biped_gaits.options import PORTFOLIO_EVERY
 from biped_gaits.study.store import Store
 from biped_gaits.study.sweeps import parse_speeds, sweep_robots
+
+DOCS_PAGE_LIMIT = 5e6
+"""Bytes: the largest explorer page committed as docs/study/index.html."""
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--robots", default="table3,phema,rabbit")
@@ -48,3 +55,12 @@ for robot in robots:
     optimal = sum(r.optimal for r in results)
     print(f"{robot}: {len(results)} optimizations, {optimal} optimal -> {report}", flush=True)
 print(f"study: {elapsed:.0f} s in all ({elapsed / 60:.1f} min, {arguments.workers} workers)")
+# The page's `biped-gaits play` commands name the result files relative to the page's folder.
+results, notes = read_sweeps(arguments.out / robot for robot in robots)
+page = explorer_page(results, notes, base=arguments.docs)
+target = arguments.docs / "index.html" if len(page.encode()) <= DOCS_PAGE_LIMIT else arguments.out / "study.html"
+if target.parent != arguments.docs:
+    page = explorer_page(results, notes, base=target.parent)
+write_atomically(target, page)
+print(f"explorer page {target} ({target.stat().st_size / 1e6:.1f} MB){'; left out: ' if notes else ''}"
+      + "; ".join(notes))

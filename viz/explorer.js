@@ -135,12 +135,12 @@ function chartTraces(robot) {
     y: largest.map(([p]) => p.cost), customdata: largest.map(([p, note]) => hover(p, note)), meta: "largest",
     hovertemplate: HOVER, marker: { symbol: "star-open", size: 18,
                                     color: largest.map(([p]) => STUDY.gaits[p.gait].color), line: { width: 1.5 } } });
-  robot.bands.forEach((band) => {
-    traces.push({ type: "bar", orientation: "h", yaxis: "y2", y: ["cheapest"], base: [band.low], x: [band.high - band.low],
-      marker: { color: STUDY.gaits[band.gait].color }, showlegend: false, width: 0.8, meta: "band",
-      text: [String(band.gait)], textposition: "inside", insidetextanchor: "middle",
-      hovertemplate: `cheapest: ${STUDY.gaits[band.gait].label}, ${band.from}–${band.to} m/s<extra></extra>` });
-  });
+  const bands = robot.bands;
+  traces.push({ type: "bar", orientation: "h", yaxis: "y2", y: bands.map(() => "cheapest"), base: bands.map((b) => b.low),
+    x: bands.map((b) => b.high - b.low), marker: { color: bands.map((b) => STUDY.gaits[b.gait].color) },
+    showlegend: false, width: 0.8, meta: "band", text: bands.map((b) => String(b.gait)), textposition: "inside",
+    insidetextanchor: "middle", customdata: bands.map((b) => [STUDY.gaits[b.gait].label, b.from, b.to]),
+    hovertemplate: "cheapest: %{customdata[0]}, %{customdata[1]}–%{customdata[2]} m/s<extra></extra>" });
   return traces;
 }
 
