@@ -61,3 +61,11 @@ def test_the_installed_command_runs(installed):
     robots = subprocess.run([str(installed.parent / "biped-gaits"), "robots"], capture_output=True, text=True,
                             check=True, cwd=installed.parents[2])
     assert "table3" in robots.stdout
+
+
+def test_the_explorer_page_has_its_script_style_and_plotly_installed(installed):
+    probe = ("from importlib import resources; from biped_gaits.viz.explorer import ASSETS; "
+             "print(min(len(resources.files('biped_gaits.viz').joinpath(name).read_bytes()) for name in ASSETS))")
+    run = subprocess.run([str(installed), "-c", probe], capture_output=True, text=True, check=True,
+                         cwd=installed.parents[2])
+    assert int(run.stdout) > 1000  # explorer.css, the smallest of them, is 2 kB

@@ -175,12 +175,14 @@ function showPane(shown) {
   const main = document.querySelector("main");
   if (main.classList.contains("open") === shown) return;
   main.classList.toggle("open", shown);
+  if (!shown) setPlaying(false);
   document.getElementById("gait-pane").hidden = !shown;
   const chart = document.getElementById("chart");
   if (!chart.hidden && chart.data) Plotly.Plots.resize(chart);
 }
 
 function showView(key) {
+  if (key !== state.view) { state.open = state.compare = null; state.picking = false; }
   state.view = key;
   document.querySelectorAll("#views button").forEach((b) => b.classList.toggle("active", b.dataset.view === key));
   const chart = document.getElementById("chart"), bands = document.getElementById("bands");
@@ -192,7 +194,6 @@ function showView(key) {
     return Plotly.react(bands, view.traces, view.layout, { responsive: true, displaylogo: false });
   }
   const robot = robotOf(key);
-  if (state.open && !pointOf(robot, state.open)) { state.open = null; state.compare = null; }
   if (!state.open) showPane(false);
   return Plotly.react(chart, chartTraces(robot), chartLayout(robot), { responsive: true, displaylogo: false })
     .then((plot) => {
@@ -235,15 +236,15 @@ function readFragment() {
   const asked = words.get("robot");
   const view = asked === BANDS_VIEW && STUDY.robots.length > 1 ? BANDS_VIEW : (robotOf(asked) ? asked : STUDY.robots[0].key);
   const robot = robotOf(view);
-  state.open = state.compare = null;
-  if (robot && words.get("gait") && words.get("speed")) {
-    const p = pointAt(robot, words.get("gait"), words.get("speed"));
-    state.open = p ? p.key : null;
+  return showView(view).then(() => {
+    const p = robot && words.get("gait") && words.get("speed") ? pointAt(robot, words.get("gait"), words.get("speed")) : null;
     const [gait, speed] = (words.get("compare") || "").split("@");
-    const c = state.open && gait && speed ? pointAt(robot, gait, speed) : null;
-    state.compare = c ? c.key : null;
-  }
-  return showView(view).then(() => { if (state.open) openGait(); });
+    const c = p && gait && speed ? pointAt(robot, gait, speed) : null;
+    state.open = p ? p.key : null;
+    state.compare = c && c.key !== state.open ? c.key : null;
+    if (state.open) openGait();
+    else showPane(false);
+  });
 }
 
 // ---- the opened gait --------------------------------------------------------------------------------------
