@@ -12,6 +12,11 @@ const BANDS_VIEW = "bands";
 const HALF_STEPS = 2;  // the animation walks two half steps (one stride: each leg swings once), then loops
 const STICK = { hip: 0, top: 1, left: [2, 3, 4, 5], right: [6, 7, 8, 9] };  // rows: knee, ankle, heel, toe
 const MM = 1e-3;
+const HINTS = { chart: "Hover a point for its numbers; click it to open its gait. Hollow grey points are not " +
+                       "optimal. ★ marks each gait's largest optimal speed; the strip under the chart is the " +
+                       "cheapest gait at each speed.",
+                bands: "Each robot's cheapest gait along the speed axis (of the speeds its sweep compared); hover " +
+                       "a band for its speeds, or pick a robot above for its chart." };
 const state = { view: null, open: null, compare: null, picking: false, t: 0, playing: false, last: null,
                 listening: false };
 
@@ -56,9 +61,7 @@ function build() {
   }
   const chartPane = element("section", { id: "chart-pane" }, [
     element("div", { id: "chart" }), element("div", { id: "bands" }),
-    element("p", { class: "hint", id: "hint", text: "Hover a point for its numbers; click it to open its gait. " +
-      "Hollow grey points are not optimal. ★ marks each gait's largest optimal speed; the strip under the " +
-      "chart is the cheapest gait at each speed." })]);
+    element("p", { class: "hint", id: "hint" })]);
   const gaitPane = element("section", { id: "gait-pane", hidden: "" });
   gaitPane.innerHTML = `
     <h2 id="gait-title"></h2><div id="gait-facts"></div><div id="compare-facts"></div>
@@ -138,7 +141,7 @@ function chartTraces(robot) {
   const bands = robot.bands;
   traces.push({ type: "bar", orientation: "h", yaxis: "y2", y: bands.map(() => "cheapest"), base: bands.map((b) => b.low),
     x: bands.map((b) => b.high - b.low), marker: { color: bands.map((b) => STUDY.gaits[b.gait].color) },
-    showlegend: false, width: 0.8, meta: "band", text: bands.map((b) => String(b.gait)), textposition: "inside",
+    showlegend: false, width: 0.8, meta: "band", text: bands.map((b) => String(b.gait)), textposition: "inside", textangle: 0,
     insidetextanchor: "middle", customdata: bands.map((b) => [STUDY.gaits[b.gait].label, b.from, b.to]),
     hovertemplate: "cheapest: %{customdata[0]}, %{customdata[1]}–%{customdata[2]} m/s<extra></extra>" });
   return traces;
@@ -148,7 +151,7 @@ function chartLayout(robot) {
   return { title: { text: `${robot.label}: cost of the gaits against speed`, font: { size: 15 } },
     margin: { l: 70, r: 10, t: 40, b: 45 }, hovermode: "closest", barmode: "overlay",
     xaxis: { title: { text: "walking speed (m/s)" }, zeroline: false, anchor: "y2" },
-    yaxis: { title: { text: STUDY.cost_label }, type: "log", domain: [0.16, 1], tickformat: "~g" },
+    yaxis: { title: { text: STUDY.cost_label }, type: "log", domain: [0.16, 1], tickformat: "~g", dtick: "D2" },
     yaxis2: { domain: [0, 0.07], showticklabels: true, fixedrange: true, type: "category" },
     legend: { orientation: "h", y: -0.14, font: { size: 11 } } };
 }
@@ -187,6 +190,7 @@ function showView(key) {
   document.querySelectorAll("#views button").forEach((b) => b.classList.toggle("active", b.dataset.view === key));
   const chart = document.getElementById("chart"), bands = document.getElementById("bands");
   chart.hidden = key === BANDS_VIEW;
+  document.getElementById("hint").textContent = HINTS[key === BANDS_VIEW ? "bands" : "chart"];
   bands.hidden = key !== BANDS_VIEW;
   if (key === BANDS_VIEW) {
     showPane(false);
@@ -265,8 +269,7 @@ function openGait() {
   document.getElementById("gait-title").textContent = `${robot.label}, gait ${p.gait} at ${p.speed} m/s`;
   document.getElementById("gait-facts").textContent = facts(robot, p);
   const other = state.compare ? pointOf(robot, state.compare) : null;
-  document.getElementById("compare-facts").textContent = other ? `compared with (faded, dotted): gait ${other.gait} at ` +
-    `${other.speed} m/s: ${facts(robot, other)}` : "";
+  document.getElementById("compare-facts").textContent = other ? `compared with (faded, dotted): ${facts(robot, other)}` : "";
   document.getElementById("uncompare").hidden = !other;
   document.getElementById("play-command").textContent = p.play;
   document.getElementById("play-where").textContent = STUDY.play_folder;
@@ -352,7 +355,7 @@ function drawFigure(context, toCanvas, figure, alpha) {
   line([figure.hip, figure.top], 4, []);
   ["left", "right"].forEach((side) => {
     const [knee, ankle, heel, toe] = figure.legs[side];
-    line([figure.hip, knee, ankle, heel, toe, ankle], 2.5, side === "left" ? [] : [7, 4]);
+    line([figure.hip, knee, ankle, heel, toe, ankle], 3, side === "left" ? [] : [7, 4]);
   });
   context.setLineDash([]);
   context.globalAlpha = 1;
