@@ -22,7 +22,7 @@ from biped_gaits.solve.result import GaitResult
 from .figures import FLAT_TOLERANCE, FOOT_COLORS, PHASE_NAMES, joint_roles, phase_colors, side_of_body
 from .limit_tables import limit_label, limit_worth
 
-SAMPLES = 48
+SAMPLES = 40
 """Samples a half step the page keeps, spread over the phases by their durations."""
 PHASE_SAMPLES = 5
 """Fewest samples a phase keeps, however short."""
@@ -95,10 +95,11 @@ def binding_rows(result: GaitResult) -> list[dict[str, Any]] | None:
 def digest(result: GaitResult, robot: Biped) -> dict[str, Any]:
     """What the page shows of one result's gait: samples, stick figure, histories, phases, binding limits.
 
-    Keys: ``t`` (s), ``stick`` (``STICK_POINTS`` per sample, mm, quantized to 1 mm), ``tau`` (N m) and ``speed``
-    (rad/s), per joint in ``joint_names`` order; per foot (``left``, ``right``): ``force`` (fx, fz, N) and ``cop``
-    (x of its centre of pressure, m; NaN off the ground), ``sole`` (heel and toe x while the foot is flat, m);
-    ``phases`` (kind, name, start, end s, colour); ``limits`` (``binding_rows``) and ``min_normal_force`` (N).
+    Keys: ``t`` (s, to 0.1 ms), ``stick`` (``STICK_POINTS`` per sample, in integer mm), ``tau`` (N m) and
+    ``speed`` (rad/s), per joint in ``joint_names`` order; per foot (``left``, ``right``): ``force`` (fx, fz, N) and
+    ``cop`` (x of its centre of pressure, m; NaN off the ground), ``sole`` (heel and toe x while the foot is flat,
+    m), all ``quantized``; ``joints`` (name, side, role); ``phases`` (kind, name, start, end s, colour); ``limits``
+    (``binding_rows``) and ``min_normal_force`` (N).
     """
     keep = sample_indices(result.phases)
     t, q, tau, v = [], [], [], []
@@ -124,7 +125,7 @@ def digest(result: GaitResult, robot: Biped) -> dict[str, Any]:
     colours = [to_hex(c) for c in phase_colors(len(result.phases))]
     roles = joint_roles(robot)
     return {
-        "t": [round(float(x), 5) for x in np.concatenate(t)],
+        "t": [round(float(x), 4) for x in np.concatenate(t)],
         "stick": np.rint(points / STICK_UNIT).astype(int).reshape(len(points), -1).tolist(),
         "tau": quantized(np.concatenate(tau).T), "speed": quantized(np.concatenate(v).T),
         "feet": {side: {"force": quantized(np.concatenate(force[side]).T), "cop": quantized(np.concatenate(cop[side])),
