@@ -27,7 +27,7 @@ SAMPLES = 40
 PHASE_SAMPLES = 5
 """Fewest samples a phase keeps, however short."""
 LEVELS = 1000
-"""A series is stored as integers up to this, times its scale: its largest magnitude / ``LEVELS`` per step."""
+"""A series is stored as integers times its scale, its largest magnitude / ``LEVELS`` to 3 digits: about ±LEVELS."""
 STICK_POINTS = ("hip", "torso top", "left knee", "left ankle", "left heel", "left toe",
                 "right knee", "right ankle", "right heel", "right toe")
 """The points of the stick figure, in the order of ``stick``'s rows."""
