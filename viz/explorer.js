@@ -32,7 +32,7 @@ function decoded(q) {
   return scale(q.values);
 }
 
-function number(x, digits) { return Number(x).toPrecision(digits); }
+function number(x, digits) { return x === null ? "–" : Number(x).toPrecision(digits); }
 
 function robotOf(key) { return STUDY.robots.find((r) => r.key === key); }
 function pointOf(robot, key) { return robot.points.find((p) => p.key === key); }
@@ -107,7 +107,7 @@ function selectCommand() {
 // ---- the cost-speed chart ----------------------------------------------------------------------------------
 // A point's customdata: its key, then what its hover shows (gait, speed, cost, step, duration, status, a note).
 function hover(p, note) {
-  return [p.key, STUDY.gaits[p.gait].label, number(p.speed, 4), p.cost === null ? "–" : number(p.cost, 5),
+  return [p.key, STUDY.gaits[p.gait].label, number(p.speed, 4), number(p.cost, 5),
           number(p.step, 4), number(p.duration, 4), p.status + (p.status === "optimal" ? "" : ": " + p.message), note || ""];
 }
 const HOVER = "%{customdata[1]}<br>%{customdata[2]} m/s, cost %{customdata[3]} N² m s<br>step %{customdata[4]} m, " +

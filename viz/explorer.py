@@ -50,6 +50,8 @@ DASHES = {"-": "solid", "--": "dash"}
 """Plotly's name of each matplotlib line style of ``GAIT_STYLES``."""
 ASSETS = ("explorer.css", "vendor/plotly-basic.min.js", "explorer.js")
 """The page's style, plotly.js and its own script, package files of ``biped_gaits.viz``."""
+MESSAGE = 200
+"""Characters of a result's message the page shows (its first clause)."""
 
 
 def _gaits() -> dict[str, dict[str, str]]:
@@ -97,13 +99,24 @@ def _bands(results: list[GaitResult]) -> list[dict[str, Any]]:
     return out
 
 
+def _key(result: GaitResult) -> str:
+    """A point's name on the page, ``GAIT@SPEED`` (``4@1.2``), unique in a sweep folder."""
+    return f"{result.gait}@{speed_label(result.speed)}"
+
+
+def _finite(value: float) -> float | None:
+    """``value``, or None (no point, an empty cell) where it is not a finite number."""
+    return float(value) if np.isfinite(value) else None
+
+
 def _point(result: GaitResult, path: Path, base: Path) -> dict[str, Any]:
     """One point of the chart: what its hover and its panel's header say; its file relative to ``base``."""
     file = os.path.relpath(path.resolve(), base.resolve())
-    return {"key": f"{result.gait}@{speed_label(result.speed)}", "gait": result.gait, "speed": result.speed,
-            "status": result.status, "message": result.message.split("; ")[0][:200],
-            "cost": result.cost if np.isfinite(result.cost) and result.cost > 0 else None,
-            "step": result.step_length, "duration": result.duration, "play": shlex.join(["biped-gaits", "play", file])}
+    return {"key": _key(result), "gait": result.gait, "speed": result.speed, "status": result.status,
+            "message": result.message.split("; ")[0][:MESSAGE],
+            "cost": _finite(result.cost) if result.cost > 0 else None,
+            "step": _finite(result.step_length), "duration": _finite(result.duration),
+            "play": shlex.join(["biped-gaits", "play", file])}
 
 
 def _robot(key: str, label: str, members: list[tuple[Path, GaitResult]], base: Path,
@@ -114,12 +127,12 @@ def _robot(key: str, label: str, members: list[tuple[Path, GaitResult]], base: P
     roles: dict[str, str] = {}
     details: dict[str, Any] = {}
     robot = None
-    for path, result in members:
+    for _, result in members:
         if not result.optimal:
             continue
         try:
             robot = robot or result.load_biped()
-            details[_point(result, path, base)["key"]] = digest(result, robot)
+            details[_key(result)] = digest(result, robot)
         except BipedGaitsError as error:
             notes.append(f"{label} gait {result.gait} at {result.speed:g} m/s: its motion left out ({error})")
     if robot is not None:
@@ -129,7 +142,7 @@ def _robot(key: str, label: str, members: list[tuple[Path, GaitResult]], base: P
         notes.append(f"{label}: {unrecorded} optimal results carry no binding limits (optimized before the result "
                      "files recorded them): their limits tables are left out")
     largest = largest_optimal_speeds(results)
-    return {"key": key, "label": label, "mass": record.get("mass"),
+    return {"key": key, "label": label,
             "points": [_point(r, p, base) for p, r in sorted(members, key=lambda m: (m[1].gait, m[1].speed))],
             "bands": _bands(results),
             "largest": [{"gait": g, "speed": r.speed, "capped": capped} for g, (r, capped) in largest.items()],
