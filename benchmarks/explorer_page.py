@@ -2,8 +2,9 @@
 
 Writes the page of the SWEEP_DIRs (``viz.explorer.write_explorer``), prints its size, the bytes per optimal result
 and the part that is plotly.js, then opens it --loads times from ``file://`` (network cut) and prints the median
-time from navigation to the first chart drawn (the page's ``first-chart`` performance mark) and to the first gait
-opened from a fragment.
+time from navigation to the first chart drawn (the page's ``first-chart`` performance mark), to the first gait
+opened from a fragment, and, in the same runs, of a page of plotly.js alone drawing two points: on a shared
+machine the load moves all three, and the difference is what the page adds to plotly.js.
 
 --copies K measures a study K times as large: every result file is copied K - 1 more times at speeds shifted by
 1e-3 m/s (same samples, so the same bytes a gait), into a scratch folder. It stands for a study that was not
@@ -57,7 +58,12 @@ for note in notes:
 results = [r for source in sources for r in Store(source).readable()[0].values()]
 optimal = sum(r.optimal for r in results)
 size = page.stat().st_size
-plotly = len(resources.files("biped_gaits.viz").joinpath("vendor/plotly-basic.min.js").read_bytes())
+script = resources.files("biped_gaits.viz").joinpath("vendor/plotly-basic.min.js").read_text(encoding="utf-8")
+plotly = len(script.encode())
+alone = Path(scratch.name) / "plotly_alone.html"
+alone.write_text(f"<!DOCTYPE html><html><body><div id='chart'></div><script>{script}</script><script>"
+                 "Plotly.newPlot('chart', [{x: [1, 2], y: [1, 2]}]).then(() => performance.mark('first-chart'))"
+                 "</script></body></html>")
 print(f"{page}: {size / 1e6:.2f} MB, {len(results)} results ({optimal} optimal) of {len(sources)} sweeps; "
       f"plotly.js {plotly / 1e6:.2f} MB, {(size - plotly) / max(optimal, 1) / 1e3:.1f} kB a result beside it")
 
@@ -65,19 +71,20 @@ from playwright.sync_api import sync_playwright  # noqa: E402 (the page is writt
 
 first = next(r for r in results if r.optimal)
 fragment = f"#robot={first.robot['name']}&gait={first.gait}&speed={first.speed:g}"
-charts, gaits = [], []
+charts, gaits, floors = [], [], []
 with sync_playwright() as playwright:
     browser = playwright.chromium.launch(executable_path=arguments.chromium, args=LAUNCH)
     for _ in range(arguments.loads):
-        for times, tail in ((charts, ""), (gaits, fragment)):
+        for times, url in ((charts, page.resolve().as_uri()), (gaits, page.resolve().as_uri() + fragment),
+                           (floors, alone.as_uri())):
             context = browser.new_context(offline=True)
             tab = context.new_page()
-            tab.goto(page.resolve().as_uri() + tail)
+            tab.goto(url)
             tab.wait_for_function("performance.getEntriesByName('first-chart').length > 0", timeout=60_000)
             times.append(tab.evaluate("performance.getEntriesByName('first-chart')[0].startTime"))
             context.close()
     browser.close()
 print(f"first chart {statistics.median(charts):.0f} ms (median of {arguments.loads}, from navigation; "
       f"min {min(charts):.0f}, max {max(charts):.0f}); with a gait opened from the fragment "
-      f"{statistics.median(gaits):.0f} ms")
+      f"{statistics.median(gaits):.0f} ms; plotly.js alone {statistics.median(floors):.0f} ms")
 scratch.cleanup()

@@ -36,6 +36,11 @@ function number(x, digits) { return x === null ? "–" : Number(x).toPrecision(d
 
 function robotOf(key) { return STUDY.robots.find((r) => r.key === key); }
 function pointOf(robot, key) { return robot.points.find((p) => p.key === key); }
+// A gait's samples (viz/gait_digest.digest), carried as JSON text and parsed on first use; undefined: none.
+function detailOf(robot, key) {
+  if (typeof robot.details[key] === "string") robot.details[key] = JSON.parse(robot.details[key]);
+  return robot.details[key];
+}
 function pointAt(robot, gait, speed) {
   return robot.points.find((p) => p.gait === Number(gait) && Math.abs(p.speed - Number(speed)) < 5e-4);
 }
@@ -262,7 +267,7 @@ function facts(robot, p) {
 function openGait() {
   const robot = robotOf(state.view);
   const p = pointOf(robot, state.open);
-  const detail = robot.details[p.key];
+  const detail = detailOf(robot, p.key);
   showPane(true);
   document.getElementById("hint").textContent = "Click another point to open it; “compare with…” then a point " +
     "(or shift-click) overlays a second gait.";
@@ -284,7 +289,7 @@ function openGait() {
     return;
   }
   state.gait = prepare(detail, p);
-  state.other = other && robot.details[other.key] ? prepare(robot.details[other.key], other) : null;
+  state.other = other && detailOf(robot, other.key) ? prepare(detailOf(robot, other.key), other) : null;
   const slider = document.getElementById("time");
   slider.max = String(HALF_STEPS * p.duration);
   slider.step = String(p.duration / 400);

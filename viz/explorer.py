@@ -121,18 +121,19 @@ def _point(result: GaitResult, path: Path, base: Path) -> dict[str, Any]:
 
 def _robot(key: str, label: str, members: list[tuple[Path, GaitResult]], base: Path,
            notes: list[str]) -> dict[str, Any]:
-    """The page's record of one robot's sweep: its points, bands, largest speeds, limits, and its gaits' digests."""
+    """The page's record of one robot's sweep: its points, bands, largest speeds, limits, its gaits' digests (JSON)."""
     results = [r for _, r in members]
     record = results[0].robot
     roles: dict[str, str] = {}
-    details: dict[str, Any] = {}
+    details: dict[str, str] = {}
     robot = None
     for _, result in members:
         if not result.optimal:
             continue
         try:
             robot = robot or result.load_biped()
-            details[_key(result)] = digest(result, robot)
+            # As JSON text, parsed when its point is opened: the page starts without parsing every gait.
+            details[_key(result)] = json.dumps(digest(result, robot), separators=(",", ":"), allow_nan=False)
         except BipedGaitsError as error:
             notes.append(f"{label} gait {result.gait} at {result.speed:g} m/s: its motion left out ({error})")
     if robot is not None:
