@@ -14,7 +14,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
-from biped_gaits.viz.explorer import explorer_page, read_sweeps, write_explorer
+from biped_gaits.viz.explorer import explorer_page, read_sweeps, study_data, write_explorer
 
 from biped_gaits.files import speed_label
 from biped_gaits.options import GaitOptions
@@ -25,6 +25,7 @@ CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 needs_browser = pytest.mark.skipif(not CHROMIUM, reason="needs a headless browser: install the package chromium "
                                    "(apt-get install chromium; .ci/run installs it)")
 CLI = [sys.executable, "-m", "biped_gaits.cli"]
+DATA = Path(__file__).parent / "data"
 GAITS, SPEEDS = (1, 4), (0.5, 0.7)
 NOT_OPTIMAL_SPEED = 0.9
 """The speed of the copy of a result marked ``iteration_limit``: a hollow point of its own."""
@@ -97,8 +98,8 @@ class Page:
             return counts;
         }""")
 
-    def click_point(self, gait: int, speed: float, shift: bool = False) -> None:
-        """Click the drawn point of (gait, speed), found by its data in the chart's optimal traces.
+    def click_point(self, gait: int, speed: float, shift: bool = False, kind: str = "optimal") -> None:
+        """Click the drawn point of (gait, speed), found by its data in the chart's traces of ``kind``.
 
         First waits for the chart to fit its pane (it is redrawn narrower when the gait's pane opens beside it),
         and after it for Plotly's double-click delay, so that a next click is a click of its own.
@@ -107,19 +108,19 @@ class Page:
             const chart = document.getElementById("chart");
             return Math.abs(chart._fullLayout.width - chart.getBoundingClientRect().width) < 2;
         }""")
-        box = self.page.evaluate("""([gait, speed]) => {
+        box = self.page.evaluate("""([gait, speed, kind]) => {
             const chart = document.getElementById("chart");
             const drawn = [...chart.querySelectorAll(".scatterlayer .trace")];
             const traces = chart._fullData.filter((t) => t.type === "scatter");
             for (let i = 0; i < traces.length; i++) {
-                if (traces[i].meta !== "optimal") continue;
+                if (traces[i].meta !== kind) continue;
                 const at = traces[i].customdata.findIndex((c) => c[0] === `${gait}@${speed}`);
                 if (at < 0) continue;
                 const r = drawn[i].querySelectorAll("path.point")[at].getBoundingClientRect();
                 return [r.x + r.width / 2, r.y + r.height / 2];
             }
             return null;
-        }""", [gait, speed_label(speed)])
+        }""", [gait, speed_label(speed), kind])
         assert box, f"no point of gait {gait} at {speed} m/s in the chart"
         if shift:
             self.page.keyboard.down("Shift")
@@ -174,6 +175,12 @@ def test_the_chart_shows_every_optimal_result_and_a_click_opens_its_gait(page_fi
     page.page.wait_for_function("location.hash.includes('compare=')")
     assert page.page.evaluate("location.hash").endswith(f"compare=1@{SPEEDS[-1]:g}")
     assert page.page.evaluate("document.getElementById('histories').data.some((t) => t.line.dash === 'dot')")
+    # A point that is not optimal opens its numbers and status, and says that its motion is not carried.
+    page.click_point(4, NOT_OPTIMAL_SPEED, kind="failed")
+    page.page.wait_for_function(f"location.hash.includes('speed={NOT_OPTIMAL_SPEED:g}')")
+    assert "iteration_limit" in page.page.locator("#gait-facts").inner_text()
+    assert page.page.locator("#limits").inner_text().startswith("not optimal")
+    assert page.page.locator("#stick").is_hidden()
 
 
 @needs_browser
@@ -217,6 +224,17 @@ def test_a_result_without_limits_shows_what_it_can_and_says_what_it_left_out(stu
                                                                      "all robots: the cheapest gait"]
     assert page.page.locator("#limits").inner_text().startswith("not recorded")
     assert page.page.locator("#notes li").count() == len(notes)
+
+
+def test_a_result_whose_urdf_is_gone_is_a_point_without_its_motion(tmp_path):
+    folder = tmp_path / "strider"
+    folder.mkdir()
+    shutil.copy(DATA / "strider_gait5_0.5.json", folder / result_name(5, 0.5))  # without strider.urdf
+    results, notes = read_sweeps([folder])
+    data = study_data(results, notes)
+    (robot,) = data["robots"]
+    assert [p["key"] for p in robot["points"]] == ["5@0.5"] and robot["details"] == {}
+    assert len(data["notes"]) == 1 and "strider gait 5 at 0.5 m/s: its motion left out (the URDF" in data["notes"][0]
 
 
 def test_a_folder_with_nothing_to_show_is_one_line_and_writes_no_file(tmp_path):
