@@ -421,7 +421,7 @@ function tick(now) {
 
 // ---- the time histories, as viz/figures.time_history_figure draws them ------------------------------------
 const PANELS = [["y", "joint torque (N m)", [0.78, 1]], ["y2", "joint speed (rad/s)", [0.53, 0.75]],
-                ["y3", "ground force (N)", [0.28, 0.5]], ["y4", "centre of pressure x (m)", [0, 0.25]]];
+                ["y3", "ground reaction on the foot (N)", [0.28, 0.5]], ["y4", "centre of pressure (ZMP) x (m)", [0, 0.25]]];
 
 function limitLine(axis, value, label, shapes, annotations) {
   shapes.push({ type: "line", xref: "paper", x0: 0, x1: 1, yref: axis, y0: value, y1: value,
