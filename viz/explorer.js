@@ -12,6 +12,7 @@ const BANDS_VIEW = "bands";
 const HALF_STEPS = 2;  // the animation walks two half steps (one stride: each leg swings once), then loops
 const STICK = { hip: 0, top: 1, left: [2, 3, 4, 5], right: [6, 7, 8, 9] };  // rows: knee, ankle, heel, toe
 const MM = 1e-3;
+const CURSOR_PERIOD = 250;  // ms between two moves of the histories' cursor while the animation plays
 const HINTS = { chart: "Hover a point for its numbers; click it to open its gait. Hollow grey points are not " +
                        "optimal. ★ marks each gait's largest optimal speed; the strip under the chart is the " +
                        "cheapest gait at each speed.",
@@ -294,6 +295,7 @@ function openGait() {
   slider.max = String(HALF_STEPS * p.duration);
   slider.step = String(p.duration / 400);
   state.t = 0;
+  state.cursor = null;  // until the histories of this gait are drawn
   fitView();
   drawFrame();
   drawHistories(robot, state.gait, state.other);
@@ -398,10 +400,20 @@ function drawFrame() {
   context.fillRect(10 + width * figure.tau / T - 1, top - 3, 3, 18);
   context.fillStyle = "#333";
   context.fillText("left leg solid, right dashed" + (state.other ? "; the compared gait faded" : ""), 10, 14);
+  moveCursor(figure.tau);
   const slider = document.getElementById("time");
   slider.value = String(state.t);
   document.getElementById("time-label").textContent =
     `t = ${state.t.toFixed(3)} s (half step ${Math.floor(state.t / T + 1e-9) + 1}: ${figure.phase.name})`;
+}
+
+// The histories' cursor at the instant tau (s) of the half step: on every change while paused, 4 times a second
+// while playing (a relayout costs a few tens of ms).
+function moveCursor(tau) {
+  const now = performance.now();
+  if (!state.cursor || (state.playing && now - state.cursor.at < CURSOR_PERIOD)) return;
+  state.cursor.at = now;
+  Plotly.relayout("histories", { [`shapes[${state.cursor.index}].x0`]: tau, [`shapes[${state.cursor.index}].x1`]: tau });
 }
 
 function setPlaying(playing) {
@@ -469,13 +481,16 @@ function drawHistories(robot, gait, other) {
     annotations.push({ xref: "x", x: (phase.start + phase.end) / 2, yref: "paper", y: 1.005, yanchor: "bottom",
                        text: `${i + 1}. ${phase.name}`, showarrow: false, font: { size: 10 } });
   });
+  shapes.push({ type: "line", xref: "x", yref: "paper", x0: 0, x1: 0, y0: 0, y1: 1, line: { color: "#000", width: 1 } });
+  const cursor = shapes.length - 1;  // the instant the stick figure shows (moveCursor)
   const layout = { margin: { l: 60, r: 10, t: 22, b: 40 }, hovermode: "x", shapes, annotations, showlegend: true,
     legend: { font: { size: 10 }, x: 1.02, y: 1, tracegroupgap: 2 }, xaxis: { title: { text: "time (s)" }, anchor: "y4" } };
   PANELS.forEach(([axis, title, domain]) => {
     layout["yaxis" + axis.slice(1)] = { title: { text: title, font: { size: 11 } }, domain, zeroline: false };
   });
   Plotly.react("histories", traces.map((trace) => ({ type: "scatter", mode: "lines", connectgaps: false, ...trace })),
-               layout, { responsive: true, displaylogo: false });
+               layout, { responsive: true, displaylogo: false })
+    .then(() => { state.cursor = { index: cursor, at: -Infinity }; });
 }
 
 function drawLimits(detail) {
