@@ -31,6 +31,8 @@ NOT_OPTIMAL_SPEED = 0.9
 """The speed of the copy of a result marked ``iteration_limit``: a hollow point of its own."""
 LAUNCH = ["--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--disable-background-networking",
           "--no-first-run"]
+CLICKS = 3
+"""Clicks on a point before a test gives up on its opening (``Page.click_point``)."""
 DOUBLE_CLICK_DELAY = 400
 """ms: longer than Plotly's ``doubleClickDelay`` (300 ms), within which a second click is a double click."""
 LOAD_TIMEOUT = 20_000
@@ -98,11 +100,13 @@ class Page:
             return counts;
         }""")
 
-    def click_point(self, gait: int, speed: float, shift: bool = False, kind: str = "optimal") -> None:
-        """Click the drawn point of (gait, speed), found by its data in the chart's traces of ``kind``.
+    def click_point(self, gait: int, speed: float, expect: str, shift: bool = False, kind: str = "optimal") -> None:
+        """Click the drawn point of (gait, speed) of the chart's traces of ``kind`` until the fragment has ``expect``.
 
-        First waits for the chart to fit its pane (it is redrawn narrower when the gait's pane opens beside it),
-        and after it for Plotly's double-click delay, so that a next click is a click of its own.
+        Waits for the chart to fit its pane (it is redrawn narrower when the gait's pane opens beside it), hovers
+        the point and waits for its label, clicks; Plotly now and then loses a click while it redraws (1 in 12
+        here), so a click that changed nothing is made again, as a user would (``CLICKS`` at most). After it,
+        waits out Plotly's double-click delay, so that a next click is a click of its own.
         """
         self.page.wait_for_function("""() => {
             const chart = document.getElementById("chart");
@@ -122,12 +126,22 @@ class Page:
             return null;
         }""", [gait, speed_label(speed), kind])
         assert box, f"no point of gait {gait} at {speed} m/s in the chart"
-        if shift:
-            self.page.keyboard.down("Shift")
-        self.page.mouse.click(*box)
-        if shift:
-            self.page.keyboard.up("Shift")
-        self.page.wait_for_timeout(DOUBLE_CLICK_DELAY)
+        for _ in range(CLICKS):
+            self.page.mouse.move(box[0] + 1, box[1] + 1)
+            self.page.mouse.move(*box)
+            self.page.wait_for_function(f"""() => [...document.querySelectorAll("#chart .hoverlayer .hovertext")]
+                .some((label) => label.textContent.includes("{speed:g} m/s"))""")
+            if shift:
+                self.page.keyboard.down("Shift")
+            self.page.mouse.down()
+            self.page.mouse.up()
+            if shift:
+                self.page.keyboard.up("Shift")
+            self.page.wait_for_timeout(DOUBLE_CLICK_DELAY)
+            if expect in self.page.evaluate("location.hash"):
+                return
+        raise AssertionError(f"{CLICKS} clicks on gait {gait} at {speed} m/s: the fragment is "
+                             f"{self.page.evaluate('location.hash')!r}, without {expect!r}")
 
     def frame_at(self, t: float) -> str:
         """The canvas's picture at walk time ``t`` (s), set on the time slider."""
@@ -165,19 +179,17 @@ def test_the_chart_shows_every_optimal_result_and_a_click_opens_its_gait(page_fi
     assert drawn["optimal"] == sum(r.optimal for r in results) == len(GAITS) * len(SPEEDS)
     assert drawn["failed"] == 1 and drawn["largest"] == len(GAITS)
     assert page.page.locator("#gait-pane").is_hidden()
-    page.click_point(4, SPEEDS[-1])
+    page.click_point(4, SPEEDS[-1], expect=f"gait=4&speed={SPEEDS[-1]:g}")
     title = page.page.locator("#gait-title")
     title.wait_for()
     assert title.inner_text() == f"table3, gait 4 at {SPEEDS[-1]:g} m/s"
     assert re.search(rf"gait=4&speed={SPEEDS[-1]:g}$", page.page.evaluate("location.hash"))
     # A second point, shift-clicked, is overlaid: its torques dotted, its name in the fragment.
-    page.click_point(1, SPEEDS[-1], shift=True)
-    page.page.wait_for_function("location.hash.includes('compare=')")
+    page.click_point(1, SPEEDS[-1], expect="compare=", shift=True)
     assert page.page.evaluate("location.hash").endswith(f"compare=1@{SPEEDS[-1]:g}")
     assert page.page.evaluate("document.getElementById('histories').data.some((t) => t.line.dash === 'dot')")
     # A point that is not optimal opens its numbers and status, and says that its motion is not carried.
-    page.click_point(4, NOT_OPTIMAL_SPEED, kind="failed")
-    page.page.wait_for_function(f"location.hash.includes('speed={NOT_OPTIMAL_SPEED:g}')")
+    page.click_point(4, NOT_OPTIMAL_SPEED, expect=f"speed={NOT_OPTIMAL_SPEED:g}", kind="failed")
     assert "iteration_limit" in page.page.locator("#gait-facts").inner_text()
     assert page.page.locator("#limits").inner_text().startswith("not optimal")
     assert page.page.locator("#stick").is_hidden()

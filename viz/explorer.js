@@ -33,7 +33,7 @@ function decoded(q) {
   return scale(q.values);
 }
 
-function number(x, digits) { return x === null ? "–" : Number(x).toPrecision(digits); }
+function number(x, digits) { return x === null ? "–" : String(Number(Number(x).toPrecision(digits))); }
 
 function robotOf(key) { return STUDY.robots.find((r) => r.key === key); }
 function pointOf(robot, key) { return robot.points.find((p) => p.key === key); }
