@@ -121,6 +121,17 @@ class Store:
         rows = index.get("results", []) if isinstance(index, dict) else []
         return [row for row in rows if isinstance(row, dict)] if isinstance(rows, list) else []
 
+    def readable(self) -> tuple[dict[Path, GaitResult], list[str]]:
+        """Every stored result that loads, by path (by gait then speed), and one line for each file that does not."""
+        found: dict[Path, GaitResult] = {}
+        problems = []
+        for path in sorted(self.directory.glob("gait*_*.json")):
+            try:
+                found[path] = stored_result(path)
+            except ResultFileError as error:
+                problems.append(str(error))
+        return dict(sorted(found.items(), key=lambda item: (item[1].gait, item[1].speed))), problems
+
     def recorded(self) -> dict[str, Any] | None:
         """The sweep record of ``index.json``, or None when there is none (no index, or one of an older version)."""
         try:
