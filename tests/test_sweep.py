@@ -746,7 +746,8 @@ def test_report_on_a_full_disk_is_one_line(tmp_path, monkeypatch, capsys):
     original = Path.write_text
 
     def write_text(self, text, *arguments, **options):
-        if self.name == "REPORT.md":
+        if self.name.startswith(".REPORT.md."):  # its temporary file (files.replaced_atomically): a part written
+            original(self, text[:10], *arguments, **options)
             raise OSError(28, "No space left on device", str(self))
         return original(self, text, *arguments, **options)
 
@@ -755,6 +756,7 @@ def test_report_on_a_full_disk_is_one_line(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert err.startswith(f"biped-gaits: error: no space left on the disk of '{tmp_path / 'report'}'") and \
         len(err.strip().splitlines()) == 1, err
+    assert not [p.name for p in (tmp_path / "report").iterdir() if "REPORT" in p.name]  # no partial report
 
 
 def test_a_sweep_folder_whose_index_names_a_missing_file_is_refused(tmp_path, capsys):

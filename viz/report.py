@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from biped_gaits.files import write_atomically
 from biped_gaits.solve.result import GaitResult
 from biped_gaits.study.sweeps import largest_optimal_speeds
 
@@ -123,6 +124,4 @@ def write_report(results: list[GaitResult], directory: str | Path) -> Path:
                   f"Cost {detail.cost:.4g} N² m s, step {detail.step_length:.3f} m, half step {detail.duration:.3f} s "
                   f"({phases}).", ""]
         lines += [f"![{p.stem}]({p.name})" for p in result_figures(detail, directory) if p.suffix == ".png"]
-    path = directory / "REPORT.md"
-    path.write_text("\n".join(lines) + "\n")
-    return path
+    return write_atomically(directory / "REPORT.md", "\n".join(lines) + "\n")
