@@ -33,8 +33,9 @@ def test_an_output_path_creates_its_last_folder_at_most(tmp_path, capsys, option
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.parametrize("signal_number, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_play_stops_its_meshcat_server_on_ctrl_c_and_sigterm(tmp_path, signal_number, code):
+@pytest.mark.parametrize("signal_number, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143),
+                                                  (signal.SIGKILL, -signal.SIGKILL)])
+def test_play_stops_its_meshcat_server_on_ctrl_c_sigterm_and_kill(tmp_path, signal_number, code):
     process = subprocess.Popen([*CLI, "play", str(REFERENCE)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
     deadline, children = time.monotonic() + 60, []

@@ -9,11 +9,14 @@ meshcat's own server with the web server bound to ``HOST`` too: ``python -m viz.
 from __future__ import annotations
 
 import functools
+import os
 import subprocess
 import sys
 from typing import Any
 
 from meshcat.servers.zmqserver import ZMQWebSocketBridge, match_web_url, match_zmq_url
+
+from biped_gaits.solve.forks import die_with_parent
 
 HOST = "127.0.0.1"
 
@@ -32,9 +35,13 @@ class LocalBridge(ZMQWebSocketBridge):
 
 
 def start() -> tuple[subprocess.Popen[bytes], str, str]:
-    """Start the server in a subprocess; return it, its ZeroMQ URL and its web URL."""
+    """Start the server in a subprocess; return it, its ZeroMQ URL and its web URL.
+
+    The server ends with this process, however it ends (``kill -9`` too: ``forks.die_with_parent``).
+    """
     process = subprocess.Popen([sys.executable, "-u", "-m", "biped_gaits.viz.meshcat_server"], stdout=subprocess.PIPE,
-                               stderr=subprocess.DEVNULL, start_new_session=True)
+                               stderr=subprocess.DEVNULL, start_new_session=True,
+                               preexec_fn=functools.partial(die_with_parent, os.getpid()))
     assert process.stdout is not None
     zmq_line, web_line = process.stdout.readline().decode(), process.stdout.readline().decode()
     if process.poll() is not None or not web_line:
