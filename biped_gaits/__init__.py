@@ -16,8 +16,7 @@ command line's ``--help`` start at once. ``dir(biped_gaits)`` lists the API alon
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from .errors import (
     BipedGaitsError,
@@ -34,6 +33,7 @@ from .errors import (
     UnknownGait,
     UnknownRobot,
 )
+from .lazy import lazy_attributes
 
 if TYPE_CHECKING:
     from .audit.verify import check_result
@@ -78,13 +78,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    """Import a name of ``LAZY`` from its module on first use."""
-    if name not in LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{LAZY[name]}", __name__), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, LAZY)
 
 
 def __dir__() -> list[str]:

@@ -6,8 +6,9 @@ which ``play`` does not need.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from biped_gaits.lazy import lazy_attributes
 
 from .playback import LivePlayback, export_html, play
 
@@ -20,10 +21,4 @@ LAZY = {"explorer_page": "explorer", "write_explorer": "explorer"}
 __all__ = ["LivePlayback", "explorer_page", "export_html", "play", "write_explorer"]
 
 
-def __getattr__(name: str) -> Any:
-    """Import a name of ``LAZY`` from its module on first use."""
-    if name not in LAZY:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f".{LAZY[name]}", __name__), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, LAZY)
