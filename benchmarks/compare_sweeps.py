@@ -35,12 +35,11 @@ class Row:
 
 
 def _rows(folder: Path) -> dict[tuple[int, float], Row]:
-    """The folder's results by (gait, speed): from its result files, else from its ``index.json``."""
-    results = Store(folder).results()
-    if results:
-        return {(r.gait, r.speed): Row(r.status, r.cost, r.solver["time_s"]) for r in results}
-    index = json.loads((folder / INDEX).read_text())
-    return {(row["gait"], row["speed"]): Row(row["status"], row["cost"], None) for row in index["results"]}
+    """The folder's results by (gait, speed): from its result files, else (a report folder) from its ``index.json``."""
+    if not any(folder.glob("gait*_*.json")):
+        index = json.loads((folder / INDEX).read_text())
+        return {(row["gait"], row["speed"]): Row(row["status"], row["cost"], None) for row in index["results"]}
+    return {(r.gait, r.speed): Row(r.status, r.cost, r.solver["time_s"]) for r in Store(folder).results()}
 
 
 def _shown(result: Row | None) -> str:
