@@ -4,7 +4,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from biped_gaits.viz.gait_digest import LEVELS, SAMPLES, STICK_POINTS, STICK_UNIT, digest, quantized, sample_indices
+from biped_gaits.viz.figures import STICK_POINTS
+from biped_gaits.viz.gait_digest import LEVELS, SAMPLES, STICK_UNIT, digest, quantized, sample_indices
 
 from biped_gaits.solve.result import GaitResult
 

@@ -25,6 +25,33 @@ def _robot_for(result: GaitResult) -> Biped:
     return result.load_biped()
 
 
+STICK_POINTS = ("hip", "torso top", "left knee", "left ankle", "left heel", "left toe",
+                "right knee", "right ankle", "right heel", "right toe")
+"""The points of the stick figure, in the order of ``stick``'s rows."""
+TORSO_LENGTH = 0.6
+"""Length drawn for the torso, a fraction of the leg length."""
+LEG_LINE = {"left": (0, 2, 3, 4, 5, 3), "right": (0, 6, 7, 8, 9, 7)}
+"""Each leg's line through ``STICK_POINTS``: hip, knee, ankle, heel, toe, back to the ankle."""
+
+
+def stick(robot: Biped, q: np.ndarray) -> np.ndarray:
+    """(N, 10, 2) world (x, z) of ``STICK_POINTS`` at each configuration of ``q``, m."""
+    model, data = robot.model, robot.data
+    joint_of = {int(model.joints[j].idx_v): j for j in range(1, model.njoints)}
+    points = np.empty((len(q), len(STICK_POINTS), 2))
+    for i, configuration in enumerate(q):
+        pin.framesForwardKinematics(model, data, configuration)
+        hip = configuration[:2]
+        row = [hip, hip + TORSO_LENGTH * robot.leg_length * np.array([np.sin(configuration[2]),
+                                                                       np.cos(configuration[2])])]
+        for side in ("left", "right"):
+            leg = robot.legs[side]
+            row += [data.oMi[joint_of[leg.knee]].translation[[0, 2]], data.oMi[joint_of[leg.ankle]].translation[[0, 2]],
+                    data.oMf[leg.heel_frame].translation[[0, 2]], data.oMf[leg.toe_frame].translation[[0, 2]]]
+        points[i] = row
+    return points
+
+
 def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8, size: tuple[float, float] = (9, 4.5),
                   words: bool = True) -> list[Path]:
     """Draw the robot's links at evenly spaced instants of every phase (one colour per phase).
@@ -32,26 +59,14 @@ def stick_diagram(result: GaitResult, path: Path, frames_per_phase: int = 8, siz
     ``size`` is the figure's, inches; without ``words`` there is no title, legend or axis label (a thumbnail).
     """
     robot = _robot_for(result)
-    model, data = robot.model, robot.data
 
     figure, axes = plt.subplots(figsize=size)
     for phase, color in zip(result.phases, phase_colors(len(result.phases)), strict=True):
         q_all = np.asarray(phase["q"])
-        for q in q_all[np.linspace(0, len(q_all) - 1, frames_per_phase).astype(int)]:
-            pin.framesForwardKinematics(model, data, q)
-            torso = q[:2]
-            top = torso + 0.6 * robot.leg_length * np.array([np.sin(q[2]), np.cos(q[2])])
-            axes.plot([torso[0], top[0]], [torso[1], top[1]], color=color, lw=2)
-            for side in ("left", "right"):
-                leg = robot.legs[side]
-                points = [torso]
-                for joint in (leg.knee, leg.ankle):
-                    joint_id = next(j for j in range(1, model.njoints) if model.joints[j].idx_v == joint)
-                    points.append(data.oMi[joint_id].translation[[0, 2]])
-                points += [data.oMf[leg.heel_frame].translation[[0, 2]], data.oMf[leg.toe_frame].translation[[0, 2]],
-                           points[-1]]
-                xs, zs = np.array(points).T
-                axes.plot(xs, zs, color=color, lw=1.2, ls="-" if side == "left" else "--")
+        for points in stick(robot, q_all[np.linspace(0, len(q_all) - 1, frames_per_phase).astype(int)]):
+            axes.plot(*points[:2].T, color=color, lw=2)
+            for side, line in LEG_LINE.items():
+                axes.plot(*points[list(line)].T, color=color, lw=1.2, ls="-" if side == "left" else "--")
         axes.plot([], [], color=color, label=phase["kind"].replace("_", " "))
     axes.axhline(0.0, color="0.3", lw=0.8)
     axes.set_aspect("equal")

@@ -13,13 +13,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 from matplotlib.colors import to_hex
 
 from biped_gaits import Biped
 from biped_gaits.solve.result import GaitResult
 
-from .figures import FLAT_TOLERANCE, FOOT_COLORS, PHASE_NAMES, joint_roles, phase_colors, side_of_body
+from .figures import FLAT_TOLERANCE, FOOT_COLORS, PHASE_NAMES, joint_roles, phase_colors, side_of_body, stick
 from .limit_tables import limit_label, limit_worth
 
 SAMPLES = 40
@@ -28,13 +27,8 @@ PHASE_SAMPLES = 5
 """Fewest samples a phase keeps, however short."""
 LEVELS = 1000
 """A series is stored as integers times its scale, its largest magnitude / ``LEVELS`` to 3 digits: about ±LEVELS."""
-STICK_POINTS = ("hip", "torso top", "left knee", "left ankle", "left heel", "left toe",
-                "right knee", "right ankle", "right heel", "right toe")
-"""The points of the stick figure, in the order of ``stick``'s rows."""
 STICK_UNIT = 1e-3
 """The stick figure's points are stored in mm."""
-TORSO_LENGTH = 0.6
-"""Length drawn for the torso, a fraction of the leg length (as ``figures.stick_diagram`` draws it)."""
 SIDES = ("left", "right")
 
 
@@ -60,24 +54,6 @@ def sample_indices(phases: list[dict[str, Any]], total: int = SAMPLES) -> list[n
     return out
 
 
-def stick(robot: Biped, q: np.ndarray) -> np.ndarray:
-    """(N, 10, 2) world (x, z) of ``STICK_POINTS`` at each configuration of ``q``, m."""
-    model, data = robot.model, robot.data
-    joint_of = {int(model.joints[j].idx_v): j for j in range(1, model.njoints)}
-    points = np.empty((len(q), len(STICK_POINTS), 2))
-    for i, configuration in enumerate(q):
-        pin.framesForwardKinematics(model, data, configuration)
-        hip = configuration[:2]
-        row = [hip, hip + TORSO_LENGTH * robot.leg_length * np.array([np.sin(configuration[2]),
-                                                                       np.cos(configuration[2])])]
-        for side in SIDES:
-            leg = robot.legs[side]
-            row += [data.oMi[joint_of[leg.knee]].translation[[0, 2]], data.oMi[joint_of[leg.ankle]].translation[[0, 2]],
-                    data.oMf[leg.heel_frame].translation[[0, 2]], data.oMf[leg.toe_frame].translation[[0, 2]]]
-        points[i] = row
-    return points
-
-
 def binding_rows(result: GaitResult) -> list[dict[str, Any]] | None:
     """The binding limits as ``explain`` lists them (limit, joints, dC/d(limit), % per +1 %, where), or None.
 
@@ -95,7 +71,7 @@ def binding_rows(result: GaitResult) -> list[dict[str, Any]] | None:
 def digest(result: GaitResult, robot: Biped) -> dict[str, Any]:
     """What the page shows of one result's gait: samples, stick figure, histories, phases, binding limits.
 
-    Keys: ``t`` (s, to 0.1 ms), ``stick`` (``STICK_POINTS`` per sample, in integer mm), ``tau`` (N m) and
+    Keys: ``t`` (s, to 0.1 ms), ``stick`` (``figures.STICK_POINTS`` per sample, in integer mm), ``tau`` (N m) and
     ``speed`` (rad/s), per joint in ``joint_names`` order; per foot (``left``, ``right``): ``force`` (fx, fz, N) and
     ``cop`` (x of its centre of pressure, m; NaN off the ground), ``sole`` (heel and toe x while the foot is flat,
     m), all ``quantized``; ``joints`` (name, side, role); ``phases`` (kind, name, start, end s, colour); ``limits``
