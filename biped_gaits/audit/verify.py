@@ -161,7 +161,6 @@ class Check:
         return f"FAILS by {100 * value:.3g} % of {reference}"
 
 
-
 def _frame_of_body(robot: Biped, body: str) -> int:
     leg = next(leg for leg in robot.legs.values() if robot.model.frames[leg.foot_frame].name == body)
     return leg.toe_frame
@@ -300,7 +299,6 @@ def check_result(result: GaitResult | str | Path, robot: Biped | None = None,
     recomputed = _recomputed_cost(result, robot, options)
     check.cost_recomputed = None if recomputed is None else abs(recomputed - result.cost) / result.cost
     return check
-
 
 
 def _feet_apart(robot: Biped, result: GaitResult) -> float:

@@ -201,7 +201,6 @@ class GaitResult:
         return {k: np.asarray(phase[k], dtype=float) for k in ("t", "q", "v", "a", "tau")}
 
 
-
 def as_result(result: GaitResult | str | Path, caller: str) -> GaitResult:
     """``result`` itself, or the result file it is the path of, for the API's ``caller``.
 

@@ -112,13 +112,17 @@ class Store:
         found = [stored_result(p) for p in paths]
         return sorted(found, key=lambda r: (r.gait, r.speed))
 
-    def _index_rows(self) -> list[dict[str, Any]]:
-        """The rows of ``index.json``; none when there is no readable index."""
+    def _index(self) -> dict[str, Any]:
+        """``index.json`` as it is on disk; empty when there is none or it cannot be read (damaged)."""
         try:
             index = json.loads((self.directory / INDEX).read_text())
         except (OSError, ValueError):
-            return []
-        rows = index.get("results", []) if isinstance(index, dict) else []
+            return {}
+        return index if isinstance(index, dict) else {}
+
+    def _index_rows(self) -> list[dict[str, Any]]:
+        """The rows of ``index.json``; none when there is no readable index."""
+        rows = self._index().get("results", [])
         return [row for row in rows if isinstance(row, dict)] if isinstance(rows, list) else []
 
     def readable(self) -> tuple[dict[Path, GaitResult], list[str]]:
@@ -134,11 +138,7 @@ class Store:
 
     def recorded(self) -> dict[str, Any] | None:
         """The sweep record of ``index.json``, or None when there is none (no index, or one of an older version)."""
-        try:
-            index = json.loads((self.directory / INDEX).read_text())
-        except (OSError, ValueError):
-            return None
-        return index.get("sweep") if isinstance(index, dict) else None
+        return self._index().get("sweep")
 
     def claim(self) -> None:
         """Make the directory this sweep's (create it, record ``sweep``) unless it holds another sweep or no sweep.
@@ -266,7 +266,6 @@ def _differences(recorded: dict[str, Any], asked: dict[str, Any]) -> list[str]:
     out += [f"{option_name(key)} {shown(there, key)} there, {shown(here, key)} here"
             for key in sorted(set(there) | set(here)) if there.get(key, _MISSING) != here.get(key, _MISSING)]
     return out
-
 
 
 _MISSING = object()
