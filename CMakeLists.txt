@@ -49,8 +49,10 @@ target_link_libraries(_core PRIVATE ${WHEEL_LIBRARIES} Python::NumPy)
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN/../../cmeel.prefix/lib" BUILD_WITH_INSTALL_RPATH ON)
 install(TARGETS _core LIBRARY DESTINATION biped_gaits/motion)
 
-# biped_gaits.optim._linalg: optim's non-negative least squares and triangular solves (Eigen, no Pinocchio).
-Python_add_library(_linalg MODULE WITH_SOABI core/optim/linalg.cpp)
+# biped_gaits.optim._linalg: optim's least-distance QP, non-negative least squares and triangular solves (Eigen, no
+# Pinocchio).
+file(GLOB OPTIM_SOURCES CONFIGURE_DEPENDS core/optim/*.cpp)
+Python_add_library(_linalg MODULE WITH_SOABI ${OPTIM_SOURCES})
 target_include_directories(_linalg PRIVATE ${PINOCCHIO_INCLUDE} ${EIGEN_INCLUDE})
 target_link_libraries(_linalg PRIVATE ${eigenpy_PATH} ${${WHEEL_PYTHON}_PATH} Python::NumPy)
 set_target_properties(_linalg PROPERTIES INSTALL_RPATH "$ORIGIN/../../cmeel.prefix/lib" BUILD_WITH_INSTALL_RPATH ON)

@@ -6,7 +6,7 @@ below runs here), with these functions timed (each one's time less that of the o
 * ``evaluations``: the half steps the solvers ask for (``GaitProblem``'s evaluations, with derivatives in the
   SQP: ``half_step``), with their count and mean;
 * ``dense checks``: the refinement's half steps on the dense grid (``refinement.dense_check``);
-* ``QPs``: the SQP's subproblems (``optim.sqp.solve_qp`` and the elastic ``solve_elastic``);
+* ``QPs``: the SQP's subproblems (``optim.sqp.solve_qp`` and the elastic ``ElasticQP.solve``);
 * ``phase 1``: the violation minimization (``optimize.smallest_violation``) less what the other labels count in it:
   on optim (the default) its evaluations, QPs and SQP work count as those, and this is its own glue; with
   ``--solver slsqp`` it is SLSQP's least-squares subproblems over every row;
@@ -27,6 +27,7 @@ from collections import defaultdict
 from collections.abc import Callable
 from typing import Any
 
+import biped_gaits.optim.elastic
 import biped_gaits.optim.sqp
 
 import biped_gaits.solve.optimize  # the module, below (the package's ``optimize`` is the function)
@@ -85,7 +86,7 @@ def main() -> int:
     split.wrap(biped_gaits.solve.problem, "half_step", "evaluations")
     split.wrap(biped_gaits.solve.refinement, "half_step", "dense checks")
     split.wrap(optim.sqp, "solve_qp", "QPs")
-    split.wrap(optim.sqp, "solve_elastic", "QPs")
+    split.wrap(optim.elastic.ElasticQP, "solve", "QPs")
     split.wrap(optimize_module, "smallest_violation", "phase 1")
     split.wrap(optim, "solve", "SQP other")
     optimize(arguments.robot, 1, 0.5, workers=1)  # imports and first calls outside the figures

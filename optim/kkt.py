@@ -25,7 +25,8 @@ def max_violation(c: FloatArray, h: FloatArray, x: FloatArray, lb: FloatArray, u
 
 
 def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: FloatArray,
-              lb: FloatArray, ub: FloatArray, y: FloatArray, z: FloatArray, zbox: FloatArray) -> float:
+              lb: FloatArray, ub: FloatArray, y: FloatArray, z: FloatArray, zbox: FloatArray, *,
+              ji_magnitude: FloatArray | None = None) -> float:
     """Scaled KKT error: max of stationarity and complementarity.
 
     Stationarity is ``||g + je'y + ji'z + zbox||_inf`` and complementarity
@@ -52,6 +53,7 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
         y: Equality multipliers.
         z: Inequality multipliers (non-negative).
         zbox: Bound multipliers (zero where the bound is infinite).
+        ji_magnitude: ``|ji|``, when the caller has it (else computed here).
 
     Returns:
         The KKT error.
@@ -60,7 +62,8 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
     r = g + je.T @ y + ji.T @ z + zbox
     count = y.size + z.size + zbox.size
     mean = (np.abs(y).sum() + z.sum() + np.abs(zbox).sum()) / count
-    terms = float(np.max(np.abs(je).T @ np.abs(y) + np.abs(ji).T @ np.abs(z) + np.abs(zbox), initial=0.0))
+    magnitude = np.abs(ji) if ji_magnitude is None else ji_magnitude
+    terms = float(np.max(np.abs(je).T @ np.abs(y) + magnitude.T @ np.abs(z) + np.abs(zbox), initial=0.0))
     sd = max(1.0, min(mean, terms, float(np.max(np.abs(g), initial=0.0))) / MULTIPLIER_NORMALIZATION)
     comp = float(np.max(z * np.abs(h), initial=0.0))
     dist = np.where(zbox > 0, ub - x, x - lb)
@@ -71,7 +74,8 @@ def kkt_error(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: F
 
 
 def least_squares_multipliers(g: FloatArray, je: FloatArray, ji: FloatArray, h: FloatArray, x: FloatArray,
-                              lb: FloatArray, ub: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+                              lb: FloatArray, ub: FloatArray, *, ji_magnitude: FloatArray | None = None,
+                              ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """Least-squares multiplier estimate at ``x``: the best KKT certificate over a near-active set.
 
     The QP multipliers certify stationarity only as well as the QP step is small, and on
@@ -100,13 +104,15 @@ def least_squares_multipliers(g: FloatArray, je: FloatArray, ji: FloatArray, h: 
         x: Point.
         lb: Lower bounds.
         ub: Upper bounds.
+        ji_magnitude: ``|ji|``, when the caller has it (else computed here).
 
     Returns:
         ``(y, z, zbox)`` in the layout of :func:`kkt_error`.
 
     """
     n = g.size
-    rows = np.flatnonzero(h >= -ACTIVE_TOL * np.maximum(1.0, np.max(np.abs(ji), axis=1, initial=0.0)))
+    magnitude = np.abs(ji) if ji_magnitude is None else ji_magnitude
+    rows = np.flatnonzero(h >= -ACTIVE_TOL * np.maximum(1.0, np.max(magnitude, axis=1, initial=0.0)))
     dist_up = ub - x
     dist_lo = x - lb
     up = np.flatnonzero(np.isfinite(ub) & (dist_up <= ACTIVE_TOL * np.maximum(1.0, np.abs(ub))))

@@ -35,7 +35,8 @@ import numpy as np
 from numpy.typing import NDArray
 from proxsuite import proxqp
 
-from .qp import FEASIBILITY_TOL, RANK_TOL, QPSolution, violated
+from .qp import RANK_TOL, QPSolution
+from .rows import FEASIBILITY_TOL, violated
 
 FloatArray = NDArray[np.float64]
 
@@ -180,7 +181,7 @@ def _polished(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gma
 
     The equality-constrained QP's KKT system is solved by least squares (a degenerate active set, more
     rows than variables, has a singular one); its point replaces ``sol`` when it violates no row (to
-    ``optim.qp.FEASIBILITY_TOL``), solves that system to the same tolerance and has non-negative
+    ``optim.rows.FEASIBILITY_TOL``), solves that system to the same tolerance and has non-negative
     multipliers: then it satisfies the KKT conditions of the whole QP exactly, with exact complementarity.
     """
     n, m_eq = g.size, b.size

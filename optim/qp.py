@@ -20,7 +20,9 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from ._linalg import least_distance_qp as _compiled_least_distance_qp
 from ._linalg import nnls, solve_triangular
+from .rows import Rows, violated
 
 FloatArray = NDArray[np.float64]
 
@@ -28,15 +30,15 @@ RANK_TOL = 1e-10
 """Equality Jacobians with ``|R_ii| <= RANK_TOL * max |R_jj|`` count as rank deficient."""
 INCONSISTENT_TOL = 1e-10
 """``1 - f'y`` of the NNLS solution below this: the constraints are inconsistent."""
-FEASIBILITY_TOL = 1e-8
-"""Violation of a row of ``G d <= u``, relative to ``1 + |u_i| + |G_i| |d|``, above which a
-computed solution counts as infeasible."""
 NNLS_ITER_FACTOR = 10
 """NNLS iteration limit, in multiples of the number of constraint rows."""
 LSQ_TOL = 1e-14
 """Tolerance of the bounded-variable least squares that replaces a wrong NNLS solution."""
 WORKING_ROWS = 2
 """Rows of the first working set, in multiples of the number of variables (see ``solve_qp``)."""
+SOLVED, NO_SOLUTION = 0, 1
+"""Outcomes of the compiled ``least_distance_qp`` (core/optim/least_distance.hpp); the third, 2, asks for the
+reference."""
 
 
 @dataclass
@@ -118,23 +120,17 @@ def _least_distance(e: FloatArray, f: FloatArray) -> tuple[FloatArray, FloatArra
 
 
 def _solves_least_distance(e: FloatArray, f: FloatArray, y: FloatArray) -> bool:
-    """Whether the NNLS solution ``y`` gives ``w`` with ``E w >= f`` (to ``FEASIBILITY_TOL``) or says inconsistent."""
+    """Whether the NNLS solution ``y`` gives ``w`` with ``E w >= f`` or says inconsistent.
+
+    ``E w >= f`` to ``optim.rows.FEASIBILITY_TOL``.
+    """
     denom = 1.0 - float(f @ y)
     if denom <= INCONSISTENT_TOL:
         return True
     return not np.any(violated(-e, -f, e.T @ y / denom))
 
 
-def violated(gmat: FloatArray, u: FloatArray, d: FloatArray) -> NDArray[np.bool_]:
-    """Rows of ``G d <= u`` violated by more than ``FEASIBILITY_TOL`` relative to the size of their terms.
-
-    Roundoff in ``G d`` grows with ``|G| |d|``; a (nearly) inconsistent system can pass the NNLS residual
-    test with a "solution" that violates the constraints, which this test catches.
-    """
-    return gmat @ d - u > FEASIBILITY_TOL * (1.0 + np.abs(u) + np.abs(gmat) @ np.abs(d))
-
-
-def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray | Rows,
              u: FloatArray, solver: QPSolver | None = None) -> QPSolution | None:
     """Solve the QP by constraint generation; None when it is inconsistent (or ``Z'BZ`` is not positive definite).
 
@@ -151,31 +147,32 @@ def solve_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat
         g: Gradient, ``(n,)``.
         a: Equality matrix ``(m_e, n)``.
         b: Equality right-hand side ``(m_e,)``.
-        gmat: Inequality matrix ``(m, n)``.
+        gmat: Inequality matrix ``(m, n)``, or its ``Rows`` (shared by the QPs of one linearization).
         u: Inequality right-hand side ``(m,)``.
         solver: The engine of each working set's QP, warm-started on each enlarged working set from the previous
-            solution; the least-distance solver below by default.
+            solution; the compiled least-distance solver (``compiled_least_distance_qp``) by default.
 
     Returns:
         The solution, or None.
 
     """
+    rows = gmat if isinstance(gmat, Rows) else Rows(gmat)
     m, width = u.size, WORKING_ROWS * g.size
-    solver = solver or least_distance_qp
+    solver = solver or compiled_least_distance_qp
     if m <= 2 * width:
-        return solver(bmat, g, a, b, gmat, u)
-    distance = u / np.maximum(np.linalg.norm(gmat, axis=1), np.finfo(float).tiny)
+        return solver(bmat, g, a, b, rows.matrix, u)
+    distance = u / np.maximum(rows.norms, np.finfo(float).tiny)
     working = u <= 0.0
     working[np.argpartition(distance, width)[:width]] = True
     warm = None
     while True:
-        rows = np.flatnonzero(working)
-        sol = solver(bmat, g, a, b, gmat[rows], u[rows], warm)
+        chosen = np.flatnonzero(working)
+        sol = solver(bmat, g, a, b, rows.matrix[chosen], u[chosen], warm)
         if sol is None:
             return None
         z = np.zeros(m)
-        z[rows] = sol.z
-        missed = violated(gmat, u, sol.d) & ~working
+        z[chosen] = sol.z
+        missed = rows.violated(u, sol.d) & ~working
         if not missed.any():
             return QPSolution(d=sol.d, y=sol.y, z=z)
         working |= missed
@@ -248,3 +245,31 @@ def least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatAr
     if not (np.all(np.isfinite(d)) and np.all(np.isfinite(z)) and np.all(np.isfinite(yeq))):
         return None
     return QPSolution(d=d, y=yeq, z=z)
+
+
+def compiled_least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
+                               u: FloatArray, warm: QPSolution | None = None) -> QPSolution | None:
+    """``least_distance_qp`` compiled (core/optim/least_distance.cpp, the same steps in Eigen): the default engine.
+
+    Where its NNLS solution does not solve the least-distance problem (see ``_least_distance``), the reference
+    solves the QP again, with its bounded least squares.
+
+    Args:
+        bmat: Positive definite Hessian ``B``, ``(n, n)``.
+        g: Gradient, ``(n,)``.
+        a: Equality matrix ``(m_e, n)``.
+        b: Equality right-hand side ``(m_e,)``.
+        gmat: Inequality matrix ``(m, n)``.
+        u: Inequality right-hand side ``(m,)``.
+        warm: Not used, as in ``least_distance_qp``.
+
+    Returns:
+        The solution, or None.
+
+    """
+    outcome, d, y, z = _compiled_least_distance_qp(bmat, g, a, b, gmat, u)
+    if outcome == SOLVED:
+        return QPSolution(d=d, y=y, z=z)
+    if outcome == NO_SOLUTION:
+        return None
+    return least_distance_qp(bmat, g, a, b, gmat, u)

@@ -11,14 +11,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .bfgs import DampedBFGS
-from .elastic import solve_elastic
+from .elastic import ElasticQP
 from .evaluator import Evaluator, Point
 from .kkt import kkt_error, least_squares_multipliers, max_violation
 from .merit import Penalties, l1_violation
 from .options import Options
 from .problem import Problem
-from .qp import QPSolution, QPSolver, least_distance_qp, solve_qp
+from .qp import QPSolution, QPSolver, compiled_least_distance_qp, solve_qp
 from .result import IterationRecord, Multipliers, Result
+from .rows import Rows
 from .scaling import Scaling, compute_scaling
 from .structured import StructuredSR1
 
@@ -59,7 +60,11 @@ QP_ACCURACY = 1e-2
 
 @dataclass
 class _Scaled:
-    """Scaled linearization at the current point."""
+    """Scaled linearization at the current point.
+
+    ``rows`` are the QPs' inequality rows, the scaled inequality Jacobian ``ji`` (a view of its first rows) then
+    the finite bounds' unit rows, built once per point and shared by every QP and KKT test there.
+    """
 
     f: float
     g: FloatArray
@@ -67,8 +72,14 @@ class _Scaled:
     h: FloatArray
     je: FloatArray
     ji: FloatArray
+    rows: Rows
     violation: float
     hess: FloatArray | None = None
+
+    @property
+    def ji_magnitude(self) -> FloatArray:
+        """``|ji|``, from ``rows``."""
+        return self.rows.magnitude[:self.ji.shape[0]]
 
 
 @dataclass
@@ -161,7 +172,7 @@ def _qp_engine(opts: Options) -> QPSolver:
         from .proxqp import ProxQP
 
         return ProxQP(eps_abs=QP_ACCURACY * min(opts.tol, opts.feasibility_tol), eps_infeasible=opts.infeasibility_tol)
-    return least_distance_qp
+    return compiled_least_distance_qp
 
 
 class _TimedQP:
@@ -206,8 +217,12 @@ class _SQP:
         assert p.g is not None and p.je is not None and p.ji is not None
         c = self.sc.eq * p.c
         h = self.sc.ineq * p.h
+        m = h.size
+        matrix = np.empty((m + self.box_rows.shape[0], self.ev.n))
+        np.multiply(self.sc.ineq[:, None], p.ji, out=matrix[:m])
+        matrix[m:] = self.box_rows
         return _Scaled(f=self.sc.objective * p.f, g=self.sc.objective * p.g, c=c, h=h,
-                       je=self.sc.eq[:, None] * p.je, ji=self.sc.ineq[:, None] * p.ji,
+                       je=self.sc.eq[:, None] * p.je, ji=matrix[:m], rows=Rows(matrix),
                        violation=l1_violation(c, h),
                        hess=None if p.hess is None else self.sc.objective * p.hess)
 
@@ -226,11 +241,10 @@ class _SQP:
     def violation(self, p: Point) -> float:
         return max_violation(p.c, p.h, p.x, self.ev.lb, self.ev.ub)
 
-    def rows(self, s: _Scaled, x: FloatArray, h: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def rows(self, s: _Scaled, x: FloatArray, h: FloatArray) -> tuple[Rows, FloatArray]:
         """Inequality rows ``G d <= u`` of the QP: linearized constraints, then finite bounds."""
-        gmat = np.vstack([s.ji, self.box_rows])
         u = np.concatenate([-h, self.ev.ub[self.upper] - x[self.upper], x[self.lower] - self.ev.lb[self.lower]])
-        return gmat, u
+        return s.rows, u
 
     def split(self, z: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Inequality multipliers and signed bound multipliers from the QP row multipliers."""
@@ -250,14 +264,15 @@ class _SQP:
             z, zbox = self.split(sol.z)
             return _Step(d=sol.d, y=sol.y, z=z, zbox=zbox, elastic=False, feasibility_reduction=s.violation)
         soft = np.flatnonzero(s.h > 0.0)
-        achievable = self.achievable_reduction(s, b, gmat, u, soft)
+        elastic = ElasticQP(s.je, s.c, gmat, u, soft)
+        achievable = self.achievable_reduction(s, b, elastic, soft)
         if achievable is None:
             return None
         el = None
         for _ in range(MAX_STEERING + 1):
             w_eq = np.maximum(self.penalties.eq, self.weight)
             w_soft = np.maximum(self.penalties.ineq[soft], self.weight)
-            trial = solve_elastic(b, s.g, s.je, s.c, gmat, u, soft, w_eq, w_soft, self.qp)
+            trial = elastic.solve(b, s.g, w_eq, w_soft, self.qp)
             if trial is None:
                 # Larger weights only make the least-distance problem worse conditioned.
                 break
@@ -274,7 +289,7 @@ class _SQP:
         z, zbox = self.split(el.z)
         return _Step(d=el.d, y=el.y, z=z, zbox=zbox, elastic=True, feasibility_reduction=achievable)
 
-    def achievable_reduction(self, s: _Scaled, b: FloatArray, gmat: FloatArray, u: FloatArray,
+    def achievable_reduction(self, s: _Scaled, b: FloatArray, elastic: ElasticQP,
                              soft: NDArray[np.intp]) -> float | None:
         """Reduction of the linearized l1 violation achieved by the feasibility (``g = 0``) elastic QP.
 
@@ -287,8 +302,8 @@ class _SQP:
         """
         weight = FEASIBILITY_WEIGHT
         while True:
-            feas = solve_elastic(b, np.zeros_like(s.g), s.je, s.c, gmat, u, soft, np.full(s.c.size, weight),
-                                 np.full(soft.size, weight), self.qp)
+            feas = elastic.solve(b, np.zeros_like(s.g), np.full(s.c.size, weight), np.full(soft.size, weight),
+                                 self.qp)
             if feas is not None:
                 return max(s.violation - _linear_violation(s, feas.d), 0.0)
             if weight <= self.opts.elastic_weight:
@@ -409,13 +424,15 @@ class _SQP:
                     status, message = "failed", "QP subproblem could not be solved even in elastic mode"
                 break
             was_elastic = step.elastic
-            kkt = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, step.y, step.z, step.zbox)
+            kkt = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, step.y, step.z, step.zbox,
+                            ji_magnitude=s.ji_magnitude)
             mult = (step.y, step.z, step.zbox)
             viol = self.violation(p)
             if viol <= opts.feasibility_tol and kkt > opts.tol:
                 # Degenerate active sets: the QP multipliers may be a poor certificate.
-                ls = least_squares_multipliers(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub)
-                kkt_ls = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, *ls)
+                ls = least_squares_multipliers(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub,
+                                               ji_magnitude=s.ji_magnitude)
+                kkt_ls = kkt_error(s.g, s.je, s.ji, s.h, p.x, self.ev.lb, self.ev.ub, *ls, ji_magnitude=s.ji_magnitude)
                 if opts.verbose:
                     print(f"     least-squares KKT {kkt_ls:.2e}")
                 if kkt_ls < kkt:
@@ -475,7 +492,7 @@ class _SQP:
             # Lagrangian gradient difference, so the Hessian update uses capped ones.
             y = np.clip(step.y, -HESSIAN_MULTIPLIER_CAP, HESSIAN_MULTIPLIER_CAP)
             z = np.minimum(step.z, HESSIAN_MULTIPLIER_CAP)
-            grad_diff = s_new.g - s.g + (s_new.je - s.je).T @ y + (s_new.ji - s.ji).T @ z
+            grad_diff = s_new.g - s.g + (s_new.je - s.je).T @ y + (s_new.ji.T @ z - s.ji.T @ z)
             dx = new.x - p.x
             last_norm = float(np.max(np.abs(dx)))
             flat = flat + 1 if abs(s_new.f - s.f) <= opts.tol * max(1.0, abs(s.f)) else 0
