@@ -25,6 +25,14 @@ its plain build, which the package does not let one choose), and the SQP amplifi
 paths (gait 3 of table3: 107, 39 and 42 iterations in three runs). The polished point is computed by NumPy
 from the active set alone, which that noise does not change: the six headline gaits then take the same path
 in every run. A QP whose polish fails still carries the noise.
+
+A QP ProxQP does not solve within its budget (``MAX_ITER`` outer iterations of at most ``MAX_INNER_ITER`` inner
+ones) is solved by the least-distance engine instead: it is not inconsistent (only a primal infeasibility
+certificate says that), and ProxQP's time on it is unbounded in practice. Its inner iterations had been bounded
+only by proxsuite's 1500 per outer one: on gait 4 of table3 at 1.2 m/s one elastic feasibility QP (107
+variables, 250 rows) took 136535 inner iterations in 131 outer ones, 80 to 110 s, where the QPs it solves take
+at most 9 inner iterations per outer one; the vectorized builds' noise decides which QPs of a solve turn hard,
+so the same call took 9.6, 27 and 72 s in three runs, and in one process the flat-foot start alone 173 s.
 """
 
 from __future__ import annotations
@@ -35,7 +43,7 @@ import numpy as np
 from numpy.typing import NDArray
 from proxsuite import proxqp
 
-from .qp import RANK_TOL, QPSolution
+from .qp import RANK_TOL, QPSolution, compiled_least_distance_qp
 from .rows import FEASIBILITY_TOL, violated
 
 FloatArray = NDArray[np.float64]
@@ -43,12 +51,22 @@ FloatArray = NDArray[np.float64]
 MAX_ITER = 300
 """ProxQP's outer iteration limit; a QP not solved within it counts as failed (None). On gait 6 of table3 at
 1.2 m/s the 75 QPs ProxQP solved took at most 156 outer iterations; one it did not took all of 1000 (48 s)."""
+MAX_INNER_ITER = 20
+"""ProxQP's inner (semi-smooth Newton) iterations per outer one (proxsuite's default: 1500). The gait QPs ProxQP
+solves take at most 9 (the six headline gaits from their kinematic start); see the module for one it does not."""
 UNBOUNDED = 1e20
 """Bound given to ProxQP for the sides of rows and variables that have none (proxsuite's infinity)."""
 ACTIVE_MULTIPLIER = 100.0
 """Rows whose ProxQP multiplier exceeds this times ``eps_abs`` times ``max(1, max z)`` form the active set
 that is polished. With ``z > 0`` instead, the polish failed on 9 QPs out of 10 of the gait problems (ProxQP
 leaves multipliers of 1e-77 on inactive rows); with this, on about 1 in 100."""
+
+
+class _Failed:
+    """ProxQP did not solve a QP (its budget ran out, or it reported another failure)."""
+
+
+FAILED = _Failed()
 
 
 @dataclass(frozen=True)
@@ -68,7 +86,7 @@ class ProxQP:
 
     def __call__(self, bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
                  u: FloatArray, warm: QPSolution | None = None) -> QPSolution | None:
-        """Solve the QP; None when it is inconsistent or ProxQP does not report it solved.
+        """Solve the QP; None when it is inconsistent; the least-distance engine's solution where ProxQP fails.
 
         Args:
             bmat: Positive definite Hessian ``B``, ``(n, n)``.
@@ -94,6 +112,8 @@ class ProxQP:
         solved = self._proxqp(bmat, g, a, b, gmat[rows], u[rows], box, warm)
         if solved is None:
             return None
+        if isinstance(solved, _Failed):
+            return compiled_least_distance_qp(bmat, g, a, b, gmat, u)
         d, y, z_rows, z_box = solved
         z = np.zeros(m)
         z[rows] = np.maximum(z_rows, 0.0)
@@ -103,8 +123,12 @@ class ProxQP:
 
     def _proxqp(self, bmat: FloatArray, g: FloatArray, a: FloatArray, b: FloatArray, gmat: FloatArray,
                 u: FloatArray, box: _Boxes, warm: QPSolution | None
-                ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | None:
-        """ProxQP's ``(d, y, z of the rows, z of the boxes)``, or None unless it reports the QP solved."""
+                ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray] | _Failed | None:
+        """ProxQP's ``(d, y, z of the rows, z of the boxes)``, or None, or ``FAILED``.
+
+        None on a primal infeasibility certificate, ``FAILED`` unless ProxQP reports the QP solved (with finite
+        values).
+        """
         n, m_eq, m_in = g.size, b.size, u.size
         qp = proxqp.dense.QP(n, m_eq, m_in, box.any)
         settings = qp.settings
@@ -113,6 +137,7 @@ class ProxQP:
         settings.eps_primal_inf = self.eps_infeasible
         settings.eps_dual_inf = self.eps_infeasible
         settings.max_iter = MAX_ITER
+        settings.max_iter_in = MAX_INNER_ITER
         settings.initial_guess = (proxqp.InitialGuess.WARM_START if warm is not None
                                   else proxqp.InitialGuess.EQUALITY_CONSTRAINED_INITIAL_GUESS)
         rows = (gmat, np.full(m_in, -UNBOUNDED), u) if m_in else (None, None, None)
@@ -124,13 +149,15 @@ class ProxQP:
             qp.solve(warm.d, warm.y if m_eq else None, None)
         else:
             qp.solve()
-        if qp.results.info.status != proxqp.PROXQP_SOLVED:
+        if qp.results.info.status == proxqp.PROXQP_PRIMAL_INFEASIBLE:
             return None
+        if qp.results.info.status != proxqp.PROXQP_SOLVED:
+            return FAILED
         d = np.array(qp.results.x)
         y = np.array(qp.results.y) if m_eq else np.zeros(0)
         z = np.array(qp.results.z) if m_in or box.any else np.zeros(0)
         if not (np.all(np.isfinite(d)) and np.all(np.isfinite(y)) and np.all(np.isfinite(z))):
-            return None
+            return FAILED
         return d, y, z[:m_in], z[m_in:] if box.any else np.zeros(n)
 
 
