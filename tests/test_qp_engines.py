@@ -28,3 +28,22 @@ def test_proxsuite_solves_gait_3_reproducibly_at_the_nnls_cost(table3):
     assert all(run.status == "optimal" and abs(run.fun - nnls.fun) <= 1e-3 * abs(nnls.fun) for run in runs)
     assert runs[0].nit == runs[1].nit and runs[0].fun == runs[1].fun and np.array_equal(runs[0].x, runs[1].x)
     assert 0.0 < runs[0].qp_time_s < runs[0].time_s
+
+
+def test_the_default_engine_takes_the_same_path_whatever_ran_before(table3):
+    """A solve's path is its own: the same iterations and point after another gait's solve and other allocations."""
+    options = {"tol": 1e-6, "feasibility_tol": FEASIBILITY_TOLERANCE * 1e-2, "hessian_scaling": False}
+
+    def solved(gait, speed):
+        problem = GaitProblem(table3, gait, speed)
+        problem.differentiate_every_evaluation = True
+        y0, _, _ = smallest_violation(problem, problem.initial_guess(), PHASE_ONE_ITERATIONS, exact=True)
+        return optim.solve(problem.nlp(), y0, **options)
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        first = solved(2, 0.4)
+        solved(1, 0.5)
+        padding = [np.ones(k + 1) for k in range(300)]
+        second = solved(2, 0.4)
+    assert len(padding) == 300 and first.status == "optimal"
+    assert first.nit == second.nit and first.fun == second.fun and np.array_equal(first.x, second.x)

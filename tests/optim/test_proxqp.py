@@ -79,3 +79,15 @@ def test_constraint_generation_with_proxqp_warm_starts() -> None:
     u = rng.uniform(0.1, 1.0, m)
     empty = np.zeros((0, n)), np.zeros(0)
     _assert_same(solve_qp(bmat, g, *empty, gmat, u, ENGINE), least_distance_qp(bmat, g, *empty, gmat, u))
+
+
+def test_a_qp_proxqp_does_not_solve_in_its_budget_is_solved_by_the_least_distance_engine(monkeypatch) -> None:
+    """Out of iterations is no proof of inconsistency: the QP gets the least-distance solution, not None."""
+    from biped_gaits.optim import proxqp
+
+    monkeypatch.setattr(proxqp, "MAX_ITER", 1)
+    monkeypatch.setattr(proxqp, "MAX_INNER_ITER", 1)
+    bmat, g, a, b, gmat, u = _qp(11)
+    assert isinstance(ENGINE._proxqp(bmat, g, a, b, gmat[:12], u[:12], proxqp._Boxes(gmat, u, np.arange(13, 23), 5),
+                                     None), proxqp._Failed)
+    _assert_same(ENGINE(bmat, g, a, b, gmat, u), least_distance_qp(bmat, g, a, b, gmat, u))
