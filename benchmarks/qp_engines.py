@@ -13,6 +13,10 @@ shared machine. Per case: status,
 iterations, cost, QP time (``Result.qp_time_s``, the median over the runs), total time and the QPs' share of
 it, whether the runs of an engine took the same path (iterations and cost to the last bit), and the cost
 difference. Then the Hock–Schittkowski library (tests/optim) at ``tol=1e-8`` with both engines.
+
+``--calls``: instead, the six headline ``optimize`` calls whole (default starts, forked side by side, then the
+refinement), the two engines in turn, gait by gait, in this one process: per call the wall time of each, their
+costs and the ratio.
 """
 
 from __future__ import annotations
@@ -131,10 +135,41 @@ def hs_table() -> bool:
     return good
 
 
+def calls_table() -> bool:
+    """Print the six headline ``optimize`` calls with each engine in turn; True when both reach the same costs."""
+    import functools
+    import time
+
+    import biped_gaits
+
+    solve_with = optim.solve
+    good = True
+    print(f"{'case':8} {'nnls s':>7} {'proxsuite s':>11} {'ratio':>6} {'cost nnls':>10} {'cost proxsuite':>14}")
+    for gait, speed in CASES:
+        walls, costs = {}, {}
+        for engine in QP_SOLVERS:
+            optim.solve = functools.partial(solve_with, qp_solver=engine)  # the call of ``optimize._solve``
+            try:
+                began = time.perf_counter()
+                result = biped_gaits.optimize("table3", gait=gait, speed=speed)
+                walls[engine], costs[engine] = time.perf_counter() - began, result.cost
+            finally:
+                optim.solve = solve_with
+        good &= abs(costs["proxsuite"] - costs["nnls"]) <= COST_RTOL * costs["nnls"]
+        print(f"{gait}@{speed:<6} {walls['nnls']:7.1f} {walls['proxsuite']:11.1f} "
+              f"{walls['proxsuite'] / walls['nnls']:6.2f} {costs['nnls']:10.2f} {costs['proxsuite']:14.2f}")
+    return good
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=3, help="runs of each case and engine (default 3)")
+    parser.add_argument("--calls", action="store_true", help="time the whole optimize calls instead (see above)")
     args = parser.parse_args()
+    if args.calls:
+        good = calls_table()
+        print("both engines reach the same costs" if good else "the costs differ")
+        return 0 if good else 1
     good = gait_table(args.runs)
     good &= hs_table()
     print("all checks hold" if good else "some checks fail")

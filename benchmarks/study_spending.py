@@ -65,7 +65,8 @@ class Recorder:
     def __init__(self, path: Path, joins: bool = False):
         self.path = path
         self.joins = joins
-        self.context: dict[str, Any] = {"stage": "", "role": None, "carried": [], "found": {}, "solves": []}
+        self.context: dict[str, Any] = {"stage": "", "role": None, "carried": [], "found": {}, "found_costs": {},
+                                        "solves": []}
 
     def install(self) -> None:
         """Patch ``sweeps``: the stage, the role of each call, and the solve itself."""
@@ -96,11 +97,14 @@ class Recorder:
                       "role": role, "status": result.status, "cost": result.cost,
                       "cpu_s": time.process_time() - began, "began": wall, "ended": time.time()}
             found = self.context["found"].setdefault((gait, speed), [])
+            problem = GaitProblem(robot, gait, speed, options.get("options"))
             if self.joins and role.startswith("default") and found:
                 record["joins"] = self._joins(found, self.context["solves"])
+                record["trace"] = self._trace(problem, self.context["solves"])
+                record["found_cost"] = min(self.context["found_costs"][(gait, speed)])
             if role.startswith("carried") and result.optimal:
-                problem = GaitProblem(robot, gait, speed, options.get("options"))
                 found.append(problem.scaled(np.asarray(result.parameters)))
+                self.context["found_costs"].setdefault((gait, speed), []).append(result.cost)
             self._write(record)
             return result
 
@@ -114,7 +118,7 @@ class Recorder:
 
             optim.solve = kept_history
 
-        sweeps.GaitSweep.run = staged  # type: ignore[method-assign]
+        sweeps.GaitSweep.run = staged  # type: ignore[method-assign,assignment]
         sweeps._solved_speed = with_role(None, solved_speed)
         sweeps._consistent = with_role("consistency", consistent)
         sweeps._bisect = with_role("bisection", bisect)
@@ -135,6 +139,13 @@ class Recorder:
             out.append({"iterations": len(result.history), "first": first, "end_distance": end,
                         "status": result.status})
         return out
+
+    @staticmethod
+    def _trace(problem: GaitProblem, solves: list[Any]) -> list[tuple[float, float]]:
+        """The call's iterations on the gait's own variables, in order: (cost N² m s, largest violation)."""
+        size = problem.layout.size
+        return [(record.fun * problem.cost_scale, record.max_violation) for result in solves
+                if result.x.shape == (size,) for record in result.history]
 
     def _role(self, options: dict[str, Any]) -> str:
         if self.context["role"]:
@@ -225,6 +236,27 @@ def joins_table(records: list[dict[str, Any]]) -> None:
               f"stopping at the join saves at most {saved:.1f} CPU s ({saved / total:.1%} of all)")
 
 
+def stops_table(records: list[dict[str, Any]]) -> None:
+    """Print what stopping a default start would have saved and lost: feasible at iteration k and X % dearer."""
+    starts = [r for r in records if r.get("trace")]
+    total = sum(r["cpu_s"] for r in records)
+    print("stop a default start at iteration k if it is feasible (1e-6) and X % dearer than the carried optimum:")
+    print(f"{'k':>4} {'X %':>5} {'stopped':>8} {'CPU s saved':>11} {'share':>6} {'would have ended cheaper':>24}")
+    for k in (5, 10, 20, 40):
+        for dearer in (5.0, 20.0, 50.0):
+            stopped, saved, lost = 0, 0.0, 0
+            for r in starts:
+                trace = r["trace"]
+                if len(trace) <= k:
+                    continue
+                cost, violation = trace[k]
+                if violation <= JOINED_FEASIBLE and cost > (1.0 + dearer / 100) * r["found_cost"]:
+                    stopped += 1
+                    saved += r["cpu_s"] * (len(trace) - k) / len(trace)
+                    lost += int(r["status"] == "optimal" and r["cost"] < (1.0 - TIE) * r["found_cost"])
+            print(f"{k:>4} {dearer:>5.0f} {stopped:>8} {saved:>11.1f} {saved / total:>6.1%} {lost:>24}")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robot", default="table3")
@@ -255,6 +287,8 @@ def main() -> int:
     table(records, kept)
     if any("joins" in r for r in records):
         joins_table(records)
+    if any("trace" in r for r in records):
+        stops_table(records)
     return 0
 
 
