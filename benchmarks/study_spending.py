@@ -21,6 +21,7 @@ total CPU / N and that path.
 
 usage: python benchmarks/study_spending.py [--robot table3] [--gaits 1,2,3,4,5,6] [--speeds 0.1:2.0:0.1]
                                           [--workers 2] [--out DIR] [--records FILE] [--portfolio-every K] [--joins]
+                                          [--basins K]
 With --records an earlier run's records are read instead of running the sweep again.
 
 ``--joins`` also asks, of every default start's solves: from which iteration on was its iterate feasible and within
@@ -267,6 +268,8 @@ def main() -> int:
     parser.add_argument("--out", type=Path, help="the sweep's store (default: a temporary folder)")
     parser.add_argument("--records", type=Path, help="read these records instead of sweeping")
     parser.add_argument("--joins", action="store_true", help="also measure the default starts' joins (see above)")
+    parser.add_argument("--basins", type=int, default=sweeps.BASINS,
+                        help=f"optima carried from speed to speed (default {sweeps.BASINS}: the cheapest, a runner-up)")
     arguments = parser.parse_args()
     out = arguments.out or Path(tempfile.mkdtemp(prefix="study_spending_"))
     records_path = arguments.records or out / "solves.jsonl"
@@ -274,6 +277,7 @@ def main() -> int:
         records_path.parent.mkdir(parents=True, exist_ok=True)
         records_path.unlink(missing_ok=True)
         Recorder(records_path, arguments.joins).install()
+        sweeps.BASINS = arguments.basins
         began = time.perf_counter()
         gaits = [int(gait) for gait in arguments.gaits.split(",")]
         sweeps.sweep(arguments.robot, gaits, sweeps.parse_speeds(arguments.speeds), out, workers=arguments.workers,
