@@ -14,8 +14,8 @@ iterations, cost, QP time (``Result.qp_time_s``, the median over the runs), tota
 it, whether the runs of an engine took the same path (iterations and cost to the last bit), and the cost
 difference. Then the Hock–Schittkowski library (tests/optim) at ``tol=1e-8`` with both engines.
 
-``--calls``: instead, the six headline ``optimize`` calls whole (default starts, forked side by side, then the
-refinement), the two engines in turn, gait by gait, in this one process: per call the wall time of each, their
+``--calls``: instead, the six headline ``optimize`` calls whole (the default starts in turn, ``workers=1``, then
+the refinement), the two engines in turn, gait by gait, in this one process: per call the wall time of each, their
 costs and the ratio.
 """
 
@@ -151,7 +151,7 @@ def calls_table() -> bool:
             optim.solve = functools.partial(solve_with, qp_solver=engine)  # the call of ``optimize._solve``
             try:
                 began = time.perf_counter()
-                result = biped_gaits.optimize("table3", gait=gait, speed=speed)
+                result = biped_gaits.optimize("table3", gait=gait, speed=speed, workers=1)
                 walls[engine], costs[engine] = time.perf_counter() - began, result.cost
             finally:
                 optim.solve = solve_with
