@@ -29,7 +29,6 @@ string(REPLACE ":" ";" CMEEL_PREFIXES "${CMEEL_PREFIX}")
 set(WHEEL_PYTHON "boost_python${Python_VERSION_MAJOR}${Python_VERSION_MINOR}")
 foreach(library pinocchio_default eigenpy ${WHEEL_PYTHON})
   find_library(${library}_PATH ${library} PATHS ${CMEEL_PREFIXES} PATH_SUFFIXES lib NO_DEFAULT_PATH REQUIRED)
-  list(APPEND WHEEL_LIBRARIES ${${library}_PATH})
 endforeach()
 find_path(EIGEN_INCLUDE Eigen/Core PATHS ${CMEEL_PREFIXES} PATH_SUFFIXES include/eigen3 NO_DEFAULT_PATH)
 if(NOT EIGEN_INCLUDE)
@@ -38,16 +37,28 @@ endif()
 find_path(PINOCCHIO_INCLUDE pinocchio/multibody.hpp PATHS ${CMEEL_PREFIXES} PATH_SUFFIXES include
           NO_DEFAULT_PATH REQUIRED)
 
+# The evaluation core, a library of its own: the Python module links it, and so do the C++ tests and the
+# benchmark of Pinocchio's floor (core/tests, BIPED_GAITS_CPP_TESTS). It needs Pinocchio, not Python.
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/src/*.cpp)
-Python_add_library(_core MODULE WITH_SOABI core/bindings/module.cpp ${CORE_SOURCES})
-target_include_directories(_core PRIVATE core/include ${PINOCCHIO_INCLUDE} ${EIGEN_INCLUDE})
-target_compile_definitions(_core PRIVATE BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_LIMIT_VECTOR_SIZE=30
+add_library(biped_gaits_core STATIC ${CORE_SOURCES})
+set_target_properties(biped_gaits_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(biped_gaits_core PUBLIC core/include ${PINOCCHIO_INCLUDE} ${EIGEN_INCLUDE})
+target_compile_definitions(biped_gaits_core PUBLIC BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_LIMIT_VECTOR_SIZE=30
                            BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS BOOST_FUSION_INVOKE_MAX_ARITY=12
                            PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION)
-target_link_libraries(_core PRIVATE ${WHEEL_LIBRARIES} Python::NumPy)
+target_link_libraries(biped_gaits_core PUBLIC ${pinocchio_default_PATH})
+
+Python_add_library(_core MODULE WITH_SOABI core/bindings/module.cpp)
+target_link_libraries(_core PRIVATE biped_gaits_core ${eigenpy_PATH} ${${WHEEL_PYTHON}_PATH} Python::NumPy)
 # The wheel's libraries sit in site-packages/cmeel.prefix/lib, beside site-packages/biped_gaits/_core.so.
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN/../../cmeel.prefix/lib" BUILD_WITH_INSTALL_RPATH ON)
 install(TARGETS _core LIBRARY DESTINATION biped_gaits/motion)
+
+option(BIPED_GAITS_CPP_TESTS "Build the C++ tests and the floor benchmark (core/tests; needs doctest)" OFF)
+if(BIPED_GAITS_CPP_TESTS)
+  enable_testing()
+  add_subdirectory(core/tests)
+endif()
 
 # biped_gaits.optim._linalg: optim's non-negative least squares and triangular solves (Eigen, no Pinocchio).
 Python_add_library(_linalg MODULE WITH_SOABI core/optim/linalg.cpp)

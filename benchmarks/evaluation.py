@@ -8,9 +8,10 @@ compiled core (``compiled``) and with the Python reference (``BIPED_GAITS_EVALUA
 * ``values``: ``half_step(robot, gait, x, options)``;
 * ``tangents``: the same with ``tangents = diag(half_width)``, as ``GaitProblem.differentiate`` builds it;
 * ``floor``: what Pinocchio alone needs for the same samples: per sample ``rnea``, ``computeRNEADerivatives``,
-  ``computeJointJacobians``, two foot ``getFrameJacobian`` and ``computeCentroidalMomentum``, called from Python
-  (about 1 µs a call above the same calls in C++), times the samples of the evaluation (its phases' grid points);
-  ``×floor`` is the evaluation with tangents over it.
+  ``computeJointJacobians``, two foot ``getFrameJacobian`` and ``computeCentroidalMomentum``, at as many random
+  states as the evaluation has samples (its phases' grid points), called from Python (``py floor``) and in a C++
+  loop on the same model and states (``C++ floor``, the core's ``floor``, ``core/src/floor.cpp``);
+  ``×C++ floor`` is the evaluation with tangents over the C++ floor, ``×py floor`` over the Python one.
 
 With ``--samples 5 10 20 40 80``, the evaluation with derivatives is also timed with that many grid points per
 phase (``GaitOptions(samples=N)``, the same parameters), and a line through those times splits it into a fixed
@@ -34,7 +35,7 @@ import numpy as np
 import pinocchio as pin
 
 from biped_gaits import Biped, GaitProblem, load_robot, optimize
-from biped_gaits.motion import compiled
+from biped_gaits.motion import _core, compiled
 from biped_gaits.motion.gaits import half_step
 from biped_gaits.options import GaitOptions
 
@@ -53,25 +54,35 @@ def cpu_median(call: Callable[[], Any], repeats: int) -> float:
     return statistics.median(times)
 
 
-def floor(robot: Biped, samples: int, repeats: int) -> float:
-    """Pinocchio's calls that any evaluation with derivatives needs, at ``samples`` states, CPU s (median)."""
-    model, data = robot.model, robot.data
+def floor_states(robot: Biped, samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``samples`` random states near the neutral configuration: q, v, a (samples, 9) each."""
+    model = robot.model
     rng = np.random.default_rng(0)
-    states = [(pin.neutral(model) + 0.1 * rng.standard_normal(model.nq), rng.standard_normal(model.nv),
-               rng.standard_normal(model.nv)) for _ in range(samples)]
+    q = pin.neutral(model) + 0.1 * rng.standard_normal((samples, model.nq))
+    return q, rng.standard_normal((samples, model.nv)), rng.standard_normal((samples, model.nv))
+
+
+def floors(robot: Biped, samples: int, repeats: int) -> tuple[float, float]:
+    """Pinocchio's calls that any evaluation with derivatives needs, at ``samples`` states, CPU s (median).
+
+    From Python, then in the C++ loop of the core (``_core.floor``), on the same model and states.
+    """
+    model, data = robot.model, robot.data
+    q, v, a = floor_states(robot, samples)
     feet = (robot.legs["left"].toe_frame, robot.legs["right"].toe_frame)
     world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
     def calls() -> None:
-        for q, v, a in states:
-            pin.rnea(model, data, q, v, a)
-            pin.computeRNEADerivatives(model, data, q, v, a)
-            pin.computeJointJacobians(model, data, q)
+        for qk, vk, ak in zip(q, v, a, strict=True):
+            pin.rnea(model, data, qk, vk, ak)
+            pin.computeRNEADerivatives(model, data, qk, vk, ak)
+            pin.computeJointJacobians(model, data, qk)
             for frame in feet:
                 pin.getFrameJacobian(model, data, frame, world)
-            pin.computeCentroidalMomentum(model, data, q, v)
+            pin.computeCentroidalMomentum(model, data, qk, vk)
 
-    return cpu_median(calls, repeats)
+    core = _core.floor(model, data, list(feet), q, v, a, repeats)
+    return cpu_median(calls, repeats), core
 
 
 def main() -> int:
@@ -93,9 +104,9 @@ def main() -> int:
         arrays: dict[str, Any] = {str(g): x for g, x in points.items()}
         np.savez(arguments.save, **arrays)
     print("CPU ms per evaluation (median); values: without derivatives, tangents: with them; floor: Pinocchio's calls"
-          " alone for the same samples")
-    print(f"{'gait':>4} {'samples':>7} {'values':>8} {'py values':>9} {'tangents':>9} {'py tangents':>11} {'floor':>7}"
-          f" {'×floor':>7} {'speed-up':>8}")
+          " alone for the same samples, from Python and from C++")
+    print(f"{'gait':>4} {'samples':>7} {'values':>8} {'py values':>9} {'tangents':>9} {'py tangents':>11}"
+          f" {'py floor':>8} {'C++ floor':>9} {'×py floor':>9} {'×C++ floor':>10} {'speed-up':>8}")
     for gait, x in points.items():
         problem = GaitProblem(robot, gait, SPEEDS[gait])
         values = partial(half_step, robot, gait, x, problem.options)
@@ -106,10 +117,11 @@ def main() -> int:
             row[choice] = [cpu_median(values, arguments.repeats), cpu_median(tangents, arguments.repeats)]
         compiled.use("compiled")
         samples = sum(len(phase.t) for phase in values().phases)
-        pinocchio = floor(robot, samples, arguments.repeats)
+        python_floor, core_floor = floors(robot, samples, arguments.repeats)
         (core_values, core_tangents), (py_values, py_tangents) = row["compiled"], row["python"]
         print(f"{gait:4d} {samples:7d} {1e3 * core_values:8.2f} {1e3 * py_values:9.2f} {1e3 * core_tangents:9.2f}"
-              f" {1e3 * py_tangents:11.2f} {1e3 * pinocchio:7.2f} {core_tangents / pinocchio:7.1f}"
+              f" {1e3 * py_tangents:11.2f} {1e3 * python_floor:8.2f} {1e3 * core_floor:9.3f}"
+              f" {core_tangents / python_floor:9.1f} {core_tangents / core_floor:10.1f}"
               f" {py_tangents / core_tangents:8.1f}")
     if arguments.samples:
         print_sample_split(robot, points, arguments.samples, arguments.repeats)

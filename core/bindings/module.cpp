@@ -9,6 +9,7 @@
 #include "biped_gaits/constraints/clearance.hpp"
 #include "biped_gaits/phases/double_support.hpp"
 #include "biped_gaits/phases/flat_foot.hpp"
+#include "biped_gaits/floor.hpp"
 #include "biped_gaits/derivatives/held_state.hpp"
 #include "biped_gaits/transitions/impact.hpp"
 #include "biped_gaits/linear.hpp"
@@ -303,6 +304,11 @@ bp::object held_velocity_py(const Model &model, Data &data, const bp::object &fr
   return bp::object(*v);
 }
 
+double floor_py(const Model &model, Data &data, const bp::object &feet, const Matrix &q, const Matrix &v,
+                const Matrix &a, int repeats) {
+  return floor_seconds(model, data, integers(feet), q, v, a, repeats);
+}
+
 }  // namespace
 
 /// An exactly singular system raises numpy.linalg.LinAlgError, as the reference's numpy.linalg.solve does.
@@ -349,6 +355,10 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("heel_length"), bp::arg("swing"), bp::arg("limits"), bp::arg("min_normal"), bp::arg("basis"),
            bp::arg("tau"), bp::arg("weights"), bp::arg("boundary"), bp::arg("tangents")),
           "phases.flat_foot as a dict of arrays; None where a sample's held system is singular.");
+  bp::def("floor", &floor_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("feet"), bp::arg("q"), bp::arg("v"), bp::arg("a"),
+           bp::arg("repeats")),
+          "Pinocchio's floor at the states (rows of q, v, a) in a C++ loop: the median CPU s of a pass (floor.hpp).");
   bp::def("double_support_phase", &double_support_phase_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("legs"), bp::arg("contacts"), bp::arg("selectors"),
            bp::arg("limits"), bp::arg("min_normal"), bp::arg("leg_scale"), bp::arg("basis"), bp::arg("tau"),

@@ -1,0 +1,27 @@
+// Central finite differences for the C++ tests: the tangent of a vector function along a direction, and the
+// comparison of an analytic tangent with it.
+#pragma once
+
+#include <doctest/doctest.h>
+
+#include "biped_gaits/derivatives/passes.hpp"
+
+namespace biped_gaits::testing {
+
+constexpr double kStep = 1e-6;       ///< the step of the central differences (the inputs are O(1))
+constexpr double kTolerance = 1e-6;  ///< largest difference, relative to max(1, the tangent's largest entry)
+
+/// (f(x + h d) - f(x - h d)) / 2h for f the function of a step along the direction.
+template <typename Along>
+Vector central_difference(const Along &along) {
+  return (along(kStep) - along(-kStep)) / (2.0 * kStep);
+}
+
+/// The analytic tangent against the finite difference, to kTolerance of its scale.
+inline void check_tangent(const Vector &analytic, const Vector &numeric) {
+  REQUIRE(analytic.size() == numeric.size());
+  const double scale = std::max(1.0, analytic.cwiseAbs().maxCoeff());
+  CHECK((analytic - numeric).cwiseAbs().maxCoeff() <= kTolerance * scale);
+}
+
+}  // namespace biped_gaits::testing
