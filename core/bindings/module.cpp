@@ -2,6 +2,8 @@
 // eigenpy, the stack of Pinocchio's own bindings, so that a `pinocchio.Model` and `Data` cross unchanged.
 #include <optional>
 
+#include <malloc.h>
+
 #include <boost/python.hpp>
 #include <eigenpy/eigenpy.hpp>
 
@@ -317,7 +319,19 @@ void raise_linalg_error(const SingularSystem &error) {
   PyErr_SetString(bp::object(linalg.attr("LinAlgError")).ptr(), error.what());
 }
 
+/// Keep the evaluation's arrays on the heap. Its tangents are (N nv, n) arrays of up to a few hundred kB, made
+/// and freed at every call (the core's, and numpy's copies of them): by default glibc maps such blocks afresh and
+/// returns the heap's freed top to the system, and every call faulted its pages in again, a quarter of an
+/// evaluation's time (gait 6, perf). Blocks above 64 MB are still mapped, and a free top above 256 MB returned.
+void keep_arrays_on_the_heap() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 BOOST_PYTHON_MODULE(_core) {
+  keep_arrays_on_the_heap();
   eigenpy::enableEigenPy();
   bp::register_exception_translator<SingularSystem>(&raise_linalg_error);
   bp::import("pinocchio");  // registers the converters of Model and Data
