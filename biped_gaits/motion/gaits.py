@@ -40,6 +40,7 @@ followed by a toe rotation is ``heel_off``; its "final configuration" of the toe
 from __future__ import annotations
 
 import math
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -375,6 +376,60 @@ def _add_clearance(single_support: list[PhaseMotion], options: GaitOptions) -> N
                 phase.jacobians.times)
 
 
+@dataclass(frozen=True)
+class HalfStepModel:
+    """What every half step of one gait on one robot with one set of options is built from, whatever its parameters.
+
+    Built once (``half_step_model``) and read by each evaluation: the parameter layout, the contacts and the rows of
+    q whose rates the parameters give at each constrained state (touchdown, heel-off, the end of double support).
+    Its arrays are read-only.
+    """
+
+    spec: GaitSpec
+    plan: Layout
+    kinds: tuple[str, ...]
+    free: list[bool]
+    touch_contacts: list[contact.Contact]
+    touch_selectors: np.ndarray
+    """Rows (k, 9) of ``touchdown_rates`` (``_touchdown_contacts``)."""
+    flat_stance: list[contact.Contact]
+    joint_rows: np.ndarray
+    """The six joints' rows (6, 9) of q: ``heel_off_rates``."""
+    path_selectors: np.ndarray
+    """The toe rotation's path coordinates (7, 9): the stance foot's pitch, the joints (``charts.joint_selectors``)."""
+    ds_contacts: list[contact.Contact]
+    """The back toe and the front heel, held at the end of double support."""
+    chart_selectors: np.ndarray
+    """The chart coordinates' rows (5, 9) (``charts.coordinate_selectors``)."""
+
+
+_models: dict[int, tuple[weakref.ref, dict[tuple[int, GaitOptions], HalfStepModel]]] = {}
+"""The half-step models by robot: its id, with a weak reference that drops the entry when the robot goes."""
+
+
+def half_step_model(robot: Biped, gait: int, options: GaitOptions) -> HalfStepModel:
+    """The ``HalfStepModel`` of ``gait`` on ``robot`` (with ``options.joint_ranges`` applied), built once."""
+    robot = robot.with_joint_ranges(options.joint_ranges)
+    index = id(robot)
+    held = _models.get(index)
+    if held is None or held[0]() is not robot:
+        held = _models[index] = (weakref.ref(robot, lambda _: _models.pop(index, None)), {})
+    key = (check_gait(gait), options)
+    if key not in held[1]:
+        spec = GAITS[key[0]]
+        touch_contacts, touch_selectors = _touchdown_contacts(robot, spec)
+        model = HalfStepModel(
+            spec, layout(robot, gait, options), phase_kinds(gait), _free_coordinates(spec), touch_contacts,
+            touch_selectors, [contact.flat_contact(robot, STANCE)], np.eye(robot.model.nv)[3:],
+            charts.joint_selectors(robot, STANCE),
+            [contact.point_contact(robot, STANCE, "toe"), contact.point_contact(robot, charts.other(STANCE), "heel")],
+            charts.coordinate_selectors(robot, STANCE))
+        for array in (model.touch_selectors, model.joint_rows, model.path_selectors, model.chart_selectors):
+            array.flags.writeable = False
+        held[1][key] = model
+    return held[1][key]
+
+
 def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samples: int | None = None,
               tangents: np.ndarray | None = None, grids: Sequence[PhaseGrid] | None = None) -> HalfStep:
     """Build the half step of ``gait`` from its parameter vector ``x``.
@@ -391,15 +446,13 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         grids: one grid per phase in time order (``phase_kinds``): where the phases are evaluated, the nodes of
             the toe rotation's time law and the criterion's quadrature (``PhaseGrid``).
     """
-    spec = GAITS[check_gait(gait)]
+    model = half_step_model(robot, gait, options)
+    spec, plan, kinds, free = model.spec, model.plan, model.kinds, model.free
     robot = robot.with_joint_ranges(options.joint_ranges)
-    plan = layout(robot, gait, options)
     p = plan.unpack(np.asarray(x, dtype=float))
     seed = plan.unpack(tangents) if tangents is not None else None
-    kinds = phase_kinds(gait)
     grid = dict(zip(kinds, grids or [PhaseGrid.even(samples or options.samples)] * len(kinds), strict=True))
     step, flat_duration = float(p["step"][0]), float(p["duration"][0])
-    free = _free_coordinates(spec)
     boundary: dict[str, np.ndarray] = {}
     boundary_jacobians: dict[str, np.ndarray] = {}
     reach, d_reach = [], []
@@ -411,7 +464,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
     touchdown = _expand(free, p["touchdown"])
     q_touch, margin = charts.double_contact_configuration(robot, STANCE, step, touchdown)
     reach.append(margin)
-    touch_contacts, touch_selectors = _touchdown_contacts(robot, spec)
+    touch_contacts, touch_selectors = model.touch_contacts, model.touch_selectors
     v_touch = transitions.held_velocity(robot, q_touch, touch_contacts, touch_selectors, p["touchdown_rates"])
     if seed is not None:
         d_touchdown = _expand(free, seed["touchdown"])
@@ -422,16 +475,17 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
 
     phases: list[PhaseMotion] = []
     records: list[Transition] = []
-    flat_stance = [contact.flat_contact(robot, STANCE)]
+    flat_stance = model.flat_stance
     if spec.toe_rotation:
         initial_rate = math.exp(float(p["log_initial_rate"][0]))
         heel_off_q = charts.stance_configuration(robot, STANCE, 0.0, p["heel_off"], robot.legs[STANCE].toe_length)
-        heel_off_v = transitions.held_velocity(robot, heel_off_q, flat_stance, np.eye(9)[3:], p["heel_off_rates"])
-        selectors = charts.joint_selectors(robot, STANCE)
+        heel_off_v = transitions.held_velocity(robot, heel_off_q, flat_stance, model.joint_rows, p["heel_off_rates"])
+        selectors = model.path_selectors
         toe_tangents = None
         if seed is not None:
             dq_heel_off, dv_heel_off = derivatives.held_state_tangents(
-                robot, flat_stance, heel_off_q, heel_off_v, np.eye(9)[3:], seed["heel_off"], seed["heel_off_rates"])
+                robot, flat_stance, heel_off_q, heel_off_v, model.joint_rows, seed["heel_off"],
+                seed["heel_off_rates"])
             toe_tangents = {"start_q": dq_heel_off, "start_v": dv_heel_off, "end_path": selectors @ dq_touch,
                             "end_slope": selectors @ dv_touch,
                             "initial_rate": initial_rate * seed["log_initial_rate"][0],
@@ -463,9 +517,7 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
         ds_chart, ds_rates = _middle_zero(p["ds_final"]), _middle_zero(p["ds_final_rates"])
         q_end, margin = charts.double_contact_configuration(robot, STANCE, step, ds_chart)
         reach.append(margin)
-        ds_contacts = [contact.point_contact(robot, STANCE, "toe"),
-                       contact.point_contact(robot, charts.other(STANCE), "heel")]
-        chart_selectors = charts.coordinate_selectors(robot, STANCE)
+        ds_contacts, chart_selectors = model.ds_contacts, model.chart_selectors
         v_end = transitions.held_velocity(robot, q_end, ds_contacts, chart_selectors, ds_rates)
         v_closing = v_end
         if seed is not None:

@@ -16,7 +16,8 @@ struct SingularSystem : std::runtime_error {
 };
 
 /// Whether an LU factorization has a zero pivot: the system is exactly singular (LAPACK's info > 0).
-inline bool singular(const Eigen::PartialPivLU<Matrix> &lu) {
+template <typename Factored>
+bool singular(const Eigen::PartialPivLU<Factored> &lu) {
   return (lu.matrixLU().diagonal().array() == 0.0).any();
 }
 
@@ -26,6 +27,17 @@ Matrix solve(const Eigen::MatrixBase<Square> &matrix, const Eigen::MatrixBase<Rh
   const Eigen::PartialPivLU<Matrix> lu(matrix);
   if (singular(lu)) throw SingularSystem();
   return lu.solve(rhs);
+}
+
+/// out = matrix^-1 rhs for a fixed-size N x N system and n columns (N, n), by LU with partial pivoting, a column
+/// at a time: no heap allocation. Throws SingularSystem on a zero pivot.
+template <int N, typename Rhs, typename Out>
+void solve_into(const Eigen::Matrix<double, N, N> &matrix, const Eigen::MatrixBase<Rhs> &rhs,
+                const Eigen::MatrixBase<Out> &out) {
+  const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu(matrix);
+  if (singular(lu)) throw SingularSystem();
+  auto &result = const_cast<Eigen::MatrixBase<Out> &>(out);  // Eigen's idiom for writable block arguments
+  for (Eigen::Index j = 0; j < rhs.cols(); ++j) result.col(j) = lu.solve(rhs.col(j));
 }
 
 }  // namespace biped_gaits

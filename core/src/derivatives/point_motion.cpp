@@ -2,6 +2,7 @@
 #include "biped_gaits/derivatives/point_motion.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -95,39 +96,44 @@ Matrix force_hessian(const Matrix &chain, const std::vector<int> &index, const E
 }
 
 HeldSystem::HeldSystem(const Matrix &jacobian, const Matrix &selectors) : held_(jacobian.rows()) {
-  Matrix system(jacobian.cols(), jacobian.cols());
+  if (jacobian.cols() != kNv) throw std::invalid_argument("the compiled core is fixed to planar bipeds of nv = 9");
+  Matrix9 system;
   system << jacobian, selectors;
-  Eigen::PartialPivLU<Matrix> lu(system);
+  const Eigen::PartialPivLU<Matrix9> lu(system);
   if (singular(lu))
-    inverse_ = system.completeOrthogonalDecomposition().pseudoInverse();  // a degenerate chart: stay finite
+    inverse_ = Matrix(system).completeOrthogonalDecomposition().pseudoInverse();  // a degenerate chart: stay finite
   else
     inverse_ = lu.inverse();
 }
 
+// The products below are coefficient-based (lazyProduct): at (9, m) by (m, n) they cost less than a blocked GEMM.
+
 Matrix HeldSystem::solved(const Matrix &held_rows, const Matrix &selected) const {
   // inverse [held_rows; selected] without stacking them
-  Matrix out(inverse_.rows(), selected.cols());
-  out.noalias() = inverse_.leftCols(held_) * held_rows;
-  out.noalias() += inverse_.rightCols(inverse_.cols() - held_) * selected;
+  Matrix out(kNv, selected.cols());
+  out.noalias() = inverse_.leftCols(held_).lazyProduct(held_rows);
+  out.noalias() += inverse_.rightCols(kNv - held_).lazyProduct(selected);
   return out;
 }
 
 Matrix HeldSystem::configuration(const Matrix &coordinates, const Matrix *held_position) const {
   if (held_position != nullptr) return solved(*held_position, coordinates);
-  Matrix out(inverse_.rows(), coordinates.cols());
-  out.noalias() = inverse_.rightCols(inverse_.cols() - held_) * coordinates;
+  Matrix out(kNv, coordinates.cols());
+  out.noalias() = inverse_.rightCols(kNv - held_).lazyProduct(coordinates);
   return out;
 }
 
 Matrix HeldSystem::velocity(const Matrix &velocity_q, const Matrix &dq, const Matrix &rates) const {
-  return solved(-velocity_q * dq, rates);
+  Matrix drift(velocity_q.rows(), dq.cols());
+  drift.noalias() = -velocity_q.lazyProduct(dq);
+  return solved(drift, rates);
 }
 
 Matrix HeldSystem::acceleration(const Matrix &acceleration_q, const Matrix &acceleration_v, const Matrix &dq,
                                 const Matrix &dv, const Matrix &accelerations) const {
   Matrix drift(acceleration_q.rows(), dq.cols());
-  drift.noalias() = -acceleration_q * dq;
-  drift.noalias() -= acceleration_v * dv;
+  drift.noalias() = -acceleration_q.lazyProduct(dq);
+  drift.noalias() -= acceleration_v.lazyProduct(dv);
   return solved(drift, accelerations);
 }
 

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 
 #include "biped_gaits/linear.hpp"
+#include "biped_gaits/derivatives/dynamics_tangent.hpp"
 #include "biped_gaits/derivatives/point_motion.hpp"
 
 namespace biped_gaits {
@@ -31,12 +32,14 @@ std::optional<DoubleSupportArrays> double_support(const Model &model, Data &data
   out.back_force.resize(count, 2);
   out.front_force.resize(count, 2);
   for (Eigen::Index k = 0; k < count; ++k) {
-    const Matrix toe = held.jacobian.middleRows(k * 4, 2), heel = held.jacobian.middleRows(k * 4 + 2, 2);
+    const auto toe = held.jacobian.middleRows(k * 4, 2), heel = held.jacobian.middleRows(k * 4 + 2, 2);
     // Unknowns (R1x, R1z, R2z); R2x moves to the right-hand side.
     Eigen::Matrix3d base;
     base << toe.leftCols(3), heel.row(1).head(3);
     const Eigen::Vector3d known = rhs.row(k).head(3).transpose() - heel.row(0).head(3).transpose() * front_fx[k];
-    const Eigen::Vector3d unknown = solve(base.transpose(), known);
+    const Eigen::Matrix3d transposed = base.transpose();
+    Eigen::Vector3d unknown;
+    solve_into(transposed, known, unknown);
     out.back_force.row(k) = unknown.head<2>().transpose();
     out.front_force(k, 0) = front_fx[k];
     out.front_force(k, 1) = unknown[2];
@@ -52,8 +55,10 @@ std::optional<DoubleSupportArrays> double_support(const Model &model, Data &data
   out.dtau.resize(count * joints, n);
   out.dback.resize(count * 2, n);
   out.dfront.resize(count * 2, n);
-  Matrix columns(nv, nv);
-  columns.leftCols(joints) = Matrix::Identity(nv, nv).rightCols(joints);
+  Matrix9 columns;
+  columns.leftCols(joints) = Matrix9::Identity().rightCols(joints);
+  DynamicsTangent dynamics(nv, n);
+  Tangent9 unknowns(kNv, n);
   for (Eigen::Index k = 0; k < count; ++k) {
     const Vector vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
     const FrameRecord toe_record = FrameRecord::of(records, 0, k, count, vk, ak);
@@ -71,12 +76,9 @@ std::optional<DoubleSupportArrays> double_support(const Model &model, Data &data
                       out.back_force.row(k).transpose(), nv) +
         force_hessian(joint_chain(heel_record, frames.heel_chain), frames.heel_chain,
                       out.front_force.row(k).transpose(), nv);
-    Matrix dynamics(nv, n);
-    dynamics.noalias() = (records.by_q.middleRows(k * nv, nv) - bending) * state.dq;
-    dynamics.noalias() += records.by_v.middleRows(k * nv, nv) * state.dv;
-    dynamics.noalias() += records.mass.middleRows(k * nv, nv) * state.da;
-    dynamics.noalias() -= transposed.col(2) * tangents->front_fx.row(k);
-    const Matrix unknowns = solve(columns, dynamics);
+    Tangent9 &rhs = dynamics(records, k, bending, state.dq, state.dv, state.da);
+    rhs.noalias() -= transposed.col(2) * tangents->front_fx.row(k);  // the front heel's given horizontal force
+    solve_into(columns, rhs, unknowns);
     out.dq.middleRows(k * nv, nv) = state.dq;
     out.dv.middleRows(k * nv, nv) = state.dv;
     out.da.middleRows(k * nv, nv) = state.da;

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 
 #include "biped_gaits/linear.hpp"
+#include "biped_gaits/derivatives/dynamics_tangent.hpp"
 #include "biped_gaits/derivatives/point_motion.hpp"
 
 namespace biped_gaits {
@@ -34,9 +35,10 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
   out.moment.resize(count);
   out.cop.resize(count);
   for (Eigen::Index k = 0; k < count; ++k) {
-    const Matrix jacobian = held.jacobian.middleRows(k * 3, 3);
-    const Eigen::Vector3d wrench =
-        solve(jacobian.leftCols(3).transpose(), rhs.row(k).head(3).transpose());
+    const auto jacobian = held.jacobian.middleRows(k * 3, 3);
+    const Eigen::Matrix3d base = jacobian.leftCols(3).transpose();
+    Eigen::Vector3d wrench;
+    solve_into(base, rhs.row(k).head(3).transpose(), wrench);
     out.tau.row(k) = rhs.row(k).tail(joints) - (jacobian.rightCols(joints).transpose() * wrench).transpose();
     out.force.row(k) = wrench.head<2>().transpose();
     out.moment[k] = wrench[2];
@@ -51,8 +53,10 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
   out.dforce.resize(count * 2, n);
   out.dcop.resize(count, n);
   out.dpoints.resize(count * swing * 2, n);
-  Matrix columns(nv, nv);
+  Matrix9 columns;
   columns.leftCols(joints) = selectors.transpose();
+  DynamicsTangent dynamics(nv, n);
+  Tangent9 unknowns(kNv, n);
   for (Eigen::Index k = 0; k < count; ++k) {
     const Vector vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
     const FrameRecord record = FrameRecord::of(records, 0, k, count, vk, ak);
@@ -64,11 +68,7 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
     columns.rightCols(3) = toe.jacobian.transpose();
     const Matrix bending =
         force_hessian(joint_chain(record, frames.toe_chain), frames.toe_chain, out.force.row(k).transpose(), nv);
-    Matrix dynamics(nv, n);
-    dynamics.noalias() = (records.by_q.middleRows(k * nv, nv) - bending) * state.dq;
-    dynamics.noalias() += records.by_v.middleRows(k * nv, nv) * state.dv;
-    dynamics.noalias() += records.mass.middleRows(k * nv, nv) * state.da;
-    const Matrix unknowns = solve(columns, dynamics);
+    solve_into(columns, dynamics(records, k, bending, state.dq, state.dv, state.da), unknowns);
     out.dq.middleRows(k * nv, nv) = state.dq;
     out.dv.middleRows(k * nv, nv) = state.dv;
     out.da.middleRows(k * nv, nv) = state.da;

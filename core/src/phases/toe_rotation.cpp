@@ -8,6 +8,7 @@
 #include <pinocchio/algorithm/centroidal.hpp>
 
 #include "biped_gaits/linear.hpp"
+#include "biped_gaits/derivatives/dynamics_tangent.hpp"
 #include "biped_gaits/derivatives/point_motion.hpp"
 
 namespace biped_gaits {
@@ -138,9 +139,12 @@ ToeDynamicsArrays toe_dynamics(const Model &model, Data &data, const ToeFrames &
   out.dtau.resize(count * joints, n);
   out.dforce.resize(count * 2, n);
   // The equations that give the toe force and the torques; the base pitch row is the under-actuated one.
-  const int actuated[8] = {0, 1, 3, 4, 5, 6, 7, 8};
-  Matrix columns(nv, joints + 2), system(8, joints + 2), right(8, n);
-  columns.leftCols(joints) = Matrix::Identity(nv, nv).rightCols(joints);
+  const int actuated[kNv - 1] = {0, 1, 3, 4, 5, 6, 7, 8};
+  Eigen::Matrix<double, kNv, kNv - 1> columns;
+  Eigen::Matrix<double, kNv - 1, kNv - 1> system;
+  Eigen::Matrix<double, kNv - 1, Eigen::Dynamic> right(kNv - 1, n), unknowns(kNv - 1, n);
+  columns.leftCols(joints) = Matrix9::Identity().rightCols(joints);
+  DynamicsTangent dynamics(nv, n);
   for (Eigen::Index k = 0; k < count; ++k) {
     const auto dq = state_tangents->middleRows(k * nv, nv);
     const auto dv = state_tangents->middleRows((count + k) * nv, nv);
@@ -148,15 +152,12 @@ ToeDynamicsArrays toe_dynamics(const Model &model, Data &data, const ToeFrames &
     columns.rightCols(2) = toe_jacobian->middleRows(k * 2, 2).transpose();
     const Matrix bending = force_hessian(toe_chains->middleRows(k * chain_rows, chain_rows), frames.toe_chain,
                                          out.force.row(k).transpose(), nv);
-    Matrix dynamics(nv, n);
-    dynamics.noalias() = (records.by_q.middleRows(k * nv, nv) - bending) * dq;
-    dynamics.noalias() += records.by_v.middleRows(k * nv, nv) * dv;
-    dynamics.noalias() += records.mass.middleRows(k * nv, nv) * da;
-    for (int r = 0; r < 8; ++r) {
+    const Tangent9 &rhs = dynamics(records, k, bending, dq, dv, da);
+    for (int r = 0; r < kNv - 1; ++r) {
       system.row(r) = columns.row(actuated[r]);
-      right.row(r) = dynamics.row(actuated[r]);
+      right.row(r) = rhs.row(actuated[r]);
     }
-    const Matrix unknowns = solve(system, right);
+    solve_into(system, right, unknowns);
     out.dtau.middleRows(k * joints, joints) = unknowns.topRows(joints);
     out.dforce.middleRows(k * 2, 2) = unknowns.bottomRows(2);
   }

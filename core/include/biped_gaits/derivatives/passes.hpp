@@ -18,6 +18,10 @@ using Vector = Eigen::VectorXd;
 using Model = pinocchio::Model;
 using Data = pinocchio::Data;
 
+constexpr int kNv = 9;  ///< the planar bipeds' velocity dimension (base x, z, pitch and six joints; load_robot checks)
+using Matrix9 = Eigen::Matrix<double, kNv, kNv>;
+using Tangent9 = Eigen::Matrix<double, kNv, Eigen::Dynamic>;  ///< (nv, n): a state's tangent along n parameters
+
 /// Pinocchio's partial derivatives at N states, laid out for the Python side's reshapes (C order).
 struct MotionRecordArrays {
   Matrix frame_partials;    ///< (F N 4 3, nv): v_dq, a_dq, a_dv, a_da planar rows, LOCAL, per frame and sample

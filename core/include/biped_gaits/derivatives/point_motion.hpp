@@ -49,7 +49,7 @@ class HeldSystem {
 
  private:
   Matrix solved(const Matrix &held_rows, const Matrix &selected) const;
-  Matrix inverse_;
+  Matrix9 inverse_;
   Eigen::Index held_;
 };
 
