@@ -29,15 +29,17 @@ Matrix solve(const Eigen::MatrixBase<Square> &matrix, const Eigen::MatrixBase<Rh
   return lu.solve(rhs);
 }
 
-/// out = matrix^-1 rhs for a fixed-size N x N system and n columns (N, n), by LU with partial pivoting, a column
-/// at a time: no heap allocation. Throws SingularSystem on a zero pivot.
+/// out = matrix^-1 rhs for a fixed-size N x N system and n columns (N, n): the inverse by LU with partial
+/// pivoting, then a coefficient-based product (cheaper than n solves for n > N): no heap allocation. Throws
+/// SingularSystem on a zero pivot.
 template <int N, typename Rhs, typename Out>
 void solve_into(const Eigen::Matrix<double, N, N> &matrix, const Eigen::MatrixBase<Rhs> &rhs,
                 const Eigen::MatrixBase<Out> &out) {
   const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu(matrix);
   if (singular(lu)) throw SingularSystem();
+  const Eigen::Matrix<double, N, N> inverse = lu.inverse();
   auto &result = const_cast<Eigen::MatrixBase<Out> &>(out);  // Eigen's idiom for writable block arguments
-  for (Eigen::Index j = 0; j < rhs.cols(); ++j) result.col(j) = lu.solve(rhs.col(j));
+  result.noalias() = inverse.lazyProduct(rhs);
 }
 
 }  // namespace biped_gaits

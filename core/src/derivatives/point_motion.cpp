@@ -16,16 +16,16 @@ namespace {
 Eigen::Vector2d turned(const Eigen::Vector2d &r) { return {r[1], -r[0]}; }
 
 /// Omega applied to the two rows of a (2, nv) block.
-Matrix turned_rows(const Matrix &rows) {
-  Matrix out(2, rows.cols());
+Rows2 turned_rows(const Rows2 &rows) {
+  Rows2 out;
   out.row(0) = rows.row(1);
   out.row(1) = -rows.row(0);
   return out;
 }
 
-Matrix stacked(const Matrix &top, const Eigen::Ref<const Eigen::RowVectorXd> &last) {
-  Matrix out(3, top.cols());
-  out.topRows(2) = top;
+Rows3 stacked(const Rows2 &top, const Eigen::Matrix<double, 1, kNv> &last) {
+  Rows3 out;
+  out.topRows<2>() = top;
   out.row(2) = last;
   return out;
 }
@@ -50,22 +50,21 @@ FrameRecord FrameRecord::of(const MotionRecordArrays &records, Eigen::Index fram
 }
 
 PointMotion::PointMotion(const FrameRecord &record) {
-  const Eigen::RowVectorXd pitch = record.jacobian.row(2);
+  const Eigen::Matrix<double, 1, kNv> pitch = record.jacobian.row(2);
   const double rate = record.velocity[2];
   const Eigen::Vector2d local_turned = turned(record.velocity.head<2>());
   const Eigen::Vector2d world_velocity = record.rotation * record.velocity.head<2>();
   const Eigen::Vector2d classical = record.acceleration.head<2>() + rate * local_turned;
   const Eigen::Vector2d world_acceleration = record.rotation * classical;
-  const Matrix linear = record.jacobian.topRows(2);
+  const Rows2 linear = record.jacobian.topRows<2>();
   jacobian = stacked(record.rotation * linear, pitch);
-  const Matrix v_dq = record.velocity_q.topRows(2);
+  const Rows2 v_dq = record.velocity_q.topRows<2>();
   velocity_q = stacked(record.rotation * v_dq + turned(world_velocity) * pitch, record.velocity_q.row(2));
-  const Matrix classical_q = record.acceleration_q.topRows(2) + local_turned * record.velocity_q.row(2) +
-                             rate * turned_rows(v_dq);
+  const Rows2 classical_q = record.acceleration_q.topRows<2>() + local_turned * record.velocity_q.row(2) +
+                            rate * turned_rows(v_dq);
   acceleration_q =
       stacked(record.rotation * classical_q + turned(world_acceleration) * pitch, record.acceleration_q.row(2));
-  const Matrix classical_v =
-      record.acceleration_v.topRows(2) + local_turned * pitch + rate * turned_rows(linear);
+  const Rows2 classical_v = record.acceleration_v.topRows<2>() + local_turned * pitch + rate * turned_rows(linear);
   acceleration_v = stacked(record.rotation * classical_v, record.acceleration_v.row(2));
 }
 
@@ -95,7 +94,7 @@ Matrix force_hessian(const Matrix &chain, const std::vector<int> &index, const E
   return hessian;
 }
 
-HeldSystem::HeldSystem(const Matrix &jacobian, const Matrix &selectors) : held_(jacobian.rows()) {
+HeldSystem::HeldSystem(const ConstRef &jacobian, const ConstRef &selectors) : held_(jacobian.rows()) {
   if (jacobian.cols() != kNv) throw std::invalid_argument("the compiled core is fixed to planar bipeds of nv = 9");
   Matrix9 system;
   system << jacobian, selectors;
@@ -108,7 +107,7 @@ HeldSystem::HeldSystem(const Matrix &jacobian, const Matrix &selectors) : held_(
 
 // The products below are coefficient-based (lazyProduct): at (9, m) by (m, n) they cost less than a blocked GEMM.
 
-Matrix HeldSystem::solved(const Matrix &held_rows, const Matrix &selected) const {
+Matrix HeldSystem::solved(const ConstRef &held_rows, const ConstRef &selected) const {
   // inverse [held_rows; selected] without stacking them
   Matrix out(kNv, selected.cols());
   out.noalias() = inverse_.leftCols(held_).lazyProduct(held_rows);
@@ -116,30 +115,31 @@ Matrix HeldSystem::solved(const Matrix &held_rows, const Matrix &selected) const
   return out;
 }
 
-Matrix HeldSystem::configuration(const Matrix &coordinates, const Matrix *held_position) const {
+Matrix HeldSystem::configuration(const ConstRef &coordinates, const Matrix *held_position) const {
   if (held_position != nullptr) return solved(*held_position, coordinates);
   Matrix out(kNv, coordinates.cols());
   out.noalias() = inverse_.rightCols(kNv - held_).lazyProduct(coordinates);
   return out;
 }
 
-Matrix HeldSystem::velocity(const Matrix &velocity_q, const Matrix &dq, const Matrix &rates) const {
+Matrix HeldSystem::velocity(const ConstRef &velocity_q, const Matrix &dq, const ConstRef &rates) const {
   Matrix drift(velocity_q.rows(), dq.cols());
   drift.noalias() = -velocity_q.lazyProduct(dq);
   return solved(drift, rates);
 }
 
-Matrix HeldSystem::acceleration(const Matrix &acceleration_q, const Matrix &acceleration_v, const Matrix &dq,
-                                const Matrix &dv, const Matrix &accelerations) const {
+Matrix HeldSystem::acceleration(const ConstRef &acceleration_q, const ConstRef &acceleration_v, const Matrix &dq,
+                                const Matrix &dv, const ConstRef &accelerations) const {
   Matrix drift(acceleration_q.rows(), dq.cols());
   drift.noalias() = -acceleration_q.lazyProduct(dq);
   drift.noalias() -= acceleration_v.lazyProduct(dv);
   return solved(drift, accelerations);
 }
 
-StateTangents constrained_tangents(const Matrix &jacobian, const Matrix &velocity_q, const Matrix &acceleration_q,
-                                   const Matrix &acceleration_v, const Matrix &selectors, const Matrix &coordinates,
-                                   const Matrix &rates, const Matrix &accelerations, const Matrix *held_position) {
+StateTangents constrained_tangents(const ConstRef &jacobian, const ConstRef &velocity_q,
+                                   const ConstRef &acceleration_q, const ConstRef &acceleration_v,
+                                   const ConstRef &selectors, const ConstRef &coordinates, const ConstRef &rates,
+                                   const ConstRef &accelerations, const Matrix *held_position) {
   const HeldSystem system(jacobian, selectors);
   StateTangents out;
   out.dq = system.configuration(coordinates, held_position);

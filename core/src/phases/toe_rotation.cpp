@@ -96,10 +96,12 @@ std::optional<ToePathArrays> toe_path(const Model &model, Data &data, const ToeF
           held.position_jacobians.middleRows((k * swing + i) * 2, 2) * state.dq;
     // The momenta about the toe: `derivatives.momentum_tangents`.
     const auto partials = records.momentum_partials.middleRows(k * 24, 24);
-    const Matrix com = records.com_jacobian.middleRows(k * 2, 2) * state.dq;
-    const Matrix d_momentum = partials.topRows(6) * state.dq + records.centroidal_map.middleRows(k * 6, 6) * state.dv;
-    const Matrix d_rate = partials.middleRows(6, 6) * state.dq + partials.middleRows(12, 6) * state.dv +
-                          partials.middleRows(18, 6) * state.da;
+    const Matrix com = records.com_jacobian.middleRows(k * 2, 2).lazyProduct(state.dq);
+    const Matrix d_momentum = partials.topRows(6).lazyProduct(state.dq) +
+                              records.centroidal_map.middleRows(k * 6, 6).lazyProduct(state.dv);
+    const Matrix d_rate = partials.middleRows(6, 6).lazyProduct(state.dq) +
+                          partials.middleRows(12, 6).lazyProduct(state.dv) +
+                          partials.middleRows(18, 6).lazyProduct(state.da);
     const Eigen::Vector2d lever = records.lever.row(k).transpose();
     out.dinertia.row(k) = about_point(records.momentum.row(2 * k).transpose(), d_momentum, lever, com);
     out.dinertia_rate.row(k) = about_point(records.momentum.row(2 * k + 1).transpose(), d_rate, lever, com);

@@ -6,9 +6,13 @@
 
 namespace biped_gaits {
 
+using Rows2 = Eigen::Matrix<double, 2, kNv>;  ///< two planar rows (x, z) over the velocity
+using Rows3 = Eigen::Matrix<double, 3, kNv>;  ///< the three planar rows (x, z, pitch) over the velocity
+using ConstRef = Eigen::Ref<const Matrix>;    ///< a matrix argument, fixed-size or a block, without a copy
+
 /// One frame's record at one sample, read from `MotionRecordArrays` (LOCAL planar rows of Pinocchio).
 struct FrameRecord {
-  Matrix velocity_q, acceleration_q, acceleration_v, jacobian;  ///< (3, nv) each
+  Rows3 velocity_q, acceleration_q, acceleration_v, jacobian;
   Eigen::Vector3d velocity, acceleration;                       ///< local (vx, vz, wy), spatial acceleration
   Eigen::Matrix2d rotation;                                     ///< the (x, z) block of the placement
   Eigen::Vector2d origin;                                       ///< world (x, z)
@@ -21,7 +25,7 @@ struct FrameRecord {
 /// World rows of a frame origin's motion: J, and the partial derivatives of its velocity and classical
 /// acceleration, (3, nv) each.
 struct PointMotion {
-  Matrix jacobian, velocity_q, acceleration_q, acceleration_v;
+  Rows3 jacobian, velocity_q, acceleration_q, acceleration_v;
 
   explicit PointMotion(const FrameRecord &record);
 };
@@ -38,17 +42,17 @@ Matrix force_hessian(const Matrix &chain, const std::vector<int> &index, const E
 /// contacts (J dq = dp, d(J v) = 0, d(J a + Jdot v) = 0) and give the selected coordinates' tangents.
 class HeldSystem {
  public:
-  HeldSystem(const Matrix &jacobian, const Matrix &selectors);
+  HeldSystem(const ConstRef &jacobian, const ConstRef &selectors);
   /// dq (nv, n) from the coordinates' tangent (k, n) and where the held points move (m, n) or fixed.
-  Matrix configuration(const Matrix &coordinates, const Matrix *held_position) const;
+  Matrix configuration(const ConstRef &coordinates, const Matrix *held_position) const;
   /// dv (nv, n) from dq and the rates' tangent (k, n).
-  Matrix velocity(const Matrix &velocity_q, const Matrix &dq, const Matrix &rates) const;
+  Matrix velocity(const ConstRef &velocity_q, const Matrix &dq, const ConstRef &rates) const;
   /// da (nv, n) from dq, dv and the accelerations' tangent (k, n).
-  Matrix acceleration(const Matrix &acceleration_q, const Matrix &acceleration_v, const Matrix &dq, const Matrix &dv,
-                      const Matrix &accelerations) const;
+  Matrix acceleration(const ConstRef &acceleration_q, const ConstRef &acceleration_v, const Matrix &dq,
+                      const Matrix &dv, const ConstRef &accelerations) const;
 
  private:
-  Matrix solved(const Matrix &held_rows, const Matrix &selected) const;
+  Matrix solved(const ConstRef &held_rows, const ConstRef &selected) const;
   Matrix9 inverse_;
   Eigen::Index held_;
 };
@@ -59,10 +63,10 @@ class HeldSystem {
 struct StateTangents {
   Matrix dq, dv, da;  ///< (nv, n)
 };
-StateTangents constrained_tangents(const Matrix &jacobian, const Matrix &velocity_q, const Matrix &acceleration_q,
-                                   const Matrix &acceleration_v, const Matrix &selectors, const Matrix &coordinates,
-                                   const Matrix &rates, const Matrix &accelerations,
-                                   const Matrix *held_position = nullptr);
+StateTangents constrained_tangents(const ConstRef &jacobian, const ConstRef &velocity_q,
+                                   const ConstRef &acceleration_q, const ConstRef &acceleration_v,
+                                   const ConstRef &selectors, const ConstRef &coordinates, const ConstRef &rates,
+                                   const ConstRef &accelerations, const Matrix *held_position = nullptr);
 
 /// The stacked world rows (x, z) of point contacts, or (x, z, pitch) of a flat one: `derivatives.HeldContacts`.
 struct HeldRowsMotion {
