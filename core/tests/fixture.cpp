@@ -80,9 +80,7 @@ Robot load(const std::string &name) {
   model.velocityLimit = vectors.at("velocity");
   model.lowerPositionLimit = vectors.at("lower");
   model.upperPositionLimit = vectors.at("upper");
-  for (const auto &[key, values] : vectors)
-    if (key.rfind("left_", 0) == 0 || key.rfind("right_", 0) == 0)
-      for (const double value : values) robot.frames[key].push_back(static_cast<int>(value));
+  robot.quantities = vectors;
   const Vector &check = vectors.at("check");
   const Eigen::Index nv = model.nv;
   Data data(model);
@@ -91,6 +89,18 @@ Robot load(const std::string &name) {
   if ((tau - check.tail(nv)).cwiseAbs().maxCoeff() > 1e-12 * std::max(1.0, check.tail(nv).cwiseAbs().maxCoeff()))
     throw std::runtime_error(name + ": the C++ model is not the Python one (rnea differs)");
   return robot;
+}
+
+std::vector<int> Robot::indices(const std::string &name) const {
+  std::vector<int> out;
+  for (const double value : quantities.at(name)) out.push_back(static_cast<int>(value));
+  return out;
+}
+
+LegGeometry Robot::leg(const std::string &side) const {
+  const Vector &g = quantities.at(side + "_leg");
+  return {static_cast<int>(g[0]), static_cast<int>(g[1]), static_cast<int>(g[2]), g.segment<2>(3), g[5], g[6],
+          g[7], g[8], g.segment<2>(9), g.segment<2>(11)};
 }
 
 }  // namespace biped_gaits::testing

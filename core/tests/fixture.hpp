@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "biped_gaits/charts.hpp"
 #include "biped_gaits/derivatives/passes.hpp"
 
 namespace biped_gaits::testing {
@@ -13,12 +14,19 @@ namespace biped_gaits::testing {
 /// The robots that write_fixtures.py writes.
 inline const std::vector<std::string> kRobots = {"table3", "phema", "rabbit"};
 
-/// A robot of the fixtures: its model and, by name (`left_toe`, `right_heel`, `left_toe_chain`, ...), integers.
+/// A robot of the fixtures: its model and its quantities by name (`left_toe`, `left_toe_chain`, `left_leg`, ...).
 struct Robot {
   Model model;
-  std::map<std::string, std::vector<int>> frames;
+  std::map<std::string, Vector> quantities;
 
-  int frame(const std::string &name) const { return frames.at(name).front(); }
+  /// A frame index (`left_toe`, `right_heel`, ...).
+  int frame(const std::string &name) const { return static_cast<int>(quantities.at(name)[0]); }
+  /// Velocity indices (`left_toe_chain`, ...).
+  std::vector<int> indices(const std::string &name) const;
+  /// The geometry of the leg of `side` (`left`, `right`).
+  LegGeometry leg(const std::string &side) const;
+  /// Its toe's distance ahead of the ankle, m.
+  double toe_length(const std::string &side) const { return quantities.at(side + "_leg")[13]; }
 };
 
 /// The robot `name` from the folder BIPED_GAITS_FIXTURES (CTest sets it); throws where the C++ model is not the

@@ -14,7 +14,7 @@ TEST_CASE("the impact's tangents are its finite differences") {
     const Robot robot = load(name);
     const Model &model = robot.model;
     Data data(model);
-    const ImpactFrames frames{robot.frame("right_toe"), robot.frames.at("right_toe_chain"),
+    const ImpactFrames frames{robot.frame("right_toe"), robot.indices("right_toe_chain"),
                               {robot.frame("left_toe"), robot.frame("left_heel")},
                               {robot.frame("right_toe"), robot.frame("right_heel")}};
     std::srand(11);

@@ -11,6 +11,8 @@ a name) then numbers, which ``core/tests/fixture.cpp`` reads back into the same 
 * ``armature``, ``effort``, ``velocity``, ``lower``, ``upper``: the model's vectors (nv), SI units;
 * ``left_toe``, ``left_heel``, ``right_toe``, ``right_heel``: frame indices; ``left_toe_chain``,
   ``right_toe_chain``: the velocity indices of the revolute chain to the toe (``Biped.revolute_chain``);
+  ``left_leg``, ``right_leg``: the leg's geometry as the core reads it (``compiled.leg_geometry``), then its toe's
+  and heel's distances ahead of and behind the ankle (``Leg.toe_length``, ``Leg.heel_length``), m;
 * ``check``: a state q, v, a (nv each) and the torques ``rnea`` gives there, by which the C++ side checks that its
   model is this one.
 
@@ -24,6 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from biped_gaits import load_robot
+from biped_gaits.motion import compiled
 
 ROBOTS = ("table3", "phema", "rabbit")
 """The robots the C++ tests run on."""
@@ -67,7 +70,9 @@ def main() -> int:
         lines = model_lines(model)
         for side, leg in robot.legs.items():
             lines += [f"{side}_toe {leg.toe_frame}", f"{side}_heel {leg.heel_frame}",
-                      f"{side}_toe_chain " + " ".join(str(i) for i in robot.revolute_chain(leg.toe_frame)[1])]
+                      f"{side}_toe_chain " + " ".join(str(i) for i in robot.revolute_chain(leg.toe_frame)[1]),
+                      f"{side}_leg {numbers(np.concatenate([np.ravel(x) for x in compiled.leg_geometry(leg)]))} "
+                      f"{numbers([leg.toe_length, leg.heel_length])}"]
         rng = np.random.default_rng(1)
         q, v, a = (rng.standard_normal(model.nv) for _ in range(3))
         lines.append(f"check {numbers(np.concatenate([q, v, a, pin.rnea(model, model.createData(), q, v, a)]))}")

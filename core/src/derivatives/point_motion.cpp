@@ -108,10 +108,12 @@ HeldSystem::HeldSystem(const ConstRef &jacobian, const ConstRef &selectors) : he
 // The products below are coefficient-based (lazyProduct): at (9, m) by (m, n) they cost less than a blocked GEMM.
 
 Matrix HeldSystem::solved(const ConstRef &held_rows, const ConstRef &selected) const {
-  // inverse [held_rows; selected] without stacking them
+  // inverse [held_rows; selected], stacked so that the product's inner dimension is the fixed nv
+  Tangent9 stacked(kNv, selected.cols());
+  stacked.topRows(held_) = held_rows;
+  stacked.bottomRows(kNv - held_) = selected;
   Matrix out(kNv, selected.cols());
-  out.noalias() = inverse_.leftCols(held_).lazyProduct(held_rows);
-  out.noalias() += inverse_.rightCols(kNv - held_).lazyProduct(selected);
+  out.noalias() = inverse_.lazyProduct(stacked);
   return out;
 }
 
