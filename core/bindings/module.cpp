@@ -9,6 +9,7 @@
 
 #include "biped_gaits/charts.hpp"
 #include "biped_gaits/constraints/clearance.hpp"
+#include "biped_gaits/derivatives/columns.hpp"
 #include "biped_gaits/phases/double_support.hpp"
 #include "biped_gaits/phases/flat_foot.hpp"
 #include "biped_gaits/floor.hpp"
@@ -90,16 +91,22 @@ bp::dict phase_entries(const Vector &t, const Vector &weights, const Matrix &q, 
   return out;
 }
 
-/// The tangents every phase's dict holds with derivatives: the effort's gradient, the weights' and times'
-/// tangents, and those of q, v and the torques.
-void tangent_entries(bp::dict &out, const Vector &effort, const Matrix &d_weights, const Matrix &times,
-                     const Matrix &dq, const Matrix &dv, const Matrix &dtau) {
-  out["effort"] = effort;
-  out["d_weights"] = d_weights;
-  out["times"] = times;
-  out["dq"] = dq;
-  out["dv"] = dv;
-  out["dtau"] = dtau;
+/// The tangents every phase's dict holds with derivatives, on all the parameters: the effort's gradient, the
+/// weights' and times' tangents, and those of q, v and the torques.
+void tangent_entries(bp::dict &out, const TangentColumns &columns, const Vector &effort, const Matrix &d_weights,
+                     const Matrix &times, const Matrix &dq, const Matrix &dv, const Matrix &dtau) {
+  out["effort"] = columns.expand(effort);
+  out["d_weights"] = columns.expand(d_weights);
+  out["times"] = columns.expand(times);
+  out["dq"] = columns.expand(dq);
+  out["dv"] = columns.expand(dv);
+  out["dtau"] = columns.expand(dtau);
+}
+
+/// The phase's tangents on the parameters it depends on (columns.hpp): the seeds compressed in place.
+template <typename... Seeds>
+void compress(const TangentColumns &columns, Seeds &...seeds) {
+  ((seeds = columns.compress(seeds)), ...);
 }
 
 bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::object &stance, const bp::tuple &toe,
@@ -129,6 +136,8 @@ bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::objec
     given.d_initial_rate = &d_initial_rate;
     given.d_t0 = &d_t0;
   }
+  const TangentColumns columns({&d_start_q, &d_start_v, &d_end_path, &d_end_slope}, {&d_initial_rate, &d_t0});
+  if (!tangents.is_none()) compress(columns, d_start_q, d_start_v, d_end_path, d_end_slope, d_initial_rate, d_t0);
   const auto phase = toe_rotation_phase(model, data, leg_geometry(stance), frames, selectors, limits_of(limits),
                                         bp::extract<double>(settings[0]), bp::extract<double>(settings[1]),
                                         bp::extract<double>(settings[2]), basis_of(basis), steps, given);
@@ -144,15 +153,16 @@ bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::objec
   out["path_inertia"] = phase->path_inertia;
   out["path_momentum"] = phase->path_momentum;
   if (tangents.is_none()) return out;
-  out["d_actuators"] = phase->d_actuators;
-  out["d_joint_range"] = phase->d_joint_range;
-  out["d_support"] = phase->d_support;
-  out["d_heel_above_ground"] = phase->d_heel_above_ground;
-  out["d_path_inertia"] = phase->d_path_inertia;
-  out["d_path_momentum"] = phase->d_path_momentum;
-  out["d_duration"] = phase->d_duration;
-  tangent_entries(out, phase->effort, phase->d_weights, phase->times, phase->dq, phase->dv, phase->dynamics.dtau);
-  out["d_points"] = phase->d_points;
+  out["d_actuators"] = columns.expand(phase->d_actuators);
+  out["d_joint_range"] = columns.expand(phase->d_joint_range);
+  out["d_support"] = columns.expand(phase->d_support);
+  out["d_heel_above_ground"] = columns.expand(phase->d_heel_above_ground);
+  out["d_path_inertia"] = columns.expand(phase->d_path_inertia);
+  out["d_path_momentum"] = columns.expand(phase->d_path_momentum);
+  out["d_duration"] = columns.expand(phase->d_duration);
+  tangent_entries(out, columns, phase->effort, phase->d_weights, phase->times, phase->dq, phase->dv,
+                  phase->dynamics.dtau);
+  out["d_points"] = columns.expand(phase->d_points);
   return out;
 }
 
@@ -205,6 +215,8 @@ bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &
     given.d_duration = &d_duration;
     given.d_t0 = &d_t0;
   }
+  const TangentColumns columns({&d_start_q, &d_start_v, &d_middle, &d_end_q, &d_end_v}, {&d_duration, &d_t0});
+  if (!tangents.is_none()) compress(columns, d_start_q, d_start_v, d_middle, d_end_q, d_end_v, d_duration, d_t0);
   const auto phase = flat_foot_phase(model, data, leg_geometry(stance),
                                      {toe, integers(toe_chain), toe_x, integers(swing)}, heel_length,
                                      limits_of(limits), min_normal, basis_of(basis), tau, weights, given);
@@ -219,12 +231,12 @@ bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &
   out["support"] = phase->support;
   out["zmp"] = phase->zmp;
   if (tangents.is_none()) return out;
-  out["d_actuators"] = phase->d_actuators;
-  out["d_joint_range"] = phase->d_joint_range;
-  out["d_support"] = phase->d_support;
-  out["d_zmp"] = phase->d_zmp;
-  tangent_entries(out, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
-  out["d_points"] = s.dpoints;
+  out["d_actuators"] = columns.expand(phase->d_actuators);
+  out["d_joint_range"] = columns.expand(phase->d_joint_range);
+  out["d_support"] = columns.expand(phase->d_support);
+  out["d_zmp"] = columns.expand(phase->d_zmp);
+  tangent_entries(out, columns, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
+  out["d_points"] = columns.expand(s.dpoints);
   return out;
 }
 
@@ -259,6 +271,10 @@ bp::object double_support_phase_py(const Model &model, Data &data, const bp::tup
     given.d_step = &d_step;
     given.d_front_force = &d_front_force;
   }
+  const TangentColumns columns({&d_start_q, &d_start_v, &d_end_chart, &d_end_rates, &d_front_force},
+                               {&d_duration, &d_t0, &d_step});
+  if (!tangents.is_none())
+    compress(columns, d_start_q, d_start_v, d_end_chart, d_end_rates, d_front_force, d_duration, d_t0, d_step);
   const auto phase = double_support_phase(model, data, leg_geometry(legs[0]), leg_geometry(legs[1]), frames,
                                           selectors, limits_of(limits), min_normal, leg_scale, basis_of(basis), tau,
                                           weights, given);
@@ -274,13 +290,13 @@ bp::object double_support_phase_py(const Model &model, Data &data, const bp::tup
   out["feet_above_ground"] = phase->feet_above_ground;
   out["reach"] = phase->reach;
   if (tangents.is_none()) return out;
-  out["d_actuators"] = phase->d_actuators;
-  out["d_joint_range"] = phase->d_joint_range;
-  out["d_back_support"] = phase->d_back_support;
-  out["d_front_support"] = phase->d_front_support;
-  out["d_feet_above_ground"] = phase->d_feet_above_ground;
-  out["d_reach"] = phase->d_reach;
-  tangent_entries(out, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
+  out["d_actuators"] = columns.expand(phase->d_actuators);
+  out["d_joint_range"] = columns.expand(phase->d_joint_range);
+  out["d_back_support"] = columns.expand(phase->d_back_support);
+  out["d_front_support"] = columns.expand(phase->d_front_support);
+  out["d_feet_above_ground"] = columns.expand(phase->d_feet_above_ground);
+  out["d_reach"] = columns.expand(phase->d_reach);
+  tangent_entries(out, columns, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
   return out;
 }
 

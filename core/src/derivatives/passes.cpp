@@ -2,9 +2,7 @@
 #include "biped_gaits/derivatives/passes.hpp"
 
 #include <Eigen/LU>
-#include <pinocchio/algorithm/center-of-mass.hpp>
 #include <pinocchio/algorithm/centroidal-derivatives.hpp>
-#include <pinocchio/algorithm/centroidal.hpp>
 #include <pinocchio/algorithm/frames-derivatives.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
@@ -81,10 +79,11 @@ MotionRecordArrays record_motion(const Model &model, Data &data, const Matrix &q
       out.momentum.row(2 * k + 1) = data.dhg.toVector().transpose();
       out.lever(k, 0) = data.com[0][0] - (*momentum_point)[0];
       out.lever(k, 1) = data.com[0][2] - (*momentum_point)[1];
-      out.centroidal_map.middleRows(k * 6, 6) = pinocchio::computeCentroidalMap(model, data, qk);
-      const auto &com = pinocchio::jacobianCenterOfMass(model, data, qk);
-      out.com_jacobian.row(2 * k) = com.row(0);
-      out.com_jacobian.row(2 * k + 1) = com.row(2);
+      // d(h_g dot)/da is the centroidal map A_g, and its linear rows over the mass are the centre of mass's
+      // Jacobian: the reference's computeCentroidalMap and jacobianCenterOfMass give them again (to 1e-16).
+      out.centroidal_map.middleRows(k * 6, 6) = partials[3];
+      out.com_jacobian.row(2 * k) = partials[3].row(0) / data.mass[0];
+      out.com_jacobian.row(2 * k + 1) = partials[3].row(2) / data.mass[0];
     }
   }
   return out;
