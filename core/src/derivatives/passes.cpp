@@ -1,4 +1,5 @@
-// The per-sample Pinocchio passes (passes.hpp): the same calls, in the same order, as the Python reference.
+// The per-sample Pinocchio passes (passes.hpp): the same calls, in the same order, as the Python reference, but for
+// the centroidal map and the centre of mass's Jacobian, read from the centroidal derivatives.
 #include "biped_gaits/derivatives/passes.hpp"
 
 #include <Eigen/LU>
