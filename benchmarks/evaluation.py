@@ -3,7 +3,8 @@
 For each gait of table3 at its headline speed, the point is an optimum (``optimize(..., starts=["kinematic"])``,
 about 15 s for the six gaits, or ``--points`` from an earlier ``--save``). Each evaluation is timed alone with
 ``time.process_time`` (CPU time: the machine may be shared) and the median of ``--repeats`` is printed, with the
-compiled core (``compiled``) and with the Python reference (``BIPED_GAITS_EVALUATION=python``):
+compiled core (``compiled``) and with the Python reference (``BIPED_GAITS_EVALUATION=python``), with numpy's BLAS
+on one thread as ``optimize`` runs it (else its idle threads' spinning counts in the CPU time):
 
 * ``values``: ``half_step(robot, gait, x, options)``;
 * ``tangents``: the same with ``tangents = diag(half_width)``, as ``GaitProblem.differentiate`` builds it;
@@ -33,6 +34,7 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+from threadpoolctl import threadpool_limits
 
 from biped_gaits import Biped, GaitProblem, load_robot, optimize
 from biped_gaits.motion import _core, compiled
@@ -148,4 +150,5 @@ def print_sample_split(robot: Biped, points: dict[int, np.ndarray], samples: lis
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    with threadpool_limits(limits=1, user_api="blas"):
+        sys.exit(main())

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from biped_gaits import InvalidInput, UnknownGait
-from biped_gaits.motion.gaits import half_step, layout
+from biped_gaits.motion.gaits import half_step, half_step_model, layout
 from biped_gaits.motion.polynomials import cubic, quartic
 from biped_gaits.options import GaitOptions
 from biped_gaits.solve.optimize import optimize
@@ -24,6 +24,17 @@ REFERENCE = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
 @pytest.mark.parametrize(("gait", "count"), [(1, 17), (2, 14), (3, 28), (4, 32), (5, 29), (6, 43)])
 def test_parameter_counts_are_those_of_table_2(table3, gait, count):
     assert layout(table3, gait, GaitOptions()).size == count
+
+
+def test_the_half_step_model_is_built_once_per_robot_gait_and_options(table3):
+    options, stretched = GaitOptions(), GaitOptions(joint_ranges=(("knee", 0.0, None),))
+    model = half_step_model(table3, 6, options)
+    assert half_step_model(table3, 6, GaitOptions()) is model
+    assert half_step_model(table3, 5, options) is not model
+    lower = half_step_model(table3, 6, stretched).plan.lower  # the knees' lower ends at 0
+    assert (lower <= model.plan.lower).all() and (lower < model.plan.lower).any()
+    with pytest.raises(ValueError, match="read-only"):
+        model.chart_selectors[0, 0] = 1.0
 
 
 def test_polynomials_meet_their_boundary_conditions():
