@@ -92,14 +92,15 @@ bp::dict phase_entries(const Vector &t, const Vector &weights, const Matrix &q, 
 }
 
 /// The tangents every phase's dict holds with derivatives, on all the parameters: the effort's gradient, the
-/// weights' and times' tangents, and those of q, v and the torques.
+/// weights' and times' tangents, those of the torques (N 6, n), and those of q and v at the phase's end (nv, n),
+/// the next phase's start (the samples' own are not needed on the Python side).
 void tangent_entries(bp::dict &out, const TangentColumns &columns, const Vector &effort, const Matrix &d_weights,
                      const Matrix &times, const Matrix &dq, const Matrix &dv, const Matrix &dtau) {
   out["effort"] = columns.expand(effort);
   out["d_weights"] = columns.expand(d_weights);
   out["times"] = columns.expand(times);
-  out["dq"] = columns.expand(dq);
-  out["dv"] = columns.expand(dv);
+  out["final_dq"] = columns.expand(Matrix(dq.bottomRows(kNv)));
+  out["final_dv"] = columns.expand(Matrix(dv.bottomRows(kNv)));
   out["dtau"] = columns.expand(dtau);
 }
 

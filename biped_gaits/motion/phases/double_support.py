@@ -217,10 +217,10 @@ def _compiled_phase(core: Any, robot: Biped, back: str, step: float, start: tupl
         constraints={name: out[name].reshape(n, -1) if name != "reach" else out[name].reshape(n) for name in names})
     if tangents is not None:
         width = len(tangents["duration"])
-        dq, dv = out["dq"].reshape(n, 9, width), out["dv"].reshape(n, 9, width)
         motion.jacobians = PhaseJacobians(
             {name: out[f"d_{name}"].reshape(n, -1, width) if name != "reach" else out["d_reach"].reshape(n, width)
              for name in names},
-            out["effort"].reshape(width), tangents["duration"], dq[-1], dv[-1], out["dtau"].reshape(n, 6, width),
+            out["effort"].reshape(width), tangents["duration"], out["final_dq"], out["final_dv"],
+            out["dtau"].reshape(n, 6, width),
             out["d_weights"].reshape(n, width), out["times"].reshape(n, width))
     return motion

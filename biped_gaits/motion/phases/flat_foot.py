@@ -180,9 +180,9 @@ def _compiled_phase(core: Any, robot: Biped, stance: str, start: tuple[np.ndarra
         swing_points=out["points"].reshape(n, 2, 2))
     if tangents is not None:
         width = len(tangents["duration"])
-        dq, dv = out["dq"].reshape(n, 9, width), out["dv"].reshape(n, 9, width)
         motion.jacobians = PhaseJacobians(
             {name: out[f"d_{name}"].reshape(n, -1, width) for name in ("actuators", "joint_range", "support", "zmp")},
-            out["effort"].reshape(width), tangents["duration"], dq[-1], dv[-1], out["dtau"].reshape(n, 6, width),
+            out["effort"].reshape(width), tangents["duration"], out["final_dq"], out["final_dv"],
+            out["dtau"].reshape(n, 6, width),
             out["d_weights"].reshape(n, width), out["times"].reshape(n, width), out["d_points"].reshape(n, 2, 2, width))
     return motion

@@ -266,11 +266,10 @@ def _compiled_phase(core: Any, robot: Biped, stance: str, start: tuple[np.ndarra
         swing_points=out["points"].reshape(n, 2, 2))
     if tangents is not None:
         width = len(tangents["t0"])
-        dq, dv = out["dq"].reshape(n, 9, width), out["dv"].reshape(n, 9, width)
         phase.jacobians = PhaseJacobians(
             {name: out[f"d_{name}"].reshape(n, width) if name in vectors else out[f"d_{name}"].reshape(n, -1, width)
              for name in names},
-            out["effort"].reshape(width), out["d_duration"].reshape(width), dq[-1], dv[-1],
+            out["effort"].reshape(width), out["d_duration"].reshape(width), out["final_dq"], out["final_dv"],
             out["dtau"].reshape(n, 6, width), out["d_weights"].reshape(n, width), out["times"].reshape(n, width),
             out["d_points"].reshape(n, 2, 2, width))
     return phase, duration
