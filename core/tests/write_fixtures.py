@@ -10,7 +10,8 @@ a name) then numbers, which ``core/tests/fixture.cpp`` reads back into the same 
   parent frame and placement;
 * ``armature``, ``effort``, ``velocity``, ``lower``, ``upper``: the model's vectors (nv), SI units;
 * ``left_toe``, ``left_heel``, ``right_toe``, ``right_heel``: frame indices; ``left_toe_chain``,
-  ``right_toe_chain``: the velocity indices of the revolute chain to the toe (``Biped.revolute_chain``);
+  ``right_toe_chain``, ``left_heel_chain``, ``right_heel_chain``: the velocity indices of the revolute chain to the
+  toe or heel (``Biped.revolute_chain``);
   ``left_leg``, ``right_leg``: the leg's geometry as the core reads it (``compiled.leg_geometry``), then its toe's
   and heel's distances ahead of and behind the ankle (``Leg.toe_length``, ``Leg.heel_length``), m;
 * ``check``: a state q, v, a (nv each) and the torques ``rnea`` gives there, by which the C++ side checks that its
@@ -71,6 +72,7 @@ def main() -> int:
         for side, leg in robot.legs.items():
             lines += [f"{side}_toe {leg.toe_frame}", f"{side}_heel {leg.heel_frame}",
                       f"{side}_toe_chain " + " ".join(str(i) for i in robot.revolute_chain(leg.toe_frame)[1]),
+                      f"{side}_heel_chain " + " ".join(str(i) for i in robot.revolute_chain(leg.heel_frame)[1]),
                       f"{side}_leg {numbers(np.concatenate([np.ravel(x) for x in compiled.leg_geometry(leg)]))} "
                       f"{numbers([leg.toe_length, leg.heel_length])}"]
         rng = np.random.default_rng(1)
