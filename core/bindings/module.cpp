@@ -2,13 +2,17 @@
 // eigenpy, the stack of Pinocchio's own bindings, so that a `pinocchio.Model` and `Data` cross unchanged.
 #include <optional>
 
+#include <malloc.h>
+
 #include <boost/python.hpp>
 #include <eigenpy/eigenpy.hpp>
 
 #include "biped_gaits/charts.hpp"
 #include "biped_gaits/constraints/clearance.hpp"
+#include "biped_gaits/derivatives/columns.hpp"
 #include "biped_gaits/phases/double_support.hpp"
 #include "biped_gaits/phases/flat_foot.hpp"
+#include "biped_gaits/floor.hpp"
 #include "biped_gaits/derivatives/held_state.hpp"
 #include "biped_gaits/transitions/impact.hpp"
 #include "biped_gaits/linear.hpp"
@@ -87,16 +91,23 @@ bp::dict phase_entries(const Vector &t, const Vector &weights, const Matrix &q, 
   return out;
 }
 
-/// The tangents every phase's dict holds with derivatives: the effort's gradient, the weights' and times'
-/// tangents, and those of q, v and the torques.
-void tangent_entries(bp::dict &out, const Vector &effort, const Matrix &d_weights, const Matrix &times,
-                     const Matrix &dq, const Matrix &dv, const Matrix &dtau) {
-  out["effort"] = effort;
-  out["d_weights"] = d_weights;
-  out["times"] = times;
-  out["dq"] = dq;
-  out["dv"] = dv;
-  out["dtau"] = dtau;
+/// The tangents every phase's dict holds with derivatives, on all the parameters: the effort's gradient, the
+/// weights' and times' tangents, those of the torques (N 6, n), and those of q and v at the phase's end (nv, n),
+/// the next phase's start (the samples' own are not needed on the Python side).
+void tangent_entries(bp::dict &out, const TangentColumns &columns, const Vector &effort, const Matrix &d_weights,
+                     const Matrix &times, const Matrix &dq, const Matrix &dv, const Matrix &dtau) {
+  out["effort"] = columns.expand(effort);
+  out["d_weights"] = columns.expand(d_weights);
+  out["times"] = columns.expand(times);
+  out["final_dq"] = columns.expand(Matrix(dq.bottomRows(kNv)));
+  out["final_dv"] = columns.expand(Matrix(dv.bottomRows(kNv)));
+  out["dtau"] = columns.expand(dtau);
+}
+
+/// The phase's tangents on the parameters it depends on (columns.hpp): the seeds compressed in place.
+template <typename... Seeds>
+void compress(const TangentColumns &columns, Seeds &...seeds) {
+  ((seeds = columns.compress(seeds)), ...);
 }
 
 bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::object &stance, const bp::tuple &toe,
@@ -126,6 +137,8 @@ bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::objec
     given.d_initial_rate = &d_initial_rate;
     given.d_t0 = &d_t0;
   }
+  const TangentColumns columns({&d_start_q, &d_start_v, &d_end_path, &d_end_slope}, {&d_initial_rate, &d_t0});
+  if (!tangents.is_none()) compress(columns, d_start_q, d_start_v, d_end_path, d_end_slope, d_initial_rate, d_t0);
   const auto phase = toe_rotation_phase(model, data, leg_geometry(stance), frames, selectors, limits_of(limits),
                                         bp::extract<double>(settings[0]), bp::extract<double>(settings[1]),
                                         bp::extract<double>(settings[2]), basis_of(basis), steps, given);
@@ -141,15 +154,16 @@ bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::objec
   out["path_inertia"] = phase->path_inertia;
   out["path_momentum"] = phase->path_momentum;
   if (tangents.is_none()) return out;
-  out["d_actuators"] = phase->d_actuators;
-  out["d_joint_range"] = phase->d_joint_range;
-  out["d_support"] = phase->d_support;
-  out["d_heel_above_ground"] = phase->d_heel_above_ground;
-  out["d_path_inertia"] = phase->d_path_inertia;
-  out["d_path_momentum"] = phase->d_path_momentum;
-  out["d_duration"] = phase->d_duration;
-  tangent_entries(out, phase->effort, phase->d_weights, phase->times, phase->dq, phase->dv, phase->dynamics.dtau);
-  out["d_points"] = phase->d_points;
+  out["d_actuators"] = columns.expand(phase->d_actuators);
+  out["d_joint_range"] = columns.expand(phase->d_joint_range);
+  out["d_support"] = columns.expand(phase->d_support);
+  out["d_heel_above_ground"] = columns.expand(phase->d_heel_above_ground);
+  out["d_path_inertia"] = columns.expand(phase->d_path_inertia);
+  out["d_path_momentum"] = columns.expand(phase->d_path_momentum);
+  out["d_duration"] = columns.expand(phase->d_duration);
+  tangent_entries(out, columns, phase->effort, phase->d_weights, phase->times, phase->dq, phase->dv,
+                  phase->dynamics.dtau);
+  out["d_points"] = columns.expand(phase->d_points);
   return out;
 }
 
@@ -202,6 +216,8 @@ bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &
     given.d_duration = &d_duration;
     given.d_t0 = &d_t0;
   }
+  const TangentColumns columns({&d_start_q, &d_start_v, &d_middle, &d_end_q, &d_end_v}, {&d_duration, &d_t0});
+  if (!tangents.is_none()) compress(columns, d_start_q, d_start_v, d_middle, d_end_q, d_end_v, d_duration, d_t0);
   const auto phase = flat_foot_phase(model, data, leg_geometry(stance),
                                      {toe, integers(toe_chain), toe_x, integers(swing)}, heel_length,
                                      limits_of(limits), min_normal, basis_of(basis), tau, weights, given);
@@ -216,12 +232,12 @@ bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &
   out["support"] = phase->support;
   out["zmp"] = phase->zmp;
   if (tangents.is_none()) return out;
-  out["d_actuators"] = phase->d_actuators;
-  out["d_joint_range"] = phase->d_joint_range;
-  out["d_support"] = phase->d_support;
-  out["d_zmp"] = phase->d_zmp;
-  tangent_entries(out, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
-  out["d_points"] = s.dpoints;
+  out["d_actuators"] = columns.expand(phase->d_actuators);
+  out["d_joint_range"] = columns.expand(phase->d_joint_range);
+  out["d_support"] = columns.expand(phase->d_support);
+  out["d_zmp"] = columns.expand(phase->d_zmp);
+  tangent_entries(out, columns, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
+  out["d_points"] = columns.expand(s.dpoints);
   return out;
 }
 
@@ -256,6 +272,10 @@ bp::object double_support_phase_py(const Model &model, Data &data, const bp::tup
     given.d_step = &d_step;
     given.d_front_force = &d_front_force;
   }
+  const TangentColumns columns({&d_start_q, &d_start_v, &d_end_chart, &d_end_rates, &d_front_force},
+                               {&d_duration, &d_t0, &d_step});
+  if (!tangents.is_none())
+    compress(columns, d_start_q, d_start_v, d_end_chart, d_end_rates, d_front_force, d_duration, d_t0, d_step);
   const auto phase = double_support_phase(model, data, leg_geometry(legs[0]), leg_geometry(legs[1]), frames,
                                           selectors, limits_of(limits), min_normal, leg_scale, basis_of(basis), tau,
                                           weights, given);
@@ -271,13 +291,13 @@ bp::object double_support_phase_py(const Model &model, Data &data, const bp::tup
   out["feet_above_ground"] = phase->feet_above_ground;
   out["reach"] = phase->reach;
   if (tangents.is_none()) return out;
-  out["d_actuators"] = phase->d_actuators;
-  out["d_joint_range"] = phase->d_joint_range;
-  out["d_back_support"] = phase->d_back_support;
-  out["d_front_support"] = phase->d_front_support;
-  out["d_feet_above_ground"] = phase->d_feet_above_ground;
-  out["d_reach"] = phase->d_reach;
-  tangent_entries(out, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
+  out["d_actuators"] = columns.expand(phase->d_actuators);
+  out["d_joint_range"] = columns.expand(phase->d_joint_range);
+  out["d_back_support"] = columns.expand(phase->d_back_support);
+  out["d_front_support"] = columns.expand(phase->d_front_support);
+  out["d_feet_above_ground"] = columns.expand(phase->d_feet_above_ground);
+  out["d_reach"] = columns.expand(phase->d_reach);
+  tangent_entries(out, columns, phase->effort, phase->d_weights, phase->times, s.dq, s.dv, s.dtau);
   return out;
 }
 
@@ -303,6 +323,11 @@ bp::object held_velocity_py(const Model &model, Data &data, const bp::object &fr
   return bp::object(*v);
 }
 
+double floor_py(const Model &model, Data &data, const bp::object &feet, const Matrix &q, const Matrix &v,
+                const Matrix &a, int repeats) {
+  return floor_seconds(model, data, integers(feet), q, v, a, repeats);
+}
+
 }  // namespace
 
 /// An exactly singular system raises numpy.linalg.LinAlgError, as the reference's numpy.linalg.solve does.
@@ -311,7 +336,19 @@ void raise_linalg_error(const SingularSystem &error) {
   PyErr_SetString(bp::object(linalg.attr("LinAlgError")).ptr(), error.what());
 }
 
+/// Keep the evaluation's arrays on the heap. Its tangents are (N nv, n) arrays of up to a few hundred kB, made
+/// and freed at every call (the core's, and numpy's copies of them): by default glibc maps such blocks afresh and
+/// returns the heap's freed top to the system, and every call faulted its pages in again, a quarter of an
+/// evaluation's time (gait 6, perf). Blocks above 64 MB are still mapped, and a free top above 256 MB returned.
+void keep_arrays_on_the_heap() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 BOOST_PYTHON_MODULE(_core) {
+  keep_arrays_on_the_heap();
   eigenpy::enableEigenPy();
   bp::register_exception_translator<SingularSystem>(&raise_linalg_error);
   bp::import("pinocchio");  // registers the converters of Model and Data
@@ -349,6 +386,10 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("heel_length"), bp::arg("swing"), bp::arg("limits"), bp::arg("min_normal"), bp::arg("basis"),
            bp::arg("tau"), bp::arg("weights"), bp::arg("boundary"), bp::arg("tangents")),
           "phases.flat_foot as a dict of arrays; None where a sample's held system is singular.");
+  bp::def("floor", &floor_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("feet"), bp::arg("q"), bp::arg("v"), bp::arg("a"),
+           bp::arg("repeats")),
+          "Pinocchio's floor at the states (rows of q, v, a) in a C++ loop: the median CPU s of a pass (floor.hpp).");
   bp::def("double_support_phase", &double_support_phase_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("legs"), bp::arg("contacts"), bp::arg("selectors"),
            bp::arg("limits"), bp::arg("min_normal"), bp::arg("leg_scale"), bp::arg("basis"), bp::arg("tau"),

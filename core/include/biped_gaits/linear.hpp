@@ -16,7 +16,8 @@ struct SingularSystem : std::runtime_error {
 };
 
 /// Whether an LU factorization has a zero pivot: the system is exactly singular (LAPACK's info > 0).
-inline bool singular(const Eigen::PartialPivLU<Matrix> &lu) {
+template <typename Factored>
+bool singular(const Eigen::PartialPivLU<Factored> &lu) {
   return (lu.matrixLU().diagonal().array() == 0.0).any();
 }
 
@@ -26,6 +27,19 @@ Matrix solve(const Eigen::MatrixBase<Square> &matrix, const Eigen::MatrixBase<Rh
   const Eigen::PartialPivLU<Matrix> lu(matrix);
   if (singular(lu)) throw SingularSystem();
   return lu.solve(rhs);
+}
+
+/// out = matrix^-1 rhs for a fixed-size N x N system and n columns (N, n): the inverse by LU with partial
+/// pivoting, then a coefficient-based product (cheaper than n solves for n > N): no heap allocation. Throws
+/// SingularSystem on a zero pivot.
+template <int N, typename Rhs, typename Out>
+void solve_into(const Eigen::Matrix<double, N, N> &matrix, const Eigen::MatrixBase<Rhs> &rhs,
+                const Eigen::MatrixBase<Out> &out) {
+  const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu(matrix);
+  if (singular(lu)) throw SingularSystem();
+  const Eigen::Matrix<double, N, N> inverse = lu.inverse();
+  auto &result = const_cast<Eigen::MatrixBase<Out> &>(out);  // Eigen's idiom for writable block arguments
+  result.noalias() = inverse.lazyProduct(rhs);
 }
 
 }  // namespace biped_gaits
