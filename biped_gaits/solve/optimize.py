@@ -401,6 +401,8 @@ def _prepared(problem: GaitProblem, robot: Biped, name: str, settings: _Settings
         stages = [GaitProblem(robot, problem.gait, problem.speed, options)
                   for options in portfolio.knee_homotopy(problem)]
         return _chain(stages, stages[0].initial_guess(), name, settings)
+    if name in portfolio.NEIGHBOUR_SPEEDS:
+        return _continued_in_speed(problem, robot, name, settings)
     assert name == "flat_foot"
     if flat_parameters is not None:
         return _attempt(problem, problem.scaled(portfolio.embed_flat_foot(problem, flat_parameters)), name, settings)
@@ -410,6 +412,30 @@ def _prepared(problem: GaitProblem, robot: Biped, name: str, settings: _Settings
     embedded = portfolio.embed_flat_foot(problem, flat_problem.parameters(flat.y))
     attempt = _attempt(problem, problem.scaled(embedded), name, settings)
     return _added(attempt, flat)
+
+
+def _continued_in_speed(problem: GaitProblem, robot: Biped, name: str, settings: _Settings) -> Attempt:
+    """A continuation in speed (``name``: ``slower``, ``faster``): from the optima at a neighbouring speed.
+
+    The gait is solved first at ``starts.NEIGHBOUR_SPEEDS[name]`` times the speed (m/s), from the first
+    ``DEFAULT_STARTS`` starts of ``starts.ordered`` there (each as ``_from_start``, unrefined, posting nothing to
+    the progress board: its costs are another speed's), then at the speed from each optimum found there. Returns
+    the cheapest of those solves, with every stage's iterations, evaluations and time; without an optimum at the
+    neighbouring speed, ``failed``, saying so.
+    """
+    share = portfolio.NEIGHBOUR_SPEEDS[name]
+    neighbour = GaitProblem(robot, problem.gait, share * problem.speed, problem.options)
+    unposted = replace(settings, board=None)
+    found = [_from_start(neighbour, robot, first, unposted)
+             for first in portfolio.ordered(neighbour)[:DEFAULT_STARTS]]
+    continued = [_attempt(problem, np.clip(problem.scaled(neighbour.parameters(a.y)), -1.0, 1.0), name, settings)
+                 for a in found if a.status == "optimal"]
+    last = _best(continued) if continued else Attempt(
+        name, settings.solver, "failed", f"no start ended optimal at {neighbour.speed:g} m/s ({share:g} times the "
+        f"speed) to continue from", np.clip(problem.initial_guess(), -1.0, 1.0), math.inf, violation=math.inf)
+    for attempt in [*found, *(a for a in continued if a is not last)]:
+        last = _added(last, attempt)
+    return last
 
 
 def _chain(stages: list[GaitProblem], y0: np.ndarray, name: str, settings: _Settings) -> Attempt:
@@ -538,15 +564,16 @@ def optimize(
         if unknown or not chosen:
             raise InvalidInput(f"starts {starts!r}: give a number, or names from {', '.join(portfolio.PORTFOLIO)}")
         names += [name for name in chosen if portfolio.applicable(problem, name)]
+    elif starts is None:
+        names = names or portfolio.default(problem)
     else:
-        count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
-        if isinstance(count, bool) or count < 1:
+        if isinstance(starts, bool) or starts < 1:
             raise InvalidInput(f"starts {starts!r}: give a positive number of starts")
         available = names + portfolio.ordered(problem)
-        if count > len(available):
-            warnings.warn(f"starts {count}: gait {gait} has {len(available)} starts; all {len(available)} are tried",
+        if starts > len(available):
+            warnings.warn(f"starts {starts}: gait {gait} has {len(available)} starts; all {len(available)} are tried",
                           BipedGaitsWarning, stacklevel=2)
-        names = available[:count]
+        names = available[:starts]
     if not names:
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     board = Board([*names, REFINEMENT], progress) if progress else None

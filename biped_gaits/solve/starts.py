@@ -16,11 +16,19 @@ the cheapest optimum:
     ``problem.kinematic_guess`` (``KinematicShape()``).
 ``long_step``, ``bent_knees``, ``long_toe``
     kinematic guesses of other shapes: a step of 0.9 leg lengths; knees bent 0.3 rad; a toe rotation of 30 %.
+``slower``, ``faster``
+    continuation in speed: the same gait at ``NEIGHBOUR_SPEEDS`` times the speed (0.8, 1.2), solved from the first
+    ``DEFAULT_STARTS`` starts of ``ordered`` there, and each optimum found there solved again at the speed.
 
 The order (``ORDER``) is measured (``python benchmarks/starts.py``, every start alone on 18 cases of the three
 robots): the flat-foot gaits reach their best from the homotopy, the toe-rotation gaits from the flat-foot
 embedding or the kinematic guess, whichever; the toe gaits' homotopy reaches the same optima as those two but
 slowly at low speeds (table3's gait 4 at 0.4 m/s: 500 iterations, the embedding 111).
+
+``optimize``'s default (``default``) is the first ``DEFAULT_STARTS`` of ``ordered`` and the two continuations in
+speed, which are in no ``ORDER``: ``starts=N`` tries the first N of ``ordered`` alone (``starts=DEFAULT_STARTS``: the
+default of the releases before issue 39), and a sweep, which continues in speed itself, runs the starts of
+``ordered`` alone.
 """
 
 from __future__ import annotations
@@ -32,10 +40,10 @@ import numpy as np
 
 from ..motion import charts
 from ..motion.gaits import GAITS, STANCE, half_step
-from ..options import GaitOptions
+from ..options import DEFAULT_STARTS, GaitOptions
 from .problem import GaitProblem, KinematicShape
 
-PORTFOLIO = ("flat_foot", "homotopy", "kinematic", "long_step", "bent_knees", "long_toe")
+PORTFOLIO = ("flat_foot", "homotopy", "kinematic", "long_step", "bent_knees", "long_toe", "slower", "faster")
 """Every start by name."""
 ORDER = {"without_toe_rotation": ("homotopy", "kinematic", "long_step", "bent_knees"),
          "with_toe_rotation": ("flat_foot", "kinematic", "homotopy", "long_step", "long_toe", "bent_knees")}
@@ -43,6 +51,8 @@ ORDER = {"without_toe_rotation": ("homotopy", "kinematic", "long_step", "bent_kn
 SHAPES = {"kinematic": KinematicShape(), "bent_knees": KinematicShape(knee=0.3),
           "long_step": KinematicShape(step=0.9), "long_toe": KinematicShape(toe_share=0.3)}
 """The kinematic starts of ``PORTFOLIO``."""
+NEIGHBOUR_SPEEDS = {"slower": 0.8, "faster": 1.2}
+"""The continuations in speed: the share of the speed at which each solves the gait first."""
 FLAT_FOOT_GAIT = {4: 1, 5: 2, 6: 3}
 """The gait without the toe rotation of each toe-rotation gait (Table 1)."""
 EMBEDDED_ROTATIONS = ((0.01, 1e-3), (0.003, 1e-4))
@@ -62,8 +72,15 @@ def ordered(problem: GaitProblem) -> list[str]:
     return [name for name in ORDER[kind] if applicable(problem, name)]
 
 
+def default(problem: GaitProblem) -> list[str]:
+    """``optimize``'s default starts: the first ``DEFAULT_STARTS`` of ``ordered``, then the speed continuations."""
+    return [*ordered(problem)[:DEFAULT_STARTS], *NEIGHBOUR_SPEEDS]
+
+
 def applicable(problem: GaitProblem, name: str) -> bool:
     """Whether the start ``name`` differs from the others for this gait and robot."""
+    if name in NEIGHBOUR_SPEEDS:
+        return True
     if name == "homotopy":
         return problem.robot.knee_floor > 0.0
     if name in ("flat_foot", "long_toe"):
