@@ -18,7 +18,8 @@ the cheapest optimum:
     kinematic guesses of other shapes: a step of 0.9 leg lengths; knees bent 0.3 rad; a toe rotation of 30 %.
 ``slower``, ``faster``
     continuation in speed: the same gait at ``NEIGHBOUR_SPEEDS`` times the speed (0.8, 1.2), solved from the first
-    ``DEFAULT_STARTS`` starts of ``ordered`` there, and each optimum found there solved again at the speed.
+    ``DEFAULT_STARTS`` starts of ``ordered`` there, and each optimum found there solved again at the speed (none
+    where that speed is above the gait's ``fastest_bound``).
 
 The order (``ORDER``) is measured (``python benchmarks/starts.py``, every start alone on 18 cases of the three
 robots): the flat-foot gaits reach their best from the homotopy, the toe-rotation gaits from the flat-foot
@@ -41,7 +42,7 @@ import numpy as np
 from ..motion import charts
 from ..motion.gaits import GAITS, STANCE, half_step
 from ..options import DEFAULT_STARTS, GaitOptions
-from .problem import GaitProblem, KinematicShape
+from .problem import GaitProblem, KinematicShape, fastest_bound
 
 PORTFOLIO = ("flat_foot", "homotopy", "kinematic", "long_step", "bent_knees", "long_toe", "slower", "faster")
 """Every start by name."""
@@ -80,7 +81,7 @@ def default(problem: GaitProblem) -> list[str]:
 def applicable(problem: GaitProblem, name: str) -> bool:
     """Whether the start ``name`` differs from the others for this gait and robot."""
     if name in NEIGHBOUR_SPEEDS:
-        return True
+        return NEIGHBOUR_SPEEDS[name] * problem.speed <= fastest_bound(problem.robot, problem.gait, problem.options)[0]
     if name == "homotopy":
         return problem.robot.knee_floor > 0.0
     if name in ("flat_foot", "long_toe"):
