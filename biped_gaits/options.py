@@ -13,7 +13,11 @@ JointRange = tuple[str, float | None, float | None]
 """``(joint, lower, upper)``, rad: a URDF joint name or a role (``hip``, ``knee``, ``ankle``: both legs); a
 ``None`` end keeps the URDF's."""
 DEFAULT_STARTS = 2
-"""How many starts ``optimize`` tries by default (the first of ``biped_gaits.solve.starts.ordered``)."""
+"""How many of the starts of ``biped_gaits.solve.starts.ordered`` ``optimize`` tries by default (the first), beside
+the continuations in speed (``NEIGHBOUR_SPEEDS``)."""
+NEIGHBOUR_SPEEDS = {"slower": 0.8, "faster": 1.2}
+"""The continuations in speed that ``optimize`` tries by default (``biped_gaits.solve.starts``): by start name, the
+share of the speed at which each solves the gait first, to solve it again at the speed from the optima found there."""
 WORKER_TIMEOUT = 60.0
 """s, how long a sweep on a Dask cluster waits while the cluster has no worker before it stops (``sweep``'s
 ``worker_timeout``, ``--worker-timeout``)."""

@@ -7,13 +7,17 @@ import pytest
 
 from biped_gaits import optimize
 from biped_gaits.errors import InvalidInput
-from biped_gaits.solve.problem import GaitProblem, KinematicShape
+from biped_gaits.options import DEFAULT_STARTS, GaitOptions
+from biped_gaits.solve.problem import GaitProblem, KinematicShape, fastest_bound
 from biped_gaits.solve.starts import (
     EMBEDDED_ROTATIONS,
     FLAT_FOOT_GAIT,
+    applicable,
+    default,
     embed_flat_foot,
     embedded_rotation,
     knee_homotopy,
+    ordered,
 )
 
 WALL_TIME_TOLERANCE = 0.05
@@ -143,3 +147,37 @@ def test_unknown_starts_are_bad_input(table3):
         optimize(table3, 1, 0.5, starts=["sideways"])
     with pytest.raises(InvalidInput, match="positive"):
         optimize(table3, 1, 0.5, starts=0)
+
+
+@pytest.mark.parametrize("gait", [1, 4])
+def test_the_default_is_the_first_ordered_starts_and_the_continuations_in_speed(table3, gait):
+    problem = GaitProblem(table3, gait, 1.0)
+    assert default(problem) == [*ordered(problem)[:DEFAULT_STARTS], "slower", "faster"]
+    assert not {"slower", "faster"} & set(ordered(problem))  # starts=N: the first N of ordered alone
+
+
+def test_no_continuation_from_a_speed_the_gait_cannot_reach(table3):
+    fastest = fastest_bound(table3, 1, GaitOptions())[0]
+    near = GaitProblem(table3, 1, 0.9 * fastest)
+    assert applicable(near, "slower") and not applicable(near, "faster")
+    assert applicable(GaitProblem(table3, 1, 0.8 * fastest), "faster")
+
+
+def test_a_continuation_in_speed_solves_the_slower_speed_then_the_speed_from_its_optima(table3):
+    """Gait 2 at 0.4 m/s, whose starts all reach one optimum: from 0.32 m/s's optima the same, and the attempt
+    counts the slower speed's solves too."""
+    continued = optimize(table3, 2, 0.4, starts=["slower"], output_samples=5, workers=1)
+    slower = optimize(table3, 2, 0.32, starts=DEFAULT_STARTS, output_samples=5, workers=1)
+    from_there = optimize(table3, 2, 0.4, start=slower.parameters, output_samples=5, workers=1)
+    assert continued.optimal and continued.solver["start"] == "slower"
+    assert continued.cost == pytest.approx(from_there.cost, rel=1e-3)
+    attempt = continued.solver["attempts"][0]
+    assert attempt["iterations"] > from_there.solver["attempts"][0]["iterations"]
+    assert attempt["time_s"] <= continued.solver["time_s"]
+
+
+def test_a_continuation_without_an_optimum_at_its_speed_fails_saying_so(table3):
+    result = optimize(table3, 1, 0.5, starts=["slower"], max_iter=3, output_samples=5, workers=1)
+    attempt = result.solver["attempts"][0]
+    assert result.status != "optimal" and attempt["status"] == "failed" and attempt["cost"] is None
+    assert "no start ended optimal at 0.4 m/s (0.8 times the speed)" in result.message

@@ -8,7 +8,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 from ..errors import InvalidInput
-from ..options import DEFAULT_STARTS, GaitOptions, option_name
+from ..options import DEFAULT_STARTS, NEIGHBOUR_SPEEDS, GaitOptions, option_name
 from .common import (
     EXIT_NOT_OPTIMAL,
     Commands,
@@ -36,9 +36,12 @@ def add(commands: Commands) -> None:
         formatter_class=HelpFormatter)
     add_problem_options(command, _gait_and_speed)
     command.add_argument("--out", help="result file (default ROBOT_gaitG_SPEED.json)")
-    command.add_argument("--starts", type=int, default=DEFAULT_STARTS, metavar="N",
+    shares = " and ".join(f"{share:g}" for share in NEIGHBOUR_SPEEDS.values())
+    command.add_argument("--starts", type=int, metavar="N",
                          help="try the first N starts of biped_gaits.solve.starts.ordered (the knee homotopy, the "
-                              "flat-foot embedding, kinematic guesses) and keep the cheapest optimum")
+                              "flat-foot embedding, kinematic guesses) and keep the cheapest optimum (default: the "
+                              f"first {DEFAULT_STARTS} and the continuations from the optima at {shares} times the "
+                              f"speed; --starts {DEFAULT_STARTS}: those {DEFAULT_STARTS} alone)")
     command.add_argument("--workers", type=int, metavar="N",
                          help="processes the starts run on side by side (default: one per start, up to the cores; "
                               "1: in turn)")
@@ -66,7 +69,7 @@ def run(arguments: argparse.Namespace) -> int:
 
     checked_gait(arguments.gait)
     checked_speed(arguments.speed)
-    if arguments.starts < 1:
+    if arguments.starts is not None and arguments.starts < 1:
         raise InvalidInput(f"--starts {arguments.starts}: give at least 1 start")
     options = problem_options(arguments)
     checked_workers(arguments.workers)

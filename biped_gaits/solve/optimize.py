@@ -493,8 +493,10 @@ def optimize(
         start: parameter vector to start from (for instance a solved neighbour's ``parameters``), tried first.
         starts: which starts to try, the cheapest optimum kept: a number N, the first N of
             ``biped_gaits.solve.starts.ordered(problem)`` (after ``start`` when one is given), or names from
-            ``biped_gaits.solve.starts.PORTFOLIO``. Default ``DEFAULT_STARTS``, or 1 (``start`` alone) when a start is
-            given.
+            ``biped_gaits.solve.starts.PORTFOLIO``. Default: ``start`` alone when one is given, else
+            ``biped_gaits.solve.starts.default(problem)``, the first ``DEFAULT_STARTS`` of ``ordered`` and the
+            continuations in speed (``NEIGHBOUR_SPEEDS``: the gait solved at 0.8 and 1.2 times the speed first);
+            ``starts=DEFAULT_STARTS`` is the default of the releases before them.
         output_samples: evenly spaced samples per phase written to the result (the constraint grid is
             ``options.samples``).
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).

@@ -41,7 +41,7 @@ import numpy as np
 
 from ..motion import charts
 from ..motion.gaits import GAITS, STANCE, half_step
-from ..options import DEFAULT_STARTS, GaitOptions
+from ..options import DEFAULT_STARTS, NEIGHBOUR_SPEEDS, GaitOptions
 from .problem import GaitProblem, KinematicShape, fastest_bound
 
 PORTFOLIO = ("flat_foot", "homotopy", "kinematic", "long_step", "bent_knees", "long_toe", "slower", "faster")
@@ -52,8 +52,6 @@ ORDER = {"without_toe_rotation": ("homotopy", "kinematic", "long_step", "bent_kn
 SHAPES = {"kinematic": KinematicShape(), "bent_knees": KinematicShape(knee=0.3),
           "long_step": KinematicShape(step=0.9), "long_toe": KinematicShape(toe_share=0.3)}
 """The kinematic starts of ``PORTFOLIO``."""
-NEIGHBOUR_SPEEDS = {"slower": 0.8, "faster": 1.2}
-"""The continuations in speed: the share of the speed at which each solves the gait first."""
 FLAT_FOOT_GAIT = {4: 1, 5: 2, 6: 3}
 """The gait without the toe rotation of each toe-rotation gait (Table 1)."""
 EMBEDDED_ROTATIONS = ((0.01, 1e-3), (0.003, 1e-4))
