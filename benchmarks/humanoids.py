@@ -11,11 +11,13 @@ constraint on those samples); a case that is not optimal shows its status messag
 markdown row per case as it ends, then the count of optimal cases and the total wall time.
 
 With --trust, each case is also solved from other starts, to know how far the default is from the best known
-optimum on robots it was not tuned to: with ``starts=4``, and by continuation from each neighbouring speed
-(−0.1, −0.05, +0.05, +0.1 m/s: the neighbour solved by default, then the case re-solved from its parameters).
-A second table gives every case's costs, the best, and the default's cost over the best; the last line counts
-the cases where the default is more than 0.5 % dearer than the best, or not optimal where another start found
-an optimum. About 14 solves a case: an hour or more for the six robots.
+optimum on robots it was not tuned to: with the default of the releases before the continuations in speed
+(``starts=DEFAULT_STARTS``: the first two starts alone), with ``starts=4``, and by continuation from each
+neighbouring speed (−0.1, −0.05, +0.05, +0.1 m/s: the neighbour solved by default, then the case re-solved from
+its parameters). A second table gives every case's costs, the best, the default's cost over the best, and the
+time of the default call beside the earlier default's (``solver.time_s``, the same process, one after the
+other); the last line counts the cases where the default is more than 0.5 % dearer than the best, or not optimal
+where another start found an optimum. About 15 solves a case: hours for the six robots.
 """
 
 import argparse
@@ -28,6 +30,7 @@ from pathlib import Path
 from biped_gaits import load_robot
 from biped_gaits.audit.verify import check_result
 from biped_gaits.errors import BipedGaitsWarning
+from biped_gaits.options import DEFAULT_STARTS
 from biped_gaits.reduction.pipeline import reduce
 from biped_gaits.solve.optimize import optimize
 
@@ -42,7 +45,7 @@ CHECK_SAMPLES = 200
 NEIGHBOURS = (-0.1, -0.05, 0.05, 0.1)
 """The speed offsets (m/s) of the neighbours that --trust continues from."""
 MORE_STARTS = 4
-"""The number of starts of --trust's second solve (the default tries ``DEFAULT_STARTS``)."""
+"""The number of starts of --trust's third solve: the first four of ``ordered``, without the continuations."""
 DEARER = 1.005
 """A default cost above this many times the best known counts as a miss."""
 
@@ -60,6 +63,7 @@ def trust_row(name: str, robot, gait: int, speed: float, default, solved: dict) 
     def cost(result) -> float:
         return result.cost if result is not None and result.optimal else math.inf
 
+    earlier = optimize(robot, gait, speed, starts=DEFAULT_STARTS, workers=arguments.workers)
     more = optimize(robot, gait, speed, starts=MORE_STARTS, workers=arguments.workers)
     continued = []
     for offset in NEIGHBOURS:
@@ -68,13 +72,13 @@ def trust_row(name: str, robot, gait: int, speed: float, default, solved: dict) 
         start = None if neighbour is None else neighbour.parameters
         continued.append(None if start is None else optimize(robot, gait, speed, start=start,
                                                              workers=arguments.workers))
-    best = min(cost(r) for r in (default, more, *continued))
+    solves = (default, earlier, more, *continued)
+    best = min(cost(r) for r in solves)
     ratio = cost(default) / best if math.isfinite(best) else math.nan
     miss = math.isfinite(best) and not ratio <= DEARER
-    cells = " | ".join(f"{cost(r):.1f}" if math.isfinite(cost(r)) else (r.status if r else "—")
-                       for r in (default, more, *continued))
+    cells = " | ".join(f"{cost(r):.1f}" if math.isfinite(cost(r)) else (r.status if r else "—") for r in solves)
     return (f"| {name} | {gait} | {speed:.2f} | {cells} | {best:.1f} | {ratio:.4f} | "
-            f"{default.solver['time_s']:.1f} |"), miss
+            f"{default.solver['time_s']:.1f} | {earlier.solver['time_s']:.1f} |"), miss
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 parser.add_argument("--robots", default=",".join(ROBOTS), help="comma-separated names of ROBOTS")
@@ -124,9 +128,9 @@ for name in arguments.robots.split(","):
 print(f"\n{optimal} of {cases} cases optimal; {time.perf_counter() - begin:.0f} s in all; reduced robots in {folder}")
 if arguments.trust:
     offsets = " | ".join(f"from {o:+.2f}" for o in NEIGHBOURS)
-    print(f"\n| robot | gait | speed m/s | default | starts={MORE_STARTS} | {offsets} | best | default / best | "
-          "default s |")
-    print("|---|---|---|---|---|" + "---|" * len(NEIGHBOURS) + "---|---|---|")
+    print(f"\n| robot | gait | speed m/s | default | starts={DEFAULT_STARTS} | starts={MORE_STARTS} | {offsets} | "
+          f"best | default / best | default s | starts={DEFAULT_STARTS} s |")
+    print("|---|---|---|---|---|---|" + "---|" * len(NEIGHBOURS) + "---|---|---|---|")
     print("\n".join(trust_rows))
     print(f"\n{misses} of {cases} cases: the default more than {100 * (DEARER - 1):.1f} % dearer than the best known, "
           "or not optimal where another start found an optimum")

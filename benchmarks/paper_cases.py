@@ -1,9 +1,10 @@
 """Solve the paper's reference cases on table3 and print cost, duration, step, iterations and wall time.
 
 usage: python benchmarks/paper_cases.py [--solver optim|slsqp] [--save DIR] [--workers N]
-The calls are the default ones (two starts, side by side on two processes where two cores are free; --workers 1:
-in turn); "iter" and "nfev" count the kept start's solve and its refinement, "all nfev" every start's evaluations
-too, "time s" is ``solver.time_s`` (the whole call), and the last line their median. With --save, writes each
+The calls are the default ones (four starts: two and the continuations in speed, side by side on two processes
+where two cores are free; --workers 1: in turn); "iter" and "nfev" count the kept start's solve and its
+refinement, "all nfev" every start's evaluations too, "time s" is ``solver.time_s`` (the whole call), and the last
+line their median. With --save, writes each
 result with 210 samples per phase (the optimization grid's 20 points are every 11th sample), as the test data
 that tests/test_gaits.py re-checks from the file alone.
 """

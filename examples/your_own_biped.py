@@ -59,8 +59,9 @@ leg = robot.legs["left"]
 print(f"loaded {robot.name}: {robot.mass:.1f} kg, leg length {robot.leg_length:.3f} m, toe {leg.toe_length:.3f} m "
       f"ahead of and heel {leg.heel_length:.3f} m behind the ankle, {leg.ankle_height:.3f} m above the sole")
 
-# 4. Optimize gait 1 (flat-foot single support, instantaneous double support) at 0.5 m/s (two starts, the cheaper
-#    optimum kept; the constraints then refined until they hold between the grid points too).
+# 4. Optimize gait 1 (flat-foot single support, instantaneous double support) at 0.5 m/s (four starts, two of them
+#    continuations from 0.4 and 0.6 m/s, the cheapest optimum kept; the constraints then refined until they hold
+#    between the grid points too).
 result = optimize(robot, 1, 0.5, output_samples=50)
 print(f"gait 1 at 0.5 m/s: {result.status}, cost {result.cost:.1f} N² m s, step {result.step_length:.3f} m, "
       f"half step {result.duration:.3f} s, solved in {result.solver['time_s']:.1f} s")
