@@ -24,7 +24,7 @@ from .explanations import explain_problem
 from .forks import checked_workers, default_workers, run_all
 from .live import Board, Leading
 from .problem import FEASIBILITY_TOLERANCE, GaitProblem, check_reachable_speed
-from .refinement import dense_check, refine
+from .refinement import Solve, dense_check, refine
 from .result import GaitResult, phase_records, robot_record, transition_records
 
 if TYPE_CHECKING:
@@ -465,6 +465,36 @@ def _best(attempts: list[Attempt]) -> Attempt:
     return min(infeasible or attempts, key=lambda a: a.violation)
 
 
+def _refined_best(problem: GaitProblem, attempts: list[Attempt], solve: Solve,
+                  refine_below: float | None) -> tuple[Attempt, dict[str, Any], dict[str, Any]]:
+    """The cheapest optimal attempt refined, or the next cheapest where that refinement fails, and so on.
+
+    Returns the attempt, its run and its refinement record (``refinement.refine``): when no refinement ends
+    optimal, the cheapest's; without an optimal attempt, ``_best``'s, as it is. An attempt whose grid cost is at
+    least ``refine_below`` gets the dense check alone. ``problem``'s grids are left as the returned run's
+    refinement made them. A further refinement costs time only where the cheaper one failed (rabbit's gait 4 at
+    1.0 m/s: a grid optimum at 1381 N² m s from the continuation from 0.8 m/s whose refinement ends at its
+    iteration limit; the next, 1650, refines to an optimum).
+    """
+    optimal = sorted((a for a in attempts if a.status == "optimal"), key=lambda a: a.grid_cost)
+    grids, tried = problem.grids, []
+    for best in optimal or [_best(attempts)]:
+        problem.use_grids(grids)
+        unrefined = refine_below is not None and best.status == "optimal" and best.grid_cost >= refine_below
+        run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
+                                           "iterations": best.iterations, "evaluations": best.evaluations},
+                                 solve, FEASIBILITY_TOLERANCE, rounds=0 if unrefined else None)
+        if unrefined and run["status"] != "optimal":
+            run["message"] += (f" (not refined: its grid cost {best.grid_cost:.6g} N² m s is not below "
+                               f"refine_below {refine_below:.6g})")
+        tried.append((best, run, refinement, problem.grids))
+        if run["status"] == "optimal":
+            break
+    best, run, refinement, kept = tried[-1] if tried[-1][1]["status"] == "optimal" else tried[0]
+    problem.use_grids(kept)
+    return best, run, refinement
+
+
 def optimize(
     robot: Biped | str | Path,
     gait: int,
@@ -588,16 +618,8 @@ def optimize(
     with threadpool_limits(limits=1, user_api="blas"):  # inside the timed call: its first use takes 0.1 s
         attempts = run_all([partial(_from_start, problem, base, name, settings, start, flat) for name in names],
                            default_workers(len(names)) if workers is None else workers)
-        best = _best(attempts)
-        unrefined = refine_below is not None and best.status == "optimal" and best.grid_cost >= refine_below
-        run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
-                                           "iterations": best.iterations, "evaluations": best.evaluations},
-                                 lambda refined, y0: _solve(solver, refined, exact, y0, max_iter, tol,
-                                                            settings.reporter(refined, REFINEMENT)),
-                                 FEASIBILITY_TOLERANCE, rounds=0 if unrefined else None)
-        if unrefined and run["status"] != "optimal":
-            run["message"] += (f" (not refined: its grid cost {best.grid_cost:.6g} N² m s is not below "
-                               f"refine_below {refine_below:.6g})")
+        best, run, refinement = _refined_best(problem, attempts, lambda refined, y0: _solve(
+            solver, refined, exact, y0, max_iter, tol, settings.reporter(refined, REFINEMENT)), refine_below)
         y = np.asarray(run["x"], dtype=float)
         grid, grid_cost = _violations(problem, y)
         dense, cost = _violations(problem, y, dense=True)
