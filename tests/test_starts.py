@@ -7,7 +7,10 @@ import pytest
 
 from biped_gaits import optimize
 from biped_gaits.errors import InvalidInput
+from biped_gaits.motion.quadrature import PhaseGrid
 from biped_gaits.options import DEFAULT_STARTS, GaitOptions
+from biped_gaits.solve import optimize as optimize_module
+from biped_gaits.solve.optimize import Attempt, _refined_best
 from biped_gaits.solve.problem import GaitProblem, KinematicShape, fastest_bound
 from biped_gaits.solve.starts import (
     EMBEDDED_ROTATIONS,
@@ -181,3 +184,32 @@ def test_a_continuation_without_an_optimum_at_its_speed_fails_saying_so(table3):
     attempt = result.solver["attempts"][0]
     assert result.status != "optimal" and attempt["status"] == "failed" and attempt["cost"] is None
     assert "no start ended optimal at 0.4 m/s (0.8 times the speed)" in result.message
+
+
+def _refined_as(refinable: set[str], widened: tuple):
+    """A stand-in for ``refine``: an optimal run of the starts in ``refinable``; every other one fails after
+    refining the grids to ``widened``."""
+    def refine(problem, run, solve, tolerance, rounds=None):
+        if run["message"] in refinable:
+            return run, {"rounds": 0}
+        problem.use_grids(widened)
+        return {**run, "status": "failed"}, {"rounds": 1}
+    return refine
+
+
+def test_where_the_cheapest_optimum_does_not_refine_the_next_cheapest_is_refined(table3, monkeypatch):
+    """As on rabbit's gait 4 at 1.0 m/s, whose cheapest grid optimum (1381 N² m s) ends its refinement at the
+    iteration limit: the next (1650) is refined, on the grids it was solved on, not the failed refinement's."""
+    problem = GaitProblem(table3, 1, 0.5)
+    grids = problem.grids
+    widened = tuple(PhaseGrid.even(problem.options.samples + 1) for _ in grids)
+    y = np.zeros(problem.layout.size)
+    attempts = [Attempt(name, "optim", status, name, y, cost) for name, status, cost in (
+        ("kinematic", "optimal", 1650.0), ("slower", "optimal", 1381.0), ("flat_foot", "iteration_limit", 1300.0))]
+    monkeypatch.setattr(optimize_module, "refine", _refined_as({"kinematic"}, widened))
+    best, run, _ = _refined_best(problem, attempts, lambda problem, y0: {}, None)
+    assert (best.start, run["status"]) == ("kinematic", "optimal") and problem.grids == grids
+    monkeypatch.setattr(optimize_module, "refine", _refined_as(set(), widened))
+    problem.use_grids(grids)
+    best, run, record = _refined_best(problem, attempts, lambda problem, y0: {}, None)
+    assert (best.start, run["status"], record["rounds"]) == ("slower", "failed", 1) and problem.grids == widened
