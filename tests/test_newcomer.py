@@ -123,7 +123,7 @@ def test_optimize_reports_the_leading_starts_iterations():
 
     shown = []
     result = optimize("table3", gait=2, speed=0.4, workers=1, progress=shown.append)
-    assert len(shown) > 10 and {s.start for s in shown} <= {"homotopy", "kinematic", "refinement"}
+    assert len(shown) > 10 and {s.start for s in shown} <= {"homotopy", "kinematic", "slower", "faster", "refinement"}
     cheapest = min((a for a in result.solver["attempts"] if a["status"] == "optimal"), key=lambda a: a["cost"])
     assert shown[-1].cost == pytest.approx(cheapest["cost"], rel=1e-9)  # two starts may tie: either leads
     assert shown[-1].violation <= 1e-6
