@@ -1,8 +1,8 @@
 """Where a solve starts: the kinematic guesses, the knee-range homotopy and the flat-foot embedding.
 
 These problems have many local optima, and which one a solver reaches depends on its start. ``optimize`` runs
-a small deterministic portfolio of the starts below (the first ``starts`` of ``ordered(problem)``) and keeps
-the cheapest optimum:
+a small deterministic portfolio of the starts below (``default(problem)``, or the first ``starts`` of
+``ordered(problem)``) and keeps the cheapest optimum:
 
 ``flat_foot`` (gaits 4-6)
     the optimum of the same gait without the toe rotation (gait 1, 2 or 3 at the same speed, from its own
@@ -29,7 +29,11 @@ slowly at low speeds (table3's gait 4 at 0.4 m/s: 500 iterations, the embedding 
 ``optimize``'s default (``default``) is the first ``DEFAULT_STARTS`` of ``ordered`` and the two continuations in
 speed, which are in no ``ORDER``: ``starts=N`` tries the first N of ``ordered`` alone (``starts=DEFAULT_STARTS``: the
 default of the releases before issue 39), and a sweep, which continues in speed itself, runs the starts of
-``ordered`` alone.
+``ordered`` alone. The continuations are measured on iCub (``python benchmarks/humanoids.py --trust --robots icub
+--speeds 0.33,0.4``), where the first two starts alone missed the best known optimum by 2.2 to 13 % in four of 12
+cases: no kinematic shape reached those basins reliably (1 to 4 of 14 to 28 shapes per case), continuation from 2
+to 6 of 11 neighbouring speeds did, and 0.8 with 1.2 reaches all four; they cost 2 to 7 times the time of a call
+(``python benchmarks/speed_continuations.py``).
 """
 
 from __future__ import annotations
