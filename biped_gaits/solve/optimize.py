@@ -17,6 +17,7 @@ from threadpoolctl import threadpool_limits
 from ..errors import BipedGaitsWarning, InvalidInput
 from ..motion.gaits import GAITS, check_gait, layout, sampled_half_step
 from ..motion.limits import binding_statement
+from ..motion.quadrature import PhaseGrid
 from ..options import DEFAULT_STARTS, GaitOptions, check_output_samples
 from ..robot.biped import Biped, load_robot
 from . import starts as portfolio
@@ -465,34 +466,59 @@ def _best(attempts: list[Attempt]) -> Attempt:
     return min(infeasible or attempts, key=lambda a: a.violation)
 
 
+SAME_OPTIMUM = 1e-4
+"""Relative difference of two attempts' grid costs under which ``_refined_best`` takes them for one optimum reached
+from two starts, and refines it once."""
+
+
 def _refined_best(problem: GaitProblem, attempts: list[Attempt], solve: Solve,
                   refine_below: float | None) -> tuple[Attempt, dict[str, Any], dict[str, Any]]:
-    """The cheapest optimal attempt refined, or the next cheapest where that refinement fails, and so on.
+    """The optimal attempt whose refinement (``refinement.refine``) ends cheapest: its attempt, run and record.
 
-    Returns the attempt, its run and its refinement record (``refinement.refine``): when no refinement ends
-    optimal, the cheapest's; without an optimal attempt, ``_best``'s, as it is. An attempt whose grid cost is at
-    least ``refine_below`` gets the dense check alone. ``problem``'s grids are left as the returned run's
-    refinement made them. A further refinement costs time only where the cheaper one failed (rabbit's gait 4 at
-    1.0 m/s: a grid optimum at 1381 N² m s from the continuation from 0.8 m/s whose refinement ends at its
-    iteration limit; the next, 1650, refines to an optimum).
+    The optimal attempts are refined cheapest grid optimum first, each from the grids they were solved on, until
+    the next one's grid cost is no lower than the cheapest refined optimum's cost (refining adds constraints, so
+    it does not lower an optimum's cost): G1's gait 1 at 1.04 m/s, 528.1 N² m s refined from a 527.2 grid optimum
+    and 532.3 from a 477.2 one. An optimum within ``SAME_OPTIMUM`` of one refined is not refined again. Where no
+    refinement ends optimal, the cheapest attempt's; without an optimal attempt, ``_best``'s, as it is (rabbit's
+    gait 4 at 1.0 m/s: the continuation's 1381 grid optimum ends its refinement at the iteration limit, and the
+    next, 1650, refines to an optimum). An attempt whose grid cost is at least ``refine_below`` gets the dense check
+    alone. ``problem``'s grids are left as the returned run's refinement made them.
     """
     optimal = sorted((a for a in attempts if a.status == "optimal"), key=lambda a: a.grid_cost)
-    grids, tried = problem.grids, []
-    for best in optimal or [_best(attempts)]:
-        problem.use_grids(grids)
-        unrefined = refine_below is not None and best.status == "optimal" and best.grid_cost >= refine_below
-        run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
-                                           "iterations": best.iterations, "evaluations": best.evaluations},
-                                 solve, FEASIBILITY_TOLERANCE, rounds=0 if unrefined else None)
-        if unrefined and run["status"] != "optimal":
-            run["message"] += (f" (not refined: its grid cost {best.grid_cost:.6g} N² m s is not below "
-                               f"refine_below {refine_below:.6g})")
-        tried.append((best, run, refinement, problem.grids))
-        if run["status"] == "optimal":
+    grids, tried = problem.grids, list[_Refinement]()
+    for attempt in optimal or [_best(attempts)]:
+        if any(done.cost <= attempt.grid_cost for done in tried):
             break
-    best, run, refinement, kept = tried[-1] if tried[-1][1]["status"] == "optimal" else tried[0]
-    problem.use_grids(kept)
-    return best, run, refinement
+        if any(abs(attempt.grid_cost - done.attempt.grid_cost) <= SAME_OPTIMUM * abs(done.attempt.grid_cost)
+               for done in tried):
+            continue
+        problem.use_grids(grids)
+        unrefined = refine_below is not None and attempt.status == "optimal" and attempt.grid_cost >= refine_below
+        run, record = refine(problem, {"x": attempt.y, "status": attempt.status, "message": attempt.message,
+                                       "iterations": attempt.iterations, "evaluations": attempt.evaluations},
+                             solve, FEASIBILITY_TOLERANCE, rounds=0 if unrefined else None)
+        if unrefined and run["status"] != "optimal":
+            run["message"] += (f" (not refined: its grid cost {attempt.grid_cost:.6g} N² m s is not below "
+                               f"refine_below {refine_below:.6g})")
+        cost = problem.evaluate(np.asarray(run["x"], dtype=float)).cost if run["status"] == "optimal" else math.inf
+        tried.append(_Refinement(attempt, run, record, problem.grids, cost))
+    kept = min(tried, key=lambda done: done.cost) if any(math.isfinite(done.cost) for done in tried) else tried[0]
+    problem.use_grids(kept.grids)
+    return kept.attempt, kept.run, kept.record
+
+
+@dataclass(frozen=True)
+class _Refinement:
+    """One attempt refined by ``_refined_best``: the run, its record, its grids, and its cost.
+
+    The cost is N² m s on the grids the refinement ended on; inf where it did not end optimal.
+    """
+
+    attempt: Attempt
+    run: dict[str, Any]
+    record: dict[str, Any]
+    grids: tuple[PhaseGrid, ...]
+    cost: float
 
 
 def optimize(
