@@ -213,3 +213,20 @@ def test_where_the_cheapest_optimum_does_not_refine_the_next_cheapest_is_refined
     problem.use_grids(grids)
     best, run, record = _refined_best(problem, attempts, lambda problem, y0: {}, None)
     assert (best.start, run["status"], record["rounds"]) == ("slower", "failed", 1) and problem.grids == widened
+
+
+def test_the_optimum_kept_is_the_cheapest_after_refinement_and_dearer_grid_optima_are_not_refined(table3, monkeypatch):
+    """As G1's gait 1 at 1.04 m/s: a 477.2 N² m s grid optimum refined to 532.3, a 527.2 one to 528.1. Here the
+    stand-in refinement keeps each point, so a point's refined cost is its cost on the grid."""
+    problem = GaitProblem(table3, 1, 0.5)
+    points = sorted((np.full(problem.layout.size, value) for value in (0.0, 0.05)),
+                    key=lambda y: problem.evaluate(y).cost)
+    cheaper, dearer = (problem.evaluate(y).cost for y in points)
+    attempts = [Attempt("kinematic", "optim", "optimal", "kinematic", points[0], 0.9 * cheaper),
+                Attempt("slower", "optim", "optimal", "slower", points[1], 0.5 * cheaper),
+                Attempt("faster", "optim", "optimal", "faster", points[1], 1.01 * cheaper)]
+    refined = []
+    monkeypatch.setattr(optimize_module, "refine", lambda problem, run, *rest, **options: (
+        refined.append(run["message"]) or (run, {})))
+    best, _, _ = _refined_best(problem, attempts, lambda problem, y0: {}, None)
+    assert dearer > cheaper and best.start == "kinematic" and refined == ["slower", "kinematic"]
