@@ -7,13 +7,20 @@ import pytest
 
 from biped_gaits import optimize
 from biped_gaits.errors import InvalidInput
-from biped_gaits.solve.problem import GaitProblem, KinematicShape
+from biped_gaits.motion.quadrature import PhaseGrid
+from biped_gaits.options import DEFAULT_STARTS, GaitOptions
+from biped_gaits.solve import optimize as optimize_module
+from biped_gaits.solve.optimize import Attempt, _refined_best
+from biped_gaits.solve.problem import GaitProblem, KinematicShape, fastest_bound
 from biped_gaits.solve.starts import (
     EMBEDDED_ROTATIONS,
     FLAT_FOOT_GAIT,
+    applicable,
+    default,
     embed_flat_foot,
     embedded_rotation,
     knee_homotopy,
+    ordered,
 )
 
 WALL_TIME_TOLERANCE = 0.05
@@ -143,3 +150,84 @@ def test_unknown_starts_are_bad_input(table3):
         optimize(table3, 1, 0.5, starts=["sideways"])
     with pytest.raises(InvalidInput, match="positive"):
         optimize(table3, 1, 0.5, starts=0)
+
+
+@pytest.mark.parametrize("gait", [1, 4])
+def test_the_default_is_the_first_ordered_starts_and_the_continuations_are_opt_in(table3, gait):
+    problem = GaitProblem(table3, gait, 1.0)
+    assert default(problem) == ordered(problem)[:DEFAULT_STARTS]
+    assert default(problem, continuations=True) == [*ordered(problem)[:DEFAULT_STARTS], "slower", "faster"]
+    assert not {"slower", "faster"} & set(ordered(problem))  # starts=N: the first N of ordered alone
+
+
+def test_no_continuation_from_a_speed_the_gait_cannot_reach(table3):
+    fastest = fastest_bound(table3, 1, GaitOptions())[0]
+    near = GaitProblem(table3, 1, 0.9 * fastest)
+    assert applicable(near, "slower") and not applicable(near, "faster")
+    assert applicable(GaitProblem(table3, 1, 0.8 * fastest), "faster")
+
+
+def test_a_continuation_in_speed_solves_the_slower_speed_then_the_speed_from_its_optima(table3):
+    """Gait 2 at 0.4 m/s, whose starts all reach one optimum: from 0.32 m/s's optima the same, and the attempt
+    counts the slower speed's solves too."""
+    continued = optimize(table3, 2, 0.4, starts=["slower"], output_samples=5, workers=1)
+    slower = optimize(table3, 2, 0.32, starts=DEFAULT_STARTS, output_samples=5, workers=1)
+    from_there = optimize(table3, 2, 0.4, start=slower.parameters, output_samples=5, workers=1)
+    assert continued.optimal and continued.solver["start"] == "slower"
+    assert continued.cost == pytest.approx(from_there.cost, rel=1e-3)
+    attempt = continued.solver["attempts"][0]
+    assert attempt["iterations"] > from_there.solver["attempts"][0]["iterations"]
+    assert attempt["time_s"] <= continued.solver["time_s"]
+
+
+def test_a_continuation_without_an_optimum_at_its_speed_fails_saying_so(table3):
+    result = optimize(table3, 1, 0.5, starts=["slower"], max_iter=3, output_samples=5, workers=1)
+    attempt = result.solver["attempts"][0]
+    assert result.status != "optimal" and attempt["status"] == "failed" and attempt["cost"] is None
+    assert "no start ended optimal at 0.4 m/s (0.8 times the speed)" in result.message
+
+
+def _refined_as(refinable: set[str], widened: tuple):
+    """A stand-in for ``refine``: an optimal run of the starts in ``refinable``; every other one fails after
+    refining the grids to ``widened``."""
+    def refine(problem, run, solve, tolerance, rounds=None):
+        if run["message"] in refinable:
+            return run, {"rounds": 0}
+        problem.use_grids(widened)
+        return {**run, "status": "failed"}, {"rounds": 1}
+    return refine
+
+
+def test_where_the_cheapest_optimum_does_not_refine_the_next_cheapest_is_refined(table3, monkeypatch):
+    """As on rabbit's gait 4 at 1.0 m/s, whose cheapest grid optimum (1381 N² m s) ends its refinement at the
+    iteration limit: the next (1650) is refined, on the grids it was solved on, not the failed refinement's."""
+    problem = GaitProblem(table3, 1, 0.5)
+    grids = problem.grids
+    widened = tuple(PhaseGrid.even(problem.options.samples + 1) for _ in grids)
+    y = np.zeros(problem.layout.size)
+    attempts = [Attempt(name, "optim", status, name, y, cost) for name, status, cost in (
+        ("kinematic", "optimal", 1650.0), ("slower", "optimal", 1381.0), ("flat_foot", "iteration_limit", 1300.0))]
+    monkeypatch.setattr(optimize_module, "refine", _refined_as({"kinematic"}, widened))
+    best, run, _ = _refined_best(problem, attempts, lambda problem, y0: {}, None)
+    assert (best.start, run["status"]) == ("kinematic", "optimal") and problem.grids == grids
+    monkeypatch.setattr(optimize_module, "refine", _refined_as(set(), widened))
+    problem.use_grids(grids)
+    best, run, record = _refined_best(problem, attempts, lambda problem, y0: {}, None)
+    assert (best.start, run["status"], record["rounds"]) == ("slower", "failed", 1) and problem.grids == widened
+
+
+def test_the_optimum_kept_is_the_cheapest_after_refinement_and_dearer_grid_optima_are_not_refined(table3, monkeypatch):
+    """As G1's gait 1 at 1.04 m/s: a 477.2 N² m s grid optimum refined to 532.3, a 527.2 one to 528.1. Here the
+    stand-in refinement keeps each point, so a point's refined cost is its cost on the grid."""
+    problem = GaitProblem(table3, 1, 0.5)
+    points = sorted((np.full(problem.layout.size, value) for value in (0.0, 0.05)),
+                    key=lambda y: problem.evaluate(y).cost)
+    cheaper, dearer = (problem.evaluate(y).cost for y in points)
+    attempts = [Attempt("kinematic", "optim", "optimal", "kinematic", points[0], 0.9 * cheaper),
+                Attempt("slower", "optim", "optimal", "slower", points[1], 0.5 * cheaper),
+                Attempt("faster", "optim", "optimal", "faster", points[1], 1.01 * cheaper)]
+    refined = []
+    monkeypatch.setattr(optimize_module, "refine", lambda problem, run, *rest, **options: (
+        refined.append(run["message"]) or (run, {})))
+    best, _, _ = _refined_best(problem, attempts, lambda problem, y0: {}, None)
+    assert dearer > cheaper and best.start == "kinematic" and refined == ["slower", "kinematic"]

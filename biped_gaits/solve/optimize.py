@@ -17,6 +17,7 @@ from threadpoolctl import threadpool_limits
 from ..errors import BipedGaitsWarning, InvalidInput
 from ..motion.gaits import GAITS, check_gait, layout, sampled_half_step
 from ..motion.limits import binding_statement
+from ..motion.quadrature import PhaseGrid
 from ..options import DEFAULT_STARTS, GaitOptions, check_output_samples
 from ..robot.biped import Biped, load_robot
 from . import starts as portfolio
@@ -24,7 +25,7 @@ from .explanations import explain_problem
 from .forks import checked_workers, default_workers, run_all
 from .live import Board, Leading
 from .problem import FEASIBILITY_TOLERANCE, GaitProblem, check_reachable_speed
-from .refinement import dense_check, refine
+from .refinement import Solve, dense_check, refine
 from .result import GaitResult, phase_records, robot_record, transition_records
 
 if TYPE_CHECKING:
@@ -401,6 +402,8 @@ def _prepared(problem: GaitProblem, robot: Biped, name: str, settings: _Settings
         stages = [GaitProblem(robot, problem.gait, problem.speed, options)
                   for options in portfolio.knee_homotopy(problem)]
         return _chain(stages, stages[0].initial_guess(), name, settings)
+    if name in portfolio.NEIGHBOUR_SPEEDS:
+        return _continued_in_speed(problem, robot, name, settings)
     assert name == "flat_foot"
     if flat_parameters is not None:
         return _attempt(problem, problem.scaled(portfolio.embed_flat_foot(problem, flat_parameters)), name, settings)
@@ -410,6 +413,30 @@ def _prepared(problem: GaitProblem, robot: Biped, name: str, settings: _Settings
     embedded = portfolio.embed_flat_foot(problem, flat_problem.parameters(flat.y))
     attempt = _attempt(problem, problem.scaled(embedded), name, settings)
     return _added(attempt, flat)
+
+
+def _continued_in_speed(problem: GaitProblem, robot: Biped, name: str, settings: _Settings) -> Attempt:
+    """A continuation in speed (``name``: ``slower``, ``faster``): from the optima at a neighbouring speed.
+
+    The gait is solved first at ``starts.NEIGHBOUR_SPEEDS[name]`` times the speed (m/s), from the first
+    ``DEFAULT_STARTS`` starts of ``starts.ordered`` there (each as ``_from_start``, unrefined, posting nothing to
+    the progress board: its costs are another speed's), then at the speed from each optimum found there. Returns
+    the cheapest of those solves, with every stage's iterations, evaluations and time; without an optimum at the
+    neighbouring speed, ``failed``, saying so.
+    """
+    share = portfolio.NEIGHBOUR_SPEEDS[name]
+    neighbour = GaitProblem(robot, problem.gait, share * problem.speed, problem.options)
+    unposted = replace(settings, board=None)
+    found = [_from_start(neighbour, robot, first, unposted)
+             for first in portfolio.ordered(neighbour)[:DEFAULT_STARTS]]
+    continued = [_attempt(problem, np.clip(problem.scaled(neighbour.parameters(a.y)), -1.0, 1.0), name, settings)
+                 for a in found if a.status == "optimal"]
+    last = _best(continued) if continued else Attempt(
+        name, settings.solver, "failed", f"no start ended optimal at {neighbour.speed:g} m/s ({share:g} times the "
+        f"speed) to continue from", np.clip(problem.initial_guess(), -1.0, 1.0), math.inf, violation=math.inf)
+    for attempt in [*found, *(a for a in continued if a is not last)]:
+        last = _added(last, attempt)
+    return last
 
 
 def _chain(stages: list[GaitProblem], y0: np.ndarray, name: str, settings: _Settings) -> Attempt:
@@ -439,6 +466,61 @@ def _best(attempts: list[Attempt]) -> Attempt:
     return min(infeasible or attempts, key=lambda a: a.violation)
 
 
+SAME_OPTIMUM = 1e-4
+"""Relative difference of two attempts' grid costs under which ``_refined_best`` takes them for one optimum reached
+from two starts, and refines it once."""
+
+
+def _refined_best(problem: GaitProblem, attempts: list[Attempt], solve: Solve,
+                  refine_below: float | None) -> tuple[Attempt, dict[str, Any], dict[str, Any]]:
+    """The optimal attempt whose refinement (``refinement.refine``) ends cheapest: its attempt, run and record.
+
+    The optimal attempts are refined cheapest grid optimum first, each from the grids they were solved on, until
+    the next one's grid cost is no lower than the cheapest refined optimum's cost (refining adds constraints, so
+    it does not lower an optimum's cost): G1's gait 1 at 1.04 m/s, 528.1 N² m s refined from a 527.2 grid optimum
+    and 532.3 from a 477.2 one. An optimum within ``SAME_OPTIMUM`` of one refined is not refined again. Where no
+    refinement ends optimal, the cheapest attempt's; without an optimal attempt, ``_best``'s, as it is (rabbit's
+    gait 4 at 1.0 m/s: the continuation's 1381 grid optimum ends its refinement at the iteration limit, and the
+    next, 1650, refines to an optimum). An attempt whose grid cost is at least ``refine_below`` gets the dense check
+    alone. ``problem``'s grids are left as the returned run's refinement made them.
+    """
+    optimal = sorted((a for a in attempts if a.status == "optimal"), key=lambda a: a.grid_cost)
+    grids, tried = problem.grids, list[_Refinement]()
+    for attempt in optimal or [_best(attempts)]:
+        if any(done.cost <= attempt.grid_cost for done in tried):
+            break
+        if any(abs(attempt.grid_cost - done.attempt.grid_cost) <= SAME_OPTIMUM * abs(done.attempt.grid_cost)
+               for done in tried):
+            continue
+        problem.use_grids(grids)
+        unrefined = refine_below is not None and attempt.status == "optimal" and attempt.grid_cost >= refine_below
+        run, record = refine(problem, {"x": attempt.y, "status": attempt.status, "message": attempt.message,
+                                       "iterations": attempt.iterations, "evaluations": attempt.evaluations},
+                             solve, FEASIBILITY_TOLERANCE, rounds=0 if unrefined else None)
+        if unrefined and run["status"] != "optimal":
+            run["message"] += (f" (not refined: its grid cost {attempt.grid_cost:.6g} N² m s is not below "
+                               f"refine_below {refine_below:.6g})")
+        cost = problem.evaluate(np.asarray(run["x"], dtype=float)).cost if run["status"] == "optimal" else math.inf
+        tried.append(_Refinement(attempt, run, record, problem.grids, cost))
+    kept = min(tried, key=lambda done: done.cost) if any(math.isfinite(done.cost) for done in tried) else tried[0]
+    problem.use_grids(kept.grids)
+    return kept.attempt, kept.run, kept.record
+
+
+@dataclass(frozen=True)
+class _Refinement:
+    """One attempt refined by ``_refined_best``: the run, its record, its grids, and its cost.
+
+    The cost is N² m s on the grids the refinement ended on; inf where it did not end optimal.
+    """
+
+    attempt: Attempt
+    run: dict[str, Any]
+    record: dict[str, Any]
+    grids: tuple[PhaseGrid, ...]
+    cost: float
+
+
 def optimize(
     robot: Biped | str | Path,
     gait: int,
@@ -456,6 +538,7 @@ def optimize(
     refine_below: float | None = None,
     flat_foot_parameters: np.ndarray | None = None,
     progress: Callable[[Leading], None] | None = None,
+    continuations: bool = False,
 ) -> GaitResult:
     """Optimize the cyclic gait ``gait`` (1..6) of ``robot`` at ``speed`` (m/s).
 
@@ -467,8 +550,9 @@ def optimize(
         start: parameter vector to start from (for instance a solved neighbour's ``parameters``), tried first.
         starts: which starts to try, the cheapest optimum kept: a number N, the first N of
             ``biped_gaits.solve.starts.ordered(problem)`` (after ``start`` when one is given), or names from
-            ``biped_gaits.solve.starts.PORTFOLIO``. Default ``DEFAULT_STARTS``, or 1 (``start`` alone) when a start is
-            given.
+            ``biped_gaits.solve.starts.PORTFOLIO``. Default: ``start`` alone when one is given, else
+            ``biped_gaits.solve.starts.default(problem, continuations)``, the first ``DEFAULT_STARTS`` of
+            ``ordered``.
         output_samples: evenly spaced samples per phase written to the result (the constraint grid is
             ``options.samples``).
         solver: ``"optim"`` (this project's SQP) or ``"slsqp"`` (SciPy's, for comparison).
@@ -486,6 +570,10 @@ def optimize(
         flat_foot_parameters: parameters of the flat-foot gait (1, 2 or 3 for 4, 5 or 6) at ``speed`` for the
             ``flat_foot`` start to embed, instead of solving that gait there first: a sweep passes its own result
             (its optimum, or where its solves ended when none is optimal, as the start's own solve would).
+        continuations: add the continuations in speed to the default starts (``starts`` None, no ``start``): the gait
+            solved first at ``NEIGHBOUR_SPEEDS`` (0.8 and 1.2) times the speed from the default starts, then at the
+            speed from each optimum found there. On robots unlike the paper's they reach optima the default misses
+            (iCub: four of 12 cases, 2 to 13 % cheaper), in 2 to 7 times the time (docs/your_own_biped.md).
         progress: called in this process at each of its own SQP iterations with the leading start (``Leading``:
             the start, its iteration, cost and violation, read from every start's process), then with the
             refinement's (the command line's progress line).
@@ -538,15 +626,16 @@ def optimize(
         if unknown or not chosen:
             raise InvalidInput(f"starts {starts!r}: give a number, or names from {', '.join(portfolio.PORTFOLIO)}")
         names += [name for name in chosen if portfolio.applicable(problem, name)]
+    elif starts is None:
+        names = names or portfolio.default(problem, continuations)
     else:
-        count = (1 if start is not None else DEFAULT_STARTS) if starts is None else starts
-        if isinstance(count, bool) or count < 1:
+        if isinstance(starts, bool) or starts < 1:
             raise InvalidInput(f"starts {starts!r}: give a positive number of starts")
         available = names + portfolio.ordered(problem)
-        if count > len(available):
-            warnings.warn(f"starts {count}: gait {gait} has {len(available)} starts; all {len(available)} are tried",
+        if starts > len(available):
+            warnings.warn(f"starts {starts}: gait {gait} has {len(available)} starts; all {len(available)} are tried",
                           BipedGaitsWarning, stacklevel=2)
-        names = available[:count]
+        names = available[:starts]
     if not names:
         raise InvalidInput(f"starts {starts!r}: none of them applies to gait {gait} of {base.name}")
     board = Board([*names, REFINEMENT], progress) if progress else None
@@ -559,16 +648,8 @@ def optimize(
     with threadpool_limits(limits=1, user_api="blas"):  # inside the timed call: its first use takes 0.1 s
         attempts = run_all([partial(_from_start, problem, base, name, settings, start, flat) for name in names],
                            default_workers(len(names)) if workers is None else workers)
-        best = _best(attempts)
-        unrefined = refine_below is not None and best.status == "optimal" and best.grid_cost >= refine_below
-        run, refinement = refine(problem, {"x": best.y, "status": best.status, "message": best.message,
-                                           "iterations": best.iterations, "evaluations": best.evaluations},
-                                 lambda refined, y0: _solve(solver, refined, exact, y0, max_iter, tol,
-                                                            settings.reporter(refined, REFINEMENT)),
-                                 FEASIBILITY_TOLERANCE, rounds=0 if unrefined else None)
-        if unrefined and run["status"] != "optimal":
-            run["message"] += (f" (not refined: its grid cost {best.grid_cost:.6g} N² m s is not below "
-                               f"refine_below {refine_below:.6g})")
+        best, run, refinement = _refined_best(problem, attempts, lambda refined, y0: _solve(
+            solver, refined, exact, y0, max_iter, tol, settings.reporter(refined, REFINEMENT)), refine_below)
         y = np.asarray(run["x"], dtype=float)
         grid, grid_cost = _violations(problem, y)
         dense, cost = _violations(problem, y, dense=True)

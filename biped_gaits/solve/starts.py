@@ -1,8 +1,8 @@
 """Where a solve starts: the kinematic guesses, the knee-range homotopy and the flat-foot embedding.
 
 These problems have many local optima, and which one a solver reaches depends on its start. ``optimize`` runs
-a small deterministic portfolio of the starts below (the first ``starts`` of ``ordered(problem)``) and keeps
-the cheapest optimum:
+a small deterministic portfolio of the starts below (``default(problem)``, or the first ``starts`` of
+``ordered(problem)``) and keeps the cheapest optimum:
 
 ``flat_foot`` (gaits 4-6)
     the optimum of the same gait without the toe rotation (gait 1, 2 or 3 at the same speed, from its own
@@ -16,11 +16,24 @@ the cheapest optimum:
     ``problem.kinematic_guess`` (``KinematicShape()``).
 ``long_step``, ``bent_knees``, ``long_toe``
     kinematic guesses of other shapes: a step of 0.9 leg lengths; knees bent 0.3 rad; a toe rotation of 30 %.
+``slower``, ``faster``
+    continuation in speed: the same gait at ``NEIGHBOUR_SPEEDS`` times the speed (0.8, 1.2), solved from the first
+    ``DEFAULT_STARTS`` starts of ``ordered`` there, and each optimum found there solved again at the speed (none
+    where that speed is above the gait's ``fastest_bound``).
 
 The order (``ORDER``) is measured (``python benchmarks/starts.py``, every start alone on 18 cases of the three
 robots): the flat-foot gaits reach their best from the homotopy, the toe-rotation gaits from the flat-foot
 embedding or the kinematic guess, whichever; the toe gaits' homotopy reaches the same optima as those two but
 slowly at low speeds (table3's gait 4 at 0.4 m/s: 500 iterations, the embedding 111).
+
+``optimize``'s default (``default``) is the first ``DEFAULT_STARTS`` of ``ordered``; ``continuations=True`` adds
+the two continuations in speed, which are in no ``ORDER`` (``starts=N`` tries the first N of ``ordered``); a
+sweep, which continues in speed itself, runs the starts of ``ordered`` alone. The continuations are measured on
+iCub (``python benchmarks/humanoids.py --trust --robots icub --speeds 0.33,0.4``), where the first two starts
+alone missed the best known optimum by 2.2 to 13 % in four of 12 cases: no kinematic shape reached those basins
+reliably (1 to 4 of 14 to 28 shapes per case), continuation from 2 to 6 of 11 neighbouring speeds did, and 0.8
+with 1.2 reaches all four; they cost 2 to 7 times the time of a call (``python benchmarks/speed_continuations.py``):
+on the paper robots they found no cheaper optimum, so they are not in the default.
 """
 
 from __future__ import annotations
@@ -32,10 +45,10 @@ import numpy as np
 
 from ..motion import charts
 from ..motion.gaits import GAITS, STANCE, half_step
-from ..options import GaitOptions
-from .problem import GaitProblem, KinematicShape
+from ..options import DEFAULT_STARTS, NEIGHBOUR_SPEEDS, GaitOptions
+from .problem import GaitProblem, KinematicShape, fastest_bound
 
-PORTFOLIO = ("flat_foot", "homotopy", "kinematic", "long_step", "bent_knees", "long_toe")
+PORTFOLIO = ("flat_foot", "homotopy", "kinematic", "long_step", "bent_knees", "long_toe", "slower", "faster")
 """Every start by name."""
 ORDER = {"without_toe_rotation": ("homotopy", "kinematic", "long_step", "bent_knees"),
          "with_toe_rotation": ("flat_foot", "kinematic", "homotopy", "long_step", "long_toe", "bent_knees")}
@@ -62,8 +75,18 @@ def ordered(problem: GaitProblem) -> list[str]:
     return [name for name in ORDER[kind] if applicable(problem, name)]
 
 
+def default(problem: GaitProblem, continuations: bool = False) -> list[str]:
+    """``optimize``'s default starts: the first ``DEFAULT_STARTS`` of ``ordered``.
+
+    With ``continuations``, then the continuations in speed (``NEIGHBOUR_SPEEDS``).
+    """
+    return [*ordered(problem)[:DEFAULT_STARTS], *(NEIGHBOUR_SPEEDS if continuations else ())]
+
+
 def applicable(problem: GaitProblem, name: str) -> bool:
     """Whether the start ``name`` differs from the others for this gait and robot."""
+    if name in NEIGHBOUR_SPEEDS:
+        return NEIGHBOUR_SPEEDS[name] * problem.speed <= fastest_bound(problem.robot, problem.gait, problem.options)[0]
     if name == "homotopy":
         return problem.robot.knee_floor > 0.0
     if name in ("flat_foot", "long_toe"):
