@@ -11,13 +11,6 @@
 namespace biped_gaits::testing {
 namespace {
 
-/// The rows of (N, m) values one after the other: the layout of the tangents' rows (sample-major).
-Vector flattened(const Matrix &values) {
-  Vector out(values.size());
-  for (Eigen::Index k = 0; k < values.rows(); ++k) out.segment(k * values.cols(), values.cols()) = values.row(k);
-  return out;
-}
-
 /// The chart coordinates' rows of q (5, nv): `charts.coordinate_selectors` (foot pitches, knees, torso).
 Matrix coordinate_selectors(const LegGeometry &back, const LegGeometry &front) {
   Matrix rows = Matrix::Zero(5, kNv);

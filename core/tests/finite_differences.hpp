@@ -11,6 +11,13 @@ namespace biped_gaits::testing {
 constexpr double kStep = 1e-6;       ///< the step of the central differences (the inputs are O(1))
 constexpr double kTolerance = 1e-6;  ///< largest difference, relative to max(1, the tangent's largest entry)
 
+/// The rows of (N, m) values one after the other: the layout of the tangents' rows (sample-major).
+inline Vector flattened(const Matrix &values) {
+  Vector out(values.size());
+  for (Eigen::Index k = 0; k < values.rows(); ++k) out.segment(k * values.cols(), values.cols()) = values.row(k);
+  return out;
+}
+
 /// (f(x + h d) - f(x - h d)) / 2h for f the function of a step along the direction.
 template <typename Along>
 Vector central_difference(const Along &along) {

@@ -8,16 +8,6 @@
 #include "fixture.hpp"
 
 namespace biped_gaits::testing {
-namespace {
-
-/// The rows of (N, m) values one after the other: the layout of the tangents' rows (sample-major).
-Vector flattened(const Matrix &values) {
-  Vector out(values.size());
-  for (Eigen::Index k = 0; k < values.rows(); ++k) out.segment(k * values.cols(), values.cols()) = values.row(k);
-  return out;
-}
-
-}  // namespace
 
 TEST_CASE("the flat foot's torques, reaction and ZMP have their finite differences as tangents") {
   constexpr Eigen::Index kSamples = 5, kJoints = 6;

@@ -12,13 +12,6 @@
 namespace biped_gaits::testing {
 namespace {
 
-/// The rows of (N, m) values one after the other: the layout of the tangents' rows (sample-major).
-Vector flattened(const Matrix &values) {
-  Vector out(values.size());
-  for (Eigen::Index k = 0; k < values.rows(); ++k) out.segment(k * values.cols(), values.cols()) = values.row(k);
-  return out;
-}
-
 /// The y moments (N) of momenta (N, 6) about the toe, with the centre of mass's lever (N, 2): `dynamics.moment_about`.
 Vector about_toe(const Matrix &momentum, const Matrix &lever) {
   return momentum.col(4).array() + lever.col(1).array() * momentum.col(0).array() -
