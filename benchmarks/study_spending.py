@@ -66,8 +66,7 @@ class Recorder:
     def __init__(self, path: Path, joins: bool = False):
         self.path = path
         self.joins = joins
-        self.context: dict[str, Any] = {"stage": "", "role": None, "carried": [], "found": {}, "found_costs": {},
-                                        "solves": []}
+        self.context: dict[str, Any] = {"stage": "", "role": None, "carried": [], "found": {}, "solves": []}
 
     def install(self) -> None:
         """Patch ``sweeps``: the stage, the role of each call, and the solve itself."""
@@ -97,15 +96,14 @@ class Recorder:
             record = {"pid": os.getpid(), "gait": gait, "speed": speed, "stage": self.context["stage"],
                       "role": role, "status": result.status, "cost": result.cost,
                       "cpu_s": time.process_time() - began, "began": wall, "ended": time.time()}
-            found = self.context["found"].setdefault((gait, speed), [])
+            found = self.context["found"].setdefault((gait, speed), [])  # the carried optima: (scaled y, cost)
             problem = GaitProblem(robot, gait, speed, options.get("options"))
             if self.joins and role.startswith("default") and found:
-                record["joins"] = self._joins(found, self.context["solves"])
+                record["joins"] = self._joins([y for y, _ in found], self.context["solves"])
                 record["trace"] = self._trace(problem, self.context["solves"])
-                record["found_cost"] = min(self.context["found_costs"][(gait, speed)])
+                record["found_cost"] = min(cost for _, cost in found)
             if role.startswith("carried") and result.optimal:
-                found.append(problem.scaled(np.asarray(result.parameters)))
-                self.context["found_costs"].setdefault((gait, speed), []).append(result.cost)
+                found.append((problem.scaled(np.asarray(result.parameters)), result.cost))
             self._write(record)
             return result
 

@@ -251,21 +251,9 @@ def compiled_least_distance_qp(bmat: FloatArray, g: FloatArray, a: FloatArray, b
                                u: FloatArray, warm: QPSolution | None = None) -> QPSolution | None:
     """``least_distance_qp`` compiled (core/optim/least_distance.cpp, the same steps in Eigen): the default engine.
 
-    Where its NNLS solution does not solve the least-distance problem (see ``_least_distance``), the reference
-    solves the QP again, with its bounded least squares.
-
-    Args:
-        bmat: Positive definite Hessian ``B``, ``(n, n)``.
-        g: Gradient, ``(n,)``.
-        a: Equality matrix ``(m_e, n)``.
-        b: Equality right-hand side ``(m_e,)``.
-        gmat: Inequality matrix ``(m, n)``.
-        u: Inequality right-hand side ``(m,)``.
-        warm: Not used, as in ``least_distance_qp``.
-
-    Returns:
-        The solution, or None.
-
+    Its arguments and result are ``least_distance_qp``'s (``warm`` unused). Where its NNLS solution does not solve
+    the least-distance problem (see ``_least_distance``), the reference solves the QP again, with its bounded least
+    squares.
     """
     outcome, d, y, z = _compiled_least_distance_qp(bmat, g, a, b, gmat, u)
     if outcome == SOLVED:
