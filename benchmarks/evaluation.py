@@ -12,7 +12,14 @@ on one thread as ``optimize`` runs it (else its idle threads' spinning counts in
   ``computeJointJacobians``, two foot ``getFrameJacobian`` and ``computeCentroidalMomentum``, at as many random
   states as the evaluation has samples (its phases' grid points), called from Python (``py floor``) and in a C++
   loop on the same model and states (``C++ floor``, the core's ``floor``, ``core/src/floor.cpp``);
-  ``×C++ floor`` is the evaluation with tangents over the C++ floor, ``×py floor`` over the Python one.
+  ``×C++ floor`` is the evaluation with tangents over the C++ floor, ``×py floor`` over the Python one;
+* ``core calls``: the Pinocchio calls that the core's own flat foot makes at each sample with derivatives
+  (``_core.flat_foot_calls``: the held frame's Jacobian, drift and acceleration partials, the swing points'
+  Jacobians, the kinematics' and the inverse dynamics' derivatives), in the same C++ loop over the same states,
+  and ``calls/floor`` their ratio to the C++ floor: the part of the evaluation that is Pinocchio's own work;
+* ``in core``: the share of the evaluation with derivatives spent inside the core's calls (each call timed from
+  Python, its arguments' and results' crossings included; median of ``--repeats``): the rest is the orchestration in
+  Python (``gaits.half_step``, the phases' wrappers and the timers' own few µs).
 
 With ``--samples 5 10 20 40 80``, the evaluation with derivatives is also timed with that many grid points per
 phase (``GaitOptions(samples=N)``, the same parameters), and a line through those times splits it into a fixed
@@ -64,10 +71,45 @@ def floor_states(robot: Biped, samples: int) -> tuple[np.ndarray, np.ndarray, np
     return q, rng.standard_normal((samples, model.nv)), rng.standard_normal((samples, model.nv))
 
 
-def floors(robot: Biped, samples: int, repeats: int) -> tuple[float, float]:
+CORE_CALLS = ("flat_foot_phase", "toe_rotation_phase", "double_support_phase", "impact", "held_state_tangents",
+              "held_velocity", "clearance", "double_contact_configuration", "reach_margin_gradient")
+"""The functions of ``_core`` that an evaluation calls."""
+
+
+def core_share(call: Callable[[], Any], repeats: int) -> float:
+    """The median share of ``call()``'s CPU time spent inside the core's functions (``CORE_CALLS``)."""
+    inside = [0.0]
+
+    def timed(function: Callable[..., Any]) -> Callable[..., Any]:
+        def wrapper(*arguments: Any) -> Any:
+            began = time.process_time()
+            out = function(*arguments)
+            inside[0] += time.process_time() - began
+            return out
+        return wrapper
+
+    originals = {name: getattr(_core, name) for name in CORE_CALLS}
+    shares = []
+    try:
+        for name, function in originals.items():
+            setattr(_core, name, timed(function))
+        call()
+        for _ in range(repeats):
+            inside[0] = 0.0
+            began = time.process_time()
+            call()
+            shares.append(inside[0] / (time.process_time() - began))
+    finally:
+        for name, function in originals.items():
+            setattr(_core, name, function)
+    return statistics.median(shares)
+
+
+def floors(robot: Biped, samples: int, repeats: int) -> tuple[float, float, float]:
     """Pinocchio's calls that any evaluation with derivatives needs, at ``samples`` states, CPU s (median).
 
-    From Python, then in the C++ loop of the core (``_core.floor``), on the same model and states.
+    From Python, then in the C++ loop of the core (``_core.floor``), on the same model and states; last, the calls
+    that the core's flat foot makes there (``_core.flat_foot_calls``, stance on the left foot).
     """
     model, data = robot.model, robot.data
     q, v, a = floor_states(robot, samples)
@@ -84,7 +126,10 @@ def floors(robot: Biped, samples: int, repeats: int) -> tuple[float, float]:
             pin.computeCentroidalMomentum(model, data, qk, vk)
 
     core = _core.floor(model, data, list(feet), q, v, a, repeats)
-    return cpu_median(calls, repeats), core
+    swing = robot.legs["right"]
+    flat_foot = _core.flat_foot_calls(model, data, robot.legs["left"].toe_frame, [swing.toe_frame, swing.heel_frame],
+                                      q, v, a, repeats)
+    return cpu_median(calls, repeats), core, flat_foot
 
 
 def main() -> int:
@@ -108,7 +153,8 @@ def main() -> int:
     print("CPU ms per evaluation (median); values: without derivatives, tangents: with them; floor: Pinocchio's calls"
           " alone for the same samples, from Python and from C++")
     print(f"{'gait':>4} {'samples':>7} {'values':>8} {'py values':>9} {'tangents':>9} {'py tangents':>11}"
-          f" {'py floor':>8} {'C++ floor':>9} {'×py floor':>9} {'×C++ floor':>10} {'speed-up':>8}")
+          f" {'py floor':>8} {'C++ floor':>9} {'×py floor':>9} {'×C++ floor':>10} {'speed-up':>8}"
+          f" {'core calls':>10} {'calls/floor':>11} {'in core':>7}")
     for gait, x in points.items():
         problem = GaitProblem(robot, gait, SPEEDS[gait])
         values = partial(half_step, robot, gait, x, problem.options)
@@ -119,12 +165,14 @@ def main() -> int:
             row[choice] = [cpu_median(values, arguments.repeats), cpu_median(tangents, arguments.repeats)]
         compiled.use("compiled")
         samples = sum(len(phase.t) for phase in values().phases)
-        python_floor, core_floor = floors(robot, samples, arguments.repeats)
+        python_floor, core_floor, core_calls = floors(robot, samples, arguments.repeats)
+        share = core_share(tangents, arguments.repeats)
         (core_values, core_tangents), (py_values, py_tangents) = row["compiled"], row["python"]
         print(f"{gait:4d} {samples:7d} {1e3 * core_values:8.2f} {1e3 * py_values:9.2f} {1e3 * core_tangents:9.2f}"
               f" {1e3 * py_tangents:11.2f} {1e3 * python_floor:8.2f} {1e3 * core_floor:9.3f}"
               f" {core_tangents / python_floor:9.1f} {core_tangents / core_floor:10.1f}"
-              f" {py_tangents / core_tangents:8.1f}")
+              f" {py_tangents / core_tangents:8.1f} {1e3 * core_calls:10.3f} {core_calls / core_floor:11.2f}"
+              f" {share:7.0%}")
     if arguments.samples:
         print_sample_split(robot, points, arguments.samples, arguments.repeats)
     return 0

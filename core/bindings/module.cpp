@@ -328,6 +328,12 @@ double floor_py(const Model &model, Data &data, const bp::object &feet, const Ma
   return floor_seconds(model, data, integers(feet), q, v, a, repeats);
 }
 
+double flat_foot_calls_py(const Model &model, Data &data, int contact, const bp::object &points, const Matrix &q,
+                          const Matrix &v, const Matrix &a, int repeats) {
+  const auto frames = integers(points);
+  return median_seconds([&] { flat_foot_calls_pass(model, data, contact, frames, q, v, a); }, repeats);
+}
+
 }  // namespace
 
 /// An exactly singular system raises numpy.linalg.LinAlgError, as the reference's numpy.linalg.solve does.
@@ -390,6 +396,11 @@ BOOST_PYTHON_MODULE(_core) {
           (bp::arg("model"), bp::arg("data"), bp::arg("feet"), bp::arg("q"), bp::arg("v"), bp::arg("a"),
            bp::arg("repeats")),
           "Pinocchio's floor at the states (rows of q, v, a) in a C++ loop: the median CPU s of a pass (floor.hpp).");
+  bp::def("flat_foot_calls", &flat_foot_calls_py,
+          (bp::arg("model"), bp::arg("data"), bp::arg("contact"), bp::arg("points"), bp::arg("q"), bp::arg("v"),
+           bp::arg("a"), bp::arg("repeats")),
+          "The Pinocchio calls of the core's flat-foot samples with derivatives at the states (rows of q, v, a), in "
+          "a C++ loop: the median CPU s of a pass (floor.hpp).");
   bp::def("double_support_phase", &double_support_phase_py,
           (bp::arg("model"), bp::arg("data"), bp::arg("legs"), bp::arg("contacts"), bp::arg("selectors"),
            bp::arg("limits"), bp::arg("min_normal"), bp::arg("leg_scale"), bp::arg("basis"), bp::arg("tau"),

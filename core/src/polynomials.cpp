@@ -11,20 +11,25 @@ TimedMotion timed_motion(const Basis &basis, const Matrix &conditions, double du
 Matrix timed_tangents(const Basis &basis, const TimedMotion &motion, const std::vector<Matrix> &d_conditions,
                       double duration, const Vector &d_duration) {
   const Eigen::Index count = basis.values.rows(), m = d_conditions.front().rows(), n = d_duration.size();
-  const Eigen::RowVectorXd ratio = d_duration.transpose() / duration;
-  Matrix out = Matrix::Zero(3 * count * m, n);
-  for (Eigen::Index k = 0; k < count; ++k) {
-    auto value = out.middleRows(k * m, m);
-    auto rate = out.middleRows((count + k) * m, m);
-    auto acceleration = out.middleRows((2 * count + k) * m, m);
-    for (std::size_t r = 0; r < d_conditions.size(); ++r) {
-      const auto column = static_cast<Eigen::Index>(r);
-      value += basis.values(k, column) * d_conditions[r];
-      rate += basis.first(k, column) * d_conditions[r];
-      acceleration += basis.second(k, column) * d_conditions[r];
-    }
-    rate = rate / duration - motion.rates.row(k).transpose() * ratio;
-    acceleration = acceleration / (duration * duration) - 2.0 * motion.accelerations.row(k).transpose() * ratio;
+  const auto conditions = static_cast<Eigen::Index>(d_conditions.size());
+  Matrix out(3 * count * m, n);
+  // Column by column, each entry summed once over the conditions in their order: no temporaries.
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double ratio = d_duration[j] / duration;
+    for (Eigen::Index k = 0; k < count; ++k)
+      for (Eigen::Index i = 0; i < m; ++i) {
+        double value = 0.0, rate = 0.0, acceleration = 0.0;
+        for (Eigen::Index r = 0; r < conditions; ++r) {
+          const double seed = d_conditions[static_cast<std::size_t>(r)](i, j);
+          value += basis.values(k, r) * seed;
+          rate += basis.first(k, r) * seed;
+          acceleration += basis.second(k, r) * seed;
+        }
+        out(k * m + i, j) = value;
+        out((count + k) * m + i, j) = rate / duration - motion.rates(k, i) * ratio;
+        out((2 * count + k) * m + i, j) =
+            acceleration / (duration * duration) - 2.0 * motion.accelerations(k, i) * ratio;
+      }
   }
   return out;
 }

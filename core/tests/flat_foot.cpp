@@ -11,11 +11,8 @@ namespace biped_gaits::testing {
 
 TEST_CASE("the flat foot's torques, reaction and ZMP have their finite differences as tangents") {
   constexpr Eigen::Index kSamples = 5, kJoints = 6;
-  for (const auto &name : kRobots) {
-    CAPTURE(name);
-    const Robot robot = load(name);
+  on_each_robot([&](const Robot &robot, Data &data) {
     const Model &model = robot.model;
-    Data data(model);
     const LegGeometry leg = robot.leg("left");
     const FlatFootFrames frames{robot.frame("left_toe"), robot.indices("left_toe_chain"), robot.toe_length("left"),
                                 {robot.frame("right_toe"), robot.frame("right_heel")}};
@@ -42,7 +39,7 @@ TEST_CASE("the flat foot's torques, reaction and ZMP have their finite differenc
     Vector tangent(kSamples * (2 * model.nv + kJoints + 3));
     tangent << analytic->dv, analytic->da, analytic->dtau, analytic->dforce, analytic->dcop;
     check_tangent(tangent, central_difference(along));
-  }
+  });
 }
 
 }  // namespace biped_gaits::testing

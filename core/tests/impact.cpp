@@ -9,11 +9,8 @@
 namespace biped_gaits::testing {
 
 TEST_CASE("the impact's tangents are its finite differences") {
-  for (const auto &name : kRobots) {
-    CAPTURE(name);
-    const Robot robot = load(name);
+  on_each_robot([&](const Robot &robot, Data &data) {
     const Model &model = robot.model;
-    Data data(model);
     const ImpactFrames frames{robot.frame("right_toe"), robot.indices("right_toe_chain"),
                               {robot.frame("left_toe"), robot.frame("left_heel")},
                               {robot.frame("right_toe"), robot.frame("right_heel")}};
@@ -31,7 +28,7 @@ TEST_CASE("the impact's tangents are its finite differences") {
     Vector analytic(along(0.0).size());
     analytic << tangents.dv_plus, tangents.dimpulse, tangents.dtake_off, tangents.dapproach;
     check_tangent(analytic, central_difference(along));
-  }
+  });
 }
 
 }  // namespace biped_gaits::testing

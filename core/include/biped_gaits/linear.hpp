@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 
 #include "biped_gaits/derivatives/passes.hpp"
+#include "biped_gaits/products.hpp"
 
 namespace biped_gaits {
 
@@ -30,7 +31,7 @@ Matrix solve(const Eigen::MatrixBase<Square> &matrix, const Eigen::MatrixBase<Rh
 }
 
 /// out = matrix^-1 rhs for a fixed-size N x N system and n columns (N, n): the inverse by LU with partial
-/// pivoting, then a coefficient-based product (cheaper than n solves for n > N): no heap allocation. Throws
+/// pivoting, then a column product (products.hpp; cheaper than n solves for n > N): no heap allocation. Throws
 /// SingularSystem on a zero pivot.
 template <int N, typename Rhs, typename Out>
 void solve_into(const Eigen::Matrix<double, N, N> &matrix, const Eigen::MatrixBase<Rhs> &rhs,
@@ -38,8 +39,7 @@ void solve_into(const Eigen::Matrix<double, N, N> &matrix, const Eigen::MatrixBa
   const Eigen::PartialPivLU<Eigen::Matrix<double, N, N>> lu(matrix);
   if (singular(lu)) throw SingularSystem();
   const Eigen::Matrix<double, N, N> inverse = lu.inverse();
-  auto &result = const_cast<Eigen::MatrixBase<Out> &>(out);  // Eigen's idiom for writable block arguments
-  result.noalias() = inverse.lazyProduct(rhs);
+  multiply(inverse, rhs, out);
 }
 
 }  // namespace biped_gaits

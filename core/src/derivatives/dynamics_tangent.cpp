@@ -3,21 +3,23 @@
 
 #include <stdexcept>
 
+#include "biped_gaits/products.hpp"
+
 namespace biped_gaits {
 
 DynamicsTangent::DynamicsTangent(Eigen::Index nv, Eigen::Index n) : out_(kNv, n) {
   if (nv != kNv) throw std::invalid_argument("the compiled core is fixed to planar bipeds of nv = 9");
 }
 
-Tangent9 &DynamicsTangent::operator()(const MotionRecordArrays &records, Eigen::Index k, const Matrix &bending,
+Tangent9 &DynamicsTangent::operator()(const MotionRecordArrays &records, Eigen::Index k, const Matrix9 &bending,
                                       const Eigen::Ref<const Matrix> &dq, const Eigen::Ref<const Matrix> &dv,
                                       const Eigen::Ref<const Matrix> &da) {
-  // Coefficient-based products: at (9, 9) by (9, n) they cost less than a blocked GEMM's packing, and allocate
-  // nothing.
-  bent_ = records.by_q.middleRows<kNv>(k * kNv) - bending;
-  out_.noalias() = bent_.lazyProduct(dq);
-  out_.noalias() += records.by_v.middleRows<kNv>(k * kNv).lazyProduct(dv);
-  out_.noalias() += records.mass.middleRows<kNv>(k * kNv).lazyProduct(da);
+  // Column products (products.hpp): they vectorize, and allocate nothing.
+  const auto sample = static_cast<std::size_t>(k);
+  bent_ = records.by_q[sample] - bending;
+  multiply(bent_, dq, out_);
+  multiply(records.by_v[sample], dv, out_, Into::add);
+  multiply(records.mass[sample], da, out_, Into::add);
   return out_;
 }
 

@@ -22,14 +22,24 @@ HeldStateTangents held_state_tangents(const Model &model, Data &data, const std:
   const Vector zero = Vector::Zero(model.nv);
   const auto records = record_motion(model, data, q.transpose(), v.transpose(), zero.transpose(), frames, false,
                                      nullptr);
-  std::vector<PointMotion> motions;
+  HeldRowsMotion held;
   for (std::size_t i = 0; i < frames.size(); ++i)
-    motions.emplace_back(FrameRecord::of(records, static_cast<Eigen::Index>(i), 0, 1, v, zero));
-  const HeldRowsMotion held(motions, rows);
-  const HeldSystem system(held.jacobian, selectors);
+    held.add(PointMotion(FrameRecord::of(records, static_cast<Eigen::Index>(i), 0, 1, v, zero)), rows[i]);
+  const Eigen::Index n = configuration != nullptr ? configuration->cols() : coordinates->cols();
+  HeldSystem system(n);
+  system.factor(held.jacobian, selectors);
+  Tangent9 dq(kNv, n);
+  if (configuration != nullptr)
+    dq = *configuration;
+  else
+    system.configuration(*coordinates, held_position, dq);
   HeldStateTangents out;
-  out.dq = configuration != nullptr ? *configuration : system.configuration(*coordinates, held_position);
-  if (rates != nullptr) out.dv = system.velocity(held.velocity_q, out.dq, *rates);
+  out.dq = dq;
+  if (rates != nullptr) {
+    Tangent9 dv(kNv, n);
+    system.velocity(held.velocity_q, dq, *rates, dv);
+    out.dv = dv;
+  }
   return out;
 }
 

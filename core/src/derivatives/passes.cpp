@@ -2,6 +2,8 @@
 // the centroidal map and the centre of mass's Jacobian, read from the centroidal derivatives.
 #include "biped_gaits/derivatives/passes.hpp"
 
+#include <stdexcept>
+
 #include <Eigen/LU>
 #include <pinocchio/algorithm/centroidal-derivatives.hpp>
 #include <pinocchio/algorithm/frames-derivatives.hpp>
@@ -21,19 +23,26 @@ constexpr int kPlanar[3] = {0, 2, 4};  // x, z, pitch (about y) of a 6-D motion 
 
 using Matrix6x = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
+/// The passes hold a state on the stack (Vector9): throws std::invalid_argument unless nq = nv = 9.
+void require_planar(const Model &model) {
+  if (model.nq != kNv || model.nv != kNv)
+    throw std::invalid_argument("the compiled core is fixed to planar bipeds of nq = nv = 9");
+}
+
 }  // namespace
 
 MotionRecordArrays record_motion(const Model &model, Data &data, const Matrix &q, const Matrix &v,
                                  const Matrix &a, const std::vector<int> &frames, bool dynamics,
                                  const Vector *momentum_point) {
+  require_planar(model);
   const Eigen::Index n = q.rows(), nv = model.nv, count = static_cast<Eigen::Index>(frames.size());
   MotionRecordArrays out;
   out.frame_partials.resize(count * n * 12, nv);
   out.frame_placements.resize(count * n * 4, 4);
   if (dynamics) {
-    out.by_q.resize(n * nv, nv);
-    out.by_v.resize(n * nv, nv);
-    out.mass.resize(n * nv, nv);
+    out.by_q.resize(static_cast<std::size_t>(n));
+    out.by_v.resize(static_cast<std::size_t>(n));
+    out.mass.resize(static_cast<std::size_t>(n));
     out.rhs.resize(n, nv);
   }
   if (momentum_point != nullptr) {
@@ -46,7 +55,7 @@ MotionRecordArrays record_motion(const Model &model, Data &data, const Matrix &q
   Matrix6x partials[4];
   for (auto &partial : partials) partial.resize(6, nv);
   for (Eigen::Index k = 0; k < n; ++k) {
-    const Vector qk = q.row(k).transpose(), vk = v.row(k).transpose(), ak = a.row(k).transpose();
+    const Vector9 qk = q.row(k).transpose(), vk = v.row(k).transpose(), ak = a.row(k).transpose();
     if (count > 0) {
       pinocchio::computeForwardKinematicsDerivatives(model, data, qk, vk, ak);
       for (Eigen::Index i = 0; i < count; ++i) {
@@ -63,12 +72,13 @@ MotionRecordArrays record_motion(const Model &model, Data &data, const Matrix &q
     }
     if (dynamics) {
       pinocchio::computeRNEADerivatives(model, data, qk, vk, ak);
-      out.by_q.middleRows(k * nv, nv) = data.dtau_dq;
-      out.by_v.middleRows(k * nv, nv) = data.dtau_dv;
+      const auto sample = static_cast<std::size_t>(k);
+      out.by_q[sample] = data.dtau_dq;
+      out.by_v[sample] = data.dtau_dv;
       // Pinocchio fills only the upper triangle of M: the reference makes it symmetric the same way.
-      Matrix mass = data.M;
+      Matrix9 &mass = out.mass[sample];
+      mass = data.M;
       mass.triangularView<Eigen::StrictlyLower>() = mass.transpose();
-      out.mass.middleRows(k * nv, nv) = mass;
       out.rhs.row(k) = data.tau.transpose();
     }
     if (momentum_point != nullptr) {
@@ -100,7 +110,7 @@ Matrix inverse_dynamics(const Model &model, Data &data, const Matrix &q, const M
 }
 
 Eigen::Index write_held_rows(const Model &model, Data &data, const std::vector<HeldRows> &contacts, Matrix &system) {
-  Matrix6x jacobian(6, model.nv);
+  Eigen::Matrix<double, 6, kNv> jacobian;
   Eigen::Index row = 0;
   for (const auto &contact : contacts) {
     jacobian.setZero();
@@ -116,6 +126,7 @@ HeldMotionArrays held_motion(const Model &model, Data &data, const std::vector<H
                              const Matrix &selectors, const Matrix &q, const Matrix &rates,
                              const Matrix &accelerations, const std::vector<int> &points,
                              bool point_jacobians) {
+  require_planar(model);
   const Eigen::Index n = q.rows(), nv = model.nv, count = static_cast<Eigen::Index>(points.size());
   Eigen::Index held = 0;
   for (const auto &contact : contacts) held += contact.rows;
@@ -126,13 +137,13 @@ HeldMotionArrays held_motion(const Model &model, Data &data, const std::vector<H
   out.positions.resize(n * count, 2);
   if (point_jacobians) out.position_jacobians.resize(n * count * 2, nv);
   Matrix6x jacobian(6, nv);
-  std::vector<Eigen::PartialPivLU<Matrix>> systems;
+  std::vector<Eigen::PartialPivLU<Matrix9>> systems;
   systems.reserve(static_cast<std::size_t>(n));
   Matrix system(nv, nv);
   system.bottomRows(nv - held) = selectors;
-  Vector rhs(nv);
+  Vector9 rhs;
   for (Eigen::Index k = 0; k < n; ++k) {
-    const Vector qk = q.row(k).transpose();
+    const Vector9 qk = q.row(k).transpose();
     pinocchio::computeJointJacobians(model, data, qk);
     write_held_rows(model, data, contacts, system);
     out.jacobian.middleRows(k * held, held) = system.topRows(held);
@@ -151,7 +162,7 @@ HeldMotionArrays held_motion(const Model &model, Data &data, const std::vector<H
         }
       }
     }
-    systems.emplace_back(system);
+    systems.emplace_back(Matrix9(system));
     if (singular(systems.back())) {
       out.singular = true;  // the reference's least-squares fallback (charts._solve) takes over
       return out;
@@ -160,9 +171,9 @@ HeldMotionArrays held_motion(const Model &model, Data &data, const std::vector<H
     rhs.tail(nv - held) = rates.row(k).transpose();
     out.v.row(k) = systems.back().solve(rhs).transpose();
   }
-  const Vector zero = Vector::Zero(nv);
+  const Vector9 zero = Vector9::Zero();
   for (Eigen::Index k = 0; k < n; ++k) {
-    pinocchio::forwardKinematics(model, data, Vector(q.row(k).transpose()), Vector(out.v.row(k).transpose()),
+    pinocchio::forwardKinematics(model, data, Vector9(q.row(k).transpose()), Vector9(out.v.row(k).transpose()),
                                  zero);
     Eigen::Index row = 0;
     for (const auto &contact : contacts) {

@@ -8,6 +8,7 @@
 #include <Eigen/QR>
 
 #include "biped_gaits/linear.hpp"
+#include "biped_gaits/products.hpp"
 
 namespace biped_gaits {
 namespace {
@@ -33,7 +34,7 @@ Rows3 stacked(const Rows2 &top, const Eigen::Matrix<double, 1, kNv> &last) {
 }  // namespace
 
 FrameRecord FrameRecord::of(const MotionRecordArrays &records, Eigen::Index frame, Eigen::Index k,
-                            Eigen::Index count, const Vector &v, const Vector &a) {
+                            Eigen::Index count, const Vector9 &v, const Vector9 &a) {
   FrameRecord out;
   const Eigen::Index base = (frame * count + k) * 12;
   const auto &partials = records.frame_partials;
@@ -68,9 +69,9 @@ PointMotion::PointMotion(const FrameRecord &record) {
   acceleration_v = stacked(record.rotation * classical_v, record.acceleration_v.row(2));
 }
 
-Matrix joint_chain(const FrameRecord &record, const std::vector<int> &index) {
+Chain joint_chain(const FrameRecord &record, const std::vector<int> &index) {
   const auto count = static_cast<Eigen::Index>(index.size());
-  Matrix chain(count + 1, 2);
+  Chain chain(count + 1, 2);
   for (Eigen::Index i = 0; i < count; ++i) {
     const Eigen::Vector2d column = record.jacobian.block(0, index[static_cast<std::size_t>(i)], 2, 1);
     const Eigen::Vector2d world = record.rotation * column;
@@ -82,20 +83,22 @@ Matrix joint_chain(const FrameRecord &record, const std::vector<int> &index) {
   return chain;
 }
 
-Matrix force_hessian(const Matrix &chain, const std::vector<int> &index, const Eigen::Vector2d &force,
-                     Eigen::Index nv) {
+Matrix9 force_hessian(const ConstRef &chain, const std::vector<int> &index, const Eigen::Vector2d &force) {
   const auto count = static_cast<Eigen::Index>(index.size());
-  Vector lever(count);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kNv, 1> lever(count);
   for (Eigen::Index i = 0; i < count; ++i) lever[i] = (chain.row(count) - chain.row(i)).dot(force.transpose());
-  Matrix hessian = Matrix::Zero(nv, nv);
+  Matrix9 hessian = Matrix9::Zero();
   for (Eigen::Index i = 0; i < count; ++i)
     for (Eigen::Index j = 0; j < count; ++j)
       hessian(index[static_cast<std::size_t>(i)], index[static_cast<std::size_t>(j)]) = -lever[std::max(i, j)];
   return hessian;
 }
 
-HeldSystem::HeldSystem(const ConstRef &jacobian, const ConstRef &selectors) : held_(jacobian.rows()) {
+HeldSystem::HeldSystem(Eigen::Index n) : stacked_(kNv, n) {}
+
+void HeldSystem::factor(const ConstRef &jacobian, const ConstRef &selectors) {
   if (jacobian.cols() != kNv) throw std::invalid_argument("the compiled core is fixed to planar bipeds of nv = 9");
+  held_ = jacobian.rows();
   Matrix9 system;
   system << jacobian, selectors;
   const Eigen::PartialPivLU<Matrix9> lu(system);
@@ -105,67 +108,50 @@ HeldSystem::HeldSystem(const ConstRef &jacobian, const ConstRef &selectors) : he
     inverse_ = lu.inverse();
 }
 
-// The products below are coefficient-based (lazyProduct): at (9, m) by (m, n) they cost less than a blocked GEMM.
+// The products by the inverse are column products (products.hpp); those by the few held rows stay coefficient-based.
 
-Matrix HeldSystem::solved(const ConstRef &held_rows, const ConstRef &selected) const {
-  // inverse [held_rows; selected], stacked so that the product's inner dimension is the fixed nv
-  Tangent9 stacked(kNv, selected.cols());
-  stacked.topRows(held_) = held_rows;
-  stacked.bottomRows(kNv - held_) = selected;
-  Matrix out(kNv, selected.cols());
-  out.noalias() = inverse_.lazyProduct(stacked);
-  return out;
-}
-
-Matrix HeldSystem::configuration(const ConstRef &coordinates, const Matrix *held_position) const {
-  if (held_position != nullptr) return solved(*held_position, coordinates);
-  Matrix out(kNv, coordinates.cols());
-  out.noalias() = inverse_.rightCols(kNv - held_).lazyProduct(coordinates);
-  return out;
-}
-
-Matrix HeldSystem::velocity(const ConstRef &velocity_q, const Matrix &dq, const ConstRef &rates) const {
-  Matrix drift(velocity_q.rows(), dq.cols());
-  drift.noalias() = -velocity_q.lazyProduct(dq);
-  return solved(drift, rates);
-}
-
-Matrix HeldSystem::acceleration(const ConstRef &acceleration_q, const ConstRef &acceleration_v, const Matrix &dq,
-                                const Matrix &dv, const ConstRef &accelerations) const {
-  Matrix drift(acceleration_q.rows(), dq.cols());
-  drift.noalias() = -acceleration_q.lazyProduct(dq);
-  drift.noalias() -= acceleration_v.lazyProduct(dv);
-  return solved(drift, accelerations);
-}
-
-StateTangents constrained_tangents(const ConstRef &jacobian, const ConstRef &velocity_q,
-                                   const ConstRef &acceleration_q, const ConstRef &acceleration_v,
-                                   const ConstRef &selectors, const ConstRef &coordinates, const ConstRef &rates,
-                                   const ConstRef &accelerations, const Matrix *held_position) {
-  const HeldSystem system(jacobian, selectors);
-  StateTangents out;
-  out.dq = system.configuration(coordinates, held_position);
-  out.dv = system.velocity(velocity_q, out.dq, rates);
-  out.da = system.acceleration(acceleration_q, acceleration_v, out.dq, out.dv, accelerations);
-  return out;
-}
-
-HeldRowsMotion::HeldRowsMotion(const std::vector<PointMotion> &motions, const std::vector<int> &rows) {
-  Eigen::Index total = 0;
-  for (int r : rows) total += r;
-  const Eigen::Index nv = motions.front().jacobian.cols();
-  jacobian.resize(total, nv);
-  velocity_q.resize(total, nv);
-  acceleration_q.resize(total, nv);
-  acceleration_v.resize(total, nv);
-  Eigen::Index first = 0;
-  for (std::size_t i = 0; i < motions.size(); ++i) {
-    jacobian.middleRows(first, rows[i]) = motions[i].jacobian.topRows(rows[i]);
-    velocity_q.middleRows(first, rows[i]) = motions[i].velocity_q.topRows(rows[i]);
-    acceleration_q.middleRows(first, rows[i]) = motions[i].acceleration_q.topRows(rows[i]);
-    acceleration_v.middleRows(first, rows[i]) = motions[i].acceleration_v.topRows(rows[i]);
-    first += rows[i];
+void HeldSystem::configuration(const ConstRef &coordinates, const Matrix *held_position, Tangent9 &dq) {
+  if (held_position == nullptr) {
+    multiply(inverse_.rightCols(kNv - held_), coordinates, dq);
+    return;
   }
+  stacked_.topRows(held_) = *held_position;
+  stacked_.bottomRows(kNv - held_) = coordinates;
+  multiply(inverse_, stacked_, dq);
+}
+
+void HeldSystem::velocity(const ConstRef &velocity_q, const Tangent9 &dq, const ConstRef &rates, Tangent9 &dv) {
+  stacked_.topRows(held_).noalias() = -velocity_q.lazyProduct(dq);
+  stacked_.bottomRows(kNv - held_) = rates;
+  multiply(inverse_, stacked_, dv);
+}
+
+void HeldSystem::acceleration(const ConstRef &acceleration_q, const ConstRef &acceleration_v, const Tangent9 &dq,
+                              const Tangent9 &dv, const ConstRef &accelerations, Tangent9 &da) {
+  stacked_.topRows(held_).noalias() = -acceleration_q.lazyProduct(dq);
+  stacked_.topRows(held_).noalias() -= acceleration_v.lazyProduct(dv);
+  stacked_.bottomRows(kNv - held_) = accelerations;
+  multiply(inverse_, stacked_, da);
+}
+
+void constrained_tangents(HeldSystem &system, const ConstRef &jacobian, const ConstRef &velocity_q,
+                          const ConstRef &acceleration_q, const ConstRef &acceleration_v, const ConstRef &selectors,
+                          const ConstRef &coordinates, const ConstRef &rates, const ConstRef &accelerations,
+                          StateTangents &out, const Matrix *held_position) {
+  system.factor(jacobian, selectors);
+  system.configuration(coordinates, held_position, out.dq);
+  system.velocity(velocity_q, out.dq, rates, out.dv);
+  system.acceleration(acceleration_q, acceleration_v, out.dq, out.dv, accelerations, out.da);
+}
+
+void HeldRowsMotion::add(const PointMotion &motion, int rows) {
+  const Eigen::Index first = jacobian.rows();
+  for (HeldRowsMatrix *matrix : {&jacobian, &velocity_q, &acceleration_q, &acceleration_v})
+    matrix->conservativeResize(first + rows, kNv);
+  jacobian.middleRows(first, rows) = motion.jacobian.topRows(rows);
+  velocity_q.middleRows(first, rows) = motion.velocity_q.topRows(rows);
+  acceleration_q.middleRows(first, rows) = motion.acceleration_q.topRows(rows);
+  acceleration_v.middleRows(first, rows) = motion.acceleration_v.topRows(rows);
 }
 
 }  // namespace biped_gaits

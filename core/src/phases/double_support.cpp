@@ -44,8 +44,8 @@ std::optional<DoubleSupportArrays> double_support(const Model &model, Data &data
     out.front_force(k, 0) = front_fx[k];
     out.front_force(k, 1) = unknown[2];
     out.tau.row(k) = rhs.row(k).tail(joints) -
-                     (toe.rightCols(joints).transpose() * out.back_force.row(k).transpose()).transpose() -
-                     (heel.rightCols(joints).transpose() * out.front_force.row(k).transpose()).transpose();
+                     toe.rightCols(joints).transpose().lazyProduct(out.back_force.row(k).transpose()).transpose() -
+                     heel.rightCols(joints).transpose().lazyProduct(out.front_force.row(k).transpose()).transpose();
   }
   if (tangents == nullptr) return out;
   const Eigen::Index n = tangents->charts.cols();
@@ -58,24 +58,27 @@ std::optional<DoubleSupportArrays> double_support(const Model &model, Data &data
   Matrix9 columns;
   columns.leftCols(joints) = Matrix9::Identity().rightCols(joints);
   DynamicsTangent dynamics(nv, n);
+  HeldSystem system(n);
+  StateTangents state(n);
   Tangent9 unknowns(kNv, n);
   for (Eigen::Index k = 0; k < count; ++k) {
-    const Vector vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
+    const Vector9 vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
     const FrameRecord toe_record = FrameRecord::of(records, 0, k, count, vk, ak);
     const FrameRecord heel_record = FrameRecord::of(records, 1, k, count, vk, ak);
-    const HeldRowsMotion contacts({PointMotion(toe_record), PointMotion(heel_record)}, {2, 2});
-    const auto state = constrained_tangents(
-        contacts.jacobian, contacts.velocity_q, contacts.acceleration_q, contacts.acceleration_v, selectors,
-        tangents->charts.middleRows(k * chart, chart), tangents->charts.middleRows((count + k) * chart, chart),
-        tangents->charts.middleRows((2 * count + k) * chart, chart), &tangents->heel_moves);
-    const Matrix transposed = contacts.jacobian.transpose();
+    HeldRowsMotion contacts;
+    contacts.add(PointMotion(toe_record), 2);
+    contacts.add(PointMotion(heel_record), 2);
+    constrained_tangents(system, contacts.jacobian, contacts.velocity_q, contacts.acceleration_q,
+                         contacts.acceleration_v, selectors, tangents->charts.middleRows(k * chart, chart),
+                         tangents->charts.middleRows((count + k) * chart, chart),
+                         tangents->charts.middleRows((2 * count + k) * chart, chart), state, &tangents->heel_moves);
+    const Eigen::Matrix<double, kNv, 4> transposed = contacts.jacobian.transpose();
     columns.middleCols(joints, 2) = transposed.leftCols(2);
     columns.col(joints + 2) = transposed.col(3);
-    const Matrix bending =
-        force_hessian(joint_chain(toe_record, frames.toe_chain), frames.toe_chain,
-                      out.back_force.row(k).transpose(), nv) +
+    const Matrix9 bending =
+        force_hessian(joint_chain(toe_record, frames.toe_chain), frames.toe_chain, out.back_force.row(k).transpose()) +
         force_hessian(joint_chain(heel_record, frames.heel_chain), frames.heel_chain,
-                      out.front_force.row(k).transpose(), nv);
+                      out.front_force.row(k).transpose());
     Tangent9 &rhs = dynamics(records, k, bending, state.dq, state.dv, state.da);
     rhs.noalias() -= transposed.col(2) * tangents->front_fx.row(k);  // the front heel's given horizontal force
     solve_into(columns, rhs, unknowns);

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 
 #include "biped_gaits/linear.hpp"
+#include "biped_gaits/products.hpp"
 #include "biped_gaits/derivatives/dynamics_tangent.hpp"
 #include "biped_gaits/derivatives/point_motion.hpp"
 
@@ -39,7 +40,7 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
     const Eigen::Matrix3d base = jacobian.leftCols(3).transpose();
     Eigen::Vector3d wrench;
     solve_into(base, rhs.row(k).head(3).transpose(), wrench);
-    out.tau.row(k) = rhs.row(k).tail(joints) - (jacobian.rightCols(joints).transpose() * wrench).transpose();
+    out.tau.row(k) = rhs.row(k).tail(joints) - jacobian.rightCols(joints).transpose().lazyProduct(wrench).transpose();
     out.force.row(k) = wrench.head<2>().transpose();
     out.moment[k] = wrench[2];
     out.cop[k] = frames.toe_x - wrench[2] / wrench[1];
@@ -56,18 +57,20 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
   Matrix9 columns;
   columns.leftCols(joints) = selectors.transpose();
   DynamicsTangent dynamics(nv, n);
+  HeldSystem system(n);
+  StateTangents state(n);
   Tangent9 unknowns(kNv, n);
   for (Eigen::Index k = 0; k < count; ++k) {
-    const Vector vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
+    const Vector9 vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
     const FrameRecord record = FrameRecord::of(records, 0, k, count, vk, ak);
     const PointMotion toe(record);
-    const auto state = constrained_tangents(toe.jacobian, toe.velocity_q, toe.acceleration_q, toe.acceleration_v,
-                                            selectors, joint_tangents->middleRows(k * joints, joints),
-                                            joint_tangents->middleRows((count + k) * joints, joints),
-                                            joint_tangents->middleRows((2 * count + k) * joints, joints));
+    constrained_tangents(system, toe.jacobian, toe.velocity_q, toe.acceleration_q, toe.acceleration_v, selectors,
+                         joint_tangents->middleRows(k * joints, joints),
+                         joint_tangents->middleRows((count + k) * joints, joints),
+                         joint_tangents->middleRows((2 * count + k) * joints, joints), state);
     columns.rightCols(3) = toe.jacobian.transpose();
-    const Matrix bending =
-        force_hessian(joint_chain(record, frames.toe_chain), frames.toe_chain, out.force.row(k).transpose(), nv);
+    const Matrix9 bending =
+        force_hessian(joint_chain(record, frames.toe_chain), frames.toe_chain, out.force.row(k).transpose());
     solve_into(columns, dynamics(records, k, bending, state.dq, state.dv, state.da), unknowns);
     out.dq.middleRows(k * nv, nv) = state.dq;
     out.dv.middleRows(k * nv, nv) = state.dv;
@@ -78,8 +81,8 @@ std::optional<FlatFootArrays> flat_foot(const Model &model, Data &data, const Fl
     const double fz = out.force(k, 1);
     out.dcop.row(k) = -(unknowns.row(joints + 2) * fz - out.moment[k] * unknowns.row(joints + 1)) / (fz * fz);
     for (Eigen::Index i = 0; i < swing; ++i)
-      out.dpoints.middleRows((k * swing + i) * 2, 2) =
-          held.position_jacobians.middleRows((k * swing + i) * 2, 2) * state.dq;
+      multiply(held.position_jacobians.middleRows<2>((k * swing + i) * 2), state.dq,
+               out.dpoints.middleRows((k * swing + i) * 2, 2));
   }
   return out;
 }

@@ -8,6 +8,7 @@
 #include <pinocchio/algorithm/centroidal.hpp>
 
 #include "biped_gaits/linear.hpp"
+#include "biped_gaits/products.hpp"
 #include "biped_gaits/derivatives/dynamics_tangent.hpp"
 #include "biped_gaits/derivatives/point_motion.hpp"
 
@@ -15,11 +16,12 @@ namespace biped_gaits {
 namespace {
 
 /// L_y + (c - p)_z h_x - (c - p)_x h_z: the y moment about a point of a momentum (6) or of its tangent (6, n),
-/// with the tangent of the lever (2, n): `derivatives.momentum_tangents`' about_point.
-Eigen::RowVectorXd about_point(const Vector &value, const Matrix &tangent, const Eigen::Vector2d &lever,
-                               const Matrix &lever_tangent) {
-  return tangent.row(4) + lever_tangent.row(1) * value[0] + lever[1] * tangent.row(0) -
-         lever_tangent.row(0) * value[2] - lever[0] * tangent.row(2);
+/// with the tangent of the lever (2, n), into the row `out` (n): `derivatives.momentum_tangents`' about_point.
+template <typename Row>
+void about_point(const Eigen::Matrix<double, 6, 1> &value, const Eigen::Ref<const Matrix> &tangent,
+                 const Eigen::Vector2d &lever, const Eigen::Ref<const Matrix> &lever_tangent, Row &&out) {
+  out = tangent.row(4) + lever_tangent.row(1) * value[0] + lever[1] * tangent.row(0) -
+        lever_tangent.row(0) * value[2] - lever[0] * tangent.row(2);
 }
 
 /// L_y + (c - p)_z h_x - (c - p)_x h_z at each sample: `dynamics.moment_about`.
@@ -78,33 +80,37 @@ std::optional<ToePathArrays> toe_path(const Model &model, Data &data, const ToeF
   out.dgravity.resize(count, n);
   out.toe_jacobian.resize(count * 2, nv);
   out.toe_chains.resize(count * chain_rows, 2);
+  HeldSystem system(n);
+  StateTangents state(n);
+  Eigen::Matrix<double, 2, Eigen::Dynamic> com(2, n);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> d_momentum(6, n), d_rate(6, n);
   for (Eigen::Index k = 0; k < count; ++k) {
-    const Vector vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
+    const Vector9 vk = held.v.row(k).transpose(), ak = held.a.row(k).transpose();
     out.momentum.row(k) = records.momentum.row(2 * k);
     out.momentum_rate.row(k) = records.momentum.row(2 * k + 1);
     const FrameRecord record = FrameRecord::of(records, 0, k, count, vk, ak);
-    const HeldRowsMotion toe({PointMotion(record)}, {2});
-    const auto state = constrained_tangents(toe.jacobian, toe.velocity_q, toe.acceleration_q, toe.acceleration_v,
-                                            selectors, path_tangents->middleRows(k * path, path),
-                                            path_tangents->middleRows((count + k) * path, path),
-                                            path_tangents->middleRows((2 * count + k) * path, path));
+    HeldRowsMotion toe;
+    toe.add(PointMotion(record), 2);
+    constrained_tangents(system, toe.jacobian, toe.velocity_q, toe.acceleration_q, toe.acceleration_v, selectors,
+                         path_tangents->middleRows(k * path, path), path_tangents->middleRows((count + k) * path, path),
+                         path_tangents->middleRows((2 * count + k) * path, path), state);
     out.dq.middleRows(k * nv, nv) = state.dq;
     out.dv1.middleRows(k * nv, nv) = state.dv;
     out.da1.middleRows(k * nv, nv) = state.da;
     for (Eigen::Index i = 0; i < swing; ++i)
-      out.dpoints.middleRows((k * swing + i) * 2, 2) =
-          held.position_jacobians.middleRows((k * swing + i) * 2, 2) * state.dq;
+      multiply(held.position_jacobians.middleRows<2>((k * swing + i) * 2), state.dq,
+               out.dpoints.middleRows((k * swing + i) * 2, 2));
     // The momenta about the toe: `derivatives.momentum_tangents`.
-    const auto partials = records.momentum_partials.middleRows(k * 24, 24);
-    const Matrix com = records.com_jacobian.middleRows(k * 2, 2).lazyProduct(state.dq);
-    const Matrix d_momentum = partials.topRows(6).lazyProduct(state.dq) +
-                              records.centroidal_map.middleRows(k * 6, 6).lazyProduct(state.dv);
-    const Matrix d_rate = partials.middleRows(6, 6).lazyProduct(state.dq) +
-                          partials.middleRows(12, 6).lazyProduct(state.dv) +
-                          partials.middleRows(18, 6).lazyProduct(state.da);
+    const auto partial = [&](int j) { return records.momentum_partials.middleRows<6>(k * 24 + 6 * j); };
+    multiply(records.com_jacobian.middleRows<2>(k * 2), state.dq, com);
+    multiply(partial(0), state.dq, d_momentum);
+    multiply(records.centroidal_map.middleRows<6>(k * 6), state.dv, d_momentum, Into::add);
+    multiply(partial(1), state.dq, d_rate);
+    multiply(partial(2), state.dv, d_rate, Into::add);
+    multiply(partial(3), state.da, d_rate, Into::add);
     const Eigen::Vector2d lever = records.lever.row(k).transpose();
-    out.dinertia.row(k) = about_point(records.momentum.row(2 * k).transpose(), d_momentum, lever, com);
-    out.dinertia_rate.row(k) = about_point(records.momentum.row(2 * k + 1).transpose(), d_rate, lever, com);
+    about_point(records.momentum.row(2 * k).transpose(), d_momentum, lever, com, out.dinertia.row(k));
+    about_point(records.momentum.row(2 * k + 1).transpose(), d_rate, lever, com, out.dinertia_rate.row(k));
     out.dgravity.row(k) = frames.weight * com.row(0);
     out.toe_jacobian.middleRows(k * 2, 2) = toe.jacobian;
     out.toe_chains.middleRows(k * chain_rows, chain_rows) = joint_chain(record, frames.toe_chain);
@@ -133,7 +139,7 @@ ToeDynamicsArrays toe_dynamics(const Model &model, Data &data, const ToeFrames &
     const Eigen::Vector2d force = rhs.row(k).head(2).transpose();
     out.force.row(k) = force.transpose();
     out.tau.row(k) = rhs.row(k).tail(joints) -
-                     (held_jacobian.middleRows(k * 2, 2).rightCols(joints).transpose() * force).transpose();
+                     held_jacobian.middleRows(k * 2, 2).rightCols(joints).transpose().lazyProduct(force).transpose();
   }
   if (!tangents) return out;
   const Eigen::Index n = state_tangents->cols();
@@ -152,8 +158,8 @@ ToeDynamicsArrays toe_dynamics(const Model &model, Data &data, const ToeFrames &
     const auto dv = state_tangents->middleRows((count + k) * nv, nv);
     const auto da = state_tangents->middleRows((2 * count + k) * nv, nv);
     columns.rightCols(2) = toe_jacobian->middleRows(k * 2, 2).transpose();
-    const Matrix bending = force_hessian(toe_chains->middleRows(k * chain_rows, chain_rows), frames.toe_chain,
-                                         out.force.row(k).transpose(), nv);
+    const Matrix9 bending = force_hessian(toe_chains->middleRows(k * chain_rows, chain_rows), frames.toe_chain,
+                                          out.force.row(k).transpose());
     const Tangent9 &rhs = dynamics(records, k, bending, dq, dv, da);
     for (int r = 0; r < kNv - 1; ++r) {
       system.row(r) = columns.row(actuated[r]);

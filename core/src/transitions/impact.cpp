@@ -92,7 +92,7 @@ ImpactTangents impact_tangents(const Model &model, Data &data, const ImpactFrame
   pinocchio::computeGeneralizedGravityDerivatives(model, data, q, gravity_q);
   const Matrix bending = by_q - gravity_q -
                          force_hessian(joint_chain(landing_record, frames.landing_chain), frames.landing_chain,
-                                       at.impulse.head<2>(), nv);
+                                       at.impulse.head<2>());
   Matrix rhs(nv + 3, n);
   rhs.topRows(nv) = mass * dv_minus - bending * dq;
   rhs.bottomRows(3) = -landing.velocity_q * dq;

@@ -15,7 +15,7 @@ class DynamicsTangent {
   DynamicsTangent(Eigen::Index nv, Eigen::Index n);
 
   /// The tangent at sample k, in the workspace (valid until the next call; the caller may add terms to it).
-  Tangent9 &operator()(const MotionRecordArrays &records, Eigen::Index k, const Matrix &bending,
+  Tangent9 &operator()(const MotionRecordArrays &records, Eigen::Index k, const Matrix9 &bending,
                        const Eigen::Ref<const Matrix> &dq, const Eigen::Ref<const Matrix> &dv,
                        const Eigen::Ref<const Matrix> &da);
 

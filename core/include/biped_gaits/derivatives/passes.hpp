@@ -20,13 +20,14 @@ using Data = pinocchio::Data;
 
 constexpr int kNv = 9;  ///< the planar bipeds' velocity dimension (base x, z, pitch and six joints; load_robot checks)
 using Matrix9 = Eigen::Matrix<double, kNv, kNv>;
+using Vector9 = Eigen::Matrix<double, kNv, 1>;  ///< a velocity or an acceleration, on the stack
 using Tangent9 = Eigen::Matrix<double, kNv, Eigen::Dynamic>;  ///< (nv, n): a state's tangent along n parameters
 
 /// Pinocchio's partial derivatives at N states, laid out for the Python side's reshapes (C order).
 struct MotionRecordArrays {
   Matrix frame_partials;    ///< (F N 4 3, nv): v_dq, a_dq, a_dv, a_da planar rows, LOCAL, per frame and sample
   Matrix frame_placements;  ///< (F N 4, 4): the frames' homogeneous placements
-  Matrix by_q, by_v, mass;  ///< (N nv, nv): computeRNEADerivatives, `mass` made symmetric
+  std::vector<Matrix9> by_q, by_v, mass;  ///< N of (nv, nv): computeRNEADerivatives, `mass` made symmetric
   Matrix rhs;               ///< (N, nv): rnea(q, v, a)
   Matrix momentum_partials; ///< (N 4 6, nv): computeCentroidalDynamicsDerivatives
   Matrix momentum;          ///< (N 2, 6): h_g and its rate
