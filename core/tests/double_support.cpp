@@ -7,7 +7,7 @@
 #include "allocations.hpp"
 #include "biped_gaits/phases/double_support.hpp"
 #include "finite_differences.hpp"
-#include "fixture.hpp"
+#include "each_robot.hpp"
 
 namespace biped_gaits::testing {
 namespace {

@@ -6,8 +6,6 @@
 #include <string>
 #include <vector>
 
-#include <doctest/doctest.h>
-
 #include "biped_gaits/charts.hpp"
 #include "biped_gaits/derivatives/passes.hpp"
 
@@ -34,16 +32,5 @@ struct Robot {
 /// The robot `name` from the folder BIPED_GAITS_FIXTURES (CTest sets it); throws where the C++ model is not the
 /// Python one.
 Robot load(const std::string &name);
-
-/// check(robot, data) on each robot of kRobots with a fresh Data, the robot's name in the messages of its failures.
-template <typename Check>
-void on_each_robot(const Check &check) {
-  for (const auto &name : kRobots) {
-    CAPTURE(name);
-    const Robot robot = load(name);
-    Data data(robot.model);
-    check(robot, data);
-  }
-}
 
 }  // namespace biped_gaits::testing

@@ -5,7 +5,7 @@
 
 #include "biped_gaits/phases/flat_foot.hpp"
 #include "finite_differences.hpp"
-#include "fixture.hpp"
+#include "each_robot.hpp"
 
 namespace biped_gaits::testing {
 

@@ -4,7 +4,7 @@
 
 #include "biped_gaits/transitions/impact.hpp"
 #include "finite_differences.hpp"
-#include "fixture.hpp"
+#include "each_robot.hpp"
 
 namespace biped_gaits::testing {
 

@@ -9,7 +9,7 @@
 #include "biped_gaits/derivatives/point_motion.hpp"
 #include "biped_gaits/linear.hpp"
 #include "biped_gaits/phases/flat_foot.hpp"
-#include "fixture.hpp"
+#include "each_robot.hpp"
 
 namespace biped_gaits::testing {
 

@@ -8,7 +8,7 @@
 #include "allocations.hpp"
 #include "biped_gaits/phases/toe_rotation.hpp"
 #include "finite_differences.hpp"
-#include "fixture.hpp"
+#include "each_robot.hpp"
 
 namespace biped_gaits::testing {
 namespace {
