@@ -529,12 +529,12 @@ def half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptions, samp
                                                       d_ds_rates)
     elif spec.impact:
         q_end, v_end = q_touch, v_touch
-        v_closing, record, boundary["impact"] = transitions.flat_impact(robot, STANCE, q_touch, v_touch,
-                                                                        int(spec.toe_rotation), spec.toe_rotation)
-        if seed is not None:
+        v_closing, record, boundary["impact"], impact_tangents = transitions.flat_impact(
+            robot, STANCE, q_touch, v_touch, int(spec.toe_rotation), spec.toe_rotation,
+            dq=None if seed is None else dq_touch, dv_minus=None if seed is None else dv_touch)
+        if impact_tangents is not None:
             dq_end = dq_touch
-            dv_closing, boundary_jacobians["impact"] = transitions.flat_impact_tangent(
-                robot, STANCE, q_touch, v_touch, record, dq_touch, dv_touch, spec.toe_rotation)
+            dv_closing, boundary_jacobians["impact"] = impact_tangents
     else:
         q_end, v_end = q_touch, v_touch
         v_closing = v_touch

@@ -1,7 +1,7 @@
 """The maps between phases: velocities with contacts held, the flat-foot impact, and their tangents.
 
 Each value function has its tangent twin (``derivatives``): ``held_velocity`` / ``velocity_tangent``,
-``flat_impact`` / ``flat_impact_tangent``, and ``double_contact_tangent`` for
+``flat_impact`` (with its tangents when given the state's), and ``double_contact_tangent`` for
 ``charts.double_contact_configuration``.
 """
 
@@ -44,26 +44,30 @@ def held_velocity(robot: Biped, q: np.ndarray, contacts: list[contact.Contact], 
 
 
 def flat_impact(robot: Biped, stance_side: str, q: np.ndarray, v_minus: np.ndarray, after_phase: int,
-                back_on_toe: bool) -> tuple[np.ndarray, Transition, np.ndarray]:
+                back_on_toe: bool, dq: np.ndarray | None = None, dv_minus: np.ndarray | None = None,
+                ) -> tuple[np.ndarray, Transition, np.ndarray, tuple[np.ndarray, np.ndarray] | None]:
     """Flat-foot landing with take-off of the stance foot (section 2.3.8): v⁺, the record, its constraints.
 
     Constraints: the impulse upward and in the friction cone, its centre of pressure in the landing sole, the
     old stance foot's points in contact (toe, and heel when flat) leaving upward, the landing sole's points
-    coming down.
+    coming down. With the tangents ``dq``, ``dv_minus`` (9, n) of the state before, also the tangents of ``v⁺``
+    (9, n) and of the constraint values (k, n), by differentiating ``M (v⁺ − v⁻) = Jᵀ Λ``, ``J v⁺ = 0`` (the core
+    gives values and tangents in one call); else ``None``.
     """
     swing, stance = robot.legs[charts.other(stance_side)], robot.legs[stance_side]
     landing = contact.flat_contact(robot, charts.other(stance_side))
     leaving = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
     approaching = [swing.toe_frame, swing.heel_frame]
     core = compiled.core()
+    compiled_tangents = None
     if core is None:
         contact.update_kinematics(robot, q)
         result = dynamics.impact(robot, landing, q, v_minus)
         take_off = [-(contact.point_jacobian(robot, f)[1] @ result.v_plus) for f in leaving]
         approach = [contact.point_jacobian(robot, f)[1] @ v_minus for f in approaching]
     else:
-        (v_plus, impulse, point, rising, sinking), _ = _compiled_impact(core, robot, landing, leaving, approaching, q,
-                                                                        v_minus)
+        (v_plus, impulse, point, rising, sinking), compiled_tangents = _compiled_impact(
+            core, robot, landing, leaving, approaching, q, v_minus, dq, dv_minus)
         result = dynamics.Impact.of(v_plus, impulse, point, landing.flat)
         take_off, approach = list(-rising), list(sinking)
     momentum = robot.mass * IMPULSE_SPEED_SCALE
@@ -77,38 +81,23 @@ def flat_impact(robot: Biped, stance_side: str, q: np.ndarray, v_minus: np.ndarr
         *take_off, *approach,
     ])
     record = Transition(after_phase, "impact", v_minus, result.v_plus, [(landing.body, result.point, result.impulse)])
-    return result.v_plus, record, values
-
-
-def flat_impact_tangent(robot: Biped, stance_side: str, q: np.ndarray, v_minus: np.ndarray, record: Transition,
-                        dq: np.ndarray, dv_minus: np.ndarray, back_on_toe: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Tangents of ``flat_impact``'s ``v⁺`` (9, n) and constraint values (k, n).
-
-    By differentiating ``M (v⁺ − v⁻) = Jᵀ Λ``, ``J v⁺ = 0``.
-    """
-    swing, stance = robot.legs[charts.other(stance_side)], robot.legs[stance_side]
-    landing = contact.flat_contact(robot, charts.other(stance_side))
-    leaving_frames = [stance.toe_frame] if back_on_toe else [stance.toe_frame, stance.heel_frame]
-    approaching = [swing.toe_frame, swing.heel_frame]
-    core = compiled.core()
-    if core is not None:
-        _, (dv_plus, d_impulse, d_rising, d_sinking) = _compiled_impact(core, robot, landing, leaving_frames,
-                                                                        approaching, q, v_minus, dq, dv_minus)
-        dix, diz, dmoment = d_impulse
+    if dq is None or dv_minus is None:
+        return result.v_plus, record, values, None
+    if compiled_tangents is not None:
+        dv_plus, d_impulse, d_rising, d_sinking = compiled_tangents
         width = dq.shape[-1]
-        take_off = list(-np.reshape(d_rising, (len(leaving_frames), width)))
-        approach = list(np.reshape(d_sinking, (len(approaching), width)))
+        d_take_off = list(-np.reshape(d_rising, (len(leaving), width)))
+        d_approach = list(np.reshape(d_sinking, (len(approaching), width)))
     else:
-        dv_plus, (dix, diz, dmoment), take_off, approach = _impact_tangent(robot, landing, leaving_frames,
-                                                                          approaching, q, v_minus, record, dq,
-                                                                          dv_minus)
-    momentum, mu, length = robot.mass * IMPULSE_SPEED_SCALE, robot.friction, swing.toe_length + swing.heel_length
+        dv_plus, d_impulse, d_take_off, d_approach = _impact_tangent(robot, landing, leaving, approaching, q, v_minus,
+                                                                     record, dq, dv_minus)
+    dix, diz, dmoment = d_impulse
     rows = [
         -diz / momentum, (dix - mu * diz) / momentum, (-dix - mu * diz) / momentum,
         -dmoment / (momentum * length), (dmoment - length * diz) / (momentum * length),
-        *take_off, *approach,
+        *d_take_off, *d_approach,
     ]
-    return dv_plus, np.array(rows)
+    return result.v_plus, record, values, (dv_plus, np.array(rows))
 
 
 def _impact_tangent(robot: Biped, landing: contact.Contact, leaving_frames: list[int], approaching: list[int],
