@@ -10,6 +10,10 @@ one with the installed core ("after"). Each times ``half_step`` with derivatives
 after 10 calls outside the figure, numpy's BLAS on one thread. The optima come from ``--points`` (a file of
 ``benchmarks/evaluation.py --save``) or are found first with the installed core. Prints, per gait, the median over
 the pairs of each and their ratio: alternated in one session, the ratio is the figure, whatever the machine's load.
+
+For a change outside the core, time one process at a time, alternating the two checkouts (``git stash``):
+
+    python benchmarks/core_ab.py - --child installed --points POINTS.npz    # prints the six medians, ms
 """
 
 from __future__ import annotations
@@ -75,9 +79,11 @@ def main() -> int:
     parser.add_argument("--pairs", type=int, default=4, help="alternated pairs of processes")
     parser.add_argument("--repeats", type=int, default=100, help="timed evaluations a gait in each process")
     parser.add_argument("--points", help="the optima from benchmarks/evaluation.py --save, instead of optimizing")
-    parser.add_argument("--child", help=argparse.SUPPRESS)
+    parser.add_argument("--child", help="time in this process alone, with the core at this path or 'installed'")
     arguments = parser.parse_args()
     if arguments.child:
+        if arguments.points is None:
+            parser.error("--child needs --points (benchmarks/evaluation.py --save FILE writes them)")
         child(arguments.child, arguments.points, arguments.repeats)
         return 0
     with tempfile.TemporaryDirectory() as folder:
