@@ -9,4 +9,12 @@ namespace biped_gaits::testing {
 /// The heap allocations made since the process started (malloc, calloc, realloc, the aligned ones).
 long allocations();
 
+/// The heap allocations that call() makes.
+template <typename Call>
+long allocations_of(const Call &call) {
+  const long before = allocations();
+  call();
+  return allocations() - before;
+}
+
 }  // namespace biped_gaits::testing

@@ -89,23 +89,15 @@ struct Case {
 }  // namespace
 
 TEST_CASE("the double support's torques and reactions have their finite differences as tangents") {
-  constexpr Eigen::Index kSamples = 5;
-  on_each_robot([&](const Robot &robot, Data &data) {
-    const Model &model = robot.model;
-    const Case state(robot, kSamples);
-    const auto analytic = state.at(data, 0.0);
-    REQUIRE(analytic.has_value());
-    const auto along = [&](double h) {
-      const auto moved = state.at(data, h);
-      Vector out(kSamples * (2 * model.nv + 6 + 4));
-      out << flattened(moved->v), flattened(moved->a), flattened(moved->tau), flattened(moved->back_force),
-          flattened(moved->front_force);
-      return out;
-    };
-    Vector tangent(kSamples * (2 * model.nv + 6 + 4));
-    tangent << analytic->dv, analytic->da, analytic->dtau, analytic->dback, analytic->dfront;
-    check_tangent(tangent, central_difference(along));
-  });
+  check_along_direction<Case>(
+      5,
+      [](const Case &, const DoubleSupportArrays &moved) {
+        return stacked({flattened(moved.v), flattened(moved.a), flattened(moved.tau), flattened(moved.back_force),
+                        flattened(moved.front_force)});
+      },
+      [](const Case &, const DoubleSupportArrays &analytic) {
+        return stacked({analytic.dv, analytic.da, analytic.dtau, analytic.dback, analytic.dfront});
+      });
 }
 
 TEST_CASE("the double support's dynamics with tangents allocate as much at 20 samples as at 5: none a sample") {
@@ -113,9 +105,9 @@ TEST_CASE("the double support's dynamics with tangents allocate as much at 20 sa
     const auto allocations_at = [&](Eigen::Index samples) {
       const Case state(robot, samples);
       const Matrix q = state.configurations(0.0);
-      const long before = allocations();
-      const auto out = state.dynamics(data, q, state.rates, state.accelerations, state.front_fx, 0.0);
-      const long made = allocations() - before;
+      std::optional<DoubleSupportArrays> out;
+      const long made = allocations_of(
+          [&] { out = state.dynamics(data, q, state.rates, state.accelerations, state.front_fx, 0.0); });
       REQUIRE(out.has_value());
       return made;
     };

@@ -2,6 +2,8 @@
 // comparison of an analytic tangent with it.
 #pragma once
 
+#include <initializer_list>
+
 #include <doctest/doctest.h>
 
 #include "biped_gaits/derivatives/passes.hpp"
@@ -15,6 +17,19 @@ constexpr double kTolerance = 1e-6;  ///< largest difference, relative to max(1,
 inline Vector flattened(const Matrix &values) {
   Vector out(values.size());
   for (Eigen::Index k = 0; k < values.rows(); ++k) out.segment(k * values.cols(), values.cols()) = values.row(k);
+  return out;
+}
+
+/// The entries of the parts one after the other, each part a column (a vector, or a tangent along one direction).
+inline Vector stacked(std::initializer_list<Eigen::Ref<const Matrix>> parts) {
+  Eigen::Index size = 0;
+  for (const auto &part : parts) size += part.size();
+  Vector out(size);
+  Eigen::Index first = 0;
+  for (const auto &part : parts) {
+    out.segment(first, part.size()) = part.col(0);
+    first += part.size();
+  }
   return out;
 }
 

@@ -36,9 +36,9 @@ RandomPass random_pass(const Model &model, Data &data, unsigned seed, const std:
 template <typename Sample>
 bool allocates_nothing_after_the_first(const Sample &sample) {
   sample(0);
-  const long before = allocations();
-  for (Eigen::Index k = 1; k < kSamples; ++k) sample(k);
-  return allocations() == before;
+  return allocations_of([&] {
+           for (Eigen::Index k = 1; k < kSamples; ++k) sample(k);
+         }) == 0;
 }
 
 }  // namespace
@@ -88,9 +88,8 @@ TEST_CASE("a flat foot's dynamics with tangents allocate as much at 20 samples a
                    tangents = Matrix::Random(3 * samples * kJoints, kParameters);
       const Matrix q = stance_configuration(robot.leg("left"), model.nq, Vector::Zero(samples), joints,
                                             frames.toe_x);
-      const long before = allocations();
-      const auto out = flat_foot(model, data, frames, q, rates, accelerations, &tangents);
-      const long made = allocations() - before;
+      std::optional<FlatFootArrays> out;
+      const long made = allocations_of([&] { out = flat_foot(model, data, frames, q, rates, accelerations, &tangents); });
       REQUIRE(out.has_value());
       return made;
     };

@@ -72,42 +72,33 @@ struct Case {
 }  // namespace
 
 TEST_CASE("the toe rotation's path pass has its finite differences as tangents") {
-  constexpr Eigen::Index kSamples = 5;
-  on_each_robot([&](const Robot &robot, Data &data) {
-    const Model &model = robot.model;
-    const Case state(robot, kSamples);
-    const auto analytic = state.at(data, 0.0);
-    REQUIRE(analytic.has_value());
-    const auto along = [&](double h) {
-      const auto moved = state.at(data, h);
-      Vector out(kSamples * (2 * model.nv + 3));
-      out << flattened(moved->v1), flattened(moved->a1), about_toe(moved->momentum, moved->lever),
-          about_toe(moved->momentum_rate, moved->lever), state.frames.weight * moved->lever.col(0);
-      return out;
-    };
-    Vector tangent(kSamples * (2 * model.nv + 3));
-    tangent << analytic->dv1, analytic->da1, analytic->dinertia, analytic->dinertia_rate, analytic->dgravity;
-    check_tangent(tangent, central_difference(along));
-  });
+  check_along_direction<Case>(
+      5,
+      [](const Case &state, const ToePathArrays &moved) {
+        return stacked({flattened(moved.v1), flattened(moved.a1), about_toe(moved.momentum, moved.lever),
+                        about_toe(moved.momentum_rate, moved.lever), state.frames.weight * moved.lever.col(0)});
+      },
+      [](const Case &, const ToePathArrays &analytic) {
+        return stacked({analytic.dv1, analytic.da1, analytic.dinertia, analytic.dinertia_rate, analytic.dgravity});
+      });
 }
 
 TEST_CASE("the toe rotation's two passes with tangents allocate as much at 20 samples as at 5: none a sample") {
   on_each_robot([&](const Robot &robot, Data &data) {
-    const Model &model = robot.model;
     const auto allocations_at = [&](Eigen::Index samples) {
       const Case state(robot, samples);
       const Matrix q = state.configurations(0.0);
-      long before = allocations();
-      const auto along = state.pass(data, q, state.slope, state.curvature, 0.0);
-      long made = allocations() - before;
+      std::optional<ToePathArrays> along;
+      long made = allocations_of([&] { along = state.pass(data, q, state.slope, state.curvature, 0.0); });
       REQUIRE(along.has_value());
       // The dynamics pass at the path's motion per unit s-rate, with its tangents as the state's.
       Matrix state_tangents(3 * samples * kNv, along->dq.cols());
       state_tangents << along->dq, along->dv1, along->da1;
-      before = allocations();
-      const auto dynamics = toe_dynamics(model, data, state.frames, q, along->v1, along->a1, along->held_jacobian,
-                                         &state_tangents, &along->toe_jacobian, &along->toe_chains);
-      made += allocations() - before;
+      ToeDynamicsArrays dynamics;
+      made += allocations_of([&] {
+        dynamics = toe_dynamics(robot.model, data, state.frames, q, along->v1, along->a1, along->held_jacobian,
+                                &state_tangents, &along->toe_jacobian, &along->toe_chains);
+      });
       CHECK(dynamics.dtau.allFinite());
       return made;
     };

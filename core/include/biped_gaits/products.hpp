@@ -10,9 +10,9 @@
 namespace biped_gaits {
 
 /// How `multiply` writes its product into `out`.
-enum class Into { assign, add, subtract };
+enum class Into { assign, add };
 
-/// out (R, n) = lhs (R, K) rhs (K, n), or out += / -= it: R fixed at compile time, K and n at run time.
+/// out (R, n) = lhs (R, K) rhs (K, n), or out += it: R fixed at compile time, K and n at run time.
 template <typename Lhs, typename Rhs, typename Out>
 void multiply(const Eigen::MatrixBase<Lhs> &lhs, const Eigen::MatrixBase<Rhs> &rhs,
               const Eigen::MatrixBase<Out> &out, Into into = Into::assign) {
@@ -24,11 +24,10 @@ void multiply(const Eigen::MatrixBase<Lhs> &lhs, const Eigen::MatrixBase<Rhs> &r
   for (Eigen::Index j = 0; j < rhs.cols(); ++j) {
     Column sum = Column::Zero();
     for (Eigen::Index k = 0; k < inner; ++k) sum.noalias() += lhs.col(k) * rhs(k, j);
-    switch (into) {
-      case Into::assign: result.col(j) = sum; break;
-      case Into::add: result.col(j) += sum; break;
-      case Into::subtract: result.col(j) -= sum; break;
-    }
+    if (into == Into::add)
+      result.col(j) += sum;
+    else
+      result.col(j) = sum;
   }
 }
 
