@@ -29,8 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-SPEEDS = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
-"""The headline speed of each gait, m/s."""
+from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
+
+SPEEDS = HEADLINE_SPEEDS
 
 
 def load_core(path: str) -> None:

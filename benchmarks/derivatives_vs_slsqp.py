@@ -18,10 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
+from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
 from biped_gaits.solve.optimize import optimize
 from biped_gaits.study.sweeps import sweep
 
-CASES = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
+CASES = HEADLINE_SPEEDS
 METHODS = {"optim-exact": ("optim", "exact"), "slsqp-exact": ("slsqp", "exact"),
            "optim-fd": ("optim", "finite_differences"), "slsqp-fd": ("slsqp", "finite_differences")}
 

@@ -47,9 +47,9 @@ from biped_gaits import Biped, GaitProblem, load_robot, optimize
 from biped_gaits.motion import _core, compiled
 from biped_gaits.motion.gaits import half_step
 from biped_gaits.options import GaitOptions
+from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
 
-SPEEDS = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
-"""The headline speed of each gait, m/s."""
+SPEEDS = HEADLINE_SPEEDS
 
 
 def cpu_median(call: Callable[[], Any], repeats: int) -> float:

@@ -18,7 +18,9 @@ import sys
 import time
 from typing import Any
 
-CASES = ((1, 0.5), (2, 0.4), (3, 0.7), (4, 1.2), (5, 1.2), (6, 1.2))
+from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
+
+CASES = tuple(HEADLINE_SPEEDS.items())
 
 
 class _OldOptim:

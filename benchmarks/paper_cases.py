@@ -13,9 +13,10 @@ import argparse
 import statistics
 from pathlib import Path
 
+from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
 from biped_gaits.solve.optimize import optimize
 
-CASES = [(1, 0.5), (2, 0.4), (3, 0.7), (4, 1.2), (5, 1.2), (6, 1.2)]
+CASES = list(HEADLINE_SPEEDS.items())
 CHECK_SAMPLES = 210
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -36,6 +36,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from biped_gaits.optim.options import QP_SOLVERS
 
 from biped_gaits import load_robot, optim
+from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
 from biped_gaits.solve.optimize import (
     FEASIBILITY_TOLERANCE,
     PHASE_ONE_ITERATIONS,
@@ -45,7 +46,7 @@ from biped_gaits.solve.optimize import (
 from biped_gaits.solve.problem import GaitProblem
 from tests.optim.hs_problems import LIBRARY
 
-CASES = ((1, 0.5), (2, 0.4), (3, 0.7), (4, 1.2), (5, 1.2), (6, 1.2))
+CASES = tuple(HEADLINE_SPEEDS.items())
 """(gait, speed in m/s) of the headline cases, table3."""
 SOLVE_OPTIONS: dict[str, Any] = {"tol": 1e-6, "max_iter": 300, "feasibility_tol": FEASIBILITY_TOLERANCE * 1e-2,
                                  "hessian_scaling": False}

@@ -12,6 +12,7 @@ from biped_gaits.motion.phases import double_support, flat_foot, toe_rotation
 from biped_gaits.motion.quadrature import PhaseGrid, simpson_weights
 from biped_gaits.options import GaitOptions
 from biped_gaits.robot.biped import load_robot
+from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
 from biped_gaits.solve.problem import GaitProblem
 from biped_gaits.solve.result import GaitResult
 
@@ -131,7 +132,7 @@ def test_flat_foot_jacobians_match_central_differences():
                            atol=1e-6, final_atol=1e-6)
 
 
-REFERENCES = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
+REFERENCES = HEADLINE_SPEEDS
 """The reference cases of tests/data (table3)."""
 
 

@@ -12,13 +12,14 @@ from biped_gaits import InvalidInput, UnknownGait
 from biped_gaits.motion.gaits import half_step, half_step_model, layout
 from biped_gaits.motion.polynomials import cubic, quartic
 from biped_gaits.options import GaitOptions
+from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
 from biped_gaits.solve.optimize import optimize
 from biped_gaits.solve.problem import GaitProblem
 from biped_gaits.solve.result import GaitResult
 from tests.recheck import PERIODICITY_TOLERANCE, assert_rechecked
 
 DATA = Path(__file__).parent / "data"
-REFERENCE = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
+REFERENCE = HEADLINE_SPEEDS
 
 
 @pytest.mark.parametrize(("gait", "count"), [(1, 17), (2, 14), (3, 28), (4, 32), (5, 29), (6, 43)])

@@ -45,6 +45,8 @@ JOINT_RANGES = {"hip": (-math.pi / 2, math.pi / 2), "knee": (math.radians(6.0), 
                 "ankle": (-1.0472, 1.0472)}
 """Joint position limits, rad (lower, upper)."""
 FRICTION = 2.0 / 3.0
+HEADLINE_SPEEDS = {1: 0.5, 2: 0.4, 3: 0.7, 4: 1.2, 5: 1.2, 6: 1.2}
+"""The paper's reference case of each gait on table3: gait -> speed, m/s (the headline cases of the benchmarks)."""
 SHIPPED_GENERATOR = "biped_gaits.paper_robots"
 """The generator the shipped files' header names: this module's name when they were first written. A result file
 records its URDF's SHA-256, and ``check`` and a sweep's resume refuse a URDF that differs, so the shipped bytes
