@@ -819,15 +819,26 @@ class _DaskWatch:
 
 @dataclass(eq=False)
 class _DaskHandle(_FutureHandle):
-    """A Dask future whose cancellation (the scheduler was lost) is ``SweepStopped``."""
+    """A Dask future whose cancellation (the scheduler was lost) is ``SweepStopped``.
+
+    A finished future can be lost again, its result with the worker that held it, and then waits for a worker to
+    compute it anew: ``get`` waits ``WAIT`` s at a time and asks ``watch`` between (``_DaskWatch``, which raises
+    when the cluster has had no worker for its timeout), instead of waiting for a worker that may never come.
+    """
 
     address: str = ""
+    watch: Callable[[], None] = lambda: None
+    WAIT = 1.0
 
     def get(self) -> Any:
         from distributed import KilledWorker
 
         try:
-            return self.future.result()
+            while True:
+                try:
+                    return self.future.result(timeout=self.WAIT)
+                except TimeoutError:
+                    self.watch()
         except CancelledError as error:
             raise SweepStopped(f"the Dask scheduler at {self.address} was lost (the stage was cancelled)") from error
         except KilledWorker as error:
@@ -838,15 +849,15 @@ def _sweep_on_dask(client: Any, tasks: list[Task], report: Callable[[], None], w
     """Run the sweep tasks on the workers of a Dask client's cluster; on any end but success, cancel them."""
     submitted: list[Any] = []
     address = client.scheduler.address
+    watch = _DaskWatch(client, worker_timeout)
 
     def submit(task: Task, stage: str) -> _Handle:
         try:
             submitted.append(client.submit(_run_stage, task, stage, pure=False))
         except Exception as error:  # the connection broke while submitting
             raise SweepStopped(f"the Dask scheduler at {address} was lost ({error})") from error
-        return _DaskHandle(submitted[-1], address)
+        return _DaskHandle(submitted[-1], address, watch)
 
-    watch = _DaskWatch(client, worker_timeout)
     try:
         _run_stages(tasks, submit, report, max(1, sum(client.nthreads().values())), watch)
     except BaseException:
