@@ -1,7 +1,8 @@
 """The compiled core (``biped_gaits.motion._core``) against the Python reference: every value and Jacobian entry.
 
 Three robots, six gaits, at a kinematic start, a perturbed start and (table3) the shipped optima, with both
-evaluations of the same ``GaitProblem``; to ``RELATIVE`` of each entry's magnitude (at least 1).
+evaluations of the same ``GaitProblem`` (the core's one call per half step, ``CompiledHalfStep``, against
+``half_step`` in Python); to ``RELATIVE`` of each entry's magnitude (at least 1).
 """
 
 from pathlib import Path
@@ -12,6 +13,7 @@ import pytest
 from biped_gaits import GaitProblem, load_robot
 from biped_gaits.errors import InvalidInput
 from biped_gaits.motion import compiled
+from biped_gaits.motion.gaits import CompiledHalfStep, HalfStep, HalfStepValues
 from biped_gaits.options import GaitOptions
 from biped_gaits.solve.problem import KinematicShape
 from biped_gaits.solve.result import GaitResult
@@ -80,3 +82,26 @@ def test_a_singular_double_support_raises_as_numpy_does_in_both():
     for choice in compiled.CHOICES:
         with pytest.raises(np.linalg.LinAlgError):
             evaluations(problem, start, choice)
+
+
+@pytest.mark.parametrize("gait", range(1, 7))
+def test_the_problem_reads_the_core_in_one_call_and_the_reference_without_it(gait):
+    problem = GaitProblem(ROBOTS["phema"], gait, 0.8)
+    y = problem.initial_guess()
+    assert isinstance(problem.values(y), HalfStepValues) and isinstance(problem.derivatives(y), HalfStepValues)
+    compiled.use("python")
+    try:
+        problem.use_grids(problem.grids)
+        assert isinstance(problem.values(y), HalfStep) and isinstance(problem.derivatives(y), HalfStep)
+    finally:
+        compiled.use("compiled")
+
+
+def test_the_one_call_refuses_parameters_of_another_gait():
+    problem = GaitProblem(ROBOTS["table3"], 4, 0.8)
+    half_step = CompiledHalfStep(problem.robot, 4, problem.options, problem.grids)
+    x = problem.parameters(problem.initial_guess())
+    with pytest.raises(ValueError, match="wrong length"):
+        half_step(x[:-1])
+    with pytest.raises(ValueError, match="one row per parameter"):
+        half_step(x, np.eye(len(x))[:-1])

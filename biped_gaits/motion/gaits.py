@@ -43,6 +43,7 @@ import math
 import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -51,6 +52,8 @@ from ..options import GaitOptions
 from ..robot.biped import Biped
 from . import charts, compiled, constraints, contact, derivatives, transitions
 from .phases import PhaseMotion, double_support, flat_foot, toe_rotation
+from .phases.toe_rotation import MIN_RATE_SQUARED
+from .polynomials import Basis, cubic, quartic
 from .quadrature import PhaseGrid
 from .transitions import Transition
 
@@ -592,3 +595,136 @@ def sampled_half_step(robot: Biped, gait: int, x: np.ndarray, options: GaitOptio
     step = half_step(robot, gait, x, options, grids=[grid] * len(phase_kinds(gait)))
     step.phases = [phase.at(grid.quadrature) for phase in step.phases]
     return step
+
+
+@dataclass(frozen=True)
+class HalfStepValues:
+    """What the NLP reads of a half step, from the compiled core's one call (``CompiledHalfStep``).
+
+    The same names as ``HalfStep``'s: ``cost`` (N² m s), ``duration`` (s), ``step`` (m), ``regular``, and the
+    methods ``inequalities`` and, when evaluated with tangents, ``cost_gradient``, ``cost_gauss_newton``,
+    ``duration_gradient``, ``inequality_jacobian`` and ``step_tangent``, each along the tangents' columns.
+    """
+
+    cost: float
+    duration: float
+    step: float
+    regular: bool
+    values: np.ndarray
+    step_tangent: np.ndarray | None = None
+    gradient: np.ndarray | None = None
+    gauss_newton: np.ndarray | None = None
+    duration_tangent: np.ndarray | None = None
+    jacobian: np.ndarray | None = None
+
+    def inequalities(self) -> np.ndarray:
+        """Every inequality value, phases then boundary, feasible where ``<= 0`` (``HalfStep.inequalities``)."""
+        return self.values
+
+    def cost_gradient(self) -> np.ndarray:
+        """Gradient of ``cost`` (``HalfStep.cost_gradient``)."""
+        assert self.gradient is not None, "evaluated without tangents"
+        return self.gradient
+
+    def cost_gauss_newton(self) -> np.ndarray:
+        """Gauss–Newton matrix of ``cost`` (``HalfStep.cost_gauss_newton``)."""
+        assert self.gauss_newton is not None, "evaluated without tangents"
+        return self.gauss_newton
+
+    def duration_gradient(self) -> np.ndarray:
+        """Gradient of ``duration``."""
+        assert self.duration_tangent is not None, "evaluated without tangents"
+        return self.duration_tangent
+
+    def inequality_jacobian(self) -> np.ndarray:
+        """Jacobian of ``inequalities`` (``HalfStep.inequality_jacobian``)."""
+        assert self.jacobian is not None, "evaluated without tangents"
+        return self.jacobian
+
+
+class CompiledHalfStep:
+    """``half_step`` in one call of the compiled core (``_core.HalfStep``, ``core/src/gaits.cpp``).
+
+    For one gait on one robot with one set of options and grids: the NLP's values and derivatives, without the
+    phases' samples.
+    Built once per problem and grid (the layout, the contacts, the selectors, the bases); ``half_step`` is its
+    reference, and the tests hold the two equal.
+    """
+
+    def __init__(self, robot: Biped, gait: int, options: GaitOptions, grids: Sequence[PhaseGrid]):
+        self._description = _core_description(robot, gait, options, grids)
+        self._model = robot.with_joint_ranges(options.joint_ranges).model
+        self._core: Any = None
+
+    def __call__(self, x: np.ndarray, tangents: np.ndarray | None = None) -> HalfStepValues | None:
+        """The half step's values at ``x`` (with derivatives along ``tangents``, (n, w)).
+
+        ``None`` where the compiled core is not in use or a held system is singular (``half_step``'s least squares
+        then solve it).
+        """
+        core = compiled.core()
+        if core is None:
+            return None
+        if self._core is None:
+            self._core = core.HalfStep(self._model, self._description)
+        out = self._core
+        if not out.evaluate(np.asarray(x, dtype=float), tangents):
+            return None
+        if tangents is None:
+            return HalfStepValues(out.cost, out.duration, out.step, out.regular, out.inequalities)
+        return HalfStepValues(out.cost, out.duration, out.step, out.regular, out.inequalities, out.step_tangent,
+                              out.cost_gradient, out.cost_gauss_newton, out.duration_gradient, out.inequality_jacobian)
+
+
+def _core_description(robot: Biped, gait: int, options: GaitOptions, grids: Sequence[PhaseGrid]) -> dict[str, Any]:
+    """What ``_core.HalfStep`` is built from (``half_step_model`` in ``core/bindings/module.cpp``)."""
+    model = half_step_model(robot, gait, options)
+    robot = robot.with_joint_ranges(options.joint_ranges)
+    spec = model.spec
+    stance, swing = robot.legs[STANCE], robot.legs[charts.other(STANCE)]
+    grid = dict(zip(model.kinds, grids, strict=True))
+    starts = np.cumsum([0] + [b.size for b in model.plan.blocks])[:-1]
+    blocks = {b.name: (int(start), b.size) for b, start in zip(model.plan.blocks, starts, strict=True)}
+
+    def held(contacts: list[contact.Contact]) -> tuple[list[int], list[int]]:
+        return [c.frame for c in contacts], [c.rows for c in contacts]
+
+    def chain(frame: int) -> list[int]:
+        return robot.revolute_chain(frame)[1].tolist()
+
+    flat_grid = grid["flat_foot"]
+    description: dict[str, Any] = dict(
+        spec=(spec.toe_rotation, spec.double_support, spec.impact), blocks=blocks, size=model.plan.size,
+        free=model.free, stance=compiled.leg_geometry(stance), swing=compiled.leg_geometry(swing),
+        toe_length=stance.toe_length, leg_length=robot.leg_length, exchange=robot.exchange_index.tolist(),
+        touch_contacts=held(model.touch_contacts), flat_stance=held(model.flat_stance),
+        ds_contacts=held(model.ds_contacts), touch_selectors=model.touch_selectors, joint_rows=model.joint_rows,
+        path_selectors=model.path_selectors, chart_selectors=model.chart_selectors, limits=compiled.limits(robot),
+        min_normal=options.min_normal_force,
+        flat_frames=(stance.toe_frame, chain(stance.toe_frame), stance.toe_length,
+                     [swing.toe_frame, swing.heel_frame]),
+        heel_length=stance.heel_length,
+        toe_frames=(stance.toe_frame, chain(stance.toe_frame), np.array([stance.toe_length, 0.0]),
+                    [swing.toe_frame, swing.heel_frame], robot.mass * robot.gravity),
+        momentum_scale=robot.mass * robot.leg_length**2, rate_floor=MIN_RATE_SQUARED,
+        ds_frames=(stance.toe_frame, swing.heel_frame, chain(stance.toe_frame), chain(swing.heel_frame)),
+        clearance=options.clearance, clearance_in_time=options.clearance_profile == "time",
+        min_toe_rotation=options.min_toe_rotation,
+        flat_grid=(_basis(quartic(flat_grid.points)), flat_grid.points, flat_grid.weights))
+    if spec.impact:
+        leaving = [stance.toe_frame] if spec.toe_rotation else [stance.toe_frame, stance.heel_frame]
+        description["impact"] = (swing.toe_frame, chain(swing.toe_frame), leaving, [swing.toe_frame, swing.heel_frame],
+                                 robot.mass * transitions.IMPULSE_SPEED_SCALE, swing.toe_length + swing.heel_length,
+                                 robot.friction)
+    if spec.toe_rotation:
+        toe = grid["toe_rotation"]
+        description["toe_grid"] = (_basis(cubic(toe.points)), toe.points, toe.weights, toe.law, toe.nodes.tolist())
+    if spec.double_support:
+        ds = grid["double_support"]
+        description["ds_grid"] = (_basis(cubic(ds.points)), ds.points, ds.weights)
+    return description
+
+
+def _basis(basis: Basis) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A polynomial basis as the core reads it: values, first and second derivatives."""
+    return basis.values, basis.first, basis.second

@@ -15,7 +15,18 @@ import numpy as np
 
 from ..errors import InvalidInput
 from ..motion import charts
-from ..motion.gaits import GAITS, STANCE, GaitSpec, HalfStep, Layout, half_step, layout, phase_kinds
+from ..motion.gaits import (
+    GAITS,
+    STANCE,
+    CompiledHalfStep,
+    GaitSpec,
+    HalfStep,
+    HalfStepValues,
+    Layout,
+    half_step,
+    layout,
+    phase_kinds,
+)
 from ..motion.quadrature import PhaseGrid
 from ..options import GaitOptions
 from ..robot.biped import Biped
@@ -59,7 +70,9 @@ class GaitProblem:
     """The half step of one gait at one speed, as functions of the scaled variables ``y``.
 
     Evaluations are cached on the last ``y``: the objective and the constraints share one half-step evaluation
-    per point, their derivatives one evaluation with tangents (``differentiate``). The phases are evaluated on
+    per point (``values``), their derivatives one evaluation with tangents (``derivatives``); both are the
+    compiled core's one call when it is in use (``CompiledHalfStep``). ``evaluate`` and ``differentiate`` give the
+    whole ``HalfStep`` (its phases' samples) for what reads more than the NLP does. The phases are evaluated on
     ``grids``: the ``options.samples`` evenly spaced nodes, and the instants a refinement adds (``use_grids``).
     """
 
@@ -75,6 +88,9 @@ class GaitProblem:
         self.grids: tuple[PhaseGrid, ...] = (PhaseGrid.even(self.options.samples),) * len(phase_kinds(gait))
         self._cache: tuple[bytes, HalfStep] | None = None
         self._derivative_cache: tuple[bytes, HalfStep] | None = None
+        self._compiled = CompiledHalfStep(self.robot, gait, self.options, self.grids)
+        self._values_cache: tuple[bytes, HalfStep | HalfStepValues] | None = None
+        self._derivative_values_cache: tuple[bytes, HalfStep | HalfStepValues] | None = None
         self.differentiate_every_evaluation = False
         """Build every evaluation with tangents: cheaper than a second build when a solver asks for the
         derivatives at nearly every point it evaluates (an SQP whose first trial step is accepted)."""
@@ -82,7 +98,8 @@ class GaitProblem:
     def use_grids(self, grids: tuple[PhaseGrid, ...]) -> None:
         """Evaluate the phases on ``grids`` (one per phase, ``phase_kinds`` order) from now on."""
         self.grids = grids
-        self._cache = self._derivative_cache = None
+        self._compiled = CompiledHalfStep(self.robot, self.gait, self.options, grids)
+        self._cache = self._derivative_cache = self._values_cache = self._derivative_values_cache = None
 
     def parameters(self, y: np.ndarray) -> np.ndarray:
         """Parameters (SI) from scaled variables."""
@@ -110,36 +127,57 @@ class GaitProblem:
             self._derivative_cache = self._cache = (key, step)
         return self._derivative_cache[1]
 
+    def values(self, y: np.ndarray) -> HalfStep | HalfStepValues:
+        """What the NLP reads of the half step at ``y`` (cached).
+
+        The compiled core's one call (``CompiledHalfStep``), or ``evaluate``'s half step where the core is not in use
+        or cannot solve it.
+        """
+        if self.differentiate_every_evaluation:
+            return self.derivatives(y)
+        key = np.asarray(y, dtype=float).tobytes()
+        if self._values_cache is None or self._values_cache[0] != key:
+            self._values_cache = (key, self._compiled(self.parameters(y)) or self.evaluate(y))
+        return self._values_cache[1]
+
+    def derivatives(self, y: np.ndarray) -> HalfStep | HalfStepValues:
+        """``values`` with the derivatives with respect to ``y`` (cached; ``differentiate`` where not compiled)."""
+        key = np.asarray(y, dtype=float).tobytes()
+        if self._derivative_values_cache is None or self._derivative_values_cache[0] != key:
+            step = self._compiled(self.parameters(y), np.diag(self.half_width)) or self.differentiate(y)
+            self._derivative_values_cache = self._values_cache = (key, step)
+        return self._derivative_values_cache[1]
+
     def objective_gradient(self, y: np.ndarray) -> np.ndarray:
         """Gradient (n,) of ``objective``."""
-        return self.differentiate(y).cost_gradient() / self.cost_scale
+        return self.derivatives(y).cost_gradient() / self.cost_scale
 
     def objective_gauss_newton(self, y: np.ndarray) -> np.ndarray:
         """Gauss–Newton matrix (n, n) of ``objective`` (``HalfStep.cost_gauss_newton``)."""
-        return self.differentiate(y).cost_gauss_newton() / self.cost_scale
+        return self.derivatives(y).cost_gauss_newton() / self.cost_scale
 
     def equality_jacobian(self, y: np.ndarray) -> np.ndarray:
         """Jacobian (1, n) of ``equalities``."""
-        step = self.differentiate(y)
+        step = self.derivatives(y)
         assert step.step_tangent is not None
         return ((step.step_tangent - self.speed * step.duration_gradient()) / self.robot.leg_length)[None, :]
 
     def inequality_jacobian(self, y: np.ndarray) -> np.ndarray:
         """Jacobian (m, n) of ``inequalities``."""
-        return self.differentiate(y).inequality_jacobian()
+        return self.derivatives(y).inequality_jacobian()
 
     def objective(self, y: np.ndarray) -> float:
         """Criterion (32) in units of ``cost_scale``."""
-        return self.evaluate(y).cost / self.cost_scale
+        return self.values(y).cost / self.cost_scale
 
     def equalities(self, y: np.ndarray) -> np.ndarray:
         """The speed: ``(d − v T) / leg_length`` (1,)."""
-        step = self.evaluate(y)
+        step = self.values(y)
         return np.array([(step.step - self.speed * step.duration) / self.robot.leg_length])
 
     def inequalities(self, y: np.ndarray) -> np.ndarray:
         """All sampled and boundary inequalities, feasible where ``<= 0``."""
-        return self.evaluate(y).inequalities()
+        return self.values(y).inequalities()
 
     def nlp(self, exact: bool = True) -> Problem:
         """The program for ``optim``: ``min objective  s.t.  equalities = 0, inequalities ≤ 0, −1 ≤ y ≤ 1``.

@@ -13,6 +13,7 @@
 #include "biped_gaits/phases/double_support.hpp"
 #include "biped_gaits/phases/flat_foot.hpp"
 #include "biped_gaits/floor.hpp"
+#include "biped_gaits/gaits.hpp"
 #include "biped_gaits/derivatives/held_state.hpp"
 #include "biped_gaits/transitions/impact.hpp"
 #include "biped_gaits/linear.hpp"
@@ -334,6 +335,113 @@ double flat_foot_calls_py(const Model &model, Data &data, int contact, const bp:
   return median_seconds([&] { flat_foot_calls_pass(model, data, contact, frames, q, v, a); }, repeats);
 }
 
+/// Contacts from the Python side's (frames, rows).
+std::vector<HeldRows> held_rows(const bp::object &contacts) {
+  std::vector<HeldRows> out;
+  const auto frames = integers(contacts[0]), rows = integers(contacts[1]);
+  for (std::size_t i = 0; i < frames.size(); ++i) out.push_back({frames[i], rows[i]});
+  return out;
+}
+
+Block block_of(const bp::dict &blocks, const char *name) {
+  if (!blocks.has_key(name)) return {};
+  return {bp::extract<Eigen::Index>(blocks[name][0]), bp::extract<Eigen::Index>(blocks[name][1])};
+}
+
+/// A half step's model from the Python side's description (`gaits.compiled_half_step`).
+HalfStepModel half_step_model(const bp::dict &d) {
+  HalfStepModel m;
+  const bp::object spec = d["spec"];
+  m.spec = {bp::extract<bool>(spec[0]), bp::extract<bool>(spec[1]), bp::extract<bool>(spec[2])};
+  const bp::dict blocks = bp::extract<bp::dict>(d["blocks"]);
+  m.blocks = {block_of(blocks, "step"), block_of(blocks, "touchdown"), block_of(blocks, "touchdown_rates"),
+              block_of(blocks, "heel_off"), block_of(blocks, "heel_off_rates"), block_of(blocks, "duration"),
+              block_of(blocks, "middle"), block_of(blocks, "log_initial_rate"), block_of(blocks, "ds_final"),
+              block_of(blocks, "ds_final_rates"), block_of(blocks, "ds_duration"), block_of(blocks, "front_force"),
+              bp::extract<Eigen::Index>(d["size"])};
+  for (std::size_t i = 0; i < m.free.size(); ++i) m.free[i] = bp::extract<bool>(d["free"][i]);
+  m.stance = leg_geometry(d["stance"]);
+  m.swing = leg_geometry(d["swing"]);
+  m.toe_length = bp::extract<double>(d["toe_length"]);
+  m.leg_length = bp::extract<double>(d["leg_length"]);
+  m.exchange = integers(d["exchange"]);
+  m.touch_contacts = held_rows(d["touch_contacts"]);
+  m.flat_stance = held_rows(d["flat_stance"]);
+  m.ds_contacts = held_rows(d["ds_contacts"]);
+  m.touch_selectors = bp::extract<Matrix>(d["touch_selectors"]);
+  m.joint_rows = bp::extract<Matrix>(d["joint_rows"]);
+  m.path_selectors = bp::extract<Matrix>(d["path_selectors"]);
+  m.chart_selectors = bp::extract<Matrix>(d["chart_selectors"]);
+  m.limits = limits_of(d["limits"]);
+  m.min_normal = bp::extract<double>(d["min_normal"]);
+  const bp::object flat = d["flat_frames"];
+  m.flat_frames = {bp::extract<int>(flat[0]), integers(flat[1]), bp::extract<double>(flat[2]), integers(flat[3])};
+  m.heel_length = bp::extract<double>(d["heel_length"]);
+  const bp::object toe = d["toe_frames"];
+  m.toe_frames = toe_frames(bp::extract<int>(toe[0]), toe[1], bp::extract<Vector>(toe[2]), toe[3],
+                            bp::extract<double>(toe[4]));
+  m.momentum_scale = bp::extract<double>(d["momentum_scale"]);
+  m.rate_floor = bp::extract<double>(d["rate_floor"]);
+  const bp::object ds = d["ds_frames"];
+  m.ds_frames = {bp::extract<int>(ds[0]), bp::extract<int>(ds[1]), integers(ds[2]), integers(ds[3])};
+  if (m.spec.impact) {
+    const bp::object impact = d["impact"];
+    m.impact = {{bp::extract<int>(impact[0]), integers(impact[1]), integers(impact[2]), integers(impact[3])},
+                bp::extract<double>(impact[4]), bp::extract<double>(impact[5]), bp::extract<double>(impact[6])};
+  }
+  m.clearance = bp::extract<double>(d["clearance"]);
+  m.clearance_in_time = bp::extract<bool>(d["clearance_in_time"]);
+  m.min_toe_rotation = bp::extract<double>(d["min_toe_rotation"]);
+  const auto time_grid = [](const bp::object &grid) {
+    return TimeGrid{basis_of(grid[0]), bp::extract<Vector>(grid[1]), bp::extract<Vector>(grid[2])};
+  };
+  m.flat_grid = time_grid(d["flat_grid"]);
+  if (m.spec.double_support) m.ds_grid = time_grid(d["ds_grid"]);
+  if (m.spec.toe_rotation) {
+    const bp::object grid = d["toe_grid"];
+    m.toe_grid = {basis_of(grid[0]), {bp::extract<Vector>(grid[1]), bp::extract<Vector>(grid[2]),
+                                      bp::extract<Matrix>(grid[3]), integers(grid[4])}};
+  }
+  return m;
+}
+
+/// `_core.HalfStep`: a half step's model and data on the Python side's model, which it keeps alive.
+class HalfStepBinding {
+ public:
+  HalfStepBinding(const bp::object &model, const bp::dict &description)
+      : model_object_(model),
+        model_(bp::extract<const Model &>(model)),
+        half_step_(half_step_model(description)),
+        data_(model_) {}
+
+  /// Evaluate at x (n), with derivatives along `tangents` (n, w) unless None: False where a system is singular.
+  bool evaluate(const Vector &x, const bp::object &tangents) {
+    if (x.size() != half_step_.blocks.size) throw std::invalid_argument("x has the wrong length for this gait");
+    if (tangents.is_none()) return evaluate_half_step(model_, half_step_, data_, x, nullptr);
+    const Matrix seed = bp::extract<Matrix>(tangents);
+    if (seed.rows() != x.size()) throw std::invalid_argument("tangents need one row per parameter");
+    return evaluate_half_step(model_, half_step_, data_, x, &seed);
+  }
+  const HalfStepValues &values() const { return data_.values; }
+
+ private:
+  bp::object model_object_;
+  const Model &model_;
+  HalfStepModel half_step_;
+  HalfStepData data_;
+};
+
+double value_cost(const HalfStepBinding &h) { return h.values().cost; }
+double value_duration(const HalfStepBinding &h) { return h.values().duration; }
+double value_step(const HalfStepBinding &h) { return h.values().step; }
+bool value_regular(const HalfStepBinding &h) { return h.values().regular; }
+Vector value_inequalities(const HalfStepBinding &h) { return h.values().inequalities; }
+Vector value_cost_gradient(const HalfStepBinding &h) { return h.values().cost_gradient; }
+Vector value_duration_gradient(const HalfStepBinding &h) { return h.values().duration_gradient; }
+Vector value_step_tangent(const HalfStepBinding &h) { return h.values().step_tangent; }
+Matrix value_inequality_jacobian(const HalfStepBinding &h) { return h.values().inequality_jacobian; }
+Matrix value_cost_gauss_newton(const HalfStepBinding &h) { return h.values().cost_gauss_newton; }
+
 }  // namespace
 
 /// An exactly singular system raises numpy.linalg.LinAlgError, as the reference's numpy.linalg.solve does.
@@ -406,4 +514,20 @@ BOOST_PYTHON_MODULE(_core) {
            bp::arg("limits"), bp::arg("min_normal"), bp::arg("leg_scale"), bp::arg("basis"), bp::arg("tau"),
            bp::arg("weights"), bp::arg("boundary"), bp::arg("tangents")),
           "phases.double_support as a dict of arrays; None where a sample's held system is singular.");
+  bp::class_<HalfStepBinding, boost::noncopyable>(
+      "HalfStep", "A gait's half step in one call (gaits.hpp): its model and data (gaits.compiled_half_step).",
+      bp::init<bp::object, bp::dict>((bp::arg("model"), bp::arg("description"))))
+      .def("evaluate", &HalfStepBinding::evaluate, (bp::arg("x"), bp::arg("tangents")),
+           "Evaluate at x (n), with derivatives along tangents (n, w) unless None; False where a held system is "
+           "singular.")
+      .add_property("cost", &value_cost, "The criterion (32), N^2 m s.")
+      .add_property("duration", &value_duration, "T, s.")
+      .add_property("step", &value_step, "d, m.")
+      .add_property("regular", &value_regular, "Whether every toe rotation's time law exists (eq. (24)).")
+      .add_property("inequalities", &value_inequalities, "(m): HalfStep.inequalities().")
+      .add_property("cost_gradient", &value_cost_gradient, "(w): HalfStep.cost_gradient().")
+      .add_property("duration_gradient", &value_duration_gradient, "(w): HalfStep.duration_gradient().")
+      .add_property("step_tangent", &value_step_tangent, "(w): HalfStep.step_tangent.")
+      .add_property("inequality_jacobian", &value_inequality_jacobian, "(m, w): HalfStep.inequality_jacobian().")
+      .add_property("cost_gauss_newton", &value_cost_gauss_newton, "(w, w): HalfStep.cost_gauss_newton().");
 }
