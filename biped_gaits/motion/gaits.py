@@ -667,13 +667,8 @@ class CompiledHalfStep:
             return None
         if self._core is None:
             self._core = core.HalfStep(self._model, self._description)
-        out = self._core
-        if not out.evaluate(np.asarray(x, dtype=float), tangents):
-            return None
-        if tangents is None:
-            return HalfStepValues(out.cost, out.duration, out.step, out.regular, out.inequalities)
-        return HalfStepValues(out.cost, out.duration, out.step, out.regular, out.inequalities, out.step_tangent,
-                              out.cost_gradient, out.cost_gauss_newton, out.duration_gradient, out.inequality_jacobian)
+        values = self._core.evaluate(np.asarray(x, dtype=float), tangents)
+        return None if values is None else HalfStepValues(*values)
 
 
 def _core_description(robot: Biped, gait: int, options: GaitOptions, grids: Sequence[PhaseGrid]) -> dict[str, Any]:

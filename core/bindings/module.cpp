@@ -405,6 +405,22 @@ HalfStepModel half_step_model(const bp::dict &d) {
   return m;
 }
 
+/// A numpy array that takes over `dense`'s storage (moved, not copied), with the numpy C API that eigenpy loaded:
+/// (rows,) for a vector, else (rows, cols) in column-major order. The array frees it.
+template <typename Dense>
+bp::object owned_array(Dense &&dense) {
+  using Held = std::decay_t<Dense>;
+  auto *held = new Held(std::move(dense));
+  npy_intp shape[2] = {held->rows(), held->cols()};
+  PyObject *array = eigenpy::call_PyArray_New(eigenpy::getPyArrayType(), Held::ColsAtCompileTime == 1 ? 1 : 2, shape,
+                                              NPY_DOUBLE, held->data(), NPY_ARRAY_FARRAY);
+  PyObject *owner = PyCapsule_New(held, nullptr, [](PyObject *capsule) {
+    delete static_cast<Held *>(PyCapsule_GetPointer(capsule, nullptr));
+  });
+  PyArray_SetBaseObject(reinterpret_cast<PyArrayObject *>(array), owner);
+  return bp::object(bp::handle<>(array));
+}
+
 /// `_core.HalfStep`: a half step's model and data on the Python side's model, which it keeps alive.
 class HalfStepBinding {
  public:
@@ -414,15 +430,24 @@ class HalfStepBinding {
         half_step_(half_step_model(description)),
         data_(model_) {}
 
-  /// Evaluate at x (n), with derivatives along `tangents` (n, w) unless None: False where a system is singular.
-  bool evaluate(const Vector &x, const bp::object &tangents) {
+  /// Evaluate at x (n), with derivatives along `tangents` (n, w) unless None: the values, or None where a held
+  /// system is singular. The arrays are the evaluation's own, handed over without a copy.
+  bp::object evaluate(const Vector &x, const bp::object &tangents) {
     if (x.size() != half_step_.blocks.size) throw std::invalid_argument("x has the wrong length for this gait");
-    if (tangents.is_none()) return evaluate_half_step(model_, half_step_, data_, x, nullptr);
-    const Matrix seed = bp::extract<Matrix>(tangents);
-    if (seed.rows() != x.size()) throw std::invalid_argument("tangents need one row per parameter");
-    return evaluate_half_step(model_, half_step_, data_, x, &seed);
+    std::optional<Matrix> seed;
+    if (!tangents.is_none()) {
+      seed = bp::extract<Matrix>(tangents)();
+      if (seed->rows() != x.size()) throw std::invalid_argument("tangents need one row per parameter");
+    }
+    if (!evaluate_half_step(model_, half_step_, data_, x, seed ? &*seed : nullptr)) return bp::object();
+    HalfStepValues &v = data_.values;
+    const bp::tuple values = bp::make_tuple(v.cost, v.duration, v.step, v.regular, owned_array(std::move(v.inequalities)));
+    if (!seed) return values;
+    return values + bp::make_tuple(owned_array(std::move(v.step_tangent)), owned_array(std::move(v.cost_gradient)),
+                                   owned_array(std::move(v.cost_gauss_newton)),
+                                   owned_array(std::move(v.duration_gradient)),
+                                   owned_array(std::move(v.inequality_jacobian)));
   }
-  const HalfStepValues &values() const { return data_.values; }
 
  private:
   bp::object model_object_;
@@ -430,17 +455,6 @@ class HalfStepBinding {
   HalfStepModel half_step_;
   HalfStepData data_;
 };
-
-double value_cost(const HalfStepBinding &h) { return h.values().cost; }
-double value_duration(const HalfStepBinding &h) { return h.values().duration; }
-double value_step(const HalfStepBinding &h) { return h.values().step; }
-bool value_regular(const HalfStepBinding &h) { return h.values().regular; }
-Vector value_inequalities(const HalfStepBinding &h) { return h.values().inequalities; }
-Vector value_cost_gradient(const HalfStepBinding &h) { return h.values().cost_gradient; }
-Vector value_duration_gradient(const HalfStepBinding &h) { return h.values().duration_gradient; }
-Vector value_step_tangent(const HalfStepBinding &h) { return h.values().step_tangent; }
-Matrix value_inequality_jacobian(const HalfStepBinding &h) { return h.values().inequality_jacobian; }
-Matrix value_cost_gauss_newton(const HalfStepBinding &h) { return h.values().cost_gauss_newton; }
 
 }  // namespace
 
@@ -518,16 +532,8 @@ BOOST_PYTHON_MODULE(_core) {
       "HalfStep", "A gait's half step in one call (gaits.hpp): its model and data (gaits.compiled_half_step).",
       bp::init<bp::object, bp::dict>((bp::arg("model"), bp::arg("description"))))
       .def("evaluate", &HalfStepBinding::evaluate, (bp::arg("x"), bp::arg("tangents")),
-           "Evaluate at x (n), with derivatives along tangents (n, w) unless None; False where a held system is "
-           "singular.")
-      .add_property("cost", &value_cost, "The criterion (32), N^2 m s.")
-      .add_property("duration", &value_duration, "T, s.")
-      .add_property("step", &value_step, "d, m.")
-      .add_property("regular", &value_regular, "Whether every toe rotation's time law exists (eq. (24)).")
-      .add_property("inequalities", &value_inequalities, "(m): HalfStep.inequalities().")
-      .add_property("cost_gradient", &value_cost_gradient, "(w): HalfStep.cost_gradient().")
-      .add_property("duration_gradient", &value_duration_gradient, "(w): HalfStep.duration_gradient().")
-      .add_property("step_tangent", &value_step_tangent, "(w): HalfStep.step_tangent.")
-      .add_property("inequality_jacobian", &value_inequality_jacobian, "(m, w): HalfStep.inequality_jacobian().")
-      .add_property("cost_gauss_newton", &value_cost_gauss_newton, "(w, w): HalfStep.cost_gauss_newton().");
+           "Evaluate at x (n), with derivatives along tangents (n, w) unless None: (cost, duration, step, regular, "
+           "inequalities) and with tangents (step_tangent, cost_gradient, cost_gauss_newton, duration_gradient, "
+           "inequality_jacobian) after them, as gaits.HalfStepValues holds them; None where a held system is "
+           "singular.");
 }

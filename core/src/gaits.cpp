@@ -17,46 +17,58 @@ struct State {
   Matrix dq, dv;
 };
 
-/// The inequality rows of the half step as they are added: each part's values row-major and its tangent rows.
+/// The inequality rows of the half step as they are added: each part's values row-major and its tangent rows, on
+/// a phase's columns (`columns`) or on all of them (none), written once into the outputs at the end.
 class Rows {
  public:
   explicit Rows(bool tangents) : tangents_(tangents) {}
 
-  /// Values (N, k), each sample's k rows in turn, with their tangents (N k, w).
-  void add(const Matrix &values, const Matrix *tangent) {
+  /// Values (N, k), each sample's k rows in turn, with their tangents (N k, used or w).
+  void add(const Matrix &values, const Matrix *tangent, const TangentColumns *columns = nullptr) {
     Vector flat(values.size());
     for (Eigen::Index i = 0; i < values.rows(); ++i) flat.segment(i * values.cols(), values.cols()) = values.row(i);
-    add(flat, tangent);
+    add(flat, tangent, columns);
   }
-  void add(const Vector &values, const Matrix *tangent) {
-    values_.push_back(values);
-    if (tangents_) tangents_of_.push_back(*tangent);
+  void add(const Vector &values, const Matrix *tangent, const TangentColumns *columns = nullptr) {
+    parts_.push_back({values, tangents_ ? tangent : nullptr, columns});
   }
 
-  void into(HalfStepValues &out) const {
+  /// The inequalities (m) and their Jacobian (m, w).
+  void into(HalfStepValues &out, Eigen::Index width) const {
     Eigen::Index count = 0;
-    for (const Vector &part : values_) count += part.size();
+    for (const Part &part : parts_) count += part.values.size();
     out.inequalities.resize(count);
-    if (tangents_) out.inequality_jacobian.resize(count, tangents_of_.front().cols());
+    if (tangents_) out.inequality_jacobian.resize(count, width);
     Eigen::Index row = 0;
-    for (std::size_t i = 0; i < values_.size(); ++i) {
-      out.inequalities.segment(row, values_[i].size()) = values_[i];
-      if (tangents_) out.inequality_jacobian.middleRows(row, values_[i].size()) = tangents_of_[i];
-      row += values_[i].size();
+    for (const Part &part : parts_) {
+      const Eigen::Index size = part.values.size();
+      out.inequalities.segment(row, size) = part.values;
+      if (tangents_) {
+        if (part.columns != nullptr)
+          part.columns->expand_into(*part.tangent, out.inequality_jacobian.middleRows(row, size));
+        else
+          out.inequality_jacobian.middleRows(row, size) = *part.tangent;
+      }
+      row += size;
     }
   }
 
  private:
+  struct Part {
+    Vector values;
+    const Matrix *tangent;  ///< kept by the caller until `into`
+    const TangentColumns *columns;
+  };
   bool tangents_;
-  std::vector<Vector> values_;
-  std::vector<Matrix> tangents_of_;
+  std::vector<Part> parts_;
 };
 
 /// What the criterion and its derivatives need of a phase: its torques (N, 6), quadrature weights (N), s, and
-/// their tangents (N 6, w), (N, w).
+/// their tangents (N 6, used), (N, used) on the phase's columns.
 struct Effort {
-  Matrix tau, dtau, d_weights;
-  Vector weights;
+  const Matrix *tau, *dtau, *d_weights;
+  const Vector *weights;
+  const TangentColumns *columns;
 };
 
 /// `gaits._expand`: the five chart coordinates (rows) from the free ones, the others 0.
@@ -127,7 +139,7 @@ bool held_rates(const Model &model, Data &data, const std::vector<HeldRows> &con
 }
 
 /// `PhaseMotion.effort`: the integral of tau^T tau over the phase, N^2 m^2 s.
-double effort_of(const Effort &phase) { return phase.weights.dot(phase.tau.rowwise().squaredNorm()); }
+double effort_of(const Effort &phase) { return phase.weights->dot(phase.tau->rowwise().squaredNorm()); }
 
 /// The clearance rows of the single support's phases (`gaits._add_clearance`).
 struct SwingPhase {
@@ -168,19 +180,33 @@ void add_clearance(const HalfStepModel &m, const std::vector<SwingPhase> &phases
                             tangents ? phases[i].d_points : nullptr, tangents ? phases[i].times : nullptr));
 }
 
-/// Gauss-Newton part of the criterion's Hessian from one phase (`HalfStep.cost_gauss_newton`).
+/// Gauss-Newton part of the criterion's Hessian from one phase (`HalfStep.cost_gauss_newton`), on its columns: the
+/// step length's tangent `d_step` (w) must be among them.
 void add_gauss_newton(const Effort &phase, double step, const Vector &d_step, Matrix &out) {
-  const Eigen::Index count = phase.tau.rows(), joints = phase.tau.cols(), width = d_step.size();
+  const Matrix &tau = *phase.tau, &dtau = *phase.dtau, &d_weights = *phase.d_weights;
+  const Vector &weights = *phase.weights;
+  const TangentColumns &columns = *phase.columns;
+  const Vector step_tangent = columns.compress(d_step);
+  if (step_tangent.squaredNorm() != d_step.squaredNorm())
+    throw std::logic_error("a phase that does not depend on the step length");
+  const Eigen::Index count = tau.rows(), joints = tau.cols(), width = step_tangent.size();
   Matrix residuals(count * joints, width);
   for (Eigen::Index k = 0; k < count; ++k) {
-    const double scale = std::sqrt(std::max(phase.weights[k], 0.0) / step);
-    const Eigen::RowVectorXd d_ratio = phase.d_weights.row(k) / step - phase.weights[k] * d_step.transpose() / (step * step);
+    const double scale = std::sqrt(std::max(weights[k], 0.0) / step);
+    const Eigen::RowVectorXd d_ratio = d_weights.row(k) / step - weights[k] * step_tangent.transpose() / (step * step);
     const Eigen::RowVectorXd d_scale = scale > 0.0 ? Eigen::RowVectorXd(d_ratio / (2.0 * scale))
                                                    : Eigen::RowVectorXd::Zero(width);
     residuals.middleRows(k * joints, joints) =
-        scale * phase.dtau.middleRows(k * joints, joints) + phase.tau.row(k).transpose() * d_scale;
+        scale * dtau.middleRows(k * joints, joints) + tau.row(k).transpose() * d_scale;
   }
-  out.noalias() += 2.0 * residuals.transpose() * residuals;
+  Matrix product = Matrix::Zero(width, width);
+  product.selfadjointView<Eigen::Lower>().rankUpdate(residuals.transpose(), 2.0);
+  const auto &used = columns.used();
+  for (Eigen::Index j = 0; j < width; ++j)
+    for (Eigen::Index i = j; i < width; ++i) {
+      out(used[i], used[j]) += product(i, j);
+      if (i != j) out(used[j], used[i]) += product(i, j);
+    }
 }
 
 }  // namespace
@@ -219,6 +245,7 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
 
   // The toe rotation, from heel-off to touchdown.
   std::optional<ToeRotationPhase> toe;
+  std::optional<TangentColumns> toe_columns;
   double single_end = flat_duration;
   Vector d_single_end = d_flat_duration;
   Vector flat_end_q, flat_end_v;
@@ -239,7 +266,6 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
                          initial_rate, flat_duration};
     Matrix d_end_path, d_end_slope;
     Vector d_initial_rate, d_t0;
-    std::optional<TangentColumns> columns;
     if (tangents) {
       const Matrix d_heel_off = rows_of(T, b.heel_off), d_heel_off_rates = rows_of(T, b.heel_off_rates);
       const Matrix position = Matrix::Zero(3, width);
@@ -251,14 +277,15 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
       d_end_slope = m.path_selectors * touch_state.dv;
       d_initial_rate = initial_rate * row_of(T, b.log_initial_rate);
       d_t0 = d_flat_duration;
-      columns.emplace(std::initializer_list<const Matrix *>{&heel.dq, &heel.dv, &d_end_path, &d_end_slope},
-                      std::initializer_list<const Vector *>{&d_initial_rate, &d_t0});
-      heel.dq = columns->compress(heel.dq);
-      heel.dv = columns->compress(heel.dv);
-      d_end_path = columns->compress(d_end_path);
-      d_end_slope = columns->compress(d_end_slope);
-      d_initial_rate = columns->compress(d_initial_rate);
-      d_t0 = columns->compress(d_t0);
+      toe_columns.emplace(std::initializer_list<const Matrix *>{&heel.dq, &heel.dv, &d_end_path, &d_end_slope},
+                          std::initializer_list<const Vector *>{&d_initial_rate, &d_t0});
+      const TangentColumns &c = *toe_columns;
+      heel.dq = c.compress(heel.dq);
+      heel.dv = c.compress(heel.dv);
+      d_end_path = c.compress(d_end_path);
+      d_end_slope = c.compress(d_end_slope);
+      d_initial_rate = c.compress(d_initial_rate);
+      d_t0 = c.compress(d_t0);
       boundary.d_start_q = &heel.dq;
       boundary.d_start_v = &heel.dv;
       boundary.d_end_path = &d_end_path;
@@ -275,20 +302,12 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
     touch_state.v = toe->v.bottomRows(1).transpose();  // the path slope times sdot(1)
     if (m.min_toe_rotation > 0.0) toe_boundary = Vector::Constant(1, (m.min_toe_rotation - toe->duration) / m.min_toe_rotation);
     if (tangents) {
-      // The toe rotation's tangents on all w columns.
-      const TangentColumns &c = *columns;
-      toe->d_actuators = c.expand(toe->d_actuators);
-      toe->d_joint_range = c.expand(toe->d_joint_range);
-      toe->d_support = c.expand(toe->d_support);
-      toe->d_heel_above_ground = c.expand(toe->d_heel_above_ground);
-      toe->d_path_inertia = c.expand(toe->d_path_inertia);
-      toe->d_path_momentum = c.expand(toe->d_path_momentum);
+      // The toe rotation's tangents that other parts read, on all w columns.
+      const TangentColumns &c = *toe_columns;
       toe->d_duration = c.expand(toe->d_duration);
       toe->effort = c.expand(toe->effort);
-      toe->d_weights = c.expand(toe->d_weights);
       toe->times = c.expand(toe->times);
       toe->d_points = c.expand(toe->d_points);
-      toe->dynamics.dtau = c.expand(toe->dynamics.dtau);
       touch_state.dv = c.expand(Matrix(toe->dv.bottomRows(nv)));
       d_flat_end_q = rows_of(T, b.heel_off);
       d_flat_end_v = rows_of(T, b.heel_off_rates);
@@ -393,19 +412,14 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
   if (!flat) return false;
   if (tangents) {
     const TangentColumns &c = *flat_columns;
-    flat->d_actuators = c.expand(flat->d_actuators);
-    flat->d_joint_range = c.expand(flat->d_joint_range);
-    flat->d_support = c.expand(flat->d_support);
-    flat->d_zmp = c.expand(flat->d_zmp);
     flat->effort = c.expand(flat->effort);
-    flat->d_weights = c.expand(flat->d_weights);
     flat->times = c.expand(flat->times);
     flat->samples.dpoints = c.expand(flat->samples.dpoints);
-    flat->samples.dtau = c.expand(flat->samples.dtau);
   }
 
   // The double support, from touchdown to the end of the half step.
   std::optional<DoubleSupportPhase> ds;
+  std::optional<TangentColumns> ds_columns;
   double ds_duration = 0.0;
   if (spec.double_support) {
     ds_duration = x[b.ds_duration.start];
@@ -417,7 +431,6 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
                                    single_end, step, coefficients};
     Matrix d_start_q, d_start_v, d_front;
     Vector d_ds_duration, d_ds_t0, d_ds_step;
-    std::optional<TangentColumns> columns;
     if (tangents) {
       d_start_q = touch_state.dq;
       d_start_v = touch_state.dv;
@@ -425,10 +438,10 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
       d_ds_duration = row_of(T, b.ds_duration);
       d_ds_t0 = d_single_end;
       d_ds_step = d_step;
-      columns.emplace(std::initializer_list<const Matrix *>{&d_start_q, &d_start_v, &d_ds_chart, &d_ds_rates,
-                                                            &d_front},
-                      std::initializer_list<const Vector *>{&d_ds_duration, &d_ds_t0, &d_ds_step});
-      const TangentColumns &c = *columns;
+      ds_columns.emplace(std::initializer_list<const Matrix *>{&d_start_q, &d_start_v, &d_ds_chart, &d_ds_rates,
+                                                               &d_front},
+                         std::initializer_list<const Vector *>{&d_ds_duration, &d_ds_t0, &d_ds_step});
+      const TangentColumns &c = *ds_columns;
       d_start_q = c.compress(d_start_q);
       d_start_v = c.compress(d_start_v);
       d_ds_chart = c.compress(d_ds_chart);
@@ -451,16 +464,7 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
                               boundary);
     if (!ds) return false;
     if (tangents) {
-      const TangentColumns &c = *columns;
-      ds->d_actuators = c.expand(ds->d_actuators);
-      ds->d_joint_range = c.expand(ds->d_joint_range);
-      ds->d_back_support = c.expand(ds->d_back_support);
-      ds->d_front_support = c.expand(ds->d_front_support);
-      ds->d_feet_above_ground = c.expand(ds->d_feet_above_ground);
-      ds->d_reach = c.expand(ds->d_reach);
-      ds->effort = c.expand(ds->effort);
-      ds->d_weights = c.expand(ds->d_weights);
-      ds->samples.dtau = c.expand(ds->samples.dtau);
+      ds->effort = ds_columns->expand(ds->effort);
     }
   }
 
@@ -470,30 +474,33 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
   std::vector<ClearanceRows> clearances;
   add_clearance(m, swing, tangents, clearances);
   const auto pointer = [&](const Matrix &tangent) { return tangents ? &tangent : nullptr; };
-  rows.add(flat->actuators, pointer(flat->d_actuators));
-  rows.add(flat->joint_range, pointer(flat->d_joint_range));
-  rows.add(flat->support, pointer(flat->d_support));
-  rows.add(flat->zmp, pointer(flat->d_zmp));
+  const TangentColumns *flat_used = tangents ? &*flat_columns : nullptr;
+  rows.add(flat->actuators, pointer(flat->d_actuators), flat_used);
+  rows.add(flat->joint_range, pointer(flat->d_joint_range), flat_used);
+  rows.add(flat->support, pointer(flat->d_support), flat_used);
+  rows.add(flat->zmp, pointer(flat->d_zmp), flat_used);
   rows.add(clearances[0].values, pointer(clearances[0].tangents));
-  efforts.push_back({flat->samples.tau, flat->samples.dtau, flat->d_weights, flat->weights});
+  efforts.push_back({&flat->samples.tau, &flat->samples.dtau, &flat->d_weights, &flat->weights, flat_used});
   if (toe) {
-    rows.add(toe->actuators, pointer(toe->d_actuators));
-    rows.add(toe->joint_range, pointer(toe->d_joint_range));
-    rows.add(toe->support, pointer(toe->d_support));
-    rows.add(toe->heel_above_ground, pointer(toe->d_heel_above_ground));
-    rows.add(toe->path_inertia, pointer(toe->d_path_inertia));
-    rows.add(toe->path_momentum, pointer(toe->d_path_momentum));
+    const TangentColumns *used = tangents ? &*toe_columns : nullptr;
+    rows.add(toe->actuators, pointer(toe->d_actuators), used);
+    rows.add(toe->joint_range, pointer(toe->d_joint_range), used);
+    rows.add(toe->support, pointer(toe->d_support), used);
+    rows.add(toe->heel_above_ground, pointer(toe->d_heel_above_ground), used);
+    rows.add(toe->path_inertia, pointer(toe->d_path_inertia), used);
+    rows.add(toe->path_momentum, pointer(toe->d_path_momentum), used);
     rows.add(clearances[1].values, pointer(clearances[1].tangents));
-    efforts.push_back({toe->dynamics.tau, toe->dynamics.dtau, toe->d_weights, toe->weights});
+    efforts.push_back({&toe->dynamics.tau, &toe->dynamics.dtau, &toe->d_weights, &toe->weights, used});
   }
   if (ds) {
-    rows.add(ds->actuators, pointer(ds->d_actuators));
-    rows.add(ds->joint_range, pointer(ds->d_joint_range));
-    rows.add(ds->back_support, pointer(ds->d_back_support));
-    rows.add(ds->front_support, pointer(ds->d_front_support));
-    rows.add(ds->feet_above_ground, pointer(ds->d_feet_above_ground));
-    rows.add(ds->reach, pointer(ds->d_reach));
-    efforts.push_back({ds->samples.tau, ds->samples.dtau, ds->d_weights, ds->weights});
+    const TangentColumns *used = tangents ? &*ds_columns : nullptr;
+    rows.add(ds->actuators, pointer(ds->d_actuators), used);
+    rows.add(ds->joint_range, pointer(ds->d_joint_range), used);
+    rows.add(ds->back_support, pointer(ds->d_back_support), used);
+    rows.add(ds->front_support, pointer(ds->d_front_support), used);
+    rows.add(ds->feet_above_ground, pointer(ds->d_feet_above_ground), used);
+    rows.add(ds->reach, pointer(ds->d_reach), used);
+    efforts.push_back({&ds->samples.tau, &ds->samples.dtau, &ds->d_weights, &ds->weights, used});
   }
   if (toe && m.min_toe_rotation > 0.0) rows.add(toe_boundary, pointer(d_toe_boundary));
   if (spec.impact) rows.add(impact_rows, pointer(d_impact_rows));
@@ -506,7 +513,7 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
       d_reach_rows.row(static_cast<Eigen::Index>(i)) = reach_scale * d_reach[i].transpose();
   }
   rows.add(reach_rows, pointer(d_reach_rows));
-  rows.into(out);
+  rows.into(out, width);
 
   // The criterion (32), the duration and the step length.
   double effort = 0.0;

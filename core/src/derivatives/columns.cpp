@@ -21,15 +21,19 @@ Matrix TangentColumns::compress(const Matrix &full) const { return full(Eigen::a
 Vector TangentColumns::compress(const Vector &full) const { return full(used_); }
 
 Matrix TangentColumns::expand(const Matrix &used) const {
-  Matrix out(used.rows(), width_);  // each column written once: copied where used, zeroed elsewhere
-  std::size_t next = 0;
+  Matrix out(used.rows(), width_);
+  expand_into(used, out);
+  return out;
+}
+
+void TangentColumns::expand_into(const Matrix &used, Eigen::Ref<Matrix> out) const {
+  std::size_t next = 0;  // each column written once: copied where used, zeroed elsewhere
   for (Eigen::Index j = 0; j < width_; ++j) {
     if (next < used_.size() && used_[next] == j)
       out.col(j) = used.col(static_cast<Eigen::Index>(next++));
     else
       out.col(j).setZero();
   }
-  return out;
 }
 
 Vector TangentColumns::expand(const Vector &used) const {

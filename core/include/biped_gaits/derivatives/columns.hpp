@@ -22,6 +22,10 @@ class TangentColumns {
   /// A tangent (rows, used) or (used) on all n columns, zero where unused.
   Matrix expand(const Matrix &used) const;
   Vector expand(const Vector &used) const;
+  /// `expand` into `out` (rows, n), each entry written once.
+  void expand_into(const Matrix &used, Eigen::Ref<Matrix> out) const;
+  /// The used columns, in order.
+  const std::vector<Eigen::Index> &used() const { return used_; }
 
  private:
   std::vector<Eigen::Index> used_;
