@@ -2,12 +2,16 @@
 
 For each gait of table3 at its headline speed, the point is an optimum (``optimize(..., starts=["kinematic"])``,
 about 15 s for the six gaits, or ``--points`` from an earlier ``--save``). Each evaluation is timed alone with
-``time.process_time`` (CPU time: the machine may be shared) and the median of ``--repeats`` is printed, with the
-compiled core (``compiled``) and with the Python reference (``BIPED_GAITS_EVALUATION=python``), with numpy's BLAS
-on one thread as ``optimize`` runs it (else its idle threads' spinning counts in the CPU time):
+``time.process_time`` (CPU time: the machine may be shared) and the median of ``--repeats`` is printed, with numpy's
+BLAS on one thread as ``optimize`` runs it (else its idle threads' spinning counts in the CPU time):
 
-* ``values``: ``half_step(robot, gait, x, options)``;
-* ``tangents``: the same with ``tangents = diag(half_width)``, as ``GaitProblem.differentiate`` builds it;
+* ``values``: what the NLP reads at a point, the core's one call (``CompiledHalfStep(x)``, ``core/src/gaits.cpp``);
+* ``tangents``: the same with ``tangents = diag(half_width)``, as ``GaitProblem.derivatives`` asks it: the
+  gradients, the inequalities' Jacobian and the criterion's Gauss–Newton matrix;
+* ``py values``, ``py tangents``: ``half_step(robot, gait, x, options)``, without and with those tangents, with the
+  Python reference alone (``BIPED_GAITS_EVALUATION=python``; its Jacobian and Gauss–Newton matrix not assembled);
+* ``phases``: ``half_step`` with tangents orchestrated in Python over the core's phase calls (what the NLP read
+  before the one call; not assembled either), and ``1 call/phases`` the one call's share of it;
 * ``floor``: what Pinocchio alone needs for the same samples: per sample ``rnea``, ``computeRNEADerivatives``,
   ``computeJointJacobians``, two foot ``getFrameJacobian`` and ``computeCentroidalMomentum``, at as many random
   states as the evaluation has samples (its phases' grid points), called from Python (``py floor``) and in a C++
@@ -16,14 +20,11 @@ on one thread as ``optimize`` runs it (else its idle threads' spinning counts in
 * ``core calls``: the Pinocchio calls that the core's own flat foot makes at each sample with derivatives
   (``_core.flat_foot_calls``: the held frame's Jacobian, drift and acceleration partials, the swing points'
   Jacobians, the kinematics' and the inverse dynamics' derivatives), in the same C++ loop over the same states,
-  and ``calls/floor`` their ratio to the C++ floor: the part of the evaluation that is Pinocchio's own work;
-* ``in core``: the share of the evaluation with derivatives spent inside the core's calls (each call timed from
-  Python, its arguments' and results' crossings included; median of ``--repeats``): the rest is the orchestration in
-  Python (``gaits.half_step``, the phases' wrappers and the timers' own few µs).
+  and ``calls/floor`` their ratio to the C++ floor: the part of the evaluation that is Pinocchio's own work.
 
-With ``--samples 5 10 20 40 80``, the evaluation with derivatives is also timed with that many grid points per
-phase (``GaitOptions(samples=N)``, the same parameters), and a line through those times splits it into a fixed
-part per call (its value at no samples) and a part per sample.
+With ``--samples 5 10 20 40 80``, the one call with derivatives is also timed with that many grid points per phase
+(``GaitOptions(samples=N)``, the same parameters), and a line through those times splits it into a fixed part per
+call (its value at no samples) and a part per sample.
 
 usage: python benchmarks/evaluation.py [--repeats 60] [--gaits 1 4 6] [--points FILE.npz] [--save FILE.npz]
                                        [--samples 5 10 20 40 80]
@@ -45,7 +46,7 @@ from threadpoolctl import threadpool_limits
 
 from biped_gaits import Biped, GaitProblem, load_robot, optimize
 from biped_gaits.motion import _core, compiled
-from biped_gaits.motion.gaits import half_step
+from biped_gaits.motion.gaits import CompiledHalfStep, half_step
 from biped_gaits.options import GaitOptions
 from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
 
@@ -69,40 +70,6 @@ def floor_states(robot: Biped, samples: int) -> tuple[np.ndarray, np.ndarray, np
     rng = np.random.default_rng(0)
     q = pin.neutral(model) + 0.1 * rng.standard_normal((samples, model.nq))
     return q, rng.standard_normal((samples, model.nv)), rng.standard_normal((samples, model.nv))
-
-
-CORE_CALLS = ("flat_foot_phase", "toe_rotation_phase", "double_support_phase", "impact", "held_state_tangents",
-              "held_velocity", "clearance", "double_contact_configuration", "reach_margin_gradient")
-"""The functions of ``_core`` that an evaluation calls."""
-
-
-def core_share(call: Callable[[], Any], repeats: int) -> float:
-    """The median share of ``call()``'s CPU time spent inside the core's functions (``CORE_CALLS``)."""
-    inside = [0.0]
-
-    def timed(function: Callable[..., Any]) -> Callable[..., Any]:
-        def wrapper(*arguments: Any) -> Any:
-            began = time.process_time()
-            out = function(*arguments)
-            inside[0] += time.process_time() - began
-            return out
-        return wrapper
-
-    originals = {name: getattr(_core, name) for name in CORE_CALLS}
-    shares = []
-    try:
-        for name, function in originals.items():
-            setattr(_core, name, timed(function))
-        call()
-        for _ in range(repeats):
-            inside[0] = 0.0
-            began = time.process_time()
-            call()
-            shares.append(inside[0] / (time.process_time() - began))
-    finally:
-        for name, function in originals.items():
-            setattr(_core, name, function)
-    return statistics.median(shares)
 
 
 def floors(robot: Biped, samples: int, repeats: int) -> tuple[float, float, float]:
@@ -153,26 +120,27 @@ def main() -> int:
     print("CPU ms per evaluation (median); values: without derivatives, tangents: with them; floor: Pinocchio's calls"
           " alone for the same samples, from Python and from C++")
     print(f"{'gait':>4} {'samples':>7} {'values':>8} {'py values':>9} {'tangents':>9} {'py tangents':>11}"
-          f" {'py floor':>8} {'C++ floor':>9} {'×py floor':>9} {'×C++ floor':>10} {'speed-up':>8}"
-          f" {'core calls':>10} {'calls/floor':>11} {'in core':>7}")
+          f" {'phases':>7} {'1 call/phases':>13} {'py floor':>8} {'C++ floor':>9} {'×py floor':>9} {'×C++ floor':>10}"
+          f" {'speed-up':>8} {'core calls':>10} {'calls/floor':>11}")
     for gait, x in points.items():
         problem = GaitProblem(robot, gait, SPEEDS[gait])
+        seed = np.diag(problem.half_width)
+        one_call = CompiledHalfStep(robot, gait, problem.options, problem.grids)
+        core_values, core_tangents = (cpu_median(partial(one_call, x), arguments.repeats),
+                                      cpu_median(partial(one_call, x, seed), arguments.repeats))
         values = partial(half_step, robot, gait, x, problem.options)
-        tangents = partial(values, tangents=np.diag(problem.half_width))
-        row = {}
-        for choice in compiled.CHOICES:
-            compiled.use(choice)
-            row[choice] = [cpu_median(values, arguments.repeats), cpu_median(tangents, arguments.repeats)]
+        tangents = partial(values, tangents=seed)
+        phases = cpu_median(tangents, arguments.repeats)
+        compiled.use("python")
+        py_values, py_tangents = cpu_median(values, arguments.repeats), cpu_median(tangents, arguments.repeats)
         compiled.use("compiled")
         samples = sum(len(phase.t) for phase in values().phases)
         python_floor, core_floor, core_calls = floors(robot, samples, arguments.repeats)
-        share = core_share(tangents, arguments.repeats)
-        (core_values, core_tangents), (py_values, py_tangents) = row["compiled"], row["python"]
         print(f"{gait:4d} {samples:7d} {1e3 * core_values:8.2f} {1e3 * py_values:9.2f} {1e3 * core_tangents:9.2f}"
-              f" {1e3 * py_tangents:11.2f} {1e3 * python_floor:8.2f} {1e3 * core_floor:9.3f}"
+              f" {1e3 * py_tangents:11.2f} {1e3 * phases:7.2f} {core_tangents / phases:13.2f}"
+              f" {1e3 * python_floor:8.2f} {1e3 * core_floor:9.3f}"
               f" {core_tangents / python_floor:9.1f} {core_tangents / core_floor:10.1f}"
-              f" {py_tangents / core_tangents:8.1f} {1e3 * core_calls:10.3f} {core_calls / core_floor:11.2f}"
-              f" {share:7.0%}")
+              f" {py_tangents / core_tangents:8.1f} {1e3 * core_calls:10.3f} {core_calls / core_floor:11.2f}")
     if arguments.samples:
         print_sample_split(robot, points, arguments.samples, arguments.repeats)
     return 0
@@ -181,7 +149,7 @@ def main() -> int:
 def print_sample_split(robot: Biped, points: dict[int, np.ndarray], samples: list[int], repeats: int) -> None:
     """The evaluation with derivatives at each number of ``samples`` per phase, and a line's fit through them."""
     default = GaitOptions().samples
-    print("\nwith derivatives, CPU ms at N grid points per phase; fixed = the fit's value at none")
+    print("\nthe one call with derivatives, CPU ms at N grid points per phase; fixed = the fit's value at none")
     print(f"{'gait':>4} " + " ".join(f"{f'N={n}':>8}" for n in samples)
           + f" {'fixed ms':>9} {'µs/sample':>10} {f'fixed at N={default}':>15}")
     for gait, x in points.items():
@@ -189,8 +157,8 @@ def print_sample_split(robot: Biped, points: dict[int, np.ndarray], samples: lis
         for count in samples:
             options = GaitOptions(samples=count)
             problem = GaitProblem(robot, gait, SPEEDS[gait], options)
-            times.append(cpu_median(partial(half_step, robot, gait, x, options,
-                                            tangents=np.diag(problem.half_width)), repeats))
+            one_call = CompiledHalfStep(robot, gait, options, problem.grids)
+            times.append(cpu_median(partial(one_call, x, np.diag(problem.half_width)), repeats))
         slope, intercept = np.polyfit(samples, times, 1)
         at_default = intercept + slope * default
         print(f"{gait:4d} " + " ".join(f"{1e3 * t:8.2f}" for t in times)

@@ -652,7 +652,7 @@ class CompiledHalfStep:
     """
 
     def __init__(self, robot: Biped, gait: int, options: GaitOptions, grids: Sequence[PhaseGrid]):
-        self._description = _core_description(robot, gait, options, grids)
+        self._description = core_fields(robot, gait, options, grids)
         self._model = robot.with_joint_ranges(options.joint_ranges).model
         self._core: Any = None
 
@@ -671,15 +671,19 @@ class CompiledHalfStep:
         return None if values is None else HalfStepValues(*values)
 
 
-def _core_description(robot: Biped, gait: int, options: GaitOptions, grids: Sequence[PhaseGrid]) -> dict[str, Any]:
-    """What ``_core.HalfStep`` is built from (``half_step_model`` in ``core/bindings/module.cpp``)."""
+def core_fields(robot: Biped, gait: int, options: GaitOptions, grids: Sequence[PhaseGrid]) -> dict[str, np.ndarray]:
+    """What ``_core.HalfStep`` is built from, field by field (``Fields``, ``core/include/biped_gaits/gaits.hpp``).
+
+    Each name with a 2-D array: a vector or an index list as a column, a number 1 x 1; a tuple's parts are
+    ``name.0``, ``name.1``, ... The C++ tests' fixtures write the same fields (``core/tests/write_fixtures.py``).
+    """
     model = half_step_model(robot, gait, options)
     robot = robot.with_joint_ranges(options.joint_ranges)
     spec = model.spec
     stance, swing = robot.legs[STANCE], robot.legs[charts.other(STANCE)]
     grid = dict(zip(model.kinds, grids, strict=True))
     starts = np.cumsum([0] + [b.size for b in model.plan.blocks])[:-1]
-    blocks = {b.name: (int(start), b.size) for b, start in zip(model.plan.blocks, starts, strict=True)}
+    blocks = {b.name: np.array([start, b.size]) for b, start in zip(model.plan.blocks, starts, strict=True)}
 
     def held(contacts: list[contact.Contact]) -> tuple[list[int], list[int]]:
         return [c.frame for c in contacts], [c.rows for c in contacts]
@@ -717,7 +721,27 @@ def _core_description(robot: Biped, gait: int, options: GaitOptions, grids: Sequ
     if spec.double_support:
         ds = grid["double_support"]
         description["ds_grid"] = (_basis(cubic(ds.points)), ds.points, ds.weights)
-    return description
+    return _flattened(description)
+
+
+def _flattened(description: dict[str, Any]) -> dict[str, np.ndarray]:
+    """The fields of a nested description: a dict's entries and a tuple's parts under ``name.key``, ``name.i``."""
+    out: dict[str, np.ndarray] = {}
+
+    def add(name: str, value: Any) -> None:
+        if isinstance(value, dict):
+            for key, part in value.items():
+                add(f"{name}.{key}", part)
+        elif isinstance(value, tuple):
+            for i, part in enumerate(value):
+                add(f"{name}.{i}", part)
+        else:
+            array = np.asarray(value, dtype=float)
+            out[name] = array if array.ndim == 2 else array.reshape(-1, 1)
+
+    for name, value in description.items():
+        add(name, value)
+    return out
 
 
 def _basis(basis: Basis) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

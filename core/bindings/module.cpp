@@ -335,74 +335,13 @@ double flat_foot_calls_py(const Model &model, Data &data, int contact, const bp:
   return median_seconds([&] { flat_foot_calls_pass(model, data, contact, frames, q, v, a); }, repeats);
 }
 
-/// Contacts from the Python side's (frames, rows).
-std::vector<HeldRows> held_rows(const bp::object &contacts) {
-  std::vector<HeldRows> out;
-  const auto frames = integers(contacts[0]), rows = integers(contacts[1]);
-  for (std::size_t i = 0; i < frames.size(); ++i) out.push_back({frames[i], rows[i]});
+/// A half step's fields from the Python side's dict of name -> 2-D array (`gaits.CompiledHalfStep`).
+Fields fields_of(const bp::dict &description) {
+  Fields out;
+  const bp::list items = description.items();
+  for (bp::ssize_t i = 0; i < bp::len(items); ++i)
+    out[bp::extract<std::string>(items[i][0])] = bp::extract<Matrix>(items[i][1]);
   return out;
-}
-
-Block block_of(const bp::dict &blocks, const char *name) {
-  if (!blocks.has_key(name)) return {};
-  return {bp::extract<Eigen::Index>(blocks[name][0]), bp::extract<Eigen::Index>(blocks[name][1])};
-}
-
-/// A half step's model from the Python side's description (`gaits.compiled_half_step`).
-HalfStepModel half_step_model(const bp::dict &d) {
-  HalfStepModel m;
-  const bp::object spec = d["spec"];
-  m.spec = {bp::extract<bool>(spec[0]), bp::extract<bool>(spec[1]), bp::extract<bool>(spec[2])};
-  const bp::dict blocks = bp::extract<bp::dict>(d["blocks"]);
-  m.blocks = {block_of(blocks, "step"), block_of(blocks, "touchdown"), block_of(blocks, "touchdown_rates"),
-              block_of(blocks, "heel_off"), block_of(blocks, "heel_off_rates"), block_of(blocks, "duration"),
-              block_of(blocks, "middle"), block_of(blocks, "log_initial_rate"), block_of(blocks, "ds_final"),
-              block_of(blocks, "ds_final_rates"), block_of(blocks, "ds_duration"), block_of(blocks, "front_force"),
-              bp::extract<Eigen::Index>(d["size"])};
-  for (std::size_t i = 0; i < m.free.size(); ++i) m.free[i] = bp::extract<bool>(d["free"][i]);
-  m.stance = leg_geometry(d["stance"]);
-  m.swing = leg_geometry(d["swing"]);
-  m.toe_length = bp::extract<double>(d["toe_length"]);
-  m.leg_length = bp::extract<double>(d["leg_length"]);
-  m.exchange = integers(d["exchange"]);
-  m.touch_contacts = held_rows(d["touch_contacts"]);
-  m.flat_stance = held_rows(d["flat_stance"]);
-  m.ds_contacts = held_rows(d["ds_contacts"]);
-  m.touch_selectors = bp::extract<Matrix>(d["touch_selectors"]);
-  m.joint_rows = bp::extract<Matrix>(d["joint_rows"]);
-  m.path_selectors = bp::extract<Matrix>(d["path_selectors"]);
-  m.chart_selectors = bp::extract<Matrix>(d["chart_selectors"]);
-  m.limits = limits_of(d["limits"]);
-  m.min_normal = bp::extract<double>(d["min_normal"]);
-  const bp::object flat = d["flat_frames"];
-  m.flat_frames = {bp::extract<int>(flat[0]), integers(flat[1]), bp::extract<double>(flat[2]), integers(flat[3])};
-  m.heel_length = bp::extract<double>(d["heel_length"]);
-  const bp::object toe = d["toe_frames"];
-  m.toe_frames = toe_frames(bp::extract<int>(toe[0]), toe[1], bp::extract<Vector>(toe[2]), toe[3],
-                            bp::extract<double>(toe[4]));
-  m.momentum_scale = bp::extract<double>(d["momentum_scale"]);
-  m.rate_floor = bp::extract<double>(d["rate_floor"]);
-  const bp::object ds = d["ds_frames"];
-  m.ds_frames = {bp::extract<int>(ds[0]), bp::extract<int>(ds[1]), integers(ds[2]), integers(ds[3])};
-  if (m.spec.impact) {
-    const bp::object impact = d["impact"];
-    m.impact = {{bp::extract<int>(impact[0]), integers(impact[1]), integers(impact[2]), integers(impact[3])},
-                bp::extract<double>(impact[4]), bp::extract<double>(impact[5]), bp::extract<double>(impact[6])};
-  }
-  m.clearance = bp::extract<double>(d["clearance"]);
-  m.clearance_in_time = bp::extract<bool>(d["clearance_in_time"]);
-  m.min_toe_rotation = bp::extract<double>(d["min_toe_rotation"]);
-  const auto time_grid = [](const bp::object &grid) {
-    return TimeGrid{basis_of(grid[0]), bp::extract<Vector>(grid[1]), bp::extract<Vector>(grid[2])};
-  };
-  m.flat_grid = time_grid(d["flat_grid"]);
-  if (m.spec.double_support) m.ds_grid = time_grid(d["ds_grid"]);
-  if (m.spec.toe_rotation) {
-    const bp::object grid = d["toe_grid"];
-    m.toe_grid = {basis_of(grid[0]), {bp::extract<Vector>(grid[1]), bp::extract<Vector>(grid[2]),
-                                      bp::extract<Matrix>(grid[3]), integers(grid[4])}};
-  }
-  return m;
 }
 
 /// A numpy array that takes over `dense`'s storage (moved, not copied), with the numpy C API that eigenpy loaded:
@@ -427,7 +366,7 @@ class HalfStepBinding {
   HalfStepBinding(const bp::object &model, const bp::dict &description)
       : model_object_(model),
         model_(bp::extract<const Model &>(model)),
-        half_step_(half_step_model(description)),
+        half_step_(half_step_model(fields_of(description))),
         data_(model_) {}
 
   /// Evaluate at x (n), with derivatives along `tangents` (n, w) unless None: the values, or None where a held

@@ -2,6 +2,7 @@
 #include "biped_gaits/gaits.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "biped_gaits/constraints/clearance.hpp"
 #include "biped_gaits/derivatives/columns.hpp"
@@ -209,7 +210,119 @@ void add_gauss_newton(const Effort &phase, double step, const Vector &d_step, Ma
     }
 }
 
+/// A model's fields by name, read with their expected shapes.
+class FieldReader {
+ public:
+  explicit FieldReader(const Fields &fields) : fields_(fields) {}
+
+  const Matrix &matrix(const std::string &name) const {
+    const auto found = fields_.find(name);
+    if (found == fields_.end()) throw std::invalid_argument("half-step model: no field " + name);
+    return found->second;
+  }
+  bool has(const std::string &name) const { return fields_.count(name) > 0; }
+  Vector vector(const std::string &name) const {
+    const Matrix &value = matrix(name);
+    if (value.cols() != 1 && value.size() > 0)
+      throw std::invalid_argument("half-step model: field " + name + " is not a vector");
+    return value.reshaped();
+  }
+  double number(const std::string &name) const {
+    const Matrix &value = matrix(name);
+    if (value.size() != 1) throw std::invalid_argument("half-step model: field " + name + " is not a number");
+    return value(0, 0);
+  }
+  int index(const std::string &name) const { return static_cast<int>(number(name)); }
+  std::vector<int> indices(const std::string &name) const {
+    const Vector values = vector(name);
+    std::vector<int> out;
+    for (const double value : values) out.push_back(static_cast<int>(value));
+    return out;
+  }
+  Eigen::Vector2d point(const std::string &name) const {
+    const Vector value = vector(name);
+    if (value.size() != 2) throw std::invalid_argument("half-step model: field " + name + " is not a point");
+    return value;
+  }
+  /// `compiled.leg_geometry`'s tuple.
+  LegGeometry leg(const std::string &name) const {
+    const auto part = [&](int i) { return name + "." + std::to_string(i); };
+    return {index(part(0)), index(part(1)), index(part(2)), point(part(3)), number(part(4)), number(part(5)),
+            number(part(6)), number(part(7)), point(part(8)), point(part(9))};
+  }
+  /// `compiled.limits`'s tuple.
+  Limits limits(const std::string &name) const {
+    return {vector(name + ".0"), vector(name + ".1"), vector(name + ".2"), vector(name + ".3"), number(name + ".4"),
+            number(name + ".5")};
+  }
+  Basis basis(const std::string &name) const {
+    return {matrix(name + ".0"), matrix(name + ".1"), matrix(name + ".2")};
+  }
+  /// Contacts as (frames, rows).
+  std::vector<HeldRows> contacts(const std::string &name) const {
+    const auto frames = indices(name + ".0"), rows = indices(name + ".1");
+    std::vector<HeldRows> out;
+    for (std::size_t i = 0; i < frames.size(); ++i) out.push_back({frames[i], rows[i]});
+    return out;
+  }
+  Block block(const std::string &name) const {
+    if (!has("blocks." + name)) return {};
+    const Vector value = vector("blocks." + name);
+    return {static_cast<Eigen::Index>(value[0]), static_cast<Eigen::Index>(value[1])};
+  }
+
+ private:
+  const Fields &fields_;
+};
+
 }  // namespace
+
+HalfStepModel half_step_model(const Fields &fields) {
+  const FieldReader f(fields);
+  HalfStepModel m;
+  m.spec = {f.number("spec.0") != 0.0, f.number("spec.1") != 0.0, f.number("spec.2") != 0.0};
+  m.blocks = {f.block("step"), f.block("touchdown"), f.block("touchdown_rates"), f.block("heel_off"),
+              f.block("heel_off_rates"), f.block("duration"), f.block("middle"), f.block("log_initial_rate"),
+              f.block("ds_final"), f.block("ds_final_rates"), f.block("ds_duration"), f.block("front_force"),
+              static_cast<Eigen::Index>(f.number("size"))};
+  const Vector free = f.vector("free");
+  if (free.size() != 5) throw std::invalid_argument("half-step model: field free needs the five chart coordinates");
+  for (std::size_t i = 0; i < m.free.size(); ++i) m.free[i] = free[static_cast<Eigen::Index>(i)] != 0.0;
+  m.stance = f.leg("stance");
+  m.swing = f.leg("swing");
+  m.toe_length = f.number("toe_length");
+  m.leg_length = f.number("leg_length");
+  m.exchange = f.indices("exchange");
+  m.touch_contacts = f.contacts("touch_contacts");
+  m.flat_stance = f.contacts("flat_stance");
+  m.ds_contacts = f.contacts("ds_contacts");
+  m.touch_selectors = f.matrix("touch_selectors");
+  m.joint_rows = f.matrix("joint_rows");
+  m.path_selectors = f.matrix("path_selectors");
+  m.chart_selectors = f.matrix("chart_selectors");
+  m.limits = f.limits("limits");
+  m.min_normal = f.number("min_normal");
+  m.flat_frames = {f.index("flat_frames.0"), f.indices("flat_frames.1"), f.number("flat_frames.2"),
+                   f.indices("flat_frames.3")};
+  m.heel_length = f.number("heel_length");
+  m.toe_frames = {f.index("toe_frames.0"), f.indices("toe_frames.1"), f.point("toe_frames.2"),
+                  f.indices("toe_frames.3"), f.number("toe_frames.4")};
+  m.momentum_scale = f.number("momentum_scale");
+  m.rate_floor = f.number("rate_floor");
+  m.ds_frames = {f.index("ds_frames.0"), f.index("ds_frames.1"), f.indices("ds_frames.2"), f.indices("ds_frames.3")};
+  if (m.spec.impact)
+    m.impact = {{f.index("impact.0"), f.indices("impact.1"), f.indices("impact.2"), f.indices("impact.3")},
+                f.number("impact.4"), f.number("impact.5"), f.number("impact.6")};
+  m.clearance = f.number("clearance");
+  m.clearance_in_time = f.number("clearance_in_time") != 0.0;
+  m.min_toe_rotation = f.number("min_toe_rotation");
+  m.flat_grid = {f.basis("flat_grid.0"), f.vector("flat_grid.1"), f.vector("flat_grid.2")};
+  if (m.spec.double_support) m.ds_grid = {f.basis("ds_grid.0"), f.vector("ds_grid.1"), f.vector("ds_grid.2")};
+  if (m.spec.toe_rotation)
+    m.toe_grid = {f.basis("toe_grid.0"),
+                  {f.vector("toe_grid.1"), f.vector("toe_grid.2"), f.matrix("toe_grid.3"), f.indices("toe_grid.4")}};
+  return m;
+}
 
 bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData &workspace, const Vector &x,
                         const Matrix *seed) {

@@ -7,7 +7,7 @@ string(REPLACE ":" "/lib;" WHEEL_LIBS "${CMEEL_PREFIX}/lib")
 add_library(fixtures STATIC fixture.cpp)
 target_include_directories(fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fixtures PUBLIC biped_gaits_core)
-add_executable(core_tests main.cpp allocations.cpp double_support.cpp flat_foot.cpp held_state.cpp impact.cpp
+add_executable(core_tests main.cpp allocations.cpp double_support.cpp flat_foot.cpp half_step.cpp held_state.cpp impact.cpp
                           no_allocation.cpp toe_path.cpp)
 target_link_libraries(core_tests PRIVATE fixtures doctest::doctest)
 add_executable(floor_benchmark ../bench/floor.cpp)

@@ -91,6 +91,35 @@ Robot load(const std::string &name) {
   return robot;
 }
 
+HalfStepCase load_half_step(const std::string &name, int gait) {
+  const std::string path = fixture_folder() + "/" + name + "_gait" + std::to_string(gait) + ".halfstep";
+  std::ifstream lines(path);
+  if (!lines) throw std::runtime_error("no " + path + ": run core/tests/write_fixtures.py");
+  HalfStepCase out;
+  std::map<std::string, Vector> vectors;
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "field") {
+      std::string label;
+      Eigen::Index rows = 0, cols = 0;
+      words >> label >> rows >> cols;
+      const Vector values = numbers(words);
+      out.fields[label] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          values.data(), rows, cols);
+    } else {
+      vectors[key] = numbers(words);
+    }
+  }
+  out.x = vectors.at("x");
+  out.cost = vectors.at("cost")[0];
+  out.duration = vectors.at("duration")[0];
+  out.regular = vectors.at("regular")[0] != 0.0;
+  out.inequalities = vectors.at("inequalities");
+  return out;
+}
+
 std::vector<int> Robot::indices(const std::string &name) const {
   std::vector<int> out;
   for (const double value : quantities.at(name)) out.push_back(static_cast<int>(value));

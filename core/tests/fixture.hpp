@@ -8,6 +8,7 @@
 
 #include "biped_gaits/charts.hpp"
 #include "biped_gaits/derivatives/passes.hpp"
+#include "biped_gaits/gaits.hpp"
 
 namespace biped_gaits::testing {
 
@@ -32,5 +33,18 @@ struct Robot {
 /// The robot `name` from the folder BIPED_GAITS_FIXTURES (CTest sets it); throws where the C++ model is not the
 /// Python one.
 Robot load(const std::string &name);
+
+/// A half step of the fixtures (ROBOT_gaitG.halfstep): its model's fields, a point near the kinematic start and the
+/// Python reference's values there.
+struct HalfStepCase {
+  Fields fields;
+  Vector x;           ///< the parameters, SI
+  double cost, duration;
+  bool regular;
+  Vector inequalities;
+};
+
+/// The half step of `gait` on the robot `name` from the folder BIPED_GAITS_FIXTURES.
+HalfStepCase load_half_step(const std::string &name, int gait);
 
 }  // namespace biped_gaits::testing

@@ -17,6 +17,11 @@ a name) then numbers, which ``core/tests/fixture.cpp`` reads back into the same 
 * ``check``: a state q, v, a (nv each) and the torques ``rnea`` gives there, by which the C++ side checks that its
   model is this one.
 
+And for each robot and gait, ``ROBOT_gaitG.halfstep``: the half step's model (``gaits.core_fields``) at 0.8 m/s with
+``SAMPLES`` grid points per phase, a line ``field NAME ROWS COLS`` and the entries row by row for each field; then
+``x``, a point near the kinematic start (the parameters, SI), and the Python reference's values there (``half_step``
+with ``BIPED_GAITS_EVALUATION=python``): ``cost``, ``duration``, ``regular`` and ``inequalities``.
+
 CTest runs it once before the tests (the fixture ``models``). usage: python core/tests/write_fixtures.py FOLDER
 """
 
@@ -26,11 +31,15 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from biped_gaits import load_robot
+from biped_gaits import GaitProblem, load_robot
 from biped_gaits.motion import compiled
+from biped_gaits.motion.gaits import GAITS, core_fields, half_step
+from biped_gaits.options import GaitOptions
 
 ROBOTS = ("table3", "phema", "rabbit")
 """The robots the C++ tests run on."""
+SAMPLES = 7
+"""Grid points per phase of the half steps' fixtures."""
 
 
 def numbers(values: object) -> str:
@@ -79,7 +88,24 @@ def main() -> int:
         q, v, a = (rng.standard_normal(model.nv) for _ in range(3))
         lines.append(f"check {numbers(np.concatenate([q, v, a, pin.rnea(model, model.createData(), q, v, a)]))}")
         (folder / f"{name}.robot").write_text("\n".join(lines) + "\n")
+        for gait in GAITS:
+            (folder / f"{name}_gait{gait}.halfstep").write_text("\n".join(half_step_lines(robot, gait)) + "\n")
     return 0
+
+
+def half_step_lines(robot: object, gait: int) -> list[str]:
+    """The half step's fields, a point and the reference's values there."""
+    problem = GaitProblem(robot, gait, 0.8, GaitOptions(samples=SAMPLES))
+    x = problem.parameters(np.clip(problem.initial_guess() + 0.01, -1.0, 1.0))
+    lines = [f"field {key} {value.shape[0]} {value.shape[1]} {numbers(value)}"
+             for key, value in core_fields(problem.robot, gait, problem.options, problem.grids).items()]
+    compiled.use("python")
+    try:
+        reference = half_step(problem.robot, gait, x, problem.options, grids=problem.grids)
+    finally:
+        compiled.use("compiled")
+    return [*lines, f"x {numbers(x)}", f"cost {numbers([reference.cost])}", f"duration {numbers([reference.duration])}",
+            f"regular {int(reference.regular)}", f"inequalities {numbers(reference.inequalities())}"]
 
 
 if __name__ == "__main__":

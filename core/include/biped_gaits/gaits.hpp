@@ -6,7 +6,9 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "biped_gaits/charts.hpp"
@@ -82,6 +84,14 @@ struct HalfStepModel {
   TimeGrid flat_grid, ds_grid;
   PathGrid toe_grid;
 };
+
+/// A half step's model described field by field, as `gaits.CompiledHalfStep` and the C++ tests' fixtures give it:
+/// each name (a tuple's parts are `name.0`, `name.1`, ...) with its numbers as a matrix (a vector or an index list
+/// a column, a number 1 x 1).
+using Fields = std::map<std::string, Matrix>;
+
+/// The model of `fields`; throws std::invalid_argument naming a field that is missing or of the wrong size.
+HalfStepModel half_step_model(const Fields &fields);
 
 /// What an evaluation gives the NLP (`gaits.HalfStep`'s `cost`, `duration`, `step`, `inequalities`, `regular`
 /// and, with a tangent of the parameters (n, w), the derivatives along its w columns).
