@@ -10,8 +10,9 @@ BLAS on one thread as ``optimize`` runs it (else its idle threads' spinning coun
   gradients, the inequalities' Jacobian and the criterion's Gauss–Newton matrix;
 * ``py values``, ``py tangents``: ``half_step(robot, gait, x, options)``, without and with those tangents, with the
   Python reference alone (``BIPED_GAITS_EVALUATION=python``; its Jacobian and Gauss–Newton matrix not assembled);
-* ``phases``: ``half_step`` with tangents orchestrated in Python over the core's phase calls (what the NLP read
-  before the one call; not assembled either), and ``1 call/phases`` the one call's share of it;
+* ``phases``: what the NLP read before the one call, in the same run: ``half_step`` with tangents orchestrated in
+  Python over the core's phase calls, then its inequalities, gradient, Jacobian and Gauss–Newton matrix assembled
+  by ``HalfStep``'s methods (``nlp_reads``); ``1 call/phases`` the one call's CPU over it;
 * ``floor``: what Pinocchio alone needs for the same samples: per sample ``rnea``, ``computeRNEADerivatives``,
   ``computeJointJacobians``, two foot ``getFrameJacobian`` and ``computeCentroidalMomentum``, at as many random
   states as the evaluation has samples (its phases' grid points), called from Python (``py floor``) and in a C++
@@ -46,7 +47,7 @@ from threadpoolctl import threadpool_limits
 
 from biped_gaits import Biped, GaitProblem, load_robot, optimize
 from biped_gaits.motion import _core, compiled
-from biped_gaits.motion.gaits import CompiledHalfStep, half_step
+from biped_gaits.motion.gaits import CompiledHalfStep, HalfStep, half_step
 from biped_gaits.options import GaitOptions
 from biped_gaits.robot.paper_robots import HEADLINE_SPEEDS
 
@@ -70,6 +71,13 @@ def floor_states(robot: Biped, samples: int) -> tuple[np.ndarray, np.ndarray, np
     rng = np.random.default_rng(0)
     q = pin.neutral(model) + 0.1 * rng.standard_normal((samples, model.nq))
     return q, rng.standard_normal((samples, model.nv)), rng.standard_normal((samples, model.nv))
+
+
+def nlp_reads(evaluate: Callable[[], HalfStep]) -> None:
+    """What ``GaitProblem`` read of a half step with tangents before the one call: its values and derivatives."""
+    step = evaluate()
+    step.inequalities(), step.cost_gradient(), step.duration_gradient(), step.inequality_jacobian()
+    step.cost_gauss_newton()
 
 
 def floors(robot: Biped, samples: int, repeats: int) -> tuple[float, float, float]:
@@ -130,7 +138,7 @@ def main() -> int:
                                       cpu_median(partial(one_call, x, seed), arguments.repeats))
         values = partial(half_step, robot, gait, x, problem.options)
         tangents = partial(values, tangents=seed)
-        phases = cpu_median(tangents, arguments.repeats)
+        phases = cpu_median(partial(nlp_reads, tangents), arguments.repeats)
         compiled.use("python")
         py_values, py_tangents = cpu_median(values, arguments.repeats), cpu_median(tangents, arguments.repeats)
         compiled.use("compiled")

@@ -105,3 +105,18 @@ def test_the_one_call_refuses_parameters_of_another_gait():
         half_step(x[:-1])
     with pytest.raises(ValueError, match="one row per parameter"):
         half_step(x, np.eye(len(x))[:-1])
+
+
+def test_a_half_step_model_without_a_field_is_refused_by_name():
+    from biped_gaits.motion import _core
+    from biped_gaits.motion.gaits import core_fields
+
+    problem = GaitProblem(ROBOTS["table3"], 6, 0.8)
+    fields = core_fields(problem.robot, 6, problem.options, problem.grids)
+    del fields["toe_grid.3"]
+    with pytest.raises(ValueError, match="no field toe_grid.3"):
+        _core.HalfStep(problem.robot.model, fields)
+    fields = core_fields(problem.robot, 6, problem.options, problem.grids)
+    fields["leg_length"] = np.ones((2, 1))
+    with pytest.raises(ValueError, match="leg_length is not a number"):
+        _core.HalfStep(problem.robot.model, fields)
