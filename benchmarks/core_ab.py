@@ -5,8 +5,9 @@
     python benchmarks/core_ab.py /tmp/core_before.so --pairs 4
 
 Each pair runs two processes in turn: one with ``biped_gaits.motion._core`` loaded from the file given ("before"),
-one with the installed core ("after"). Each times ``half_step`` with derivatives (the tangents that
-``GaitProblem.differentiate`` seeds) at each gait's headline optimum of table3, CPU time, median of ``--repeats``
+one with the installed core ("after"). Each times the evaluation with derivatives that ``GaitProblem.derivatives``
+asks (the core's one call, ``CompiledHalfStep``; with ``--half-step``, ``half_step`` over the core's phase calls, for
+a core from before the one call) at each gait's headline optimum of table3, CPU time, median of ``--repeats``
 after 10 calls outside the figure, numpy's BLAS on one thread. The optima come from ``--points`` (a file of
 ``benchmarks/evaluation.py --save``) or are found first with the installed core. Prints, per gait, the median over
 the pairs of each and their ratio: alternated in one session, the ratio is the figure, whatever the machine's load.
@@ -25,6 +26,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -48,14 +50,15 @@ def load_core(path: str) -> None:
     biped_gaits.motion._core = module  # type: ignore[attr-defined]
 
 
-def child(core: str, points: str, repeats: int) -> None:
-    """Print the median CPU ms of an evaluation with derivatives per gait, with ``core`` (a path, or installed)."""
+def child(core: str, points: str, repeats: int, phases: bool) -> None:
+    """Print the median CPU ms of an evaluation with derivatives per gait, with ``core`` (a path, or installed):
+    the one call, or with ``phases`` ``half_step``."""
     if core != "installed":
         load_core(core)
     from threadpoolctl import threadpool_limits
 
     from biped_gaits import GaitProblem, load_robot
-    from biped_gaits.motion.gaits import half_step
+    from biped_gaits.motion.gaits import CompiledHalfStep, half_step
 
     robot, stored = load_robot("table3"), np.load(points)
     medians = []
@@ -63,12 +66,15 @@ def child(core: str, points: str, repeats: int) -> None:
         for gait, speed in SPEEDS.items():
             problem = GaitProblem(robot, gait, speed)
             x, seed = stored[str(gait)], np.diag(problem.half_width)
+            one_call = CompiledHalfStep(robot, gait, problem.options, problem.grids)
+            evaluate = (partial(half_step, robot, gait, x, problem.options, tangents=seed) if phases
+                        else partial(one_call, x, seed))
             for _ in range(10):
-                half_step(robot, gait, x, problem.options, tangents=seed)
+                evaluate()
             times = []
             for _ in range(repeats):
                 began = time.process_time()
-                half_step(robot, gait, x, problem.options, tangents=seed)
+                evaluate()
                 times.append(time.process_time() - began)
             medians.append(1e3 * statistics.median(times))
     print(" ".join(f"{m:.4f}" for m in medians))
@@ -81,11 +87,13 @@ def main() -> int:
     parser.add_argument("--repeats", type=int, default=100, help="timed evaluations a gait in each process")
     parser.add_argument("--points", help="the optima from benchmarks/evaluation.py --save, instead of optimizing")
     parser.add_argument("--child", help="time in this process alone, with the core at this path or 'installed'")
+    parser.add_argument("--half-step", action="store_true",
+                        help="time half_step over the core's phases (a core from before the one call)")
     arguments = parser.parse_args()
     if arguments.child:
         if arguments.points is None:
             parser.error("--child needs --points (benchmarks/evaluation.py --save FILE writes them)")
-        child(arguments.child, arguments.points, arguments.repeats)
+        child(arguments.child, arguments.points, arguments.repeats, arguments.half_step)
         return 0
     with tempfile.TemporaryDirectory() as folder:
         points = arguments.points
@@ -99,8 +107,9 @@ def main() -> int:
         for _ in range(arguments.pairs):
             for name, core in (("before", arguments.before), ("after", "installed")):
                 out = subprocess.run([sys.executable, __file__, arguments.before, "--child", core, "--points", points,
-                                      "--repeats", str(arguments.repeats)], check=True, capture_output=True,
-                                     text=True).stdout
+                                      "--repeats", str(arguments.repeats),
+                                      *(["--half-step"] if arguments.half_step else [])],
+                                     check=True, capture_output=True, text=True).stdout
                 runs[name].append([float(v) for v in out.split()])
     before, after = ([statistics.median(column) for column in zip(*runs[name], strict=True)]
                      for name in ("before", "after"))

@@ -249,7 +249,7 @@ def resolve_with_limit(problem: GaitProblem, y: np.ndarray, key: str, value: flo
     changed.differentiate_every_evaluation = True
     start = np.clip(changed.scaled(problem.parameters(y)), -1.0, 1.0)
     run = solve(changed.nlp(), start, tol=tol, max_iter=max_iter, feasibility_tol=FEASIBILITY_TOLERANCE * 1e-2)
-    return run.status, float(changed.evaluate(run.x).cost)
+    return run.status, float(changed.values(run.x).cost)
 
 
 def format_explanation(explanation: Explanation) -> str:

@@ -296,7 +296,7 @@ class _Settings:
         if board is None:
             return None
         # The iterate was just evaluated: the cost comes from the problem's cache.
-        return lambda record: board.post(start, record.iteration, problem.evaluate(record.x).cost,
+        return lambda record: board.post(start, record.iteration, problem.values(record.x).cost,
                                          record.max_violation)
 
 
@@ -323,7 +323,7 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
         # the SQP from there ends optimal in 24 iterations), and at speeds a gait cannot reach the SQP otherwise
         # runs its whole limit (300 iterations, 20 to 30 s) before the violation is minimized again.
         doubtful = (first is not None and first[2] and first[1] > INFEASIBILITY_THRESHOLD
-                    and problem.evaluate(first[0]).regular)
+                    and problem.values(first[0]).regular)
         budget = min(settings.max_iter, DOUBTFUL_START_ITERATIONS) if doubtful else settings.max_iter
         run = _solve(settings.solver, problem, settings.exact, y0, budget, settings.tol,
                      settings.reporter(problem, start))
@@ -347,7 +347,7 @@ def _attempt(problem: GaitProblem, y0: np.ndarray, start: str, settings: _Settin
             y0 = from_end[0]
             continue
         y_best, violation, converged = min([from_end, first or (y0, 0.0, True)], key=lambda attempt: attempt[1])
-        regular = problem.evaluate(y_best).regular
+        regular = problem.values(y_best).regular
         if converged and regular and violation > INFEASIBILITY_THRESHOLD:
             status, y = "infeasible", y_best
             grid, grid_cost = _violations(problem, y)
@@ -500,7 +500,7 @@ def _refined_best(problem: GaitProblem, attempts: list[Attempt], solve: Solve,
         if unrefined and run["status"] != "optimal":
             run["message"] += (f" (not refined: its grid cost {attempt.grid_cost:.6g} N² m s is not below "
                                f"refine_below {refine_below:.6g})")
-        cost = problem.evaluate(np.asarray(run["x"], dtype=float)).cost if run["status"] == "optimal" else math.inf
+        cost = problem.values(np.asarray(run["x"], dtype=float)).cost if run["status"] == "optimal" else math.inf
         tried.append(_Refinement(attempt, run, record, problem.grids, cost))
     kept = min(tried, key=lambda done: done.cost) if any(math.isfinite(done.cost) for done in tried) else tried[0]
     problem.use_grids(kept.grids)

@@ -110,7 +110,7 @@ def embed_flat_foot(problem: GaitProblem, flat: np.ndarray) -> np.ndarray:
     """
     for duration, pitch in EMBEDDED_ROTATIONS:
         embedded = embedded_rotation(problem, flat, duration, pitch)
-        if problem.evaluate(problem.scaled(embedded)).regular:
+        if problem.values(problem.scaled(embedded)).regular:
             break
     return embedded
 
