@@ -1,9 +1,11 @@
 """CPU time of one half-step evaluation, compiled core against Python reference, beside Pinocchio's floor.
 
 For each gait of table3 at its headline speed, the point is an optimum (``optimize(..., starts=["kinematic"])``,
-about 15 s for the six gaits, or ``--points`` from an earlier ``--save``). Each evaluation is timed alone with
-``time.process_time`` (CPU time: the machine may be shared) and the median of ``--repeats`` is printed, with numpy's
-BLAS on one thread as ``optimize`` runs it (else its idle threads' spinning counts in the CPU time):
+about 15 s for the six gaits, or ``--points`` from an earlier ``--save``). Every kind below is timed with
+``time.process_time`` (CPU time: the machine may be shared), the kinds of a gait in turn, one call of each a round,
+``--repeats`` rounds, so that the machine's changes of speed fall on all of them alike (the floors measure their own
+pass in C++); the median of each is printed, with numpy's BLAS on one thread as ``optimize`` runs it (else its idle
+threads' spinning counts in the CPU time):
 
 * ``values``: what the NLP reads at a point, the core's one call (``CompiledHalfStep(x)``, ``core/src/gaits.cpp``);
 * ``tangents``: the same with ``tangents = diag(half_width)``, as ``GaitProblem.derivatives`` asks it: the
@@ -56,13 +58,39 @@ SPEEDS = HEADLINE_SPEEDS
 
 def cpu_median(call: Callable[[], Any], repeats: int) -> float:
     """Median CPU time of ``call()`` over ``repeats`` runs (one warm-up run first), s."""
-    call()
-    times = []
-    for _ in range(repeats):
+    return interleaved({"call": timed(call)}, repeats)["call"]
+
+
+def timed(call: Callable[[], Any]) -> Callable[[], float]:
+    """``call`` as a function that returns the CPU seconds it took."""
+    def run() -> float:
         began = time.process_time()
         call()
-        times.append(time.process_time() - began)
-    return statistics.median(times)
+        return time.process_time() - began
+    return run
+
+
+def interleaved(kinds: dict[str, Callable[[], float]], repeats: int) -> dict[str, float]:
+    """The median seconds of each kind (a function that returns the seconds it took), the kinds run in turn
+    ``repeats`` times after one warm-up round: the machine's changes of speed fall on all of them alike."""
+    for kind in kinds.values():
+        kind()
+    times: dict[str, list[float]] = {name: [] for name in kinds}
+    for _ in range(repeats):
+        for name, kind in kinds.items():
+            times[name].append(kind())
+    return {name: statistics.median(values) for name, values in times.items()}
+
+
+def with_reference(call: Callable[[], Any]) -> Callable[[], Any]:
+    """``call`` with the Python reference in use (``BIPED_GAITS_EVALUATION=python``)."""
+    def run() -> Any:
+        compiled.use("python")
+        try:
+            return call()
+        finally:
+            compiled.use("compiled")
+    return run
 
 
 def floor_states(robot: Biped, samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -80,16 +108,19 @@ def nlp_reads(evaluate: Callable[[], HalfStep]) -> None:
     step.cost_gauss_newton()
 
 
-def floors(robot: Biped, samples: int, repeats: int) -> tuple[float, float, float]:
-    """Pinocchio's calls that any evaluation with derivatives needs, at ``samples`` states, CPU s (median).
+def floors(robot: Biped, samples: int) -> dict[str, Callable[[], float]]:
+    """Pinocchio's calls that any evaluation with derivatives needs, at ``samples`` states, each a function that
+    returns the CPU seconds of one pass (``interleaved``'s kinds).
 
-    From Python, then in the C++ loop of the core (``_core.floor``), on the same model and states; last, the calls
-    that the core's flat foot makes there (``_core.flat_foot_calls``, stance on the left foot).
+    From Python (``py floor``), then in the C++ loop of the core (``C++ floor``, ``_core.floor``), on the same model
+    and states; last, the calls that the core's flat foot makes there (``core calls``, ``_core.flat_foot_calls``,
+    stance on the left foot).
     """
     model, data = robot.model, robot.data
     q, v, a = floor_states(robot, samples)
     feet = (robot.legs["left"].toe_frame, robot.legs["right"].toe_frame)
     world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    swing = robot.legs["right"]
 
     def calls() -> None:
         for qk, vk, ak in zip(q, v, a, strict=True):
@@ -100,11 +131,9 @@ def floors(robot: Biped, samples: int, repeats: int) -> tuple[float, float, floa
                 pin.getFrameJacobian(model, data, frame, world)
             pin.computeCentroidalMomentum(model, data, qk, vk)
 
-    core = _core.floor(model, data, list(feet), q, v, a, repeats)
-    swing = robot.legs["right"]
-    flat_foot = _core.flat_foot_calls(model, data, robot.legs["left"].toe_frame, [swing.toe_frame, swing.heel_frame],
-                                      q, v, a, repeats)
-    return cpu_median(calls, repeats), core, flat_foot
+    return {"py floor": timed(calls), "C++ floor": lambda: _core.floor(model, data, list(feet), q, v, a, 1),
+            "core calls": lambda: _core.flat_foot_calls(model, data, robot.legs["left"].toe_frame,
+                                                        [swing.toe_frame, swing.heel_frame], q, v, a, 1)}
 
 
 def main() -> int:
@@ -134,16 +163,16 @@ def main() -> int:
         problem = GaitProblem(robot, gait, SPEEDS[gait])
         seed = np.diag(problem.half_width)
         one_call = CompiledHalfStep(robot, gait, problem.options, problem.grids)
-        core_values, core_tangents = (cpu_median(partial(one_call, x), arguments.repeats),
-                                      cpu_median(partial(one_call, x, seed), arguments.repeats))
         values = partial(half_step, robot, gait, x, problem.options)
         tangents = partial(values, tangents=seed)
-        phases = cpu_median(partial(nlp_reads, tangents), arguments.repeats)
-        compiled.use("python")
-        py_values, py_tangents = cpu_median(values, arguments.repeats), cpu_median(tangents, arguments.repeats)
-        compiled.use("compiled")
         samples = sum(len(phase.t) for phase in values().phases)
-        python_floor, core_floor, core_calls = floors(robot, samples, arguments.repeats)
+        kinds = {"values": timed(partial(one_call, x)), "tangents": timed(partial(one_call, x, seed)),
+                 "phases": timed(partial(nlp_reads, tangents)), "py values": timed(with_reference(values)),
+                 "py tangents": timed(with_reference(tangents)), **floors(robot, samples)}
+        t = interleaved(kinds, arguments.repeats)
+        core_values, core_tangents, phases, py_values, py_tangents = (
+            t["values"], t["tangents"], t["phases"], t["py values"], t["py tangents"])
+        python_floor, core_floor, core_calls = t["py floor"], t["C++ floor"], t["core calls"]
         print(f"{gait:4d} {samples:7d} {1e3 * core_values:8.2f} {1e3 * py_values:9.2f} {1e3 * core_tangents:9.2f}"
               f" {1e3 * py_tangents:11.2f} {1e3 * phases:7.2f} {core_tangents / phases:13.2f}"
               f" {1e3 * python_floor:8.2f} {1e3 * core_floor:9.3f}"
