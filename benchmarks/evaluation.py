@@ -2,10 +2,10 @@
 
 For each gait of table3 at its headline speed, the point is an optimum (``optimize(..., starts=["kinematic"])``,
 about 15 s for the six gaits, or ``--points`` from an earlier ``--save``). Every kind below is timed with
-``time.process_time`` (CPU time: the machine may be shared), the kinds of a gait in turn, one call of each a round,
-``--repeats`` rounds, so that the machine's changes of speed fall on all of them alike (the floors measure their own
-pass in C++); the median of each is printed, with numpy's BLAS on one thread as ``optimize`` runs it (else its idle
-threads' spinning counts in the CPU time):
+``time.process_time`` (CPU time: the machine may be shared), the kinds of a gait in turn, five calls of each a round,
+``--repeats`` calls of each, so that the machine's changes of speed fall on all of them alike (the floors measure
+their own pass in C++); the median of each is printed, with numpy's BLAS on one thread as ``optimize`` runs it
+(else its idle threads' spinning counts in the CPU time):
 
 * ``values``: what the NLP reads at a point, the core's one call (``CompiledHalfStep(x)``, ``core/src/gaits.cpp``);
 * ``tangents``: the same with ``tangents = diag(half_width)``, as ``GaitProblem.derivatives`` asks it: the
@@ -70,15 +70,20 @@ def timed(call: Callable[[], Any]) -> Callable[[], float]:
     return run
 
 
+BLOCK = 5
+"""Calls of one kind in a row in ``interleaved``: the later ones find the caches as a loop of that kind leaves them."""
+
+
 def interleaved(kinds: dict[str, Callable[[], float]], repeats: int) -> dict[str, float]:
-    """The median seconds of each kind (a function that returns the seconds it took), the kinds run in turn
-    ``repeats`` times after one warm-up round: the machine's changes of speed fall on all of them alike."""
+    """The median seconds of each kind (a function that returns the seconds it took) over ``repeats`` calls, the
+    kinds in turn ``BLOCK`` calls at a time after one warm-up round: the machine's changes of speed fall on all of
+    them alike."""
     for kind in kinds.values():
         kind()
     times: dict[str, list[float]] = {name: [] for name in kinds}
-    for _ in range(repeats):
+    for _ in range(max(1, repeats // BLOCK)):
         for name, kind in kinds.items():
-            times[name].append(kind())
+            times[name] += [kind() for _ in range(BLOCK)]
     return {name: statistics.median(values) for name, values in times.items()}
 
 
