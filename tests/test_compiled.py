@@ -107,7 +107,7 @@ def test_the_one_call_refuses_parameters_of_another_gait():
         half_step(x, np.eye(len(x))[:-1])
 
 
-def test_a_half_step_model_without_a_field_is_refused_by_name():
+def test_a_half_step_model_with_a_missing_or_malformed_field_is_refused_saying_which():
     from biped_gaits.motion import _core
     from biped_gaits.motion.gaits import core_fields
 
@@ -119,4 +119,8 @@ def test_a_half_step_model_without_a_field_is_refused_by_name():
     fields = core_fields(problem.robot, 6, problem.options, problem.grids)
     fields["leg_length"] = np.ones((2, 1))
     with pytest.raises(ValueError, match="leg_length is not a number"):
+        _core.HalfStep(problem.robot.model, fields)
+    fields = core_fields(problem.robot, 6, problem.options, problem.grids)
+    fields["blocks.front_force"] = np.array([[41.0], [3.0]])
+    with pytest.raises(ValueError, match="outside the parameter vector"):
         _core.HalfStep(problem.robot.model, fields)

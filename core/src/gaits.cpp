@@ -1,6 +1,7 @@
 // A gait's half step in one call (gaits.hpp), in the order of the reference `gaits.half_step`.
 #include "biped_gaits/gaits.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -321,6 +322,14 @@ HalfStepModel half_step_model(const Fields &fields) {
   if (m.spec.toe_rotation)
     m.toe_grid = {f.basis("toe_grid.0"),
                   {f.vector("toe_grid.1"), f.vector("toe_grid.2"), f.matrix("toe_grid.3"), f.indices("toe_grid.4")}};
+  const GaitBlocks &b = m.blocks;
+  for (const Block &block : {b.step, b.touchdown, b.touchdown_rates, b.heel_off, b.heel_off_rates, b.duration,
+                             b.middle, b.log_initial_rate, b.ds_final, b.ds_final_rates, b.ds_duration, b.front_force})
+    if (block.start < 0 || block.size < 0 || block.start + block.size > b.size)
+      throw std::invalid_argument("half-step model: a block outside the parameter vector");
+  if (b.touchdown.size != static_cast<Eigen::Index>(std::count(m.free.begin(), m.free.end(), true)) ||
+      b.touchdown_rates.size != m.touch_selectors.rows())
+    throw std::invalid_argument("half-step model: the touchdown's blocks do not match its free coordinates");
   return m;
 }
 
