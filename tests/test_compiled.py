@@ -14,6 +14,7 @@ from biped_gaits import GaitProblem, load_robot
 from biped_gaits.errors import InvalidInput
 from biped_gaits.motion import compiled
 from biped_gaits.motion.gaits import CompiledHalfStep, HalfStep, HalfStepValues
+from biped_gaits.motion.quadrature import PhaseGrid
 from biped_gaits.options import GaitOptions
 from biped_gaits.solve.problem import KinematicShape
 from biped_gaits.solve.result import GaitResult
@@ -124,3 +125,12 @@ def test_a_half_step_model_with_a_missing_or_malformed_field_is_refused_saying_w
     fields["blocks.front_force"] = np.array([[41.0], [3.0]])
     with pytest.raises(ValueError, match="outside the parameter vector"):
         _core.HalfStep(problem.robot.model, fields)
+
+
+@pytest.mark.parametrize("gait", [4, 6])
+def test_the_core_evaluates_as_the_reference_on_a_refined_grid(gait):
+    """Instants between the nodes, as a refinement adds them: the toe rotation reads them from its nodes' time law."""
+    problem = GaitProblem(ROBOTS["table3"], gait, 0.8)
+    grid = PhaseGrid.build(problem.options.samples, np.array([0.013, 0.37, 0.981]))
+    problem.use_grids((grid,) * len(problem.grids))
+    assert_same(problem, problem.initial_guess())
