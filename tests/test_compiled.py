@@ -134,3 +134,15 @@ def test_the_core_evaluates_as_the_reference_on_a_refined_grid(gait):
     grid = PhaseGrid.build(problem.options.samples, np.array([0.013, 0.37, 0.981]))
     problem.use_grids((grid,) * len(problem.grids))
     assert_same(problem, problem.initial_guess())
+
+
+def test_where_the_one_call_hands_a_point_back_the_problem_reads_half_step(monkeypatch):
+    """A singular held system makes the one call return None: that point is evaluated by ``half_step``."""
+    problem = GaitProblem(ROBOTS["rabbit"], 6, 0.8)
+    y = problem.initial_guess()
+    one_call = evaluations(problem, y, "compiled")
+    monkeypatch.setattr(CompiledHalfStep, "__call__", lambda self, x, tangents=None: None)
+    handed_back = evaluations(problem, y, "compiled")
+    assert isinstance(problem.values(y), HalfStep) and isinstance(problem.derivatives(y), HalfStep)
+    for expected, actual in zip(one_call, handed_back, strict=True):
+        np.testing.assert_array_less(np.abs(actual - expected), RELATIVE * np.maximum(1.0, np.abs(expected)))
