@@ -1,6 +1,7 @@
 """Sweeps: continuation over speed, the store, and a killed run resumed to the same results."""
 
 import json
+import logging
 import os
 import re
 import signal
@@ -722,6 +723,25 @@ def test_a_lost_dask_cluster_ends_the_sweep_with_one_line_and_the_resume_command
         assert ".lock" not in _nothing_written_after(out, 3.0)
     finally:
         _stopped(cluster)
+
+
+def test_a_gather_that_the_clients_closing_ended_is_not_reported_by_asyncio(caplog):
+    """After a lost cluster, asyncio's "exception never retrieved" of distributed's AllExit (a stage's result gather
+    that the client's closing ended) prints no traceback, even once the sweep has restored the loggers' levels;
+    another exception still does."""
+    from distributed.client import AllExit
+
+    from biped_gaits.study.sweeps import _CLOSED_GATHER_FILTER
+
+    logger = logging.getLogger("asyncio")
+    logger.addFilter(_CLOSED_GATHER_FILTER)
+    with caplog.at_level(logging.ERROR, logger="asyncio"):
+        for error in (AllExit(), RuntimeError("a real one")):
+            try:
+                raise error
+            except Exception:
+                logger.error("Task exception was never retrieved", exc_info=True)
+    assert [record.exc_info[0] for record in caplog.records] == [RuntimeError]
 
 
 def test_a_sweep_into_a_log_prints_one_line_per_stored_result(tmp_path):

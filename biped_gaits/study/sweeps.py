@@ -752,6 +752,23 @@ DASK_LOGGERS = ("distributed", "tornado", "asyncio")
 sweep says it in one line, ``SweepStopped``)."""
 
 
+class _ClosedGatherFilter(logging.Filter):
+    """Drops asyncio's report of a Dask gather that the client's closing ended (``distributed.client.AllExit``).
+
+    A stage whose worker was lost after it finished leaves its result's gather waiting (``_DaskHandle.get``); closing
+    the client ends it with ``AllExit``, and asyncio reports that exception "never retrieved", with its traceback,
+    when the task is collected, which can be after the sweep has restored the loggers' levels (at the process's
+    exit). The sweep has said what happened in one line already.
+    """
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        error = record.exc_info[1] if record.exc_info else None
+        return type(error).__name__ != "AllExit" or type(error).__module__ != "distributed.client"
+
+
+_CLOSED_GATHER_FILTER = _ClosedGatherFilter()
+
+
 @contextmanager
 def _dask_client(scheduler: str) -> Iterator[Any]:
     """A client of the Dask scheduler at ``scheduler``, connected before the sweep writes anything.
@@ -768,6 +785,7 @@ def _dask_client(scheduler: str) -> Iterator[Any]:
     except OSError as error:
         raise InvalidInput(f"no Dask scheduler answers at '{scheduler}' ({error}): start one (dask scheduler) "
                            "or give its address, e.g. tcp://host:8786") from error
+    logging.getLogger("asyncio").addFilter(_CLOSED_GATHER_FILTER)  # once: adding the same filter again adds none
     # Each logger of theirs: a child's record reaches its parents' handlers whatever the parents' levels.
     names = [*DASK_LOGGERS, *(name for name in logging.root.manager.loggerDict if name.split(".")[0] in DASK_LOGGERS)]
     levels = {name: logging.getLogger(name).level for name in names}
