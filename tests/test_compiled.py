@@ -5,6 +5,7 @@ evaluations of the same ``GaitProblem`` (the core's one call per half step, ``Co
 ``half_step`` in Python); to ``RELATIVE`` of each entry's magnitude (at least 1).
 """
 
+import pickle
 from pathlib import Path
 
 import numpy as np
@@ -146,3 +147,13 @@ def test_where_the_one_call_hands_a_point_back_the_problem_reads_half_step(monke
     assert isinstance(problem.values(y), HalfStep) and isinstance(problem.derivatives(y), HalfStep)
     for expected, actual in zip(one_call, handed_back, strict=True):
         np.testing.assert_array_less(np.abs(actual - expected), RELATIVE * np.maximum(1.0, np.abs(expected)))
+
+
+def test_a_problem_pickles_after_an_evaluation_and_evaluates_the_same():
+    """Its one call's core object is built again after unpickling (a problem crosses to other processes so)."""
+    problem = GaitProblem(ROBOTS["table3"], 4, 0.8)
+    y = problem.initial_guess()
+    expected = evaluations(problem, y, "compiled")
+    copy = pickle.loads(pickle.dumps(problem))
+    for want, got in zip(expected, evaluations(copy, y, "compiled"), strict=True):
+        np.testing.assert_array_equal(got, want)

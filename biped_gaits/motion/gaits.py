@@ -656,6 +656,10 @@ class CompiledHalfStep:
         self._model = robot.with_joint_ranges(options.joint_ranges).model
         self._core: Any = None
 
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled without the core's half step, which the first call after unpickling builds again."""
+        return {**self.__dict__, "_core": None}
+
     def __call__(self, x: np.ndarray, tangents: np.ndarray | None = None) -> HalfStepValues | None:
         """The half step's values at ``x`` (with derivatives along ``tangents``, (n, w)).
 
