@@ -623,23 +623,25 @@ class HalfStepValues:
 
     def cost_gradient(self) -> np.ndarray:
         """Gradient of ``cost`` (``HalfStep.cost_gradient``)."""
-        assert self.gradient is not None, "evaluated without tangents"
-        return self.gradient
+        return _with_tangents(self.gradient)
 
     def cost_gauss_newton(self) -> np.ndarray:
         """Gauss–Newton matrix of ``cost`` (``HalfStep.cost_gauss_newton``)."""
-        assert self.gauss_newton is not None, "evaluated without tangents"
-        return self.gauss_newton
+        return _with_tangents(self.gauss_newton)
 
     def duration_gradient(self) -> np.ndarray:
         """Gradient of ``duration``."""
-        assert self.duration_tangent is not None, "evaluated without tangents"
-        return self.duration_tangent
+        return _with_tangents(self.duration_tangent)
 
     def inequality_jacobian(self) -> np.ndarray:
         """Jacobian of ``inequalities`` (``HalfStep.inequality_jacobian``)."""
-        assert self.jacobian is not None, "evaluated without tangents"
-        return self.jacobian
+        return _with_tangents(self.jacobian)
+
+
+def _with_tangents(derivative: np.ndarray | None) -> np.ndarray:
+    """A derivative of ``HalfStepValues``, which exists when it was evaluated with tangents."""
+    assert derivative is not None, "evaluated without tangents"
+    return derivative
 
 
 class CompiledHalfStep:
@@ -652,8 +654,7 @@ class CompiledHalfStep:
     """
 
     def __init__(self, robot: Biped, gait: int, options: GaitOptions, grids: Sequence[PhaseGrid]):
-        self._description = core_fields(robot, gait, options, grids)
-        self._model = robot.with_joint_ranges(options.joint_ranges).model
+        self._problem = robot, gait, options, tuple(grids)  # the core's half step is built at the first call
         self._core: Any = None
 
     def __getstate__(self) -> dict[str, Any]:
@@ -670,7 +671,9 @@ class CompiledHalfStep:
         if core is None:
             return None
         if self._core is None:
-            self._core = core.HalfStep(self._model, self._description)
+            robot, gait, options, grids = self._problem
+            self._core = core.HalfStep(robot.with_joint_ranges(options.joint_ranges).model,
+                                       core_fields(robot, gait, options, grids))
         values = self._core.evaluate(np.asarray(x, dtype=float), tangents)
         return None if values is None else HalfStepValues(*values)
 

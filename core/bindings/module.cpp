@@ -105,12 +105,6 @@ void tangent_entries(bp::dict &out, const TangentColumns &columns, const Vector 
   out["dtau"] = columns.expand(dtau);
 }
 
-/// The phase's tangents on the parameters it depends on (columns.hpp): the seeds compressed in place.
-template <typename... Seeds>
-void compress(const TangentColumns &columns, Seeds &...seeds) {
-  ((seeds = columns.compress(seeds)), ...);
-}
-
 bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::object &stance, const bp::tuple &toe,
                                  const Matrix &selectors, const bp::object &limits, const bp::tuple &settings,
                                  const bp::object &basis, const bp::tuple &grid, const bp::tuple &boundary,
@@ -139,7 +133,8 @@ bp::object toe_rotation_phase_py(const Model &model, Data &data, const bp::objec
     given.d_t0 = &d_t0;
   }
   const TangentColumns columns({&d_start_q, &d_start_v, &d_end_path, &d_end_slope}, {&d_initial_rate, &d_t0});
-  if (!tangents.is_none()) compress(columns, d_start_q, d_start_v, d_end_path, d_end_slope, d_initial_rate, d_t0);
+  if (!tangents.is_none())
+    columns.compress_in_place(d_start_q, d_start_v, d_end_path, d_end_slope, d_initial_rate, d_t0);
   const auto phase = toe_rotation_phase(model, data, leg_geometry(stance), frames, selectors, limits_of(limits),
                                         bp::extract<double>(settings[0]), bp::extract<double>(settings[1]),
                                         bp::extract<double>(settings[2]), basis_of(basis), steps, given);
@@ -218,7 +213,8 @@ bp::object flat_foot_phase_py(const Model &model, Data &data, const bp::object &
     given.d_t0 = &d_t0;
   }
   const TangentColumns columns({&d_start_q, &d_start_v, &d_middle, &d_end_q, &d_end_v}, {&d_duration, &d_t0});
-  if (!tangents.is_none()) compress(columns, d_start_q, d_start_v, d_middle, d_end_q, d_end_v, d_duration, d_t0);
+  if (!tangents.is_none())
+    columns.compress_in_place(d_start_q, d_start_v, d_middle, d_end_q, d_end_v, d_duration, d_t0);
   const auto phase = flat_foot_phase(model, data, leg_geometry(stance),
                                      {toe, integers(toe_chain), toe_x, integers(swing)}, heel_length,
                                      limits_of(limits), min_normal, basis_of(basis), tau, weights, given);
@@ -276,7 +272,7 @@ bp::object double_support_phase_py(const Model &model, Data &data, const bp::tup
   const TangentColumns columns({&d_start_q, &d_start_v, &d_end_chart, &d_end_rates, &d_front_force},
                                {&d_duration, &d_t0, &d_step});
   if (!tangents.is_none())
-    compress(columns, d_start_q, d_start_v, d_end_chart, d_end_rates, d_front_force, d_duration, d_t0, d_step);
+    columns.compress_in_place(d_start_q, d_start_v, d_end_chart, d_end_rates, d_front_force, d_duration, d_t0, d_step);
   const auto phase = double_support_phase(model, data, leg_geometry(legs[0]), leg_geometry(legs[1]), frames,
                                           selectors, limits_of(limits), min_normal, leg_scale, basis_of(basis), tau,
                                           weights, given);
@@ -380,7 +376,8 @@ class HalfStepBinding {
     }
     if (!evaluate_half_step(model_, half_step_, data_, x, seed ? &*seed : nullptr)) return bp::object();
     HalfStepValues &v = data_.values;
-    const bp::tuple values = bp::make_tuple(v.cost, v.duration, v.step, v.regular, owned_array(std::move(v.inequalities)));
+    const bp::tuple values =
+        bp::make_tuple(v.cost, v.duration, v.step, v.regular, owned_array(std::move(v.inequalities)));
     if (!seed) return values;
     return values + bp::make_tuple(owned_array(std::move(v.step_tangent)), owned_array(std::move(v.cost_gradient)),
                                    owned_array(std::move(v.cost_gauss_newton)),

@@ -401,13 +401,7 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
       d_t0 = d_flat_duration;
       toe_columns.emplace(std::initializer_list<const Matrix *>{&heel.dq, &heel.dv, &d_end_path, &d_end_slope},
                           std::initializer_list<const Vector *>{&d_initial_rate, &d_t0});
-      const TangentColumns &c = *toe_columns;
-      heel.dq = c.compress(heel.dq);
-      heel.dv = c.compress(heel.dv);
-      d_end_path = c.compress(d_end_path);
-      d_end_slope = c.compress(d_end_slope);
-      d_initial_rate = c.compress(d_initial_rate);
-      d_t0 = c.compress(d_t0);
+      toe_columns->compress_in_place(heel.dq, heel.dv, d_end_path, d_end_slope, d_initial_rate, d_t0);
       boundary.d_start_q = &heel.dq;
       boundary.d_start_v = &heel.dv;
       boundary.d_end_path = &d_end_path;
@@ -422,7 +416,8 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
     flat_end_q = heel_off;
     flat_end_v = heel_off_rates;
     touch_state.v = toe->v.bottomRows(1).transpose();  // the path slope times sdot(1)
-    if (m.min_toe_rotation > 0.0) toe_boundary = Vector::Constant(1, (m.min_toe_rotation - toe->duration) / m.min_toe_rotation);
+    if (m.min_toe_rotation > 0.0)
+      toe_boundary = Vector::Constant(1, (m.min_toe_rotation - toe->duration) / m.min_toe_rotation);
     if (tangents) {
       // The toe rotation's tangents that other parts read, on all w columns.
       const TangentColumns &c = *toe_columns;
@@ -513,14 +508,7 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
     flat_columns.emplace(std::initializer_list<const Matrix *>{&start.dq, &start.dv, &d_middle, &d_flat_end_q,
                                                                &d_flat_end_v},
                          std::initializer_list<const Vector *>{&d_duration, &d_t0});
-    const TangentColumns &c = *flat_columns;
-    start.dq = c.compress(start.dq);
-    start.dv = c.compress(start.dv);
-    d_middle = c.compress(d_middle);
-    d_flat_end_q = c.compress(d_flat_end_q);
-    d_flat_end_v = c.compress(d_flat_end_v);
-    d_duration = c.compress(d_duration);
-    d_t0 = c.compress(d_t0);
+    flat_columns->compress_in_place(start.dq, start.dv, d_middle, d_flat_end_q, d_flat_end_v, d_duration, d_t0);
     flat_boundary.d_start_q = &start.dq;
     flat_boundary.d_start_v = &start.dv;
     flat_boundary.d_middle = &d_middle;
@@ -563,15 +551,8 @@ bool evaluate_half_step(const Model &model, const HalfStepModel &m, HalfStepData
       ds_columns.emplace(std::initializer_list<const Matrix *>{&d_start_q, &d_start_v, &d_ds_chart, &d_ds_rates,
                                                                &d_front},
                          std::initializer_list<const Vector *>{&d_ds_duration, &d_ds_t0, &d_ds_step});
-      const TangentColumns &c = *ds_columns;
-      d_start_q = c.compress(d_start_q);
-      d_start_v = c.compress(d_start_v);
-      d_ds_chart = c.compress(d_ds_chart);
-      d_ds_rates = c.compress(d_ds_rates);
-      d_front = c.compress(d_front);
-      d_ds_duration = c.compress(d_ds_duration);
-      d_ds_t0 = c.compress(d_ds_t0);
-      d_ds_step = c.compress(d_ds_step);
+      ds_columns->compress_in_place(d_start_q, d_start_v, d_ds_chart, d_ds_rates, d_front, d_ds_duration, d_ds_t0,
+                                    d_ds_step);
       boundary.d_start_q = &d_start_q;
       boundary.d_start_v = &d_start_v;
       boundary.d_end_chart = &d_ds_chart;

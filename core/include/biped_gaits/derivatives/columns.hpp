@@ -19,6 +19,11 @@ class TangentColumns {
   /// The used columns of a seed (rows, n) or (n).
   Matrix compress(const Matrix &full) const;
   Vector compress(const Vector &full) const;
+  /// Each of the seeds (Matrix or Vector) replaced by its used columns.
+  template <typename... Seeds>
+  void compress_in_place(Seeds &...seeds) const {
+    ((seeds = compress(seeds)), ...);
+  }
   /// A tangent (rows, used) or (used) on all n columns, zero where unused.
   Matrix expand(const Matrix &used) const;
   Vector expand(const Vector &used) const;
